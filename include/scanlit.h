@@ -1,0 +1,160 @@
+/*
+ * scanlit — a scanline renderer for JSON scene files.
+ *
+ * The public C API. The command-line tool uses nothing else.
+ *
+ * Ownership: every object returned by a *_load / *_render function is owned
+ * by the caller and released with the matching *_free. Errors are values:
+ * functions report through an sl_error or an sl_diag passed by the caller,
+ * never through globals, and never exit the process.
+ */
+#ifndef SCANLIT_H
+#define SCANLIT_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SL_VERSION "0.1.0"
+
+enum sl_severity { SL_ERROR = 0, SL_WARNING = 1 };
+
+/* One diagnostic. line and column are 1-based, 0 when unknown; path is the
+ * JSON path of the offending value ("materials.red.shininess"), "" when
+ * none applies. */
+typedef struct sl_error {
+    int severity;
+    char file[1024];
+    int line;
+    int column;
+    char path[256];
+    char message[768];
+} sl_error;
+
+/* A growing list of diagnostics, so that validation can report every error
+ * it finds rather than only the first. */
+typedef struct sl_diag {
+    sl_error *items;
+    size_t count;
+    size_t cap;
+} sl_diag;
+
+void sl_diag_init(sl_diag *d);
+void sl_diag_free(sl_diag *d);
+/* Number of entries of severity SL_ERROR. */
+size_t sl_diag_errors(const sl_diag *d);
+
+/* Writes "FILE:LINE:COLUMN: error: MESSAGE" (parts that are unknown are
+ * left out) into buf; returns what snprintf returns. */
+int sl_error_format(const sl_error *e, char *buf, size_t size);
+
+/* How to load a scene. Zero-initialised means "as the file says". */
+typedef struct sl_load_options {
+    const char *const *sets; /* "PATH=VALUE" overrides, applied in order */
+    size_t nsets;
+    const char *shading;     /* non-NULL: the shading of every object */
+} sl_load_options;
+
+typedef struct sl_scene sl_scene;
+
+/* Reads, overrides and validates the scene file at path and loads its
+ * meshes. Returns NULL when anything is wrong; every error found is added
+ * to diag (warnings may be added on success too). */
+sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
+                        sl_diag *diag);
+void sl_scene_free(sl_scene *s);
+
+/* One job of a scene: where its frames go and which frames it has. */
+typedef struct sl_job_info {
+    const char *output; /* may hold a run of '#' for the frame number */
+    int first;
+    int last;
+} sl_job_info;
+
+size_t sl_scene_job_count(const sl_scene *s);
+/* Fills info for job i; returns 0, or -1 when i is out of range. */
+int sl_scene_job(const sl_scene *s, size_t i, sl_job_info *info);
+
+/* Expands the '#' run of pattern with frame, zero-padded to its length,
+ * into buf. Returns 0, or -1 when buf is too small. */
+int sl_output_path(const char *pattern, int frame, char *buf, size_t size);
+
+/* Figures about one rendered frame. */
+typedef struct sl_stats {
+    long long triangles_in;   /* polygons submitted */
+    long long polygons_drawn; /* after culling and clipping */
+    long long spans;
+    long long pixels;         /* pixels shaded (passed the depth test) */
+    double ms;
+} sl_stats;
+
+typedef struct sl_image sl_image;
+
+/* How to render one frame. Zero-initialised: one thread, no cancelling. */
+typedef struct sl_render_options {
+    int threads;                           /* bands rendered at once */
+    const volatile sig_atomic_t *cancel;   /* stop soon once it is non-zero */
+} sl_render_options;
+
+/* Renders frame of job. opt and stats may be NULL. Returns NULL and fills
+ * err on failure (out of memory, cancelled); the scene is never modified,
+ * so several frames may be rendered at once from one scene. The pixels do
+ * not depend on the number of threads. */
+sl_image *sl_render(const sl_scene *s, size_t job, int frame,
+                    const sl_render_options *opt, sl_stats *stats,
+                    sl_error *err);
+
+/* Writes the image to path: PNG or OpenEXR by the extension, with the
+ * encoding the job's render settings asked for. The file is written to a
+ * temporary name in the same directory and renamed into place; missing
+ * directories are created. Returns 0, or -1 with err filled. */
+int sl_image_write(const sl_image *img, const char *path, sl_error *err);
+
+int sl_image_width(const sl_image *img);
+int sl_image_height(const sl_image *img);
+/* Linear RGBA floats, row 0 at the top, width*height*4 of them. */
+const float *sl_image_pixels(const sl_image *img);
+void sl_image_free(sl_image *img);
+
+/* One frame of a batch: what to render and where it goes (output is
+ * owned by the caller). */
+typedef struct sl_task {
+    const sl_scene *scene;
+    size_t job;
+    int frame;
+    const char *output;
+} sl_task;
+
+/* What became of one task. */
+typedef struct sl_task_result {
+    size_t index;       /* into the task array */
+    int failed;         /* 0, or 1 with error filled */
+    int skipped;        /* 1 when resume found the output already there */
+    sl_error error;
+    sl_stats stats;
+} sl_task_result;
+
+typedef struct sl_run_options {
+    int threads;        /* 0: the number of online CPUs */
+    int resume;         /* skip tasks whose output file exists */
+    const volatile sig_atomic_t *cancel; /* stop soon once it is non-zero */
+    /* Called once for each finished task, never two at a time. */
+    void (*done)(void *ctx, const sl_task_result *r);
+    void *ctx;
+} sl_run_options;
+
+/* Renders and writes every task, frames in parallel and each frame in
+ * bands, so that the cores stay busy whether there is one frame or many.
+ * A task that fails does not stop the others. Returns the number of tasks
+ * that failed, or -1 when the run was cancelled (tasks not started then
+ * are not reported). The bytes written do not depend on threads. */
+long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,121 @@
+/* The public API (sl_): thin wrappers that join the scene, the renderer and
+ * the image writers. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "error.h"
+#include "image.h"
+#include "render.h"
+#include "scene.h"
+
+struct sl_scene {
+    scn_doc *doc;
+};
+
+struct sl_image {
+    img im;
+    img_format fmt;
+};
+
+sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
+                        sl_diag *diag)
+{
+    static const sl_load_options none;
+    sl_scene *s = malloc(sizeof *s);
+    sl_error e;
+    if (!s) {
+        err_set(&e, path, 0, 0, NULL, "out of memory");
+        err_push(diag, &e);
+        return NULL;
+    }
+    s->doc = scn_load(path, opt ? opt : &none, diag);
+    if (!s->doc) {
+        free(s);
+        return NULL;
+    }
+    return s;
+}
+
+void sl_scene_free(sl_scene *s)
+{
+    if (!s) return;
+    scn_free(s->doc);
+    free(s);
+}
+
+size_t sl_scene_job_count(const sl_scene *s)
+{
+    return scn_job_count(s->doc);
+}
+
+int sl_scene_job(const sl_scene *s, size_t i, sl_job_info *info)
+{
+    return scn_job(s->doc, i, info);
+}
+
+int sl_output_path(const char *pattern, int frame, char *buf, size_t size)
+{
+    const char *run = strchr(pattern, '#');
+    size_t n, len = strlen(pattern);
+    int w;
+    if (!run) {
+        if (len + 1 > size) return -1;
+        memcpy(buf, pattern, len + 1);
+        return 0;
+    }
+    n = strspn(run, "#");
+    w = snprintf(buf, size, "%.*s%0*d%s", (int)(run - pattern), pattern,
+                 (int)n, frame, run + n);
+    return w < 0 || (size_t)w >= size ? -1 : 0;
+}
+
+/* The encoding an image is written with is the job's render settings. */
+static img_format format_of(const render_settings *r)
+{
+    img_format f;
+    f.srgb = r->srgb;
+    f.png_bits = r->png_bits;
+    f.alpha = r->alpha;
+    f.exr_float = r->exr_float;
+    return f;
+}
+
+sl_image *sl_render(const sl_scene *s, size_t job, int frame,
+                    const sl_render_options *opt, sl_stats *stats,
+                    sl_error *err)
+{
+    scn_frame f;
+    sl_image *out = calloc(1, sizeof *out);
+    if (!out) {
+        err_set(err, NULL, 0, 0, NULL, "out of memory");
+        return NULL;
+    }
+    if (scn_frame_build(s->doc, job, frame, &f, err) != 0) goto fail;
+    out->fmt = format_of(&f.render);
+    (void)opt;
+    if (render_frame(&f, &out->im, stats, err) != 0) {
+        scn_frame_free(&f);
+        goto fail;
+    }
+    scn_frame_free(&f);
+    return out;
+fail:
+    free(out);
+    return NULL;
+}
+
+int sl_image_write(const sl_image *im, const char *path, sl_error *err)
+{
+    return img_write(&im->im, path, &im->fmt, err);
+}
+
+int sl_image_width(const sl_image *im) { return im->im.width; }
+int sl_image_height(const sl_image *im) { return im->im.height; }
+const float *sl_image_pixels(const sl_image *im) { return im->im.rgba; }
+
+void sl_image_free(sl_image *im)
+{
+    if (!im) return;
+    img_free(&im->im);
+    free(im);
+}

@@ -1,0 +1,41 @@
+/* The camera of a frame: view and projection matrices, the facing test's
+ * notion of "towards the viewer" and the depth-test key (cam_). */
+#ifndef SL_CAMERA_H
+#define SL_CAMERA_H
+
+#include <stdbool.h>
+#include "scene.h"
+#include "vec.h"
+
+/* Everything later stages need from the camera, derived once per frame. */
+typedef struct cam_view {
+    mat4 view;       /* world -> eye (looking along -Z) */
+    mat4 proj;       /* eye -> clip, OpenGL style */
+    mat4 view_proj;  /* world -> clip */
+    vec3 eye;        /* world-space eye point */
+    vec3 back;       /* unit vector from the target towards the eye */
+    bool ortho;
+    float near, far;
+} cam_view;
+
+/* Derives the matrices of c for an image of the given aspect (width /
+ * height). The scene format guarantees fov, height, near < far and a up
+ * vector not parallel to the view direction; a degenerate camera yields
+ * non-finite matrices, which clipping then rejects. */
+void cam_setup(cam_view *v, const camera *c, float aspect);
+
+/* A vector from world point p towards the viewer, not normalised:
+ * eye - p for a perspective camera, the constant back vector for an
+ * orthographic one. Its sign against a face normal says front or back. */
+vec3 cam_toward_viewer(const cam_view *v, vec3 p);
+
+/* The depth-test key of clip-space point p: smaller is nearer, and it is
+ * affine in screen space so it can be interpolated linearly across a
+ * polygon. Perspective: -1/w (far more float precision than z/w);
+ * orthographic: z/w. */
+float cam_depth_key(const cam_view *v, vec4 p);
+
+/* The view-axis distance (eye-space -z) that depth key k stands for. */
+float cam_depth_from_key(const cam_view *v, float k);
+
+#endif

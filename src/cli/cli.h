@@ -1,0 +1,32 @@
+/* The command-line tool: its options (main.c) and the run over every
+ * frame of every file (run.c). It uses only the public API. */
+#ifndef SL_CLI_H
+#define SL_CLI_H
+
+#include "scanlit.h"
+
+enum { EXIT_FRAME_FAILED = 1, EXIT_USAGE = 2 };
+
+/* The options as given. */
+typedef struct cli {
+    const char *output;
+    const char *shading;
+    char **sets;        /* owned "PATH=VALUE" strings, in command-line order */
+    size_t nsets;
+    int threads;        /* 0: online CPUs */
+    int has_frames, first, last; /* --frames */
+    int shard_k, shard_n;
+    int check, list, deps, stats, quiet, resume;
+    int progress;       /* 1 on, 0 off, -1 when standard error is a terminal */
+    char **files;
+    int nfiles;
+} cli;
+
+/* Writes "scanlit: error: " and the message, and the hint to --help. */
+void cli_usage_error(const char *fmt, const char *arg);
+
+/* Renders, lists or prints the make rules for every frame of the loaded
+ * scenes as c asks. Returns the exit status. */
+int cli_run(const cli *c, sl_scene *const *scenes);
+
+#endif

@@ -1,0 +1,274 @@
+/* scanlit(1): options, loading and exit status over the public API. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+enum {
+    OPT_SHADING = 256, OPT_SAMPLES, OPT_SHARD, OPT_LIST, OPT_CHECK, OPT_STATS,
+    OPT_PROGRESS, OPT_RESUME, OPT_VERSION
+};
+
+static const char usage_text[] =
+    "Usage: scanlit [OPTION]... FILE...\n"
+    "Render JSON scene files (or job lists) with a scanline renderer to PNG or\n"
+    "OpenEXR.\n"
+    "\n"
+    "  -o, --output PATH     output of the one job given (.png or .exr; # for frames)\n"
+    "  -s, --size WxH        override render.width and render.height\n"
+    "      --shading MODE    shading of every object: flat, gouraud, phong\n"
+    "      --samples N       override render.samples (N x N per pixel)\n"
+    "  -f, --frames A[-B]    render only these frames of each job\n"
+    "  -D, --set PATH=VALUE  override one scene value; repeatable\n"
+    "  -j, --threads N       worker threads (default: online CPUs)\n"
+    "      --shard K/N       render only share K of N of the frame list\n"
+    "      --list            print the output paths and exit\n"
+    "  -M, --deps            print make rules for every output and exit\n"
+    "      --check           validate every file, report every error, render nothing\n"
+    "      --resume          skip frames whose output already exists\n"
+    "      --stats           one line of figures per frame, peak memory at the end\n"
+    "      --progress        progress on standard error (default on a terminal)\n"
+    "  -q, --quiet           errors only\n"
+    "  -h, --help            this help\n"
+    "      --version         the version\n"
+    "\n"
+    "Exit status: 0 success, 1 a frame failed, 2 usage error or invalid file,\n"
+    "130 or 143 interrupted. See scanlit(1) and scanlit-scene(5).\n";
+
+void cli_usage_error(const char *fmt, const char *arg)
+{
+    fprintf(stderr, "scanlit: error: ");
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, "\nTry 'scanlit --help' for more information.\n");
+}
+
+/* Appends a copy of "PATH=VALUE"; returns 0, or -1 when out of memory. */
+static int add_set(cli *c, const char *path, const char *value)
+{
+    size_t n = strlen(path) + strlen(value) + 2;
+    char **sets = realloc(c->sets, (c->nsets + 1) * sizeof *sets);
+    char *s = malloc(n);
+    if (sets) c->sets = sets;
+    if (!sets || !s) {
+        free(s);
+        cli_usage_error("%s", "out of memory");
+        return -1;
+    }
+    snprintf(s, n, "%s=%s", path, value);
+    c->sets[c->nsets++] = s;
+    return 0;
+}
+
+/* Reads a whole decimal integer in lo..hi from s up to end (NULL: the end
+ * of the string). Returns 0, or -1. */
+static int read_int(const char *s, const char *end, long lo, long hi, long *v)
+{
+    char *stop;
+    if (!*s || s == end || (*s != '-' && (*s < '0' || *s > '9'))) return -1;
+    *v = strtol(s, &stop, 10);
+    if (stop != (end ? end : s + strlen(s))) return -1;
+    return *v < lo || *v > hi ? -1 : 0;
+}
+
+/* -s WxH becomes two overrides, so the scene validates the numbers. */
+static int add_size(cli *c, const char *arg)
+{
+    const char *x = strpbrk(arg, "xX");
+    char w[32];
+    long v;
+    if (!x || read_int(arg, x, 0, 1000000000, &v) || read_int(x + 1, NULL, 0, 1000000000, &v)) {
+        cli_usage_error("-s takes WIDTHxHEIGHT, e.g. 640x480, not '%s'", arg);
+        return -1;
+    }
+    snprintf(w, sizeof w, "%.*s", (int)(x - arg), arg);
+    return add_set(c, "render.width", w) || add_set(c, "render.height", x + 1) ? -1 : 0;
+}
+
+static int add_assignment(cli *c, const char *arg)
+{
+    const char *eq = strchr(arg, '=');
+    char path[512];
+    if (!eq || eq == arg || (size_t)(eq - arg) >= sizeof path) {
+        cli_usage_error("-D takes PATH=VALUE, e.g. camera.fov=30, not '%s'", arg);
+        return -1;
+    }
+    snprintf(path, sizeof path, "%.*s", (int)(eq - arg), arg);
+    return add_set(c, path, eq + 1);
+}
+
+static int set_frames(cli *c, const char *arg)
+{
+    const char *dash = strchr(arg + 1, '-');
+    long a, b;
+    if (read_int(arg, dash, -1000000000, 1000000000, &a) ||
+        (dash && read_int(dash + 1, NULL, a, 1000000000, &b))) {
+        cli_usage_error("-f takes FRAME or FIRST-LAST, e.g. 1-24, not '%s'", arg);
+        return -1;
+    }
+    c->has_frames = 1;
+    c->first = (int)a;
+    c->last = dash ? (int)b : (int)a;
+    return 0;
+}
+
+static int set_shard(cli *c, const char *arg)
+{
+    const char *slash = strchr(arg, '/');
+    long k, n;
+    if (!slash || read_int(slash + 1, NULL, 1, 1000000, &n) ||
+        read_int(arg, slash, 1, n, &k)) {
+        cli_usage_error("--shard takes K/N with 1 <= K <= N, e.g. 2/8, not '%s'", arg);
+        return -1;
+    }
+    c->shard_k = (int)k;
+    c->shard_n = (int)n;
+    return 0;
+}
+
+static int set_threads(cli *c, const char *arg)
+{
+    long n;
+    if (read_int(arg, NULL, 1, 256, &n)) {
+        cli_usage_error("-j takes a number of threads from 1 to 256, not '%s'", arg);
+        return -1;
+    }
+    c->threads = (int)n;
+    return 0;
+}
+
+static int set_shading(cli *c, const char *m)
+{
+    if (strcmp(m, "flat") && strcmp(m, "gouraud") && strcmp(m, "phong")) {
+        cli_usage_error("--shading takes flat, gouraud or phong, not '%s'", m);
+        return -1;
+    }
+    c->shading = m;
+    return 0;
+}
+
+static const struct option longs[] = {
+    {"output", required_argument, NULL, 'o'},
+    {"size", required_argument, NULL, 's'},
+    {"shading", required_argument, NULL, OPT_SHADING},
+    {"samples", required_argument, NULL, OPT_SAMPLES},
+    {"frames", required_argument, NULL, 'f'},
+    {"set", required_argument, NULL, 'D'},
+    {"threads", required_argument, NULL, 'j'},
+    {"shard", required_argument, NULL, OPT_SHARD},
+    {"list", no_argument, NULL, OPT_LIST},
+    {"deps", no_argument, NULL, 'M'},
+    {"check", no_argument, NULL, OPT_CHECK},
+    {"resume", no_argument, NULL, OPT_RESUME},
+    {"stats", no_argument, NULL, OPT_STATS},
+    {"progress", no_argument, NULL, OPT_PROGRESS},
+    {"quiet", no_argument, NULL, 'q'},
+    {"help", no_argument, NULL, 'h'},
+    {"version", no_argument, NULL, OPT_VERSION},
+    {NULL, 0, NULL, 0}};
+
+/* Handles one option; returns 0 to go on, 1 when it answered (--help,
+ * --version), -1 on a usage error (already reported). */
+static int take_option(cli *c, int ch, char **argv)
+{
+    switch (ch) {
+    case 'o': c->output = optarg; return 0;
+    case 's': return add_size(c, optarg);
+    case OPT_SHADING: return set_shading(c, optarg);
+    case OPT_SAMPLES: return add_set(c, "render.samples", optarg);
+    case 'f': return set_frames(c, optarg);
+    case 'D': return add_assignment(c, optarg);
+    case 'j': return set_threads(c, optarg);
+    case OPT_SHARD: return set_shard(c, optarg);
+    case OPT_LIST: c->list = 1; return 0;
+    case 'M': c->deps = 1; return 0;
+    case OPT_CHECK: c->check = 1; return 0;
+    case OPT_RESUME: c->resume = 1; return 0;
+    case OPT_STATS: c->stats = 1; return 0;
+    case OPT_PROGRESS: c->progress = 1; return 0;
+    case 'q': c->quiet = 1; c->progress = 0; return 0;
+    case 'h': fputs(usage_text, stdout); return 1;
+    case OPT_VERSION: printf("scanlit %s\n", SL_VERSION); return 1;
+    case ':':
+        cli_usage_error("option '%s' needs a value", argv[optind - 1]);
+        return -1;
+    default:
+        cli_usage_error("unknown option '%s'", argv[optind - 1]);
+        return -1;
+    }
+}
+
+/* Fills c from argv. Returns 0 to go on, 1 when --help or --version was
+ * answered, -1 on a usage error (already reported). */
+static int parse_args(cli *c, int argc, char **argv)
+{
+    int ch, r;
+    c->progress = -1;
+    opterr = 0;
+    while ((ch = getopt_long(argc, argv, ":o:s:f:D:j:Mqh", longs, NULL)) != -1)
+        if ((r = take_option(c, ch, argv)) != 0) return r;
+    c->files = argv + optind;
+    c->nfiles = argc - optind;
+    if (c->nfiles == 0) {
+        cli_usage_error("%s", "no scene file given");
+        return -1;
+    }
+    return 0;
+}
+
+static void print_diag(const sl_diag *d, int quiet)
+{
+    char line[4096];
+    size_t i;
+    for (i = 0; i < d->count; i++) {
+        if (quiet && d->items[i].severity == SL_WARNING) continue;
+        sl_error_format(&d->items[i], line, sizeof line);
+        fprintf(stderr, "%s\n", line);
+    }
+}
+
+/* Loads every file, reporting every error; all or nothing. Returns 0, or
+ * -1 when any file was invalid. */
+static int load_all(const cli *c, sl_scene **scenes)
+{
+    sl_load_options opt = {0};
+    int i, bad = 0;
+    opt.sets = (const char *const *)c->sets;
+    opt.nsets = c->nsets;
+    opt.shading = c->shading;
+    for (i = 0; i < c->nfiles; i++) {
+        sl_diag d;
+        sl_diag_init(&d);
+        scenes[i] = sl_scene_load(c->files[i], &opt, &d);
+        print_diag(&d, c->quiet);
+        bad |= scenes[i] == NULL;
+        sl_diag_free(&d);
+    }
+    return bad ? -1 : 0;
+}
+
+int main(int argc, char **argv)
+{
+    cli c;
+    sl_scene **scenes = NULL;
+    int i, status = EXIT_USAGE, r;
+    memset(&c, 0, sizeof c);
+    r = parse_args(&c, argc, argv);
+    if (r != 0) {
+        status = r > 0 ? 0 : EXIT_USAGE;
+        goto done;
+    }
+    scenes = calloc((size_t)c.nfiles, sizeof *scenes);
+    if (!scenes) {
+        cli_usage_error("%s", "out of memory");
+        goto done;
+    }
+    if (load_all(&c, scenes) != 0) goto done;
+    status = c.check ? 0 : cli_run(&c, scenes);
+done:
+    for (i = 0; scenes && i < c.nfiles; i++) sl_scene_free(scenes[i]);
+    free(scenes);
+    for (i = 0; i < (int)c.nsets; i++) free(c.sets[i]);
+    free(c.sets);
+    return status;
+}

@@ -1,0 +1,226 @@
+/* The run: every frame of every job of every file, listed, printed as make
+ * rules or rendered with progress, stats and signals. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+#include "cli.h"
+
+/* The frames to render, in order, with the file each came from. */
+typedef struct plan {
+    sl_task *tasks;
+    const char **files;
+    size_t n, cap;
+} plan;
+
+typedef struct progress {
+    const cli *c;
+    const plan *p;
+    size_t done, failed;
+    int live;            /* a live line on a terminal */
+    struct timespec start;
+} progress;
+
+static volatile sig_atomic_t stop_signal;
+
+static void on_signal(int sig)
+{
+    stop_signal = sig;
+}
+
+static void plan_free(plan *p)
+{
+    size_t i;
+    for (i = 0; i < p->n; i++) free((char *)p->tasks[i].output);
+    free(p->tasks);
+    free(p->files);
+}
+
+/* Appends one frame; returns 0, or -1 (reported) on a bad output path or
+ * when out of memory. */
+static int plan_add(plan *p, const char *file, const sl_scene *s, size_t job,
+                    const char *pattern, int frame)
+{
+    char out[4096];
+    if (sl_output_path(pattern, frame, out, sizeof out) != 0) {
+        fprintf(stderr, "%s: error: job %zu: output path too long\n", file, job + 1);
+        return -1;
+    }
+    if (p->n == p->cap) {
+        size_t cap = p->cap ? 2 * p->cap : 64;
+        sl_task *t = realloc(p->tasks, cap * sizeof *t);
+        const char **f = t ? realloc(p->files, cap * sizeof *f) : NULL;
+        if (t) p->tasks = t;
+        if (!f) goto oom;
+        p->files = f;
+        p->cap = cap;
+    }
+    p->tasks[p->n].scene = s;
+    p->tasks[p->n].job = job;
+    p->tasks[p->n].frame = frame;
+    if (!(p->tasks[p->n].output = strdup(out))) goto oom;
+    p->files[p->n++] = file;
+    return 0;
+oom:
+    cli_usage_error("%s", "out of memory");
+    return -1;
+}
+
+/* Adds the frames of one job that --frames keeps. */
+static int plan_job(plan *p, const cli *c, const char *file, const sl_scene *s,
+                    size_t job)
+{
+    sl_job_info info;
+    const char *pattern;
+    int f, first, last;
+    sl_scene_job(s, job, &info);
+    first = c->has_frames && c->first > info.first ? c->first : info.first;
+    last = c->has_frames && c->last < info.last ? c->last : info.last;
+    pattern = c->output ? c->output : info.output;
+    if (last > first && !strchr(pattern, '#')) {
+        fprintf(stderr, "%s: error: job %zu renders frames %d to %d, but its "
+                "output '%s' has no '#' for the frame number\n",
+                file, job + 1, first, last, pattern);
+        return -1;
+    }
+    for (f = first; f <= last; f++)
+        if (plan_add(p, file, s, job, pattern, f) != 0) return -1;
+    return 0;
+}
+
+/* The whole frame list, then only this shard's share of it: frame i
+ * belongs to share i mod N + 1, so shares differ in size by one at most and
+ * each gets its part of every job. */
+static int plan_build(plan *p, const cli *c, sl_scene *const *scenes)
+{
+    size_t jobs = 0, i, kept = 0;
+    int k;
+    for (k = 0; k < c->nfiles; k++) jobs += sl_scene_job_count(scenes[k]);
+    if (c->output && jobs != 1) {
+        cli_usage_error("%s", "-o names one output, but there are several jobs");
+        return -1;
+    }
+    for (k = 0; k < c->nfiles; k++) {
+        size_t j, n = sl_scene_job_count(scenes[k]);
+        for (j = 0; j < n; j++)
+            if (plan_job(p, c, c->files[k], scenes[k], j) != 0) return -1;
+    }
+    if (!c->shard_n) return 0;
+    for (i = 0; i < p->n; i++) {
+        if (i % (size_t)c->shard_n == (size_t)(c->shard_k - 1)) {
+            p->tasks[kept] = p->tasks[i];
+            p->files[kept++] = p->files[i];
+        } else {
+            free((char *)p->tasks[i].output);
+        }
+    }
+    p->n = kept;
+    return 0;
+}
+
+static double seconds_since(const struct timespec *t0)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)(t.tv_sec - t0->tv_sec) + (double)(t.tv_nsec - t0->tv_nsec) / 1e9;
+}
+
+static void show_progress(progress *g, const sl_task *t)
+{
+    double s = seconds_since(&g->start), rate = s > 0 ? (double)g->done / s : 0;
+    double left = rate > 0 ? (double)(g->p->n - g->done) / rate : 0;
+    if (g->live) {
+        fprintf(stderr, "\r%zu/%zu frames, %.2f frames/s, %d:%02d left ", g->done,
+                g->p->n, rate, (int)left / 60, (int)left % 60);
+        if (g->done == g->p->n) fputc('\n', stderr);
+    } else {
+        fprintf(stderr, "scanlit: %zu/%zu %s\n", g->done, g->p->n, t->output);
+    }
+}
+
+/* Called by sl_run for each finished frame, one at a time. */
+static void on_done(void *ctx, const sl_task_result *r)
+{
+    progress *g = ctx;
+    const sl_task *t = &g->p->tasks[r->index];
+    g->done++;
+    if (r->failed) {
+        char msg[4096];
+        sl_error_format(&r->error, msg, sizeof msg);
+        if (g->live) fputc('\n', stderr);
+        fprintf(stderr, "%s: error: job %zu frame %d: %s\n", g->p->files[r->index],
+                t->job + 1, t->frame, msg);
+        g->failed++;
+    } else if (g->c->stats && !r->skipped) {
+        printf("%s: triangles %lld, polygons %lld, spans %lld, pixels %lld, %.1f ms\n",
+               t->output, r->stats.triangles_in, r->stats.polygons_drawn,
+               r->stats.spans, r->stats.pixels, r->stats.ms);
+        fflush(stdout);
+    }
+    if (g->c->progress) show_progress(g, t);
+}
+
+static void catch_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESTART;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+static int render_plan(const cli *c, const plan *p)
+{
+    sl_run_options opt;
+    progress g;
+    cli pc = *c;
+    long failed;
+    memset(&g, 0, sizeof g);
+    if (pc.progress < 0) pc.progress = isatty(STDERR_FILENO) && !c->quiet;
+    g.c = &pc;
+    g.p = p;
+    g.live = pc.progress && isatty(STDERR_FILENO);
+    clock_gettime(CLOCK_MONOTONIC, &g.start);
+    memset(&opt, 0, sizeof opt);
+    opt.threads = c->threads;
+    opt.resume = c->resume;
+    opt.cancel = &stop_signal;
+    opt.done = on_done;
+    opt.ctx = &g;
+    catch_signals();
+    failed = sl_run(p->tasks, p->n, &opt);
+    if (c->stats) {
+        struct rusage ru;
+        getrusage(RUSAGE_SELF, &ru);
+        printf("peak memory: %.1f MiB\n", (double)ru.ru_maxrss / 1024.0);
+    }
+    if (failed < 0 || stop_signal) {
+        if (g.live) fputc('\n', stderr);
+        fprintf(stderr, "scanlit: interrupted by signal %d\n", (int)stop_signal);
+        return 128 + (int)stop_signal;
+    }
+    return failed ? EXIT_FRAME_FAILED : 0;
+}
+
+int cli_run(const cli *c, sl_scene *const *scenes)
+{
+    plan p;
+    size_t i;
+    int status = 0;
+    memset(&p, 0, sizeof p);
+    if (plan_build(&p, c, scenes) != 0) {
+        plan_free(&p);
+        return EXIT_USAGE;
+    }
+    if (c->list)
+        for (i = 0; i < p.n; i++) printf("%s\n", p.tasks[i].output);
+    else
+        status = render_plan(c, &p);
+    plan_free(&p);
+    return status;
+}

@@ -1,0 +1,54 @@
+/* Homogeneous polygon clipping (clip_): against the near and far planes,
+ * and against a guard band around the viewport rather than the viewport
+ * itself, so a polygon straddling the image border is usually left whole
+ * and the raster scissors its spans (which keeps screen-linear
+ * interpolation independent of where the border cuts it). */
+#ifndef SL_CLIP_H
+#define SL_CLIP_H
+
+#include "vec.h"
+
+enum { CLIP_MAX_ATTR = 9 };
+
+/* The guard band is |x|, |y| <= CLIP_GUARD * w: projected corners then
+ * stay within 8.5 image sizes of the image's corner, inside the raster's
+ * fixed-point range (RAS_LIMIT) for the largest images. */
+#define CLIP_GUARD 16.0f
+
+/* Outcode bits: bits 0-5 are outside the view volume planes x >= -w,
+ * x <= w, y >= -w, y <= w, z >= -w (near), z <= w (far); bits 6-9 outside
+ * the guard band planes x >= -G w, x <= G w, y >= -G w, y <= G w. A
+ * polygon is invisible when all its corners share a CLIP_VIEW bit, and
+ * needs clipping when any corner has a CLIP_CUT bit. */
+enum {
+    CLIP_VIEW = 0x3f,
+    CLIP_CUT = 0x30 | 0x3c0
+};
+
+/* A polygon corner in clip space with na attributes (na <= CLIP_MAX_ATTR)
+ * that are interpolated linearly in clip space at intersections, which is
+ * perspective-correct in the object. */
+typedef struct clip_vert {
+    vec4 pos;
+    float a[CLIP_MAX_ATTR];
+} clip_vert;
+
+/* Room clipping an n-gon may need: each of the 6 planes cut multiplies
+ * the corner count by at most 1.5 (a non-convex polygon may cross a plane
+ * on every other edge), and 1.5^6 < 12; a convex polygon needs n + 6. */
+#define CLIP_CAP(n) (12 * (n))
+
+/* The outcode of p; a non-finite p is outside every plane. */
+unsigned clip_outcode(vec4 p);
+
+/* Clips the simple polygon in[0..n-1] against the near, far and guard
+ * band planes (Sutherland-Hodgman, one plane after another) into out. out
+ * and tmp must each hold CLIP_CAP(n) vertices. Intersections are always
+ * computed from the inside corner towards the outside one, so two polygons
+ * sharing an edge get bit-identical new corners, and the clipped
+ * coordinate is set exactly onto the plane. Returns the number of corners
+ * written to out, 0 when fewer than 3 remain or any corner is not finite. */
+int clip_polygon(const clip_vert *in, int n, int na, clip_vert *out,
+                 clip_vert *tmp);
+
+#endif

@@ -1,0 +1,349 @@
+/* Transform, cull, clip and project: from scene objects to raster input. */
+#include <stdlib.h>
+#include <string.h>
+#include "array.h"
+#include "clip.h"
+#include "geometry.h"
+
+/* Attribute slots of a clip vertex: world position, world normal and
+ * Gouraud colour, all interpolated at clip intersections. */
+enum { CA_P = 0, CA_N = 3, CA_C = 6, CA_COUNT = 9 };
+
+/* One mesh vertex of the object being set up. */
+typedef struct gvert {
+    vec4 clip;
+    vec3 P, N;          /* world space, N unit */
+    vec3 C[2];          /* Gouraud colour lit with N / -N */
+    uint32_t rv[2];     /* its raster vertex per variant, NO_VERT until made */
+    unsigned short out; /* clip outcode */
+    unsigned char lit;  /* bit v: C[v] computed */
+} gvert;
+
+#define NO_VERT UINT32_MAX
+
+/* The object being set up, and scratch memory reused across objects. */
+typedef struct obj_ctx {
+    const geo_setup *s;
+    const scn_object *o;
+    const material *mat;
+    shade_mode mode;
+    int na;
+    int64_t surf[2];    /* smooth surface per facing, -1 until made */
+    gvert *gv;
+    size_t cap_gv;
+    clip_vert *cbuf;
+    size_t cap_cbuf;
+} obj_ctx;
+
+/* Reserves the upper bounds a frame can reach without clipping: one
+ * polygon per face, its corners, a vertex per mesh vertex. */
+static int reserve_frame(geo_frame *g, const scn_frame *f)
+{
+    size_t verts = 0, corners = 0, faces = 0;
+    int i;
+    for (i = 0; i < f->nobjects; i++) {
+        const mesh *m = f->objects[i].mesh;
+        if (!m) continue;
+        verts += m->nverts;
+        corners += m->face_start[m->nfaces];
+        faces += m->nfaces;
+    }
+    g->faces_in = (long long)faces;
+    g->verts = arr_grow(NULL, &g->cap_verts, verts + 1, sizeof *g->verts);
+    g->index = arr_grow(NULL, &g->cap_index, corners + 1, sizeof *g->index);
+    g->polys = arr_grow(NULL, &g->cap_polys, faces + 1, sizeof *g->polys);
+    g->surfs = arr_grow(NULL, &g->cap_surfs, 2 * (size_t)f->nobjects + 1, sizeof *g->surfs);
+    return g->verts && g->index && g->polys && g->surfs ? 0 : -1;
+}
+
+/* Transforms every vertex of the object once: world position and unit
+ * normal, clip position and outcode. */
+static int transform_object(obj_ctx *oc)
+{
+    const mesh *m = oc->o->mesh;
+    gvert *gv = arr_grow(oc->gv, &oc->cap_gv, (size_t)m->nverts + 1, sizeof *gv);
+    uint32_t i;
+    if (!gv) return -1;
+    oc->gv = gv;
+    for (i = 0; i < m->nverts; i++) {
+        gvert *v = &oc->gv[i];
+        vec4 p;
+        v->P = m4_point(&oc->o->model, m->pos[i]);
+        v->N = m->nrm ? v3_norm(m3_apply(&oc->o->normal, m->nrm[i])) : v3(0, 0, 0);
+        p.x = v->P.x; p.y = v->P.y; p.z = v->P.z; p.w = 1.0f;
+        v->clip = m4_apply(&oc->s->cam->view_proj, p);
+        v->out = (unsigned short)clip_outcode(v->clip);
+        v->rv[0] = v->rv[1] = NO_VERT;
+        v->lit = 0;
+    }
+    return 0;
+}
+
+/* The Gouraud colour of v lit with N (variant 0) or -N (1), evaluated the
+ * first time a drawn polygon needs it. */
+static vec3 vertex_colour(const obj_ctx *oc, gvert *v, int variant)
+{
+    if (!(v->lit & (1u << variant))) {
+        v->C[variant] = light_shade(oc->s->env, oc->mat, v->P,
+                                    variant ? v3_neg(v->N) : v->N);
+        v->lit |= (unsigned char)(1u << variant);
+    }
+    return v->C[variant];
+}
+
+/* Stores v * q into a[0..2]. */
+static void put3(float *a, vec3 v, float q)
+{
+    a[0] = v.x * q;
+    a[1] = v.y * q;
+    a[2] = v.z * q;
+}
+
+/* Perspective divide and viewport mapping (pixel centres at +0.5, NDC
+ * y = +1 on row 0), depth key, and the attributes the object's shading
+ * needs, weighted for perspective-correct interpolation. */
+static ras_vert project(const obj_ctx *oc, vec4 c, vec3 P, vec3 N, vec3 C)
+{
+    const geo_setup *s = oc->s;
+    double iw = 1.0 / c.w;
+    float q = s->perspective_correct ? (float)iw : 1.0f;
+    ras_vert r;
+    memset(&r, 0, sizeof r);
+    r.x = ras_snap((c.x * iw + 1.0) * 0.5 * s->width);
+    r.y = ras_snap((1.0 - c.y * iw) * 0.5 * s->height);
+    r.a[SHADE_Z] = cam_depth_key(s->cam, c);
+    r.a[SHADE_W] = q;
+    if (oc->mode == SHADE_GOURAUD) put3(r.a + SHADE_C, C, q);
+    if (oc->mode == SHADE_PHONG) put3(r.a + SHADE_P, P, q);
+    if (oc->na > SHADE_N) put3(r.a + SHADE_N, N, q);
+    return r;
+}
+
+/* Appends r; returns its index, or -1 when out of memory or when the
+ * index would not fit the 32-bit corner indices. */
+static int64_t push_vert(geo_frame *g, ras_vert r)
+{
+    ras_vert *v = arr_grow(g->verts, &g->cap_verts, g->nverts + 1, sizeof *v);
+    if (!v || g->nverts >= NO_VERT) return -1;
+    g->verts = v;
+    g->verts[g->nverts] = r;
+    return (int64_t)g->nverts++;
+}
+
+/* Which variant of its vertices a polygon lit flipped or not uses: only
+ * Gouraud bakes the flip into them (colour and normal); flat and Phong
+ * flip in their surface. */
+static int variant(const obj_ctx *oc, int flip)
+{
+    return oc->mode == SHADE_GOURAUD ? flip : 0;
+}
+
+/* The raster vertex of mesh vertex vi in variant var, made on first use. */
+static int64_t vertex_rv(geo_frame *g, obj_ctx *oc, uint32_t vi, int var)
+{
+    gvert *v = &oc->gv[vi];
+    if (v->rv[var] == NO_VERT) {
+        vec3 c = oc->mode == SHADE_GOURAUD ? vertex_colour(oc, v, var) : v3(0, 0, 0);
+        vec3 n = var ? v3_neg(v->N) : v->N;
+        int64_t r = push_vert(g, project(oc, v->clip, v->P, n, c));
+        if (r < 0) return -1;
+        v->rv[var] = (uint32_t)r;
+    }
+    return v->rv[var];
+}
+
+/* The surface of a polygon: its own for flat shading (lit once at the
+ * centroid with unit normal n, negated when flipped), else the object's
+ * shared one for this facing. Returns its index, or -1 (out of memory). */
+static int64_t face_surface(geo_frame *g, obj_ctx *oc, int flip, vec3 cen, vec3 n)
+{
+    shade_surf sf, *all;
+    if (oc->mode != SHADE_FLAT && oc->surf[flip] >= 0) return oc->surf[flip];
+    all = arr_grow(g->surfs, &g->cap_surfs, g->nsurfs + 1, sizeof *all);
+    if (!all) return -1;
+    g->surfs = all;
+    memset(&sf, 0, sizeof sf);
+    sf.mat = oc->mat;
+    sf.mode = oc->mode;
+    sf.flip = flip != 0;
+    if (oc->mode == SHADE_FLAT) {
+        sf.normal = flip ? v3_neg(n) : n;
+        sf.colour = light_shade(oc->s->env, oc->mat, cen, sf.normal);
+    }
+    g->surfs[g->nsurfs] = sf;
+    if (oc->mode != SHADE_FLAT) oc->surf[flip] = (int64_t)g->nsurfs;
+    return (int64_t)g->nsurfs++;
+}
+
+/* Makes room for need corner indices; -1 when out of memory. */
+static int reserve_index(geo_frame *g, size_t need)
+{
+    uint32_t *ix = arr_grow(g->index, &g->cap_index, need, sizeof *ix);
+    if (!ix) return -1;
+    g->index = ix;
+    return 0;
+}
+
+/* Appends the polygon of corners index[first .. first+n-1]; -1 when out
+ * of memory or past the 32-bit corner offsets. */
+static int push_poly(geo_frame *g, size_t first, size_t n, int64_t tag, int na)
+{
+    ras_poly *p = arr_grow(g->polys, &g->cap_polys, g->npolys + 1, sizeof *p);
+    if (!p || first + n > UINT32_MAX) return -1;
+    g->polys = p;
+    p = &g->polys[g->npolys++];
+    p->first = (uint32_t)first;
+    p->n = (uint32_t)n;
+    p->tag = (uint32_t)tag;
+    p->na = (uint32_t)na;
+    return 0;
+}
+
+/* A polygon needing no clipping: its corners are the shared per-vertex
+ * raster vertices. */
+static int emit_direct(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t n,
+                       int flip, int64_t tag)
+{
+    size_t first = g->nindex;
+    uint32_t i;
+    if (reserve_index(g, first + n)) return -1;
+    for (i = 0; i < n; i++) {
+        int64_t r = vertex_rv(g, oc, idx[i], variant(oc, flip));
+        if (r < 0) return -1;
+        g->index[g->nindex++] = (uint32_t)r;
+    }
+    return push_poly(g, first, n, tag, oc->na);
+}
+
+/* A vec3 to and from three clip attribute slots. */
+static void pack3(float *a, vec3 v) { a[0] = v.x; a[1] = v.y; a[2] = v.z; }
+static vec3 unpack3(const float *a) { return v3(a[0], a[1], a[2]); }
+
+/* A polygon crossing the near or far plane or the guard band: clipped in
+ * homogeneous space, its corners (all of them, for simplicity) appended as
+ * new raster vertices. */
+static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t n,
+                        int flip, int64_t tag)
+{
+    size_t cap = CLIP_CAP((size_t)n), first;
+    clip_vert *in = arr_grow(oc->cbuf, &oc->cap_cbuf, 3 * cap, sizeof *in), *out;
+    int var = variant(oc, flip), m, j;
+    uint32_t i;
+    if (!in) return -1;
+    oc->cbuf = in;
+    out = in + cap;
+    for (i = 0; i < n; i++) {
+        gvert *v = &oc->gv[idx[i]];
+        in[i].pos = v->clip;
+        pack3(in[i].a + CA_P, v->P);
+        pack3(in[i].a + CA_N, var ? v3_neg(v->N) : v->N);
+        pack3(in[i].a + CA_C, oc->mode == SHADE_GOURAUD ? vertex_colour(oc, v, var)
+                                                       : v3(0, 0, 0));
+    }
+    m = clip_polygon(in, (int)n, CA_COUNT, out, out + cap);
+    if (m < 3) return 0;
+    first = g->nindex;
+    if (reserve_index(g, first + (size_t)m)) return -1;
+    for (j = 0; j < m; j++) {
+        const float *a = out[j].a;
+        int64_t r = push_vert(g, project(oc, out[j].pos, unpack3(a + CA_P),
+                                         unpack3(a + CA_N), unpack3(a + CA_C)));
+        if (r < 0) return -1;
+        g->index[g->nindex++] = (uint32_t)r;
+    }
+    return push_poly(g, first, (size_t)m, tag, oc->na);
+}
+
+/* Culls, rejects, clips and emits face f of the object. The facing test
+ * is the sign of the world-space Newell normal against the direction to
+ * the viewer, which stays right for faces crossing the near plane. */
+static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
+{
+    const mesh *m = oc->o->mesh;
+    const uint32_t *idx = m->index + m->face_start[f];
+    uint32_t n = m->face_start[f + 1] - m->face_start[f], i;
+    vec3 nrm = v3(0, 0, 0), cen = v3(0, 0, 0);
+    unsigned all = CLIP_VIEW, any = 0;
+    int front, flip;
+    int64_t tag;
+    if (n < 3) return 0;
+    for (i = 0; i < n; i++) {
+        const gvert *a = &oc->gv[idx[i]], *b = &oc->gv[idx[(i + 1) % n]];
+        nrm.x += (a->P.y - b->P.y) * (a->P.z + b->P.z);
+        nrm.y += (a->P.z - b->P.z) * (a->P.x + b->P.x);
+        nrm.z += (a->P.x - b->P.x) * (a->P.y + b->P.y);
+        cen = v3_add(cen, a->P);
+        all &= a->out;
+        any |= a->out;
+    }
+    if (all & CLIP_VIEW) return 0; /* wholly outside one side of the view */
+    cen = v3_scale(cen, 1.0f / (float)n);
+    front = v3_dot(nrm, cam_toward_viewer(oc->s->cam, cen)) > 0.0f;
+    if ((oc->s->cull == CULL_BACK && !front) || (oc->s->cull == CULL_FRONT && front))
+        return 0;
+    flip = !front && oc->mat->two_sided;
+    tag = face_surface(g, oc, flip, cen, v3_norm(nrm));
+    if (tag < 0) return -1;
+    return any & CLIP_CUT ? emit_clipped(g, oc, idx, n, flip, tag)
+               : emit_direct(g, oc, idx, n, flip, tag);
+}
+
+/* Sets up and emits one object. A mesh without normals is shaded flat:
+ * smooth shading has nothing to interpolate. */
+static int emit_object(geo_frame *g, obj_ctx *oc, const scn_object *o)
+{
+    uint32_t f;
+    oc->o = o;
+    oc->mat = o->mat;
+    oc->mode = o->mesh->nrm ? o->shading : SHADE_FLAT;
+    oc->na = shade_attr_count(oc->mode, oc->s->want_normal);
+    oc->surf[0] = oc->surf[1] = -1;
+    if (transform_object(oc)) return -1;
+    for (f = 0; f < o->mesh->nfaces; f++)
+        if (emit_face(g, oc, f)) return -1;
+    return 0;
+}
+
+int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s)
+{
+    obj_ctx oc;
+    int i;
+    memset(g, 0, sizeof *g);
+    memset(&oc, 0, sizeof oc);
+    oc.s = s;
+    if (reserve_frame(g, f)) goto fail;
+    for (i = 0; i < f->nobjects; i++) {
+        const scn_object *o = &f->objects[i];
+        if (o->mesh && o->mat && emit_object(g, &oc, o)) goto fail;
+    }
+    free(oc.gv);
+    free(oc.cbuf);
+    return 0;
+fail:
+    free(oc.gv);
+    free(oc.cbuf);
+    geo_free(g);
+    return -1;
+}
+
+void geo_free(geo_frame *g)
+{
+    free(g->verts);
+    free(g->index);
+    free(g->polys);
+    free(g->surfs);
+    memset(g, 0, sizeof *g);
+}
+
+ras_input geo_raster_input(const geo_frame *g, const geo_setup *s, int band_rows)
+{
+    ras_input in;
+    in.verts = g->verts;
+    in.index = g->index;
+    in.polys = g->polys;
+    in.npolys = g->npolys;
+    in.width = s->width;
+    in.height = s->height;
+    in.band_rows = band_rows;
+    return in;
+}

@@ -1,0 +1,53 @@
+/* Per-frame geometry (geo_): every object's vertices transformed once to
+ * world and clip space, faces culled, clipped and projected into the flat
+ * arrays the raster reads, with the shading surface of each polygon and,
+ * for Gouraud, the lighting equation evaluated once per vertex. */
+#ifndef SL_GEOMETRY_H
+#define SL_GEOMETRY_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include "camera.h"
+#include "light.h"
+#include "raster.h"
+#include "scene.h"
+#include "shade.h"
+
+/* What the frame setup needs besides the frame itself. */
+typedef struct geo_setup {
+    const cam_view *cam;
+    const light_env *env;
+    int width, height;         /* the sample grid */
+    cull_mode cull;
+    bool perspective_correct;
+    bool want_normal;          /* the normal AOV is being made */
+} geo_setup;
+
+/* The frame's projected geometry: vertices once per mesh vertex that a
+ * drawn polygon uses (once per facing for two-sided Gouraud), plus the
+ * new corners of clipped polygons; polygon records index them and carry
+ * a surface index as their tag. Owns its arrays. */
+typedef struct geo_frame {
+    ras_vert *verts;
+    size_t nverts, cap_verts;
+    uint32_t *index;
+    size_t nindex, cap_index;
+    ras_poly *polys;
+    size_t npolys, cap_polys;
+    shade_surf *surfs;
+    size_t nsurfs, cap_surfs;
+    long long faces_in;        /* faces submitted */
+} geo_frame;
+
+/* Builds g from every object of f (an object without a mesh or material,
+ * which the frame builder never makes, draws nothing). Returns 0, or -1
+ * (out of memory, or more than 2^32 - 1 vertices or corners) leaving g
+ * empty. */
+int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s);
+void geo_free(geo_frame *g);
+
+/* The ras_input over g for a band height of band_rows sample rows. */
+ras_input geo_raster_input(const geo_frame *g, const geo_setup *s, int band_rows);
+
+#endif

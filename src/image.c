@@ -1,0 +1,214 @@
+/* Image buffers, the sRGB transfer function, and img_write: the choice of
+ * format and the safe way onto disk (missing directories created, a
+ * temporary file in the target's directory renamed into place, nothing
+ * left behind on failure). The encoders are in png_io.c and exr_io.c. */
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include "error.h"
+#include "image_io.h"
+#include "scene.h"
+
+/* Allocates the colour plane and the AOV planes asked for, all zeroed.
+ * A size that is not positive or whose pixel count overflows is refused
+ * like an allocation failure (calloc checks the byte counts). */
+int img_alloc(img *im, int width, int height, unsigned aovs)
+{
+    size_t n;
+    memset(im, 0, sizeof *im);
+    if (width <= 0 || height <= 0 ||
+        (size_t)width > SIZE_MAX / 4 / (size_t)height)
+        return -1;
+    n = (size_t)width * (size_t)height;
+    im->rgba = calloc(n * 4, sizeof(float));
+    if (!im->rgba) goto fail;
+    if (aovs & AOV_DEPTH) {
+        im->depth = calloc(n, sizeof(float));
+        if (!im->depth) goto fail;
+    }
+    if (aovs & AOV_NORMAL) {
+        im->normal = calloc(n, sizeof(vec3));
+        if (!im->normal) goto fail;
+    }
+    im->width = width;
+    im->height = height;
+    return 0;
+fail:
+    img_free(im);
+    return -1;
+}
+
+/* Frees the planes and leaves im empty; an empty im is fine. */
+void img_free(img *im)
+{
+    free(im->rgba);
+    free(im->depth);
+    free(im->normal);
+    memset(im, 0, sizeof *im);
+}
+
+/* IEC 61966-2-1: a linear segment near black, a 1/2.4 power above it.
+ * Negative input stays negative (the PNG writer clamps afterwards). */
+float img_srgb_encode(float linear)
+{
+    if (linear <= 0.0031308f) return 12.92f * linear;
+    return 1.055f * powf(linear, 1.0f / 2.4f) - 0.055f;
+}
+
+typedef enum { IMG_PNG, IMG_EXR } img_kind;
+
+/* The format named by the extension of path's last component: 0, or -1
+ * with err saying which extensions are supported. */
+static int img_kind_of(const char *path, img_kind *kind, sl_error *err)
+{
+    const char *base = strrchr(path, '/');
+    const char *dot = strrchr(base ? base + 1 : path, '.');
+    if (dot && strcasecmp(dot, ".png") == 0) {
+        *kind = IMG_PNG;
+    } else if (dot && strcasecmp(dot, ".exr") == 0) {
+        *kind = IMG_EXR;
+    } else {
+        return err_set(err, path, 0, 0, NULL,
+                       "unsupported image format '%s': use .png or .exr",
+                       dot ? dot : "(no extension)");
+    }
+    return 0;
+}
+
+/* Fills err, for path, with the printf-style message and then ": " and
+ * the text of errno (read first, before anything can change it). */
+static int img_sys_error(sl_error *err, const char *path, const char *fmt,
+                         ...) SL_PRINTF(3, 4);
+static int img_sys_error(sl_error *err, const char *path, const char *fmt,
+                         ...)
+{
+    char why[256], what[512];
+    va_list ap;
+    if (strerror_r(errno, why, sizeof why) != 0) why[0] = '\0';
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    return err_set(err, path, 0, 0, NULL, "%s: %s", what, why);
+}
+
+/* Makes dir a directory unless it is one already. 0, or -1 with errno
+ * from mkdir, or ENOTDIR when a file is in the way (mkdir's EEXIST would
+ * be misleading there). */
+static int img_mkdir1(const char *dir)
+{
+    struct stat st;
+    int e;
+    if (mkdir(dir, 0777) == 0) return 0;
+    e = errno;
+    if (stat(dir, &st) == 0) {
+        if (S_ISDIR(st.st_mode)) return 0;
+        e = ENOTDIR;
+    }
+    errno = e;
+    return -1;
+}
+
+/* mkdir -p: creates each component of dir in turn. dir is cut at each
+ * '/' during the walk and restored. 0, or -1 with err naming the
+ * component that failed. */
+static int img_mkdirs(char *dir, const char *path, sl_error *err)
+{
+    char *p = dir + strspn(dir, "/");
+    while (*p) {
+        char saved;
+        int rc;
+        p += strcspn(p, "/");
+        saved = *p;
+        *p = '\0';
+        rc = img_mkdir1(dir);
+        if (rc != 0)
+            img_sys_error(err, path, "cannot create directory '%s'", dir);
+        *p = saved;
+        if (rc != 0) return -1;
+        p += strspn(p, "/");
+    }
+    return 0;
+}
+
+/* Creates the temporary file ".NAME.XXXXXX" next to path, making missing
+ * directories first. Returns its descriptor with the name in *tmp (to be
+ * freed), or -1 with err filled and no file created. */
+static int img_open_temp(const char *path, char **tmp, sl_error *err)
+{
+    const char *slash = strrchr(path, '/');
+    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+    size_t size = strlen(path) + sizeof "..XXXXXX";
+    char *name = malloc(size);
+    int fd = -1;
+    if (!name) return err_set(err, path, 0, 0, NULL, "out of memory");
+    memcpy(name, path, dirlen);
+    name[dirlen] = '\0';
+    if (img_mkdirs(name, path, err) != 0) goto fail;
+    snprintf(name + dirlen, size - dirlen, ".%s.XXXXXX", path + dirlen);
+    fd = mkstemp(name);
+    if (fd < 0) {
+        img_sys_error(err, path, "cannot create a temporary file");
+        goto fail;
+    }
+    /* mkstemp makes the file 0600; an image is for everyone to view. The
+     * umask cannot be read without changing it, which is process-wide. */
+    if (fchmod(fd, 0644) != 0) {
+        img_sys_error(err, path, "cannot set the file mode");
+        goto fail;
+    }
+    *tmp = name;
+    return fd;
+fail:
+    if (fd >= 0) {
+        close(fd);
+        unlink(name);
+    }
+    free(name);
+    return -1;
+}
+
+/* Encodes im into fd with the writer for kind; -1 with err on failure. */
+static int img_encode(const img *im, const char *path, img_kind kind,
+                      const img_format *fmt, int fd, sl_error *err)
+{
+    char msg[512];
+    int rc;
+    msg[0] = '\0';
+    if (kind == IMG_PNG)
+        rc = img_png_write(im, fmt, fd, msg, sizeof msg);
+    else
+        rc = img_exr_write(im, fmt, fd, path, msg, sizeof msg);
+    if (rc != 0)
+        return err_set(err, path, 0, 0, NULL, "cannot write %s: %s",
+                       kind == IMG_PNG ? "PNG" : "OpenEXR", msg);
+    return 0;
+}
+
+/* The temporary file is the only thing created besides directories, and
+ * it is either renamed onto path or unlinked before returning. */
+int img_write(const img *im, const char *path, const img_format *fmt,
+              sl_error *err)
+{
+    img_kind kind = IMG_PNG;
+    char *tmp = NULL;
+    int fd, rc;
+    if (img_kind_of(path, &kind, err) != 0) return -1;
+    if (!im->rgba || im->width <= 0 || im->height <= 0)
+        return err_set(err, path, 0, 0, NULL, "the image is empty");
+    fd = img_open_temp(path, &tmp, err);
+    if (fd < 0) return -1;
+    rc = img_encode(im, path, kind, fmt, fd, err);
+    /* close can be the first to report a failed write (NFS, quotas) */
+    if (close(fd) != 0 && rc == 0) rc = img_sys_error(err, path, "cannot write");
+    if (rc == 0 && rename(tmp, path) != 0)
+        rc = img_sys_error(err, path, "cannot rename '%s' into place", tmp);
+    if (rc != 0) unlink(tmp);
+    free(tmp);
+    return rc;
+}

@@ -1,0 +1,43 @@
+/* Image buffers and the PNG and OpenEXR writers (img_). */
+#ifndef SL_IMAGE_H
+#define SL_IMAGE_H
+
+#include <stdbool.h>
+#include "scanlit.h"
+#include "vec.h"
+
+/* Linear RGBA floats, row 0 at the top. depth and normal are the optional
+ * AOV planes (NULL when not asked for): view-axis distance (+inf on the
+ * background) and world-space unit normal. An img owns its planes. */
+typedef struct img {
+    int width, height;
+    float *rgba;
+    float *depth;
+    vec3 *normal;
+} img;
+
+/* How an image is encoded on output. */
+typedef struct img_format {
+    bool srgb;       /* PNG transfer function: sRGB, else linear */
+    int png_bits;    /* 8 or 16 */
+    bool alpha;      /* PNG: RGBA rather than RGB */
+    bool exr_float;  /* EXR colour channels: float, else half */
+} img_format;
+
+/* Allocates a width x height image, cleared to zero, with the AOV planes
+ * that aovs (AOV_* bits of scene.h) asks for. Returns 0, or -1 leaving im
+ * empty. */
+int img_alloc(img *im, int width, int height, unsigned aovs);
+void img_free(img *im);
+
+/* The sRGB transfer function (IEC 61966-2-1) for a linear value. */
+float img_srgb_encode(float linear);
+
+/* Writes im to path as PNG or EXR, chosen by the extension (.png, .exr,
+ * case-insensitive). Writes a temporary file in path's directory, creating
+ * missing directories, and renames it into place; on failure nothing is
+ * left behind. Returns 0, or -1 with err filled. */
+int img_write(const img *im, const char *path, const img_format *fmt,
+              sl_error *err);
+
+#endif

@@ -1,0 +1,116 @@
+/* The batch runner (job_): a pool of threads that take tasks from a shared
+ * counter, render them and write them. Frames run in parallel; when there
+ * are fewer frames than threads, the spare threads go to the bands of each
+ * frame. Nothing here decides pixels, so the bytes written do not depend on
+ * the number of threads. */
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include "error.h"
+
+#define JOB_MAX_THREADS 256
+
+typedef struct job_run {
+    const sl_task *tasks;
+    size_t n;
+    const sl_run_options *opt;
+    sl_render_options render;
+    pthread_mutex_t lock;   /* guards next, failed and the done callback */
+    size_t next;
+    long failed;
+} job_run;
+
+static int cancelled(const job_run *r)
+{
+    return r->opt->cancel && *r->opt->cancel;
+}
+
+/* The number of threads to use when the caller leaves it to us. */
+static int job_default_threads(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : n > JOB_MAX_THREADS ? JOB_MAX_THREADS : (int)n;
+}
+
+static int output_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/* Renders and writes task i into res. A run cancelled during the frame
+ * writes nothing and is not reported as a failure. */
+static void job_task(const job_run *r, size_t i, sl_task_result *res)
+{
+    const sl_task *t = &r->tasks[i];
+    sl_image *im;
+    memset(res, 0, sizeof *res);
+    res->index = i;
+    if (r->opt->resume && output_exists(t->output)) {
+        res->skipped = 1;
+        return;
+    }
+    im = sl_render(t->scene, t->job, t->frame, &r->render, &res->stats,
+                   &res->error);
+    if (cancelled(r)) {
+        sl_image_free(im);
+        return;
+    }
+    res->failed = !im || sl_image_write(im, t->output, &res->error) != 0;
+    sl_image_free(im);
+}
+
+/* Takes the next task index; returns 0, or -1 when none is left or the run
+ * was cancelled. */
+static int job_take(job_run *r, size_t *i)
+{
+    int ok;
+    pthread_mutex_lock(&r->lock);
+    ok = !cancelled(r) && r->next < r->n;
+    if (ok) *i = r->next++;
+    pthread_mutex_unlock(&r->lock);
+    return ok ? 0 : -1;
+}
+
+static void *job_worker(void *arg)
+{
+    job_run *r = arg;
+    size_t i;
+    while (job_take(r, &i) == 0) {
+        sl_task_result res;
+        job_task(r, i, &res);
+        if (cancelled(r)) break;
+        pthread_mutex_lock(&r->lock);
+        r->failed += res.failed;
+        if (r->opt->done) r->opt->done(r->opt->ctx, &res);
+        pthread_mutex_unlock(&r->lock);
+    }
+    return NULL;
+}
+
+long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
+{
+    pthread_t th[JOB_MAX_THREADS];
+    int threads = opt->threads > 0 ? opt->threads : job_default_threads();
+    int frames, started = 0, k;
+    job_run r;
+    if (threads > JOB_MAX_THREADS) threads = JOB_MAX_THREADS;
+    frames = n < (size_t)threads ? (int)(n ? n : 1) : threads;
+    memset(&r, 0, sizeof r);
+    r.tasks = tasks;
+    r.n = n;
+    r.opt = opt;
+    r.render.threads = threads / frames;
+    r.render.cancel = opt->cancel;
+    if (pthread_mutex_init(&r.lock, NULL) != 0) return (long)n;
+    /* The calling thread is one of the workers; a thread that cannot be
+     * started only makes the run slower. */
+    for (k = 1; k < frames; k++)
+        if (pthread_create(&th[started], NULL, job_worker, &r) == 0) started++;
+    job_worker(&r);
+    for (k = 0; k < started; k++) pthread_join(th[k], NULL);
+    pthread_mutex_destroy(&r.lock);
+    return cancelled(&r) ? -1 : r.failed;
+}

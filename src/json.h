@@ -1,0 +1,61 @@
+/* JSON documents that remember where things are (js_). The text is parsed
+ * with cJSON after comments are blanked in place, so every byte offset, and
+ * so every line:column, still refers to the original file. Positions of
+ * values are found on demand from their JSON path, only when a message
+ * needs one. */
+#ifndef SL_JSON_H
+#define SL_JSON_H
+
+#include <stddef.h>
+#include <cJSON.h>
+#include "scanlit.h"
+
+/* A parsed file: its name as given, its text (comments blanked) and the
+ * tree. Owns all three. */
+typedef struct js_doc {
+    char *file;
+    char *text;
+    size_t len;
+    cJSON *root;
+} js_doc;
+
+/* Reads and parses the file at path. Something that is not JSON at all
+ * (empty, binary, truncated, a syntax error) gets one clear message at its
+ * position. Returns 0, or -1 with err filled and d empty. */
+int js_load(js_doc *d, const char *path, sl_error *err);
+
+/* The same for text already in memory; name is used in messages. */
+int js_parse(js_doc *d, const char *name, const char *text, size_t len,
+             sl_error *err);
+
+void js_free(js_doc *d);
+
+/* Blanks // and block comments of text in place with spaces, keeping
+ * newlines and string contents. Returns 0, or the offset + 1 of an
+ * unterminated block comment. */
+size_t js_blank_comments(char *text, size_t len);
+
+/* 1-based line and column of byte offset in d's text. */
+void js_line_col(const js_doc *d, size_t offset, int *line, int *column);
+
+/* Finds the position of the value at path ("lights.0.color"; "" is the
+ * root) in d's text, or of its key when want_key and the parent is an
+ * object. When the path is not in the text (an override created it), the
+ * nearest ancestor that is stands in. Fills line and column (1-based). */
+void js_locate(const js_doc *d, const char *path, int want_key, int *line,
+               int *column);
+
+/* The candidate nearest to word by edit distance, when it is close enough
+ * to be a likely misspelling; NULL otherwise. */
+const char *js_suggest(const char *word, const char *const *candidates,
+                       size_t n);
+
+/* Applies the override "PATH=VALUE" to root: VALUE is JSON, or a bare word
+ * taken as a string. Path components are object keys, array indices, or
+ * in an array of objects the value of an element's "name". The last key
+ * may be new; anything else that is missing is an error naming the first
+ * bad component. Returns 0, or -1 with err filled (file "--set") and root
+ * unchanged. */
+int js_set(cJSON *root, const char *assignment, sl_error *err);
+
+#endif

@@ -1,0 +1,228 @@
+/* Overrides (js_): PATH=VALUE applied to a cJSON tree, all or nothing. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "error.h"
+#include "json.h"
+#include "json_text.h"
+
+/* Where an override goes: into parent, replacing the array element old,
+ * appended to the array (old NULL), or under key, the first of nkeys
+ * NUL-separated keys of which all but the last are new objects. */
+typedef struct set_target {
+    cJSON *parent;
+    cJSON *old;
+    const char *key;
+    size_t nkeys;
+} set_target;
+
+/* The JSON type of v in words, for messages. */
+static const char *type_name(const cJSON *v)
+{
+    if (cJSON_IsNumber(v)) return "a number";
+    if (cJSON_IsString(v)) return "a string";
+    if (cJSON_IsBool(v)) return "a boolean";
+    if (cJSON_IsNull(v)) return "null";
+    if (cJSON_IsArray(v)) return "an array";
+    return cJSON_IsObject(v) ? "an object" : "nothing";
+}
+
+/* The first n bytes of path, or a name for the root when n is 0. */
+static void prefix_name(char *buf, size_t size, const char *path, size_t n)
+{
+    if (n == 0) snprintf(buf, size, "the top level");
+    else snprintf(buf, size, "%.*s", (int)n, path);
+}
+
+/* The "name" of an array element that is an object, or NULL. */
+static const char *element_name(const cJSON *e)
+{
+    const cJSON *n = cJSON_IsObject(e) ? cJSON_GetObjectItemCaseSensitive(e, "name") : NULL;
+    return cJSON_IsString(n) ? n->valuestring : NULL;
+}
+
+/* No element of array is named comp, the component of path that ends at
+ * byte end and starts at byte at; suggests the nearest name. */
+static int name_fault(const cJSON *array, const char *path, size_t at,
+                      size_t end, const char *comp, sl_error *err)
+{
+    size_t n = 0, size = (size_t)cJSON_GetArraySize(array);
+    const char **names = size ? malloc(size * sizeof *names) : NULL;
+    const char *guess = NULL;
+    const cJSON *e;
+    char where[256], whole[256], hint[300] = "";
+    if (names) {
+        cJSON_ArrayForEach(e, array)
+            if (element_name(e)) names[n++] = element_name(e);
+        guess = js_suggest(comp, names, n);
+    }
+    if (guess) snprintf(hint, sizeof hint, " (did you mean '%s'?)", guess);
+    free(names);
+    prefix_name(where, sizeof where, path, at ? at - 1 : 0);
+    prefix_name(whole, sizeof whole, path, end);
+    return err_set(err, "--set", 0, 0, whole, "%s: no object named '%s' in %s%s",
+                   whole, comp, where, hint);
+}
+
+/* Steps from array to the element comp (a component of path starting at
+ * byte at): an index below the size, or the name of an element. The last
+ * component may also be the index one past the end, to append (*child
+ * NULL). */
+static int array_step(cJSON *array, const char *path, size_t at,
+                      const char *comp, int last, cJSON **child,
+                      sl_error *err)
+{
+    size_t size = (size_t)cJSON_GetArraySize(array), n = strlen(comp), index;
+    char where[256], whole[256];
+    if (!js_parse_index(comp, n, &index)) {
+        cJSON *e;
+        cJSON_ArrayForEach(e, array)
+            if (element_name(e) && strcmp(element_name(e), comp) == 0) break;
+        *child = e;
+        return e ? 0 : name_fault(array, path, at, at + n, comp, err);
+    }
+    if (index < size || (last && index == size)) {
+        *child = index < size ? cJSON_GetArrayItem(array, (int)index) : NULL;
+        return 0;
+    }
+    prefix_name(where, sizeof where, path, at ? at - 1 : 0);
+    prefix_name(whole, sizeof whole, path, at + n);
+    return err_set(err, "--set", 0, 0, whole, "%s: no such element (%s has %zu)",
+                   whole, where, size);
+}
+
+/* Walks the components of path (comps: a copy split at each '.') from
+ * root to where the value goes, changing nothing. */
+static int find_target(cJSON *root, const char *path, char *comps,
+                       size_t ncomps, set_target *tg, sl_error *err)
+{
+    cJSON *node = root, *child = NULL;
+    char *c = comps, where[256];
+    size_t k;
+    for (k = 0; k < ncomps; k++, c += strlen(c) + 1, node = child) {
+        int last = k + 1 == ncomps;
+        size_t at = (size_t)(c - comps);
+        tg->parent = node;
+        if (cJSON_IsObject(node)) {
+            child = cJSON_GetObjectItemCaseSensitive(node, c);
+            if (last || !child) {
+                tg->key = c;
+                tg->nkeys = ncomps - k;
+                return 0;
+            }
+        } else if (cJSON_IsArray(node)) {
+            if (array_step(node, path, at, c, last, &child, err) < 0) return -1;
+            if (last) {
+                tg->old = child;
+                return 0;
+            }
+        } else {
+            prefix_name(where, sizeof where, path, at ? at - 1 : 0);
+            return err_set(err, "--set", 0, 0, at ? where : "",
+                           "%s: is %s, not an object", where, type_name(node));
+        }
+    }
+    return 0;
+}
+
+/* Wraps value in new objects for the keys after the first of the chain:
+ * for a.b.c it returns {"b": {"c": value}}. Returns NULL, with value
+ * freed, when memory runs out. */
+static cJSON *wrap(const char *key, size_t nkeys, cJSON *value)
+{
+    cJSON *top, *cur, *inner;
+    if (nkeys == 1) return value;
+    top = cur = cJSON_CreateObject();
+    for (key += strlen(key) + 1; cur && --nkeys > 1; key += strlen(key) + 1) {
+        inner = cJSON_CreateObject();
+        if (inner && !cJSON_AddItemToObject(cur, key, inner)) {
+            cJSON_Delete(inner);
+            inner = NULL;
+        }
+        cur = inner;
+    }
+    if (!cur || !cJSON_AddItemToObject(cur, key, value)) {
+        cJSON_Delete(top);
+        cJSON_Delete(value);
+        return NULL;
+    }
+    return top;
+}
+
+/* Puts value where tg says. Returns 0, or -1 (out of memory) with value
+ * freed and the tree unchanged. */
+static int apply(const set_target *tg, cJSON *value)
+{
+    cJSON_bool ok;
+    if (!tg->key)
+        ok = tg->old ? cJSON_ReplaceItemViaPointer(tg->parent, tg->old, value)
+                     : cJSON_AddItemToArray(tg->parent, value);
+    else if (tg->nkeys == 1 && cJSON_GetObjectItemCaseSensitive(tg->parent, tg->key))
+        ok = cJSON_ReplaceItemInObjectCaseSensitive(tg->parent, tg->key, value);
+    else
+        ok = (value = wrap(tg->key, tg->nkeys, value)) != NULL &&
+             cJSON_AddItemToObject(tg->parent, tg->key, value);
+    if (!ok) cJSON_Delete(value);
+    return ok ? 0 : -1;
+}
+
+/* VALUE as JSON, or when it is not JSON the string it spells, without the
+ * whitespace around it. NULL when memory runs out. */
+static cJSON *parse_override(const char *s)
+{
+    size_t n;
+    const char *end = NULL;
+    char *word;
+    cJSON *v;
+    while (*s && js_is_ws((unsigned char)*s)) s++;
+    n = strlen(s);
+    while (n > 0 && js_is_ws((unsigned char)s[n - 1])) n--;
+    v = n ? cJSON_ParseWithLengthOpts(s, n, &end, 0) : NULL;
+    if (v && end == s + n) return v;
+    cJSON_Delete(v);
+    word = malloc(n + 1);
+    if (!word) return NULL;
+    memcpy(word, s, n);
+    word[n] = '\0';
+    v = cJSON_CreateString(word);
+    free(word);
+    return v;
+}
+
+/* Validates the path text, walks it without changing anything, and only
+ * then parses VALUE and attaches it: an error leaves root as it was. */
+int js_set(cJSON *root, const char *assignment, sl_error *err)
+{
+    const char *eq = assignment ? strchr(assignment, '=') : NULL;
+    set_target tg = {NULL, NULL, NULL, 0};
+    size_t plen, ncomps = 1, i;
+    char *comps;
+    cJSON *value;
+    int rc = -1;
+    if (!eq)
+        return err_set(err, "--set", 0, 0, "", "'%s': expected PATH=VALUE",
+                       assignment ? assignment : "");
+    plen = (size_t)(eq - assignment);
+    if (plen == 0)
+        return err_set(err, "--set", 0, 0, "", "'%s': empty path before '='", assignment);
+    for (i = 0; i <= plen; i++)
+        if ((i == plen || assignment[i] == '.') && (i == 0 || assignment[i - 1] == '.'))
+            return err_set(err, "--set", 0, 0, "", "'%.*s': empty component in the path",
+                           (int)plen, assignment);
+    if (!(comps = malloc(plen + 1)))
+        return err_set(err, "--set", 0, 0, "", "out of memory");
+    for (i = 0; i < plen; i++) {
+        comps[i] = assignment[i] == '.' ? '\0' : assignment[i];
+        ncomps += assignment[i] == '.';
+    }
+    comps[plen] = '\0';
+    if (find_target(root, assignment, comps, ncomps, &tg, err) == 0) {
+        value = parse_override(eq + 1);
+        rc = value && apply(&tg, value) == 0
+                 ? 0
+                 : err_set(err, "--set", 0, 0, "", "%.*s: out of memory",
+                           (int)plen, assignment);
+    }
+    free(comps);
+    return rc;
+}

@@ -1,0 +1,105 @@
+/* The lighting equation of the scene format ("The lighting equation" in
+ * scene-format.md): pure functions of their arguments, float maths, no
+ * allocation, so light_shade can run once per pixel on many threads. */
+#include "light.h"
+
+/* base^p with a negative base taken as 0. C99 Annex F defines pow(x, 0) as
+ * 1 for every x, which gives the format's 0^0 = 1 without a branch. */
+float light_pow(float base, float p)
+{
+    return powf(base > 0.0f ? base : 0.0f, p);
+}
+
+/* The distance factor 1 / (c + l d + q d^2); directional lights are at
+ * infinity and do not fall off. A zero denominator gives +inf, as the
+ * formula does: keeping c + l d + q d^2 positive is the scene's business. */
+float light_attenuation(const light *l, float d)
+{
+    if (l->type == LIGHT_DIRECTIONAL) return 1.0f;
+    return 1.0f / (l->att[0] + (l->att[1] + l->att[2] * d) * d);
+}
+
+/* smoothstep(e0, e1, x) of GLSL; an edge width of zero or less (an inner
+ * angle not inside the cutoff) degenerates to a hard step at e0. */
+static float smoothstep(float e0, float e1, float x)
+{
+    float t;
+    if (e1 <= e0) return x >= e0 ? 1.0f : 0.0f;
+    t = (x - e0) / (e1 - e0);
+    t = t < 0.0f ? 0.0f : t > 1.0f ? 1.0f : t;
+    return t * t * (3.0f - 2.0f * t);
+}
+
+/* The spot factor: t = max(-L.D, 0) is the cosine of the angle between the
+ * spot's axis and the ray to the surface; outside the cone (t below
+ * cos(cutoff)) there is no light at all. */
+float light_spot(const light *l, vec3 L)
+{
+    float t, s;
+    if (l->type != LIGHT_SPOT) return 1.0f;
+    t = -v3_dot(L, l->direction);
+    if (t < 0.0f) t = 0.0f;
+    if (t < l->cos_cutoff) return 0.0f;
+    s = light_pow(t, l->exponent);
+    if (l->has_inner) s *= smoothstep(l->cos_cutoff, l->cos_inner, t);
+    return s;
+}
+
+/* The specular term s. A surface facing away from the light gets none, so
+ * a highlight can never show through from behind. */
+float light_specular(spec_model m, vec3 N, vec3 L, vec3 V, float p)
+{
+    float ndl = v3_dot(N, L);
+    float c;
+    if (ndl <= 0.0f) return 0.0f;
+    if (m == SPEC_PHONG) {
+        vec3 R = v3_sub(v3_scale(N, 2.0f * ndl), L);
+        c = v3_dot(R, V);
+    } else {
+        c = v3_dot(N, v3_norm(v3_add(L, V)));
+    }
+    return light_pow(c, p);
+}
+
+/* The unit vector from P towards the light, with the distance to it in *d
+ * (0 for directional lights, where only the direction matters). One sqrt
+ * serves both. A point exactly at the light gets L = 0: no diffuse, no
+ * specular, and outside any spot cone. */
+static vec3 light_dir(const light *l, vec3 P, float *d)
+{
+    vec3 to;
+    if (l->type == LIGHT_DIRECTIONAL) {
+        *d = 0.0f;
+        return v3_neg(l->direction);
+    }
+    to = v3_sub(l->position, P);
+    *d = v3_len(to);
+    return *d > 0.0f ? v3_scale(to, 1.0f / *d) : to;
+}
+
+/* The colour at P: emission and global ambient unlit, then each light's
+ * ambient, diffuse and specular terms scaled by att * spot and summed. */
+vec3 light_shade(const light_env *env, const material *mat, vec3 P, vec3 N)
+{
+    vec3 V = v3_norm(v3_sub(env->eye, P));
+    vec3 c = v3_add(mat->emission, v3_mul(mat->ka, env->ambient));
+    int i;
+    for (i = 0; i < env->nlights; i++) {
+        const light *l = &env->lights[i];
+        float d, f, ndl, s;
+        vec3 L = light_dir(l, P, &d), term;
+        f = light_spot(l, L);
+        /* Outside a spot's cone nothing of this light arrives: skip the
+         * powf of the specular term. */
+        if (f == 0.0f) continue;
+        f *= light_attenuation(l, d);
+        ndl = v3_dot(N, L);
+        ndl = ndl > 0.0f ? ndl : 0.0f;
+        s = light_specular(env->specular, N, L, V, mat->shininess);
+        term = v3_add(v3_mul(mat->ka, l->ia),
+                      v3_add(v3_scale(v3_mul(mat->kd, l->id), ndl),
+                             v3_scale(v3_mul(mat->ks, l->is), s)));
+        c = v3_add(c, v3_scale(term, f));
+    }
+    return c;
+}

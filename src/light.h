@@ -1,0 +1,53 @@
+/* The lighting equation of the scene format, as pure functions (light_). */
+#ifndef SL_LIGHT_H
+#define SL_LIGHT_H
+
+#include <stdbool.h>
+#include "vec.h"
+
+typedef enum { SPEC_BLINN_PHONG, SPEC_PHONG } spec_model;
+typedef enum { LIGHT_POINT, LIGHT_DIRECTIONAL, LIGHT_SPOT } light_type;
+
+/* Material coefficients k_a, k_d, k_s, emission and the exponent p. */
+typedef struct material {
+    vec3 ka, kd, ks, emission;
+    float shininess;
+    bool two_sided;
+} material;
+
+/* A light as the equation needs it: intensities already multiplied by the
+ * light's `intensity`, direction normalised, angles as cosines. */
+typedef struct light {
+    light_type type;
+    vec3 ia, id, is;      /* I_pa, I_pd, I_ps */
+    vec3 position;        /* point, spot */
+    vec3 direction;       /* directional, spot: unit, the way light travels */
+    float att[3];         /* c, l, q */
+    float cos_cutoff;     /* spot */
+    float exponent;       /* spot */
+    bool has_inner;       /* spot */
+    float cos_inner;      /* spot, when has_inner */
+} light;
+
+/* Everything the equation needs besides the surface point. */
+typedef struct light_env {
+    const light *lights;
+    int nlights;
+    vec3 ambient;         /* the scene's global ambient */
+    spec_model specular;
+    vec3 eye;             /* world-space eye point (local viewer) */
+} light_env;
+
+/* base^p with 0^0 = 1 and a negative base taken as 0. */
+float light_pow(float base, float p);
+/* 1 / (c + l d + q d^2) for point and spot lights, 1 for directional. */
+float light_attenuation(const light *l, float d);
+/* The spot factor for unit L pointing from the surface to the light;
+ * 1 for point and directional lights. */
+float light_spot(const light *l, vec3 L);
+/* The specular term s for unit N, L, V (0 when N.L <= 0). */
+float light_specular(spec_model m, vec3 N, vec3 L, vec3 V, float p);
+/* The colour at world point P with unit normal N. */
+vec3 light_shade(const light_env *env, const material *mat, vec3 P, vec3 N);
+
+#endif

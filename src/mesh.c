@@ -1,0 +1,426 @@
+/* Meshes: allocation, validation, face normals, vertex normals with creases,
+ * and choosing an importer for a file. */
+#include <errno.h>
+#include <fcntl.h>
+#include <float.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include "error.h"
+#include "mesh.h"
+#include "mesh_io.h"
+
+#define NONE UINT32_MAX
+
+void mesh_free(mesh *m)
+{
+    if (!m) return;
+    free(m->pos);
+    free(m->nrm);
+    free(m->uv);
+    free(m->face_start);
+    free(m->index);
+    memset(m, 0, sizeof *m);
+}
+
+/* malloc for n elements; an empty array still gets a block so that NULL
+ * always means out of memory. */
+static void *alloc_n(size_t n, size_t size)
+{
+    if (n > SIZE_MAX / size) return NULL;
+    return malloc((n ? n : 1) * size);
+}
+
+int mesh_alloc(mesh *m, uint32_t nverts, uint32_t nfaces, uint32_t ncorners,
+               int with_normals, int with_uvs)
+{
+    memset(m, 0, sizeof *m);
+    m->pos = alloc_n(nverts, sizeof *m->pos);
+    m->nrm = with_normals ? alloc_n(nverts, sizeof *m->nrm) : NULL;
+    m->uv = with_uvs ? alloc_n(nverts, sizeof *m->uv) : NULL;
+    m->face_start = alloc_n((size_t)nfaces + 1, sizeof *m->face_start);
+    m->index = alloc_n(ncorners, sizeof *m->index);
+    if (!m->pos || (with_normals && !m->nrm) || (with_uvs && !m->uv) ||
+        !m->face_start || !m->index)
+        goto fail;
+    m->nverts = nverts;
+    m->nfaces = nfaces;
+    m->face_start[0] = 0;
+    m->face_start[nfaces] = ncorners;
+    return 0;
+fail:
+    mesh_free(m);
+    return -1;
+}
+
+static int finite3(vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
+
+/* Faces and vertices are numbered from 0 in the messages, as in an inline
+ * mesh's "faces" array. */
+int mesh_validate(const mesh *m, const char *file, sl_error *err)
+{
+    uint32_t f, v, c;
+    if (m->face_start[0] != 0)
+        return err_set(err, file, 0, 0, NULL, "face 0 does not start at corner 0");
+    for (f = 0; f < m->nfaces; f++) {
+        uint32_t s = m->face_start[f], e = m->face_start[f + 1];
+        if (e < s || e - s < 3)
+            return err_set(err, file, 0, 0, NULL, "face %u: %ld corners (a face needs at least 3)",
+                           f, (long)e - (long)s);
+        for (c = s; c < e; c++)
+            if (m->index[c] >= m->nverts)
+                return err_set(err, file, 0, 0, NULL,
+                               "face %u: index %u out of range (mesh has %u vertices)", f,
+                               m->index[c], m->nverts);
+    }
+    for (v = 0; v < m->nverts; v++) {
+        const char *what = !finite3(m->pos[v])                    ? "position"
+                           : m->nrm && !finite3(m->nrm[v])        ? "normal"
+                           : m->uv && !(isfinite(m->uv[v].u) && isfinite(m->uv[v].v)) ? "uv"
+                                                                  : NULL;
+        if (what) return err_set(err, file, 0, 0, NULL, "vertex %u: %s is not finite", v, what);
+    }
+    return 0;
+}
+
+/* Newell's sum relative to the first corner, in double: the same exact
+ * result without cancellation far from the origin. A normal too long for
+ * a float (coordinates beyond about 1e19) is shortened to stay finite,
+ * keeping its direction. */
+vec3 mesh_face_normal(const mesh *m, uint32_t f)
+{
+    const uint32_t *idx = m->index + m->face_start[f];
+    uint32_t n = m->face_start[f + 1] - m->face_start[f], i;
+    double s[3] = {0, 0, 0}, a[3] = {0, 0, 0}, big;
+    vec3 o;
+    if (n == 0) return v3(0, 0, 0);
+    o = m->pos[idx[0]];
+    for (i = 1; i <= n; i++) {
+        vec3 p = m->pos[idx[i < n ? i : 0]];
+        double b[3] = {(double)p.x - o.x, (double)p.y - o.y, (double)p.z - o.z};
+        s[0] += (a[1] - b[1]) * (a[2] + b[2]);
+        s[1] += (a[2] - b[2]) * (a[0] + b[0]);
+        s[2] += (a[0] - b[0]) * (a[1] + b[1]);
+        memcpy(a, b, sizeof a);
+    }
+    big = fmax(fabs(s[0]), fmax(fabs(s[1]), fabs(s[2])));
+    if (big > FLT_MAX / 4) {
+        double k = FLT_MAX / 4 / big;
+        s[0] *= k, s[1] *= k, s[2] *= k;
+    }
+    return v3((float)s[0], (float)s[1], (float)s[2]);
+}
+
+/* Scratch for the crease computation. fn and flen are per face (Newell
+ * normal and its length, 0 for a degenerate face); start/list give the
+ * corners at each vertex (list[start[v] .. start[v+1]-1]); face is the face
+ * of each corner; mark/who remember, per neighbour w of the vertex being
+ * grouped, the last corner seen on an edge to w; parent/label are per
+ * corner of that vertex. */
+typedef struct crease_work {
+    vec3 *fn;
+    float *flen;
+    uint32_t *start, *list, *face;
+    uint32_t *mark, *who;
+    uint32_t *parent, *label;
+    uint32_t *newindex;
+    float cos_max;
+} crease_work;
+
+static void crease_free(crease_work *w)
+{
+    free(w->fn);
+    free(w->flen);
+    free(w->start);
+    free(w->list);
+    free(w->face);
+    free(w->mark);
+    free(w->who);
+    free(w->parent);
+    free(w->label);
+    free(w->newindex);
+}
+
+/* Fills fn (and flen when asked) for every face, all scaled by one factor
+ * so that the longest is 1: area weights keep their ratios and sums of
+ * them cannot overflow, however large the mesh's coordinates. */
+static void face_normals(const mesh *m, vec3 *fn, float *flen)
+{
+    uint32_t f;
+    double longest = 0, k;
+    for (f = 0; f < m->nfaces; f++) {
+        vec3 n = fn[f] = mesh_face_normal(m, f);
+        longest = fmax(longest, sqrt((double)n.x * n.x + (double)n.y * n.y + (double)n.z * n.z));
+    }
+    k = longest > 0 ? 1.0 / longest : 0.0;
+    for (f = 0; f < m->nfaces; f++) {
+        fn[f] = v3((float)(fn[f].x * k), (float)(fn[f].y * k), (float)(fn[f].z * k));
+        if (flen) flen[f] = v3_len(fn[f]);
+    }
+}
+
+/* Adds each corner's face normal to its vertex in nrm[index[c]] and
+ * normalises; vertices with no area around them keep a zero normal. */
+static void sum_normals(const mesh *m, const uint32_t *index, const vec3 *fn, vec3 *nrm,
+                        uint32_t nverts)
+{
+    uint32_t f, c, v;
+    memset(nrm, 0, (size_t)nverts * sizeof *nrm);
+    for (f = 0; f < m->nfaces; f++)
+        for (c = m->face_start[f]; c < m->face_start[f + 1]; c++)
+            nrm[index[c]] = v3_add(nrm[index[c]], fn[f]);
+    for (v = 0; v < nverts; v++) nrm[v] = v3_norm(nrm[v]);
+}
+
+/* Allocates the scratch and builds the vertex-to-corner rows by counting
+ * sort. Returns the largest number of corners at one vertex, or -1 (out of
+ * memory) with w to be freed by the caller. */
+static long crease_setup(const mesh *m, crease_work *w)
+{
+    uint32_t nc = m->face_start[m->nfaces], f, c, v, maxdeg = 0;
+    w->fn = alloc_n(m->nfaces, sizeof *w->fn);
+    w->flen = alloc_n(m->nfaces, sizeof *w->flen);
+    w->start = calloc((size_t)m->nverts + 1, sizeof *w->start);
+    w->list = alloc_n(nc, sizeof *w->list);
+    w->face = alloc_n(nc, sizeof *w->face);
+    w->mark = calloc((size_t)m->nverts + 1, sizeof *w->mark);
+    w->who = alloc_n(m->nverts, sizeof *w->who);
+    w->newindex = alloc_n(nc, sizeof *w->newindex);
+    if (!w->fn || !w->flen || !w->start || !w->list || !w->face || !w->mark || !w->who ||
+        !w->newindex)
+        return -1;
+    face_normals(m, w->fn, w->flen);
+    for (f = 0; f < m->nfaces; f++)
+        for (c = m->face_start[f]; c < m->face_start[f + 1]; c++) w->face[c] = f;
+    for (c = 0; c < nc; c++) w->start[m->index[c] + 1]++;
+    for (v = 0; v < m->nverts; v++) {
+        if (w->start[v + 1] > maxdeg) maxdeg = w->start[v + 1];
+        w->start[v + 1] += w->start[v];
+    }
+    /* fill with start[v] as the cursor, then shift the rows back */
+    for (c = 0; c < nc; c++) w->list[w->start[m->index[c]]++] = c;
+    for (v = m->nverts; v > 0; v--) w->start[v] = w->start[v - 1];
+    w->start[0] = 0;
+    w->parent = alloc_n(maxdeg, sizeof *w->parent);
+    w->label = alloc_n(maxdeg, sizeof *w->label);
+    if (!w->parent || !w->label) return -1;
+    return (long)maxdeg;
+}
+
+static uint32_t uf_find(uint32_t *parent, uint32_t i)
+{
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+}
+
+static int within_angle(const crease_work *w, uint32_t f, uint32_t g)
+{
+    vec3 a = w->fn[f], b = w->fn[g];
+    double dot = (double)a.x * b.x + (double)a.y * b.y + (double)a.z * b.z;
+    return w->flen[f] > 0 && w->flen[g] > 0 &&
+           dot >= (double)w->cos_max * w->flen[f] * w->flen[g];
+}
+
+/* Corner i (local to vertex v) has an edge to vertex nb: join it with the
+ * corner last seen on an edge from v to nb when their faces are within the
+ * angle. At a non-manifold edge each face is compared with the one before. */
+static void join_edge(crease_work *w, const uint32_t *row, uint32_t v, uint32_t i, uint32_t nb)
+{
+    if (nb == v) return;
+    if (w->mark[nb] == v + 1 && within_angle(w, w->face[row[w->who[nb]]], w->face[row[i]])) {
+        uint32_t a = uf_find(w->parent, i), b = uf_find(w->parent, w->who[nb]);
+        w->parent[a] = b;
+    }
+    w->mark[nb] = v + 1;
+    w->who[nb] = i;
+}
+
+/* Groups the corners at vertex v into fans of faces joined across edges
+ * within the angle and writes each corner's new vertex: the first group
+ * keeps v, the others get nverts + *extra onwards. Corners of degenerate
+ * faces join the first group, so they never split a vertex. */
+static void group_vertex(const mesh *m, crease_work *w, uint32_t v, uint32_t *extra)
+{
+    const uint32_t *row = w->list + w->start[v];
+    uint32_t k = w->start[v + 1] - w->start[v], i, r0 = 0, ngroups = 0;
+    for (i = 0; i < k; i++) w->parent[i] = i, w->label[i] = NONE;
+    for (i = 0; i < k; i++) {
+        uint32_t c = row[i], f = w->face[c], s = m->face_start[f];
+        uint32_t n = m->face_start[f + 1] - s, at = c - s;
+        join_edge(w, row, v, i, m->index[s + (at + n - 1) % n]);
+        join_edge(w, row, v, i, m->index[s + (at + 1) % n]);
+    }
+    for (i = 0; i < k; i++)
+        if (w->flen[w->face[row[i]]] > 0) {
+            r0 = uf_find(w->parent, i);
+            break;
+        }
+    for (i = 0; i < k; i++) {
+        uint32_t r = w->flen[w->face[row[i]]] > 0 ? uf_find(w->parent, i) : r0;
+        if (w->label[r] == NONE) w->label[r] = ngroups++;
+        w->newindex[row[i]] = w->label[r] == 0 ? v : m->nverts + *extra + w->label[r] - 1;
+    }
+    if (ngroups > 1) *extra += ngroups - 1;
+}
+
+/* Grows the vertex arrays to n entries, copying each split vertex from the
+ * one it was split from. Returns 0, or -1 with the arrays still valid for
+ * the old count. */
+static int grow_vertices(mesh *m, const crease_work *w, uint32_t n)
+{
+    uint32_t c, nc = m->face_start[m->nfaces];
+    vec3 *pos = realloc(m->pos, (size_t)n * sizeof *pos);
+    vec2 *uv;
+    if (!pos) return -1;
+    m->pos = pos;
+    if (m->uv) {
+        uv = realloc(m->uv, (size_t)n * sizeof *uv);
+        if (!uv) return -1;
+        m->uv = uv;
+    }
+    for (c = 0; c < nc; c++) {
+        m->pos[w->newindex[c]] = m->pos[m->index[c]];
+        if (m->uv) m->uv[w->newindex[c]] = m->uv[m->index[c]];
+    }
+    return 0;
+}
+
+/* The crease case: split vertices by group, then sum per new vertex. */
+static int crease_normals(mesh *m, float smooth_angle)
+{
+    crease_work w = {0};
+    uint32_t v, extra = 0, *old;
+    uint64_t n;
+    vec3 *nrm = NULL;
+    w.cos_max = cosf(deg2rad(smooth_angle));
+    if (crease_setup(m, &w) < 0) goto fail;
+    for (v = 0; v < m->nverts; v++) group_vertex(m, &w, v, &extra);
+    n = (uint64_t)m->nverts + extra;
+    if (n > UINT32_MAX) goto fail;
+    nrm = alloc_n(n, sizeof *nrm);
+    if (!nrm || (extra && grow_vertices(m, &w, (uint32_t)n) < 0)) goto fail;
+    sum_normals(m, w.newindex, w.fn, nrm, (uint32_t)n);
+    old = m->index;
+    m->index = w.newindex;
+    w.newindex = old;
+    m->nverts = (uint32_t)n;
+    m->nrm = nrm;
+    crease_free(&w);
+    return 0;
+fail:
+    free(nrm);
+    crease_free(&w);
+    return -1;
+}
+
+/* Without a crease angle every vertex keeps its index: one sum per corner. */
+int mesh_compute_normals(mesh *m, float smooth_angle)
+{
+    vec3 *fn;
+    if (m->nrm) return 0;
+    if (smooth_angle < 180.0f) return crease_normals(m, smooth_angle);
+    fn = alloc_n(m->nfaces, sizeof *fn);
+    m->nrm = alloc_n(m->nverts, sizeof *m->nrm);
+    if (!fn || !m->nrm) {
+        free(fn);
+        free(m->nrm);
+        m->nrm = NULL;
+        return -1;
+    }
+    face_normals(m, fn, NULL);
+    sum_normals(m, m->index, fn, m->nrm, m->nverts);
+    free(fn);
+    return 0;
+}
+
+/* A file's bytes followed by a NUL, which the parsers use as a sentinel. */
+typedef struct file_buf {
+    char *data;
+    size_t len;
+    int mapped;
+} file_buf;
+
+/* Maps the file when its size leaves room in the last page, whose rest
+ * reads as zeros: no copy, and no fresh memory to fault in, which is most
+ * of the cost of reading a large file. Returns 0, or -1 to read instead. */
+static int map_file(int fd, size_t len, file_buf *fb)
+{
+    long page = sysconf(_SC_PAGESIZE);
+    void *p;
+    if (len == 0 || page <= 0 || len % (size_t)page == 0) return -1;
+    p = mmap(NULL, len + 1, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (p == MAP_FAILED) return -1;
+    fb->data = p;
+    fb->mapped = 1;
+    return 0;
+}
+
+/* Reads len bytes into a new buffer with a NUL after them. */
+static int read_all(int fd, size_t len, file_buf *fb)
+{
+    size_t got = 0;
+    fb->data = malloc(len + 1);
+    if (!fb->data) return -1;
+    while (got < len) {
+        ssize_t n = read(fd, fb->data + got, len - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return -1;
+        got += (size_t)n;
+    }
+    fb->data[len] = '\0';
+    return 0;
+}
+
+static void file_close(file_buf *fb)
+{
+    if (fb->mapped) munmap(fb->data, fb->len + 1);
+    else free(fb->data);
+    fb->data = NULL;
+}
+
+/* Opens path into fb. Returns 0, or -1 with err filled. */
+static int file_open(const char *path, file_buf *fb, sl_error *err)
+{
+    struct stat st;
+    int fd = open(path, O_RDONLY), rc = 0;
+    memset(fb, 0, sizeof *fb);
+    if (fd < 0) return err_set(err, path, 0, 0, NULL, "cannot open: %s", strerror(errno));
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
+        rc = err_set(err, path, 0, 0, NULL, "cannot read: not a regular file");
+    else if ((uintmax_t)st.st_size >= SIZE_MAX)
+        rc = err_set(err, path, 0, 0, NULL, "too large to read");
+    fb->len = (size_t)st.st_size;
+    if (rc == 0 && map_file(fd, fb->len, fb) < 0 && read_all(fd, fb->len, fb) < 0) {
+        rc = err_set(err, path, 0, 0, NULL, "cannot read: %s",
+                     fb->data ? strerror(errno) : "out of memory");
+        file_close(fb);
+    }
+    close(fd);
+    return rc;
+}
+
+static int has_obj_extension(const char *path)
+{
+    size_t n = strlen(path);
+    const char *e = path + n - 4;
+    return n >= 4 && e[0] == '.' && (e[1] | 32) == 'o' && (e[2] | 32) == 'b' && (e[3] | 32) == 'j';
+}
+
+int mesh_load_file(mesh *m, const char *path, sl_error *err)
+{
+    file_buf fb;
+    int rc;
+    memset(m, 0, sizeof *m);
+    if (file_open(path, &fb, err) < 0) return -1;
+    if (fb.len >= 4 && memcmp(fb.data, "ply", 3) == 0 && (fb.data[3] == '\n' || fb.data[3] == '\r'))
+        rc = mesh_load_ply(m, path, fb.data, fb.len, err);
+    else if (has_obj_extension(path))
+        rc = mesh_load_obj(m, path, fb.data, fb.len, err);
+    else
+        rc = err_set(err, path, 0, 0, NULL,
+                     "unknown mesh format (expected a PLY file or a .obj file)");
+    file_close(&fb);
+    return rc;
+}

@@ -1,0 +1,60 @@
+/* Meshes: polygons over shared vertices, primitives, importers and vertex
+ * normals (mesh_). */
+#ifndef SL_MESH_H
+#define SL_MESH_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "scanlit.h"
+#include "vec.h"
+
+/* Face f has the corners index[face_start[f] .. face_start[f+1]-1]; one
+ * index per corner, shared by position, normal and uv. nrm and uv are NULL
+ * when the mesh has none. A mesh owns all its arrays. */
+typedef struct mesh {
+    uint32_t nverts;
+    vec3 *pos;
+    vec3 *nrm;
+    vec2 *uv;
+    uint32_t nfaces;
+    uint32_t *face_start; /* nfaces + 1 entries */
+    uint32_t *index;
+} mesh;
+
+void mesh_free(mesh *m);
+
+/* Allocates a mesh of nverts vertices (with normal and uv arrays when asked)
+ * and nfaces faces of ncorners corners in all; face_start[nfaces] is set to
+ * ncorners. Returns 0, or -1 leaving m empty. */
+int mesh_alloc(mesh *m, uint32_t nverts, uint32_t nfaces, uint32_t ncorners,
+               int with_normals, int with_uvs);
+
+/* Checks indices, corner counts and finite coordinates. file names the
+ * mesh in the message. Returns 0, or -1 with err filled. */
+int mesh_validate(const mesh *m, const char *file, sl_error *err);
+
+/* Gives a mesh without normals the area-weighted average of its adjacent
+ * face normals, splitting vertices where adjacent faces differ by more than
+ * smooth_angle degrees. Returns 0, or -1 (out of memory) leaving m as it was. */
+int mesh_compute_normals(mesh *m, float smooth_angle);
+
+/* Geometric (Newell) normal of face f, not normalised: its length is twice
+ * the polygon's area. */
+vec3 mesh_face_normal(const mesh *m, uint32_t f);
+
+/* Primitives, with normals and uvs. Parameters are validated by the
+ * caller. Each returns 0, or -1 (out of memory) leaving m empty. */
+int mesh_sphere(mesh *m, float radius, int segments, int rings);
+int mesh_icosphere(mesh *m, float radius, int subdivisions);
+int mesh_cube(mesh *m, vec3 size);
+int mesh_plane(mesh *m, float w, float d, int nx, int nz);
+int mesh_cylinder(mesh *m, float radius, float height, int segments, int caps);
+int mesh_cone(mesh *m, float radius, float height, int segments, int caps);
+int mesh_torus(mesh *m, float major, float minor, int segments, int rings);
+
+/* Loads an OBJ or PLY file (chosen by content and extension). Errors name
+ * path and the line (or byte offset for binary PLY). Returns 0, or -1 with
+ * err filled and m empty. */
+int mesh_load_file(mesh *m, const char *path, sl_error *err);
+
+#endif

@@ -1,0 +1,409 @@
+/* Wavefront OBJ import (mesh_).
+ *
+ * Read: v (x y z, then an optional w or r g b that are checked and
+ * dropped), vt (u [v [w]]), vn, f (v, v/vt, v//vn, v/vt/vn, negative
+ * indices relative to the attributes read so far, any number of corners).
+ * Accepted and ignored: o g s usemtl mtllib l p, and the free-form geometry
+ * and display statements of the OBJ specification (vp cstype deg bmat step
+ * curv curv2 surf parm trim hole scrv sp end con mg bevel c_interp d_interp
+ * lod maplib usemap shadow_obj trace_obj ctech stech). '#' starts a comment
+ * anywhere. Any other statement, a malformed number or an index out of
+ * range is an error naming file:line.
+ *
+ * Two passes over the buffer: the first counts statements and corners so
+ * that every array is allocated once at its exact size. A mesh has uvs when
+ * any corner names a vt (others get uv 0 0) and normals only when every
+ * corner names a vn. With neither, an index is the v number itself; else
+ * each distinct (v, vt, vn) triple becomes one vertex, found through a hash
+ * table over the triples, and the attributes are gathered at the end.
+ */
+#include <stdlib.h>
+#include <string.h>
+#include "error.h"
+#include "mesh.h"
+#include "mesh_io.h"
+
+#define NONE UINT32_MAX
+
+enum { KW_NONE, KW_V, KW_VT, KW_VN, KW_F, KW_IGNORED, KW_UNKNOWN };
+
+typedef struct obj_counts {
+    uint64_t v, vt, vn, f, corners, with_vt, with_vn;
+} obj_counts;
+
+/* State of the second pass. raw_* are the attributes as read (raw_v is
+ * the mesh's own array when indices are v numbers); key holds (v, vt, vn)
+ * per output vertex, table the output vertex + 1 of each triple (0 empty). */
+typedef struct obj_reader {
+    const char *path;
+    sl_error *err;
+    int line;
+    mesh *m;
+    int use_vt, use_vn;
+    vec3 *raw_v, *raw_vn;
+    vec2 *raw_vt;
+    uint32_t nv, nvt, nvn, tv, tvt, tvn; /* read so far, total in file */
+    uint32_t nf, nc;
+    uint32_t *key, nkeys, cap_keys;
+    uint32_t *table, mask;
+} obj_reader;
+
+static const char *const ignored[] = {
+    "o", "g", "s", "usemtl", "mtllib", "l", "p", "vp", "cstype", "deg", "bmat",
+    "step", "curv", "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end",
+    "con", "mg", "bevel", "c_interp", "d_interp", "lod", "maplib", "usemap",
+    "shadow_obj", "trace_obj", "ctech", "stech"};
+
+/* '\r' counts as a blank so that CRLF files read like LF ones. */
+static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+static int is_eol(char c) { return c == '\n' || c == '\0' || c == '#'; }
+
+/* Classifies the statement whose keyword starts at p; *after is set to
+ * the first character after the keyword. */
+static int keyword(const char *p, const char **after)
+{
+    const char *q = p;
+    size_t n, i;
+    while (!is_blank(*q) && !is_eol(*q)) q++;
+    *after = q;
+    n = (size_t)(q - p);
+    if (n == 0) return KW_NONE;
+    if (p[0] == 'v' && n <= 2) {
+        if (n == 1) return KW_V;
+        if (p[1] == 't') return KW_VT;
+        if (p[1] == 'n') return KW_VN;
+    }
+    if (n == 1 && p[0] == 'f') return KW_F;
+    for (i = 0; i < sizeof ignored / sizeof *ignored; i++)
+        if (strlen(ignored[i]) == n && memcmp(ignored[i], p, n) == 0) return KW_IGNORED;
+    return KW_UNKNOWN;
+}
+
+static const char *skip_blanks(const char *p)
+{
+    while (is_blank(*p)) p++;
+    return p;
+}
+
+/* Counts the corners of the face line at p, and those naming a vt and a
+ * vn (a non-empty field after the first and second '/'). */
+static void count_face(const char *p, obj_counts *n)
+{
+    for (p = skip_blanks(p); !is_eol(*p); p = skip_blanks(p)) {
+        int slash = 0;
+        n->corners++;
+        for (; !is_blank(*p) && !is_eol(*p); p++)
+            if (*p == '/') {
+                slash++;
+                if (!is_blank(p[1]) && !is_eol(p[1]) && p[1] != '/')
+                    slash == 1 ? n->with_vt++ : n->with_vn++;
+            }
+    }
+}
+
+/* The first pass. Returns 0, or -1 with err filled when the counts do not
+ * fit a mesh. */
+static int count_file(const char *buf, const char *end, obj_counts *n, const char *path,
+                      sl_error *err)
+{
+    const char *p = buf, *after;
+    memset(n, 0, sizeof *n);
+    while (p < end) {
+        const char *nl;
+        switch (keyword(skip_blanks(p), &after)) {
+        case KW_V: n->v++; break;
+        case KW_VT: n->vt++; break;
+        case KW_VN: n->vn++; break;
+        case KW_F: n->f++; count_face(after, n); break;
+        default: break;
+        }
+        nl = memchr(after, '\n', (size_t)(end - after));
+        p = nl ? nl + 1 : end;
+    }
+    if (n->v >= NONE || n->vt >= NONE || n->vn >= NONE || n->f >= NONE || n->corners >= NONE)
+        return err_set(err, path, 0, 0, NULL, "too large: more than %u vertices or corners",
+                       NONE - 1);
+    return 0;
+}
+
+static int bad(obj_reader *r, const char *msg, const char *at)
+{
+    int n = 0;
+    while (n < 24 && !is_blank(at[n]) && !is_eol(at[n])) n++;
+    return err_set(r->err, r->path, r->line, 0, NULL, "%s '%.*s'", msg, n, at);
+}
+
+/* Reads between min and max numbers up to the end of the line into out.
+ * Returns the end of the line, or NULL with the error set. */
+static const char *numbers(obj_reader *r, const char *p, float *out, int min, int max,
+                           const char *what)
+{
+    int k = 0;
+    for (p = skip_blanks(p); !is_eol(*p); p = skip_blanks(p)) {
+        float x;
+        const char *q = mesh_scan_float(p, &x);
+        if (!q || !(is_blank(*q) || is_eol(*q))) return bad(r, "bad number", p), NULL;
+        if (k == max) {
+            err_set(r->err, r->path, r->line, 0, NULL, "'%s' takes at most %d numbers", what, max);
+            return NULL;
+        }
+        out[k++] = x;
+        p = q;
+    }
+    if (k < min) {
+        err_set(r->err, r->path, r->line, 0, NULL, "'%s' needs %d numbers, found %d", what, min, k);
+        return NULL;
+    }
+    return p;
+}
+
+/* Turns the OBJ index i (1-based, or negative from the last of the `seen`
+ * read so far) of one of `total` attributes into a 0-based index. Returns
+ * 0, or -1 with the error set. */
+static int resolve(obj_reader *r, long long i, uint32_t seen, uint32_t total, const char *what,
+                   uint32_t *out)
+{
+    if (i > 0 && i <= (long long)total) {
+        *out = (uint32_t)(i - 1);
+        return 0;
+    }
+    if (i < 0 && -i <= (long long)seen) {
+        *out = (uint32_t)(seen + i);
+        return 0;
+    }
+    if (i == 0) return err_set(r->err, r->path, r->line, 0, NULL, "%s index 0 (OBJ counts from 1)", what);
+    return err_set(r->err, r->path, r->line, 0, NULL, "%s index %lld out of range (%u %s)", what, i,
+                   i > 0 ? total : seen, i > 0 ? "in the file" : "read so far");
+}
+
+/* Parses one index field at *p, moving *p past it. start is the corner,
+ * for the message. Returns 0, or -1 with the error set. */
+static int field(obj_reader *r, const char **p, uint32_t seen, uint32_t total, const char *what,
+                 uint32_t *out, const char *start)
+{
+    long long i;
+    const char *q = mesh_scan_int(*p, &i);
+    if (!q) return bad(r, "malformed face corner", start);
+    *p = q;
+    return resolve(r, i, seen, total, what, out);
+}
+
+/* Parses one corner "v[/[vt][/vn]]" at p into t (NONE for an absent
+ * field). Returns the end, or NULL with the error set. */
+static const char *corner(obj_reader *r, const char *p, uint32_t t[3])
+{
+    const char *start = p;
+    t[1] = t[2] = NONE;
+    if (field(r, &p, r->nv, r->tv, "vertex", &t[0], start) < 0) return NULL;
+    if (*p == '/') {
+        p++;
+        if (*p != '/' && field(r, &p, r->nvt, r->tvt, "uv", &t[1], start) < 0) return NULL;
+        if (*p == '/') {
+            p++;
+            if (field(r, &p, r->nvn, r->tvn, "normal", &t[2], start) < 0) return NULL;
+        }
+    }
+    if (!is_blank(*p) && !is_eol(*p)) return bad(r, "malformed face corner", start), NULL;
+    return p;
+}
+
+static uint32_t hash3(const uint32_t *t)
+{
+    uint32_t h = t[0] * 0x9E3779B1u ^ (t[1] + 1) * 0x85EBCA77u ^ (t[2] + 1) * 0xC2B2AE3Du;
+    return h ^ (h >> 15);
+}
+
+/* Rebuilds the table with cap slots (a power of two) from the keys.
+ * Returns 0, or -1 (out of memory) with the old table kept. */
+static int rehash(obj_reader *r, uint32_t cap)
+{
+    uint32_t *t = calloc(cap, sizeof *t), i;
+    if (!t) return -1;
+    free(r->table);
+    r->table = t;
+    r->mask = cap - 1;
+    for (i = 0; i < r->nkeys; i++) {
+        uint32_t h = hash3(r->key + 3 * (size_t)i) & r->mask;
+        while (t[h]) h = (h + 1) & r->mask;
+        t[h] = i + 1;
+    }
+    return 0;
+}
+
+/* The output vertex of triple t, added when new; the table is kept at
+ * most half full. Returns NONE when memory runs out. */
+static uint32_t vertex_of(obj_reader *r, const uint32_t t[3])
+{
+    uint32_t h = hash3(t) & r->mask, id;
+    while ((id = r->table[h]) != 0) {
+        const uint32_t *k = r->key + 3 * (size_t)(id - 1);
+        if (k[0] == t[0] && k[1] == t[1] && k[2] == t[2]) return id - 1;
+        h = (h + 1) & r->mask;
+    }
+    if (r->nkeys == r->cap_keys) {
+        uint64_t cap = (uint64_t)r->cap_keys + r->cap_keys / 2 + 16;
+        uint32_t *key = cap < NONE ? realloc(r->key, (size_t)cap * 3 * sizeof *key) : NULL;
+        if (!key) return NONE;
+        r->key = key;
+        r->cap_keys = (uint32_t)cap;
+    }
+    memcpy(r->key + 3 * (size_t)r->nkeys, t, 3 * sizeof *t);
+    r->table[h] = ++r->nkeys;
+    if ((uint64_t)r->nkeys * 2 > (uint64_t)r->mask + 1 &&
+        (r->mask >= 0x7fffffffu || rehash(r, (r->mask + 1) * 2) < 0))
+        return NONE;
+    return r->nkeys - 1;
+}
+
+/* Parses the corners of a face line at p. Returns the end of the line, or
+ * NULL with the error set. */
+static const char *face(obj_reader *r, const char *p)
+{
+    mesh *m = r->m;
+    uint32_t first = r->nc, t[3];
+    for (p = skip_blanks(p); !is_eol(*p); p = skip_blanks(p)) {
+        if (!(p = corner(r, p, t))) return NULL;
+        if (r->nc == m->face_start[m->nfaces] || r->nf == m->nfaces) {
+            err_set(r->err, r->path, r->line, 0, NULL, "corner count differs between passes (internal error)");
+            return NULL;
+        }
+        if (!r->use_vn) t[2] = NONE;
+        if (!r->raw_vt && !r->raw_vn) {
+            m->index[r->nc++] = t[0];
+        } else if ((m->index[r->nc++] = vertex_of(r, t)) == NONE) {
+            err_set(r->err, r->path, r->line, 0, NULL, "out of memory");
+            return NULL;
+        }
+    }
+    if (r->nc - first < 3) {
+        err_set(r->err, r->path, r->line, 0, NULL, "a face needs at least 3 corners, found %u",
+                r->nc - first);
+        return NULL;
+    }
+    m->face_start[r->nf++] = first;
+    return p;
+}
+
+/* Parses one statement at p (after its blanks). Returns where the line's
+ * data ends, or NULL with the error set. */
+static const char *statement(obj_reader *r, const char *p)
+{
+    const char *after;
+    float x[7] = {0};
+    switch (keyword(p, &after)) {
+    case KW_V:
+        if ((p = numbers(r, after, x, 3, 7, "v"))) r->raw_v[r->nv++] = v3(x[0], x[1], x[2]);
+        return p;
+    case KW_VT:
+        if ((p = numbers(r, after, x, 1, 3, "vt")) && r->raw_vt) r->raw_vt[r->nvt] = (vec2){x[0], x[1]};
+        r->nvt++;
+        return p;
+    case KW_VN:
+        if ((p = numbers(r, after, x, 3, 3, "vn")) && r->raw_vn) r->raw_vn[r->nvn] = v3(x[0], x[1], x[2]);
+        r->nvn++;
+        return p;
+    case KW_F: return face(r, after);
+    case KW_IGNORED: return after + strcspn(after, "\n");
+    case KW_UNKNOWN: return bad(r, "unknown statement", p), NULL;
+    default: return after;
+    }
+}
+
+/* The second pass. Returns 0, or -1 with the error set. */
+static int parse(obj_reader *r, const char *buf, const char *end)
+{
+    const char *p = buf;
+    for (r->line = 1; p < end; r->line++, p++) {
+        if (!(p = statement(r, skip_blanks(p)))) return -1;
+        if (*p == '#') p += strcspn(p, "\n");
+        if (p < end && *p != '\n')
+            return err_set(r->err, r->path, r->line, 0, NULL, "NUL byte in a text file");
+    }
+    return 0;
+}
+
+/* Allocates the arrays of the triple path: the attributes as read, and the
+ * keys and table sized for as many vertices as the largest attribute count
+ * (the usual result), growing when needed. Returns 0, or -1. */
+static int reader_alloc(obj_reader *r, const obj_counts *n)
+{
+    uint32_t guess = (uint32_t)(n->v > n->vt ? n->v : n->vt), cap = 16;
+    if (n->vn > guess) guess = (uint32_t)n->vn;
+    while (cap < 2 * (uint64_t)guess) cap *= 2;
+    r->raw_v = malloc((n->v ? n->v : 1) * sizeof *r->raw_v);
+    r->raw_vt = r->use_vt ? malloc((n->vt ? n->vt : 1) * sizeof *r->raw_vt) : NULL;
+    r->raw_vn = r->use_vn ? malloc((n->vn ? n->vn : 1) * sizeof *r->raw_vn) : NULL;
+    r->cap_keys = guess;
+    r->key = malloc(((size_t)guess + 1) * 3 * sizeof *r->key);
+    return r->raw_v && (r->raw_vt || !r->use_vt) && (r->raw_vn || !r->use_vn) && r->key
+                   ? rehash(r, cap)
+                   : -1;
+}
+
+/* Frees what the reader owns; raw_v belongs to the mesh in the direct case. */
+static void reader_free(obj_reader *r)
+{
+    if (r->raw_v != r->m->pos) free(r->raw_v);
+    free(r->raw_vt);
+    free(r->raw_vn);
+    free(r->key);
+    free(r->table);
+}
+
+/* Gives the mesh one vertex per key, from the attributes as read; the
+ * table goes first so the peak stays low. Returns 0, or -1. */
+static int gather(obj_reader *r)
+{
+    mesh *m = r->m;
+    uint32_t i, n = r->nkeys;
+    free(r->table);
+    r->table = NULL;
+    free(m->pos);
+    m->pos = malloc((n ? n : 1) * sizeof *m->pos);
+    m->uv = r->use_vt ? malloc((n ? n : 1) * sizeof *m->uv) : NULL;
+    m->nrm = r->use_vn ? malloc((n ? n : 1) * sizeof *m->nrm) : NULL;
+    if (!m->pos || (r->use_vt && !m->uv) || (r->use_vn && !m->nrm)) return -1;
+    for (i = 0; i < n; i++) {
+        const uint32_t *k = r->key + 3 * (size_t)i;
+        m->pos[i] = r->raw_v[k[0]];
+        if (m->uv) m->uv[i] = k[1] != NONE ? r->raw_vt[k[1]] : (vec2){0, 0};
+        if (m->nrm) m->nrm[i] = r->raw_vn[k[2]];
+    }
+    m->nverts = n;
+    return 0;
+}
+
+int mesh_load_obj(mesh *m, const char *path, const char *buf, size_t len, sl_error *err)
+{
+    obj_counts n;
+    obj_reader r;
+    int direct;
+    memset(m, 0, sizeof *m);
+    memset(&r, 0, sizeof r);
+    r.path = path;
+    r.err = err;
+    r.m = m;
+    if (count_file(buf, buf + len, &n, path, err) < 0) return -1;
+    r.use_vt = n.with_vt > 0;
+    r.use_vn = n.corners > 0 && n.with_vn == n.corners;
+    r.tv = (uint32_t)n.v;
+    r.tvt = (uint32_t)n.vt;
+    r.tvn = (uint32_t)n.vn;
+    direct = !r.use_vt && !r.use_vn;
+    if (mesh_alloc(m, direct ? r.tv : 0, (uint32_t)n.f, (uint32_t)n.corners, 0, 0) < 0 ||
+        (direct ? (r.raw_v = m->pos, 0) : reader_alloc(&r, &n)) < 0) {
+        err_set(err, path, 0, 0, NULL, "out of memory");
+        goto fail;
+    }
+    if (parse(&r, buf, buf + len) < 0) goto fail;
+    if (!direct && gather(&r) < 0) {
+        err_set(err, path, 0, 0, NULL, "out of memory");
+        goto fail;
+    }
+    reader_free(&r);
+    return 0;
+fail:
+    reader_free(&r);
+    mesh_free(m);
+    return -1;
+}

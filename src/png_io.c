@@ -1,0 +1,154 @@
+/* The PNG writer: libpng with its output sent to a file descriptor. libpng
+ * reports errors by longjmp; the jump is confined to png_encode, whose
+ * caller owns every resource, so nothing can leak across it. */
+#include <errno.h>
+#include <png.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "image_io.h"
+
+/* Where libpng writes and where its errors go. errnum is set by a failed
+ * write so the message can be the system's rather than libpng's. */
+typedef struct png_sink {
+    int fd;
+    int errnum;
+    char *msg;
+    size_t size;
+} png_sink;
+
+/* libpng's error callback: records the reason, then jumps back to
+ * png_encode (it must not return, or libpng would print and abort). */
+static void png_fail(png_structp png, png_const_charp what)
+{
+    png_sink *s = png_get_error_ptr(png);
+    if (s->errnum == 0 || strerror_r(s->errnum, s->msg, s->size) != 0)
+        snprintf(s->msg, s->size, "%s", what);
+    png_longjmp(png, 1);
+}
+
+/* Warnings are not errors, and the library never prints. */
+static void png_warn(png_structp png, png_const_charp what)
+{
+    (void)png;
+    (void)what;
+}
+
+/* Writes all of data, retrying short writes; a failure becomes a libpng
+ * error carrying errno. */
+static void png_put(png_structp png, png_bytep data, size_t n)
+{
+    png_sink *s = png_get_io_ptr(png);
+    while (n > 0) {
+        ssize_t w = write(s->fd, data, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) {
+            s->errnum = w < 0 ? errno : EIO;
+            png_error(png, "write failed");
+        }
+        data += w;
+        n -= (size_t)w;
+    }
+}
+
+/* Nothing is buffered in user space; without this libpng would fflush
+ * the io pointer as if it were a FILE. */
+static void png_flush_fd(png_structp png)
+{
+    (void)png;
+}
+
+/* Clamps to [0,1] (NaN to 0) and rounds to the nearest of max+1 levels. */
+static unsigned png_quantise(float v, float max)
+{
+    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+    return (unsigned)(v * max + 0.5f);
+}
+
+/* Converts one row of linear RGBA floats to PNG samples: colour through
+ * the transfer function first, then clamp and quantise; alpha is always
+ * linear. 16-bit samples are big-endian, as PNG stores them. */
+static void png_fill_row(const float *src, int width, const img_format *fmt,
+                         png_bytep row)
+{
+    int nch = fmt->alpha ? 4 : 3, x, c;
+    float max = fmt->png_bits == 16 ? 65535.0f : 255.0f;
+    for (x = 0; x < width; x++)
+        for (c = 0; c < nch; c++) {
+            float v = src[x * 4 + c];
+            unsigned q;
+            if (c < 3 && fmt->srgb) v = img_srgb_encode(v);
+            q = png_quantise(v, max);
+            if (fmt->png_bits == 16) *row++ = (png_byte)(q >> 8);
+            *row++ = (png_byte)(q & 0xff);
+        }
+}
+
+/* Header, colour space chunk (sRGB, or gAMA 1.0 so that viewers know the
+ * samples are linear), rows and end. Runs under png_encode's setjmp. */
+static void png_emit(png_structp png, png_infop info, const img *im,
+                     const img_format *fmt, png_bytep row)
+{
+    int y;
+    png_set_IHDR(png, info, (png_uint_32)im->width, (png_uint_32)im->height,
+                 fmt->png_bits,
+                 fmt->alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    if (fmt->srgb)
+        png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    else
+        png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR);
+    png_write_info(png, info);
+    for (y = 0; y < im->height; y++) {
+        png_fill_row(im->rgba + (size_t)y * (size_t)im->width * 4,
+                     im->width, fmt, row);
+        png_write_row(png, row);
+    }
+    png_write_end(png, info);
+}
+
+/* The setjmp boundary. It has no locals that change after setjmp, so
+ * nothing here can be clobbered by the jump. */
+static int png_encode(png_structp png, png_infop info, const img *im,
+                      const img_format *fmt, png_bytep row)
+{
+    if (setjmp(png_jmpbuf(png))) return -1;
+    png_emit(png, info, im, fmt, row);
+    return 0;
+}
+
+/* Owns the libpng structures and the row buffer for one write; both are
+ * released on every path. */
+int img_png_write(const img *im, const img_format *fmt, int fd, char *msg,
+                  size_t size)
+{
+    png_sink sink;
+    png_structp png;
+    png_infop info = NULL;
+    png_bytep row = NULL;
+    int rc = -1;
+    sink.fd = fd;
+    sink.errnum = 0;
+    sink.msg = msg;
+    sink.size = size;
+    if (fmt->png_bits != 8 && fmt->png_bits != 16) {
+        snprintf(msg, size, "PNG bit depth must be 8 or 16, not %d",
+                 fmt->png_bits);
+        return -1;
+    }
+    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, png_fail,
+                                  png_warn);
+    if (png) info = png_create_info_struct(png);
+    row = malloc((size_t)im->width * 4 * (size_t)(fmt->png_bits / 8));
+    if (!png || !info || !row) {
+        snprintf(msg, size, "out of memory");
+    } else {
+        png_set_write_fn(png, &sink, png_put, png_flush_fd);
+        rc = png_encode(png, info, im, fmt, row);
+    }
+    png_destroy_write_struct(&png, &info);
+    free(row);
+    return rc;
+}

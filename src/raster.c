@@ -1,0 +1,324 @@
+/* Edge table, active edge table and span walking. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "array.h"
+#include "raster.h"
+
+/* An edge of an active polygon, from its upper to its lower end whichever
+ * polygon owns it. Its x at the current row is the exact rational
+ * ei + ef / dy grid units (0 <= ef < dy), stepped by qi + qf / dy per
+ * row; attributes a[] are stepped by da[]. */
+typedef struct ras_edge {
+    int64_t ei, ef, qi, qf, dy;
+    int32_t ys, ye; /* rows ys <= row < ye, within the band */
+    double a[RAS_MAX_ATTR], da[RAS_MAX_ATTR];
+} ras_edge;
+
+/* An active polygon: its edges are edges[e0 .. e0+ne-1]. */
+typedef struct ras_active {
+    uint32_t poly;
+    int32_t y1; /* one past its last row in the band */
+    size_t e0, ne;
+} ras_active;
+
+/* Floor and ceiling of a / b for b > 0 (C division truncates). */
+static int64_t floor_div(int64_t a, int64_t b)
+{
+    int64_t q = a / b;
+    return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+static int64_t ceil_div(int64_t a, int64_t b) { return -floor_div(-a, b); }
+
+/* Rounds to the nearest grid point (halves up), clamped. */
+int32_t ras_snap(double p)
+{
+    double s = floor((p - 0.5) * RAS_SUB + 0.5);
+    if (!(s > -RAS_LIMIT)) return -RAS_LIMIT; /* NaN too */
+    if (s > RAS_LIMIT) return RAS_LIMIT;
+    return (int32_t)s;
+}
+
+/* Rows [*y0, *y1) whose centres lie within p's vertical extent, clamped
+ * to the image; empty for fewer than 3 corners. */
+static void poly_rows(const ras_input *in, const ras_poly *p, int *y0, int *y1)
+{
+    int32_t lo = RAS_LIMIT, hi = -RAS_LIMIT;
+    int64_t r0, r1;
+    uint32_t i;
+    *y0 = *y1 = 0;
+    if (p->n < 3) return;
+    for (i = 0; i < p->n; i++) {
+        int32_t y = in->verts[in->index[p->first + i]].y;
+        if (y < lo) lo = y;
+        if (y > hi) hi = y;
+    }
+    r0 = ceil_div(lo, RAS_SUB);
+    r1 = ceil_div(hi, RAS_SUB);
+    if (r0 < 0) r0 = 0;
+    if (r1 > in->height) r1 = in->height;
+    if (r0 < r1) { *y0 = (int)r0; *y1 = (int)r1; }
+}
+
+/* Counts (pass 0) or files (pass 1) every polygon into its first row and
+ * into each later band it reaches. Filing walks backwards, decrementing
+ * the inclusive prefix sums, so each bucket keeps submission order. */
+static void table_pass(ras_table *t, int pass)
+{
+    const ras_input *in = &t->in;
+    int R = in->band_rows;
+    size_t k;
+    for (k = in->npolys; k-- > 0;) {
+        int y0, y1, b;
+        poly_rows(in, &in->polys[k], &y0, &y1);
+        if (y0 >= y1) continue;
+        if (pass == 0) t->row_start[y0]++;
+        else t->row_polys[--t->row_start[y0]] = (uint32_t)k;
+        for (b = y0 / R + 1; b <= (y1 - 1) / R; b++) {
+            if (pass == 0) t->carry_start[b]++;
+            else t->carry_polys[--t->carry_start[b]] = (uint32_t)k;
+        }
+    }
+}
+
+static void prefix_sum(size_t *a, size_t n)
+{
+    size_t i;
+    for (i = 1; i < n; i++) a[i] += a[i - 1];
+}
+
+int ras_table_build(ras_table *t, const ras_input *in)
+{
+    int h = in->height > 0 ? in->height : 0;
+    memset(t, 0, sizeof *t);
+    if (in->npolys > UINT32_MAX) return -1;
+    t->in = *in;
+    if (t->in.band_rows < 1) t->in.band_rows = 1;
+    t->nbands = (h + t->in.band_rows - 1) / t->in.band_rows;
+    t->row_start = calloc((size_t)h + 1, sizeof *t->row_start);
+    t->carry_start = calloc((size_t)t->nbands + 1, sizeof *t->carry_start);
+    if (!t->row_start || !t->carry_start) goto fail;
+    table_pass(t, 0);
+    prefix_sum(t->row_start, (size_t)h + 1);
+    prefix_sum(t->carry_start, (size_t)t->nbands + 1);
+    t->row_polys = malloc((t->row_start[h] + 1) * sizeof *t->row_polys);
+    t->carry_polys = malloc((t->carry_start[t->nbands] + 1) * sizeof *t->carry_polys);
+    if (!t->row_polys || !t->carry_polys) goto fail;
+    table_pass(t, 1);
+    return 0;
+fail:
+    ras_table_free(t);
+    return -1;
+}
+
+void ras_table_free(ras_table *t)
+{
+    free(t->row_start);
+    free(t->row_polys);
+    free(t->carry_start);
+    free(t->carry_polys);
+    memset(t, 0, sizeof *t);
+}
+
+void ras_work_init(ras_work *w) { memset(w, 0, sizeof *w); }
+
+void ras_work_free(ras_work *w)
+{
+    free(w->act);
+    free(w->edges);
+    free(w->order);
+    ras_work_init(w);
+}
+
+/* Makes e the edge top -> bot positioned at row ys: x exactly, attributes
+ * prestepped from the upper vertex to the row's pixel centres. */
+static void edge_init(ras_edge *e, const ras_vert *top, const ras_vert *bot,
+                      int ys, int ye, int na)
+{
+    int64_t dy = (int64_t)bot->y - top->y, dx = (int64_t)bot->x - top->x;
+    int64_t off = (int64_t)ys * RAS_SUB - top->y;
+    int64_t num = (int64_t)top->x * dy + off * dx;
+    double t = (double)off / (double)dy;
+    int k;
+    e->dy = dy;
+    e->ei = floor_div(num, dy);
+    e->ef = num - e->ei * dy;
+    e->qi = floor_div(dx * RAS_SUB, dy);
+    e->qf = dx * RAS_SUB - e->qi * dy;
+    e->ys = ys;
+    e->ye = ye;
+    for (k = 0; k < na; k++) {
+        double d = (double)bot->a[k] - (double)top->a[k];
+        e->a[k] = top->a[k] + t * d;
+        e->da[k] = d * RAS_SUB / (double)dy;
+    }
+}
+
+static void edge_step(ras_edge *e, int na)
+{
+    int k;
+    e->ei += e->qi;
+    e->ef += e->qf;
+    if (e->ef >= e->dy) { e->ef -= e->dy; e->ei++; }
+    for (k = 0; k < na; k++) e->a[k] += e->da[k];
+}
+
+/* The first column whose centre is at or right of the edge: ceil(x / SUB).
+ * A non-zero ef means x lies strictly between two grid points. */
+static int64_t edge_col(const ras_edge *e)
+{
+    return e->ef ? floor_div(e->ei, RAS_SUB) + 1 : ceil_div(e->ei, RAS_SUB);
+}
+
+/* The edge's x in pixels from the column-0 centre, for attribute prestep. */
+static double edge_x(const ras_edge *e)
+{
+    return ((double)e->ei + (double)e->ef / (double)e->dy) / RAS_SUB;
+}
+
+/* Exact x order (ef < dy <= 2^30, so the products fit). */
+static int edge_less(const ras_edge *a, const ras_edge *b)
+{
+    if (a->ei != b->ei) return a->ei < b->ei;
+    return a->ef * b->dy < b->ef * a->dy;
+}
+
+/* Makes room in w for n more edges, a crossing order of n and one more
+ * active polygon. Returns -1 when out of memory (w stays valid). */
+static int work_reserve(ras_work *w, size_t n)
+{
+    ras_edge *e = arr_grow(w->edges, &w->cap_edges, w->nedges + n, sizeof *e);
+    uint32_t *o;
+    ras_active *a;
+    if (!e) return -1;
+    w->edges = e;
+    o = arr_grow(w->order, &w->cap_order, n, sizeof *o);
+    if (!o) return -1;
+    w->order = o;
+    a = arr_grow(w->act, &w->cap_act, w->nact + 1, sizeof *a);
+    if (!a) return -1;
+    w->act = a;
+    return 0;
+}
+
+/* Makes the edges of polygon pi, which becomes active at row (the row of
+ * its first centre, or the band's first row), and appends it to the
+ * active list. Returns -1 when out of memory. */
+static int activate(const ras_table *t, ras_work *w, uint32_t pi, int row, int r1)
+{
+    const ras_input *in = &t->in;
+    const ras_poly *p = &in->polys[pi];
+    size_t e0 = w->nedges;
+    uint32_t i;
+    int y0, y1;
+    poly_rows(in, p, &y0, &y1);
+    if (y1 > r1) y1 = r1;
+    if (row >= y1) return 0; /* also every polygon of fewer than 3 corners */
+    if (work_reserve(w, p->n)) return -1;
+    for (i = 0; i < p->n; i++) {
+        const ras_vert *a = &in->verts[in->index[p->first + i]];
+        const ras_vert *b = &in->verts[in->index[p->first + (i + 1) % p->n]];
+        const ras_vert *top = a->y < b->y ? a : b, *bot = a->y < b->y ? b : a;
+        int64_t ys = ceil_div(top->y, RAS_SUB), ye = ceil_div(bot->y, RAS_SUB);
+        if (ys < row) ys = row;
+        if (ye > y1) ye = y1;
+        if (ys >= ye) continue; /* horizontal, or between row centres */
+        edge_init(&w->edges[w->nedges++], top, bot, (int)ys, (int)ye, (int)p->na);
+    }
+    if (w->nedges == e0) return 0;
+    w->act[w->nact].poly = pi;
+    w->act[w->nact].y1 = y1;
+    w->act[w->nact].e0 = e0;
+    w->act[w->nact].ne = w->nedges - e0;
+    w->nact++;
+    return 0;
+}
+
+/* Hands the span between crossings l and r of row to fn: the columns
+ * whose centres satisfy l <= x < r, scissored to the image, with the
+ * attributes prestepped to the first centre. */
+static void emit_span(const ras_input *in, const ras_poly *p, const ras_edge *l,
+                      const ras_edge *r, int row, ras_span_fn fn, void *ctx)
+{
+    int64_t c0 = edge_col(l), c1 = edge_col(r);
+    double xl, dx, inv, t;
+    ras_span s;
+    int k;
+    if (c0 < 0) c0 = 0;
+    if (c1 > in->width) c1 = in->width;
+    if (c0 >= c1) return;
+    xl = edge_x(l);
+    dx = edge_x(r) - xl;
+    inv = dx > 0.0 ? 1.0 / dx : 0.0; /* a sliver may round to zero width */
+    t = ((double)c0 - xl) * inv;
+    if (t < 0.0) t = 0.0;
+    if (t > 1.0) t = 1.0;
+    s.y = row;
+    s.x0 = (int)c0;
+    s.x1 = (int)c1;
+    s.tag = p->tag;
+    s.na = (int)p->na;
+    for (k = 0; k < s.na; k++) {
+        double d = r->a[k] - l->a[k];
+        s.a[k] = l->a[k] + t * d;
+        s.da[k] = d * inv;
+    }
+    fn(ctx, &s);
+}
+
+/* One row of active polygon a: sorts the crossings of its edges that span
+ * this row, pairs them even-odd into spans, then steps those edges. */
+static void scan_poly(const ras_table *t, ras_work *w, const ras_active *a,
+                      int row, ras_span_fn fn, void *ctx)
+{
+    const ras_poly *p = &t->in.polys[a->poly];
+    ras_edge *e = w->edges + a->e0;
+    uint32_t *ord = w->order;
+    size_t i, m = 0;
+    for (i = 0; i < a->ne; i++) {
+        size_t pos;
+        if (row < e[i].ys || row >= e[i].ye) continue;
+        for (pos = m++; pos > 0 && edge_less(&e[i], &e[ord[pos - 1]]); pos--)
+            ord[pos] = ord[pos - 1];
+        ord[pos] = (uint32_t)i;
+    }
+    for (i = 0; i + 1 < m; i += 2)
+        emit_span(&t->in, p, &e[ord[i]], &e[ord[i + 1]], row, fn, ctx);
+    for (i = 0; i < m; i++) edge_step(&e[ord[i]], (int)p->na);
+}
+
+/* Drops polygons that end before next_row, compacting the edge array in
+ * place (survivors only move towards the front). */
+static void retire(ras_work *w, int next_row)
+{
+    size_t i, nact = 0, ne = 0;
+    for (i = 0; i < w->nact; i++) {
+        ras_active a = w->act[i];
+        if (a.y1 <= next_row) continue;
+        if (ne != a.e0) memmove(w->edges + ne, w->edges + a.e0, a.ne * sizeof *w->edges);
+        a.e0 = ne;
+        ne += a.ne;
+        w->act[nact++] = a;
+    }
+    w->nact = nact;
+    w->nedges = ne;
+}
+
+int ras_band(const ras_table *t, int b, ras_work *w, ras_span_fn fn, void *ctx)
+{
+    int r0 = b * t->in.band_rows, r1 = r0 + t->in.band_rows, row;
+    size_t i;
+    if (b < 0 || b >= t->nbands) return 0;
+    if (r1 > t->in.height) r1 = t->in.height;
+    w->nact = w->nedges = 0;
+    for (i = t->carry_start[b]; i < t->carry_start[b + 1]; i++)
+        if (activate(t, w, t->carry_polys[i], r0, r1)) return -1;
+    for (row = r0; row < r1; row++) {
+        for (i = t->row_start[row]; i < t->row_start[row + 1]; i++)
+            if (activate(t, w, t->row_polys[i], row, r1)) return -1;
+        for (i = 0; i < w->nact; i++) scan_poly(t, w, &w->act[i], row, fn, ctx);
+        retire(w, row + 1);
+    }
+    return 0;
+}

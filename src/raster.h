@@ -1,0 +1,110 @@
+/* The scanline polygon fill (ras_): an edge table that buckets polygons by
+ * their first scanline, an active edge table stepped incrementally from
+ * scanline to scanline, even-odd span pairing, the top-left fill rule on a
+ * subpixel grid, and horizontal bands that can be filled independently.
+ *
+ * Coordinates: a vertex is snapped to a grid of RAS_SUB steps per pixel,
+ * measured from pixel centres, so that the centre of pixel (col, row) is
+ * the grid point (col * RAS_SUB, row * RAS_SUB). A centre is covered when
+ * it is inside the polygon; a centre exactly on a left or top edge is
+ * inside, on a right or bottom edge outside. Edge positions are exact
+ * rationals stepped in integers, so a shared edge is the same for both of
+ * its polygons and neighbours neither overlap nor leave gaps.
+ *
+ * The raster knows nothing about shading: it interpolates na attributes
+ * linearly in screen space and hands each span to a callback. */
+#ifndef SL_RASTER_H
+#define SL_RASTER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define RAS_SUB_BITS 8
+#define RAS_SUB (1 << RAS_SUB_BITS)
+/* Snapped coordinates are clamped to +-RAS_LIMIT (2^29 grid steps, 16
+ * times the largest image, 16384 x 8 samples), which keeps every edge
+ * product below 2^61. */
+#define RAS_LIMIT (1 << 29)
+#define RAS_MAX_ATTR 8
+
+/* A projected vertex: snapped position and attributes. */
+typedef struct ras_vert {
+    int32_t x, y;
+    float a[RAS_MAX_ATTR];
+} ras_vert;
+
+/* A polygon: corners index[first .. first+n-1] into the vertex array, na
+ * attributes to interpolate, and a tag handed back with its spans. */
+typedef struct ras_poly {
+    uint32_t first, n;
+    uint32_t tag;
+    uint32_t na;
+} ras_poly;
+
+/* One frame's worth of polygons over a width x height grid of pixels
+ * (samples), cut into bands of band_rows rows. The arrays stay owned by
+ * the caller and must outlive the table. */
+typedef struct ras_input {
+    const ras_vert *verts;
+    const uint32_t *index;
+    const ras_poly *polys;
+    size_t npolys;
+    int width, height;
+    int band_rows;
+} ras_input;
+
+/* The edge table: for each row the polygons whose first covered row it
+ * is, and for each band the polygons that started in an earlier band and
+ * reach into it (CSR arrays). Read-only once built. */
+typedef struct ras_table {
+    ras_input in;
+    int nbands;
+    size_t *row_start;      /* height + 1 */
+    uint32_t *row_polys;
+    size_t *carry_start;    /* nbands + 1 */
+    uint32_t *carry_polys;
+} ras_table;
+
+/* A run of covered pixels x0 <= x < x1 on row y of polygon tag: a[] are
+ * the attributes at the centre of pixel x0 and da[] their change per
+ * pixel. */
+typedef struct ras_span {
+    int y, x0, x1;
+    uint32_t tag;
+    int na;
+    double a[RAS_MAX_ATTR];
+    double da[RAS_MAX_ATTR];
+} ras_span;
+
+typedef void (*ras_span_fn)(void *ctx, const ras_span *s);
+
+/* Scratch memory of one band filler (the active edge table). One per
+ * thread; it keeps its memory from band to band. */
+typedef struct ras_work {
+    struct ras_active *act;
+    size_t nact, cap_act;
+    struct ras_edge *edges;
+    size_t nedges, cap_edges;
+    uint32_t *order;
+    size_t cap_order;
+} ras_work;
+
+/* Snaps pixel coordinate p (pixel centres at +0.5) to the grid; NaN and
+ * out-of-range values are clamped to +-RAS_LIMIT. */
+int32_t ras_snap(double p);
+
+/* Builds the edge table of in (at most UINT32_MAX polygons). Returns 0,
+ * or -1 (out of memory, too many polygons) leaving t empty. */
+int ras_table_build(ras_table *t, const ras_input *in);
+void ras_table_free(ras_table *t);
+
+void ras_work_init(ras_work *w);
+void ras_work_free(ras_work *w);
+
+/* Fills band b (rows b * band_rows up to the next band) and calls fn for
+ * every non-empty span in row order. It only reads t, so several bands may
+ * be filled at once with one ras_work each. Returns 0, or -1 when w could
+ * not grow (out of memory), the band then being incomplete. */
+int ras_band(const ras_table *t, int b, ras_work *w, ras_span_fn fn, void *ctx);
+
+#endif

@@ -1,0 +1,193 @@
+/* One frame: set up the camera, lights and geometry, then fill the image
+ * band by band (rasterise into the band's sample buffers, box-filter them
+ * into the output rows). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "camera.h"
+#include "error.h"
+#include "geometry.h"
+#include "raster.h"
+#include "render.h"
+#include "shade.h"
+
+/* Sample rows per band, about: bands hold whole output rows. */
+enum { BAND_SAMPLES = 32 };
+
+/* Per-frame data that bands only read, so bands can run on threads. */
+typedef struct frame_ctx {
+    const scn_frame *f;
+    cam_view cam;
+    light_env env;
+    geo_setup setup;
+    geo_frame geo;
+    ras_table table;
+    int n;          /* samples per pixel along each axis */
+    int out_rows;   /* output rows per band */
+    img *out;       /* bands write only their own rows */
+} frame_ctx;
+
+/* One band filler's buffers; a thread would own one. */
+typedef struct band_buf {
+    float *rgba, *depth;
+    vec3 *normal;
+    ras_work work;
+    long long spans, pixels;
+} band_buf;
+
+/* Wall-clock milliseconds on the monotonic clock. */
+static double now_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
+}
+
+/* Releases bb's buffers, leaving it empty. */
+static void band_free(band_buf *bb)
+{
+    free(bb->rgba);
+    free(bb->depth);
+    free(bb->normal);
+    ras_work_free(&bb->work);
+    memset(bb, 0, sizeof *bb);
+}
+
+/* Allocates buffers for one band of fc's sample grid. Returns 0, or -1
+ * (out of memory) leaving bb empty. */
+static int band_alloc(band_buf *bb, const frame_ctx *fc)
+{
+    size_t count = (size_t)fc->setup.width * (size_t)fc->table.in.band_rows;
+    memset(bb, 0, sizeof *bb);
+    ras_work_init(&bb->work);
+    bb->rgba = malloc(count * 4 * sizeof *bb->rgba);
+    bb->depth = malloc(count * sizeof *bb->depth);
+    if (!bb->rgba || !bb->depth) goto fail;
+    if (fc->out->normal) {
+        bb->normal = malloc(count * sizeof *bb->normal);
+        if (!bb->normal) goto fail;
+    }
+    return 0;
+fail:
+    band_free(bb);
+    return -1;
+}
+
+/* Clears the first count samples to the background at infinite depth. */
+static void band_clear(const frame_ctx *fc, band_buf *bb, size_t count)
+{
+    const float *bg = fc->f->render.background;
+    size_t i;
+    for (i = 0; i < count; i++) {
+        memcpy(bb->rgba + 4 * i, bg, 4 * sizeof *bg);
+        bb->depth[i] = INFINITY;
+        if (bb->normal) bb->normal[i] = v3(0, 0, 0);
+    }
+}
+
+/* Output pixel (x, y) from the n x n samples of band row oy: the box
+ * filter of colour and alpha; the AOVs of the nearest sample. */
+static void resolve_pixel(const frame_ctx *fc, const band_buf *bb, int x, int y, int oy)
+{
+    int n = fc->n, sx, sy, best = -1;
+    size_t ws = (size_t)fc->setup.width, o = (size_t)y * (size_t)fc->out->width + (size_t)x;
+    float sum[4] = {0, 0, 0, 0}, zmin = INFINITY, inv = 1.0f / (float)(n * n);
+    int c;
+    for (sy = 0; sy < n; sy++)
+        for (sx = 0; sx < n; sx++) {
+            size_t i = (size_t)(oy * n + sy) * ws + (size_t)(x * n + sx);
+            for (c = 0; c < 4; c++) sum[c] += bb->rgba[4 * i + c];
+            if (bb->depth[i] < zmin) { zmin = bb->depth[i]; best = (int)i; }
+        }
+    for (c = 0; c < 4; c++) fc->out->rgba[4 * o + c] = sum[c] * inv;
+    if (fc->out->depth)
+        fc->out->depth[o] = best < 0 ? INFINITY : cam_depth_from_key(&fc->cam, zmin);
+    if (fc->out->normal)
+        fc->out->normal[o] = best < 0 ? v3(0, 0, 0) : bb->normal[best];
+}
+
+/* Renders band b: clears bb, fills it with every span of the band and
+ * resolves it into the band's output rows. Reads only fc. Returns 0, or
+ * -1 (out of memory). */
+static int render_band(const frame_ctx *fc, int b, band_buf *bb)
+{
+    int y0 = b * fc->out_rows, y1 = y0 + fc->out_rows, x, y;
+    shade_band sb;
+    if (y1 > fc->out->height) y1 = fc->out->height;
+    band_clear(fc, bb, (size_t)(y1 - y0) * (size_t)fc->n * (size_t)fc->setup.width);
+    sb.surfs = fc->geo.surfs;
+    sb.env = &fc->env;
+    sb.width = fc->setup.width;
+    sb.y0 = y0 * fc->n;
+    sb.rgba = bb->rgba;
+    sb.depth = bb->depth;
+    sb.normal = bb->normal;
+    sb.spans = sb.pixels = 0;
+    if (ras_band(&fc->table, b, &bb->work, shade_span, &sb)) return -1;
+    for (y = y0; y < y1; y++)
+        for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0);
+    bb->spans += sb.spans;
+    bb->pixels += sb.pixels;
+    return 0;
+}
+
+/* Camera, lights, geometry and edge table of frame f for an image out
+ * already allocated. Returns 0, or -1 (out of memory). */
+static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
+{
+    const render_settings *r = &f->render;
+    ras_input in;
+    fc->f = f;
+    fc->out = out;
+    fc->n = r->samples < 1 ? 1 : r->samples > 8 ? 8 : r->samples;
+    fc->out_rows = BAND_SAMPLES / fc->n;
+    cam_setup(&fc->cam, &f->camera, (float)r->width / (float)r->height);
+    fc->env.lights = f->lights;
+    fc->env.nlights = f->nlights;
+    fc->env.ambient = f->ambient;
+    fc->env.specular = r->specular;
+    fc->env.eye = f->camera.position;
+    fc->setup.cam = &fc->cam;
+    fc->setup.env = &fc->env;
+    fc->setup.width = r->width * fc->n;
+    fc->setup.height = r->height * fc->n;
+    fc->setup.cull = r->cull;
+    fc->setup.perspective_correct = r->perspective_correct;
+    fc->setup.want_normal = (r->aovs & AOV_NORMAL) != 0;
+    if (geo_build(&fc->geo, f, &fc->setup)) return -1;
+    in = geo_raster_input(&fc->geo, &fc->setup, fc->out_rows * fc->n);
+    return ras_table_build(&fc->table, &in);
+}
+
+int render_frame(const scn_frame *f, img *out, sl_stats *stats, sl_error *err)
+{
+    double t0 = now_ms();
+    frame_ctx fc;
+    band_buf bb;
+    int b;
+    memset(&fc, 0, sizeof fc);
+    memset(&bb, 0, sizeof bb);
+    if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
+    if (frame_setup(&fc, f, out) || band_alloc(&bb, &fc)) goto fail;
+    for (b = 0; b < fc.table.nbands; b++)
+        if (render_band(&fc, b, &bb)) goto fail;
+    if (stats) {
+        stats->triangles_in = fc.geo.faces_in;
+        stats->polygons_drawn = (long long)fc.geo.npolys;
+        stats->spans = bb.spans;
+        stats->pixels = bb.pixels;
+    }
+    band_free(&bb);
+    ras_table_free(&fc.table);
+    geo_free(&fc.geo);
+    if (stats) stats->ms = now_ms() - t0;
+    return 0;
+fail:
+    band_free(&bb);
+    ras_table_free(&fc.table);
+    geo_free(&fc.geo);
+    img_free(out);
+    return err_set(err, NULL, 0, 0, NULL, "out of memory rendering a %dx%d frame",
+                   f->render.width, f->render.height);
+}

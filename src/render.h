@@ -1,0 +1,14 @@
+/* Rendering one frame: transform, cull, clip, project, scanline fill and
+ * shade (render_). */
+#ifndef SL_RENDER_H
+#define SL_RENDER_H
+
+#include "image.h"
+#include "scene.h"
+
+/* Renders f into out, which it allocates at f->render.width x height with
+ * the AOV planes f->render.aovs asks for. stats may be NULL. Returns 0, or
+ * -1 with err filled (out of memory) and out empty. */
+int render_frame(const scn_frame *f, img *out, sl_stats *stats, sl_error *err);
+
+#endif

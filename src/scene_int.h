@@ -1,0 +1,249 @@
+/* The scene loader's insides, shared by the src/scene*.c files (scn_):
+ * where values came from (for messages), the typed readers used both to
+ * validate at load time and to build frames, and the section readers. */
+#ifndef SL_SCENE_INT_H
+#define SL_SCENE_INT_H
+
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <cJSON.h>
+#include "error.h"
+#include "json.h"
+#include "scene.h"
+
+/* Where a subtree of a tree came from. A value at tree path P is reported
+ * through the entry whose `tree` is the longest prefix of P:
+ *   ORG_FILE   at src + the rest of P, in files[file];
+ *   ORG_MEMBER at member `member` of the object at src in files[file] (a
+ *              job's "set" key, which a dotted path cannot address);
+ *   ORG_SET    nowhere in a file: src is the override text, used as the
+ *              file name of the message. */
+typedef enum { ORG_FILE, ORG_MEMBER, ORG_SET } scn_org_kind;
+
+typedef struct scn_origin {
+    char *tree;
+    scn_org_kind kind;
+    size_t file;
+    char *src;
+    int member;
+} scn_origin;
+
+/* A tree the readers read, with the origins of its moved or overridden
+ * parts; anything not covered sits at the same path in files[0]. */
+typedef struct scn_tree {
+    cJSON *root;
+    bool owns_root;
+    scn_origin *org;
+    size_t norg, caporg;
+} scn_tree;
+
+/* A loaded mesh, with the spec it was made from so that an identical spec
+ * (in another job's tree) shares it. m is NULL when loading failed. */
+typedef struct scn_mesh {
+    const cJSON *spec;
+    char *dir;
+    mesh *m;
+} scn_mesh;
+
+/* Which mesh a spec node of some tree resolved to: sorted by spec for
+ * lookup while building frames. */
+typedef struct scn_meshref {
+    const cJSON *spec;
+    size_t mesh;
+} scn_meshref;
+
+typedef struct scn_jobdef {
+    char *output;
+    int first, last;
+    scn_tree *tree;   /* &doc->base, or a tree of its own */
+} scn_jobdef;
+
+struct scn_doc {
+    js_doc *files;    /* [0] the scene file, then every included file */
+    size_t nfiles, capfiles;
+    scn_tree base;    /* files[0].root with includes merged and --set applied */
+    scn_jobdef *jobs;
+    size_t njobs;
+    scn_mesh *meshes;
+    size_t nmeshes, capmeshes;
+    scn_meshref *refs;
+    size_t nrefs, caprefs;
+    int shading;      /* a shade_mode forced on every object, or -1 */
+};
+
+/* One reading of a tree. diag NULL means the tree is known to be valid and
+ * nothing is reported; loading non-NULL (at load time only) lets the
+ * object reader load and register meshes. */
+typedef struct scn_ctx {
+    const scn_doc *doc;
+    const scn_tree *tree;
+    sl_diag *diag;
+    scn_doc *loading;
+    float frame;
+    const char *no_anim; /* why values here cannot be animated, or NULL */
+    int errors;          /* errors reported by this reading */
+    int animated;        /* animated values seen */
+} scn_ctx;
+
+/* ---- scene_org.c: origins, positions, messages, overrides ---- */
+
+int scn_tree_add_origin(scn_tree *t, const char *tree_path, scn_org_kind kind,
+                        size_t file, const char *src, int member);
+int scn_tree_copy_origins(scn_tree *dst, const scn_tree *src);
+void scn_tree_free(scn_tree *t);
+/* Index of the file the value at path came from (0 for an override). */
+size_t scn_origin_file(const scn_tree *t, const char *path);
+/* Reports an error (or a warning) at the value at path, or at its key. */
+int scn_err(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
+    SL_PRINTF(4, 5);
+void scn_warn(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
+    SL_PRINTF(4, 5);
+/* Appends e to d unless the same message at the same place is there. */
+int scn_push_unique(sl_diag *d, const sl_error *e);
+/* Position of the key (or value) of member `member` of the object at
+ * path in d. Returns 0, or -1 when it cannot be found. */
+int scn_member_pos(const js_doc *d, const char *path, int member, int want_key,
+                   int *line, int *column);
+/* Applies the override "PATH=VALUE" to t; what it sets came from org
+ * (its tree field unused). Returns 0, or -1 with err filled. */
+int scn_apply_set(scn_tree *t, const char *assignment, const scn_origin *org,
+                  sl_error *err);
+/* Where the value at path of t came from, into out (its src in buf, its
+ * tree unset). Returns 1 when path is the covered subtree itself. */
+int scn_origin_of(const scn_tree *t, const char *path, scn_origin *out,
+                  char *buf, size_t size);
+/* Records that tree_path of t came from where from_path of from did. */
+int scn_tree_add_origin_from(scn_tree *t, const char *tree_path,
+                             const scn_tree *from, const char *from_path);
+/* Fills e's file, line and column from an origin. */
+void scn_locate_origin(const scn_doc *doc, const scn_origin *o, int want_key,
+                       sl_error *e);
+
+/* ---- scene_src.c: files, includes ---- */
+
+/* Loads path and every file it includes into doc->files and builds
+ * doc->base. Returns 0 (with any errors reported), or -1 when reading must
+ * stop (a file that is not JSON, out of memory). */
+int scn_src_load(scn_doc *doc, const char *path, sl_diag *diag);
+/* The directory part of path, with its trailing '/', or "" (malloc'd). */
+char *scn_dirname(const char *path);
+/* rel resolved against dir (as scn_dirname gives it), malloc'd. */
+char *scn_path_join(const char *dir, const char *rel);
+
+/* ---- scene_read.c: typed values ---- */
+
+/* Bounds of a number; open bit 1 excludes lo, bit 2 excludes hi. */
+typedef struct scn_range {
+    double lo, hi;
+    unsigned open;
+} scn_range;
+
+/* The shape of a value: n numbers (1..4), and whether one number may
+ * stand for all of them; what names the shape in messages. */
+typedef struct scn_kind {
+    int n;
+    bool splat;
+    const char *what;
+} scn_kind;
+
+extern const scn_kind SCN_NUMBER, SCN_COLOUR, SCN_VEC3, SCN_SCALE;
+extern const char *const scn_shadings[3]; /* in shade_mode order */
+
+/* path joined with a key or an index into buf; "" when nothing will be
+ * reported, so frame building does not pay for it. */
+const char *scn_join(const scn_ctx *c, char *buf, size_t size,
+                     const char *path, const char *key);
+const char *scn_joini(const scn_ctx *c, char *buf, size_t size,
+                      const char *path, int index);
+
+/* The readers below look key up in obj; when it is absent they return 0
+ * and leave *out alone. A bad value is reported and gives -1, *out left
+ * alone. */
+int scn_get_value(scn_ctx *c, const cJSON *obj, const char *path,
+                  const char *key, const scn_kind *k, const scn_range *r,
+                  float *out);
+int scn_get_num(scn_ctx *c, const cJSON *obj, const char *path,
+                const char *key, const scn_range *r, float *out);
+int scn_get_vec3(scn_ctx *c, const cJSON *obj, const char *path,
+                 const char *key, const scn_kind *k, const scn_range *r,
+                 vec3 *out);
+int scn_get_int(scn_ctx *c, const cJSON *obj, const char *path,
+                const char *key, int lo, int hi, int *out);
+int scn_get_bool(scn_ctx *c, const cJSON *obj, const char *path,
+                 const char *key, bool *out);
+int scn_get_string(scn_ctx *c, const cJSON *obj, const char *path,
+                   const char *key, const char **out);
+/* noun names the value in "unknown NOUN 'x'; expected a, b or c". */
+int scn_get_enum(scn_ctx *c, const cJSON *obj, const char *path,
+                 const char *key, const char *noun, const char *const *names,
+                 size_t n, int *out);
+/* The same readers for a value already in hand. */
+int scn_rd_value(scn_ctx *c, const cJSON *v, const char *path,
+                 const char *name, const scn_kind *k, const scn_range *r,
+                 float *out);
+int scn_rd_int(scn_ctx *c, const cJSON *v, const char *path, const char *name,
+               int lo, int hi, int *out);
+int scn_rd_enum(scn_ctx *c, const cJSON *v, const char *path,
+                const char *name, const char *noun, const char *const *names,
+                size_t n, int *out);
+/* Reports every key of obj not in keys (noun names obj). Returns the
+ * number of unknown keys. */
+int scn_check_keys(scn_ctx *c, const cJSON *obj, const char *path,
+                   const char *noun, const char *const *keys, size_t n);
+/* Reports v unless it is an object ("'name' must be an object"). */
+int scn_need_object(scn_ctx *c, const cJSON *v, const char *path,
+                    const char *name);
+/* A number for messages: integers without a fraction. */
+const char *scn_fmt_num(char buf[32], double v);
+/* "a, b or c" into buf. */
+const char *scn_fmt_list(char *buf, size_t size, const char *const *names,
+                         size_t n);
+cJSON *scn_item(const cJSON *obj, const char *key);
+
+/* ---- scene_sect.c: render, camera, materials, lights ---- */
+
+void scn_default_render(render_settings *r);
+void scn_default_camera(camera *cam);
+void scn_default_material(material *m);
+int scn_read_render(scn_ctx *c, const cJSON *v, const char *path,
+                    render_settings *out);
+int scn_read_camera(scn_ctx *c, const cJSON *v, const char *path,
+                    camera *out);
+int scn_read_material(scn_ctx *c, const cJSON *v, const char *path,
+                      material *out);
+int scn_read_light(scn_ctx *c, const cJSON *v, const char *path, light *out);
+
+/* ---- scene_mesh.c: meshes ---- */
+
+/* Checks a mesh spec (named or inline); at load time (c->loading) also
+ * loads it, once, and registers it. Returns 0 or -1 (reported). */
+int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path);
+/* The mesh registered for spec, or NULL. */
+const mesh *scn_mesh_find(const scn_doc *doc, const cJSON *spec);
+/* Sorts the registrations for scn_mesh_find, once loading is done. */
+void scn_mesh_sort_refs(scn_doc *doc);
+void scn_mesh_free_all(scn_doc *doc);
+
+/* ---- scene_frame.c: a whole tree into a frame ---- */
+
+/* Checks the top-level keys and the version of root (an included file
+ * when included). */
+void scn_check_top(scn_ctx *c, const cJSON *root, bool included);
+/* Section key of root when it has the right type (an object of named
+ * entries, or an array); NULL when absent or reported as wrong. */
+const cJSON *scn_section(scn_ctx *c, const cJSON *root, const char *key,
+                         bool named);
+
+/* Reads the tree of c into out at c->frame. Returns 0, or -1 when out of
+ * memory (validation errors are counted in c->errors). */
+int scn_read_frame(scn_ctx *c, scn_frame *out, sl_error *err);
+
+/* ---- scene_job.c: jobs ---- */
+
+/* Reads the jobs of doc->base (or makes the default one). Returns 0 with
+ * any errors reported, or -1 when out of memory. */
+int scn_jobs_load(scn_doc *doc, const char *scene_path, sl_diag *diag);
+void scn_jobs_free(scn_doc *doc);
+
+#endif

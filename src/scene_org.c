@@ -1,0 +1,362 @@
+/* Where the values of a scene tree came from, and messages placed there:
+ * includes move subtrees between files, overrides put values in that no
+ * file holds, so a tree path is mapped back to a file position (or to the
+ * override's text) only when a message needs it. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "scene_int.h"
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+/* Whether path is pre or lies below it. */
+static bool under(const char *pre, const char *path)
+{
+    size_t n = strlen(pre);
+    if (n == 0) return true;
+    return strncmp(pre, path, n) == 0 && (path[n] == '\0' || path[n] == '.');
+}
+
+/* Adds an origin entry (copies both strings). Returns 0, or -1 when out
+ * of memory leaving t as it was. */
+int scn_tree_add_origin(scn_tree *t, const char *tree_path, scn_org_kind kind,
+                        size_t file, const char *src, int member)
+{
+    scn_origin o;
+    if (t->norg == t->caporg) {
+        size_t cap = t->caporg ? t->caporg * 2 : 16;
+        scn_origin *a = realloc(t->org, cap * sizeof *a);
+        if (!a) return -1;
+        t->org = a;
+        t->caporg = cap;
+    }
+    o.tree = dup_str(tree_path);
+    o.src = dup_str(src);
+    if (!o.tree || !o.src) goto fail;
+    o.kind = kind;
+    o.file = file;
+    o.member = member;
+    t->org[t->norg++] = o;
+    return 0;
+fail:
+    free(o.tree);
+    free(o.src);
+    return -1;
+}
+
+/* Copies src's origins after dst's. Returns 0 or -1 (out of memory). */
+int scn_tree_copy_origins(scn_tree *dst, const scn_tree *src)
+{
+    size_t i;
+    for (i = 0; i < src->norg; i++) {
+        const scn_origin *o = &src->org[i];
+        if (scn_tree_add_origin(dst, o->tree, o->kind, o->file, o->src,
+                                o->member))
+            return -1;
+    }
+    return 0;
+}
+
+/* Frees the origins, and the root when the tree owns it. */
+void scn_tree_free(scn_tree *t)
+{
+    size_t i;
+    for (i = 0; i < t->norg; i++) {
+        free(t->org[i].tree);
+        free(t->org[i].src);
+    }
+    free(t->org);
+    if (t->owns_root) cJSON_Delete(t->root);
+    memset(t, 0, sizeof *t);
+}
+
+/* The entry covering path: the longest prefix, the later of equals (an
+ * override comes after what it overrides). NULL: files[0], same path. */
+static const scn_origin *find_origin(const scn_tree *t, const char *path)
+{
+    const scn_origin *best = NULL;
+    size_t i, len = 0;
+    for (i = 0; i < t->norg; i++) {
+        size_t n = strlen(t->org[i].tree);
+        if (under(t->org[i].tree, path) && (!best || n >= len)) {
+            best = &t->org[i];
+            len = n;
+        }
+    }
+    return best;
+}
+
+size_t scn_origin_file(const scn_tree *t, const char *path)
+{
+    const scn_origin *o = find_origin(t, path);
+    return o && o->kind != ORG_SET ? o->file : 0;
+}
+
+int scn_origin_of(const scn_tree *t, const char *path, scn_origin *out,
+                  char *buf, size_t size)
+{
+    const scn_origin *o = find_origin(t, path);
+    const char *rest = o ? path + strlen(o->tree) : "";
+    memset(out, 0, sizeof *out);
+    out->src = buf;
+    if (!o) {
+        snprintf(buf, size, "%s", path);
+        return 1;
+    }
+    out->kind = o->kind;
+    out->file = o->file;
+    out->member = o->member;
+    if (o->kind != ORG_FILE) snprintf(buf, size, "%s", o->src);
+    else if (!o->src[0]) snprintf(buf, size, "%s", rest + (rest[0] == '.'));
+    else snprintf(buf, size, "%s%s", o->src, rest);
+    return !rest[0];
+}
+
+int scn_tree_add_origin_from(scn_tree *t, const char *tree_path,
+                             const scn_tree *from, const char *from_path)
+{
+    char buf[512];
+    scn_origin o;
+    scn_origin_of(from, from_path, &o, buf, sizeof buf);
+    return scn_tree_add_origin(t, tree_path, o.kind, o.file, o.src, o.member);
+}
+
+void scn_locate_origin(const scn_doc *doc, const scn_origin *o, int want_key,
+                       sl_error *e)
+{
+    const js_doc *d = &doc->files[o->file];
+    if (o->kind == ORG_SET) {
+        snprintf(e->file, sizeof e->file, "%s", o->src);
+        e->line = e->column = 0;
+        return;
+    }
+    snprintf(e->file, sizeof e->file, "%s", d->file);
+    if (o->kind == ORG_MEMBER &&
+        scn_member_pos(d, o->src, o->member, want_key, &e->line, &e->column) == 0)
+        return;
+    js_locate(d, o->src, o->kind == ORG_FILE && want_key, &e->line, &e->column);
+}
+
+/* Fills e's file, line and column for the value at tree path; below a
+ * job's set key, at that key's value. */
+static void locate(const scn_doc *doc, const scn_tree *t, const char *path,
+                   int want_key, sl_error *e)
+{
+    char buf[512];
+    scn_origin o;
+    int exact = scn_origin_of(t, path, &o, buf, sizeof buf);
+    scn_locate_origin(doc, &o, want_key && (exact || o.kind != ORG_MEMBER), e);
+}
+
+int scn_push_unique(sl_diag *d, const sl_error *e)
+{
+    size_t i;
+    for (i = 0; i < d->count; i++) {
+        const sl_error *o = &d->items[i];
+        if (o->severity == e->severity && o->line == e->line &&
+            o->column == e->column && strcmp(o->file, e->file) == 0 &&
+            strcmp(o->message, e->message) == 0)
+            return 0;
+    }
+    return err_push(d, e);
+}
+
+static void report(scn_ctx *c, int severity, const char *path, int want_key,
+                   const char *fmt, va_list ap)
+{
+    sl_error e;
+    char msg[sizeof e.message];
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    err_set(&e, NULL, 0, 0, path, "%s", msg);
+    e.severity = severity;
+    locate(c->doc, c->tree, path, want_key, &e);
+    scn_push_unique(c->diag, &e);
+}
+
+int scn_err(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
+{
+    va_list ap;
+    c->errors++;
+    if (!c->diag) return -1;
+    va_start(ap, fmt);
+    report(c, SL_ERROR, path, want_key, fmt, ap);
+    va_end(ap);
+    return -1;
+}
+
+void scn_warn(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
+{
+    va_list ap;
+    if (!c->diag) return;
+    va_start(ap, fmt);
+    report(c, SL_WARNING, path, want_key, fmt, ap);
+    va_end(ap);
+}
+
+/* ---- member positions: a small scan of text known to be valid JSON ---- */
+
+static size_t skip_ws(const char *s, size_t i, size_t n)
+{
+    while (i < n && (s[i] == ' ' || s[i] == '\t' || s[i] == '\n' || s[i] == '\r'))
+        i++;
+    return i;
+}
+
+/* i at the opening quote; returns the offset after the closing one. */
+static size_t skip_string(const char *s, size_t i, size_t n)
+{
+    for (i++; i < n && s[i] != '"'; i++)
+        if (s[i] == '\\') i++;
+    return i + 1;
+}
+
+/* i at a value; returns the offset after it. */
+static size_t skip_value(const char *s, size_t i, size_t n)
+{
+    int depth = 0;
+    while (i < n) {
+        char ch = s[i];
+        if (ch == '"') {
+            i = skip_string(s, i, n);
+            if (depth == 0) return i;
+            continue;
+        }
+        if (ch == '{' || ch == '[') depth++;
+        else if (ch == '}' || ch == ']') {
+            if (depth-- == 0) return i;
+            if (depth == 0) return i + 1;
+        } else if (ch == ',' && depth == 0) return i;
+        i++;
+    }
+    return i;
+}
+
+/* The byte offset of 1-based line:column (columns count characters). */
+static size_t offset_at(const js_doc *d, int line, int column)
+{
+    size_t i = 0;
+    int l = 1, col = 1;
+    while (i < d->len && l < line)
+        if (d->text[i++] == '\n') l++;
+    while (i < d->len && col < column) {
+        i++;
+        while (i < d->len && ((unsigned char)d->text[i] & 0xC0) == 0x80) i++;
+        col++;
+    }
+    return i;
+}
+
+int scn_member_pos(const js_doc *d, const char *path, int member, int want_key,
+                   int *line, int *column)
+{
+    const char *s = d->text;
+    size_t key, i, n = d->len;
+    int k, l, col;
+    js_locate(d, path, 0, &l, &col);
+    i = offset_at(d, l, col);
+    if (i >= n || s[i] != '{') return -1;
+    for (k = 0, i++;; k++, i++) {
+        i = skip_ws(s, i, n);
+        if (i >= n || s[i] != '"') return -1;
+        key = i;
+        i = skip_ws(s, skip_string(s, i, n), n);
+        if (i >= n || s[i] != ':') return -1;
+        i = skip_ws(s, i + 1, n);
+        if (k == member) {
+            js_line_col(d, want_key ? key : i, line, column);
+            return 0;
+        }
+        i = skip_ws(s, skip_value(s, i, n), n);
+        if (i >= n || s[i] != ',') return -1;
+    }
+}
+
+/* ---- overrides ---- */
+
+static bool all_digits(const char *s)
+{
+    if (!*s) return false;
+    for (; *s; s++)
+        if (*s < '0' || *s > '9') return false;
+    return true;
+}
+
+/* The element of array a that comp names (an index or a "name"), or -1. */
+static int element_index(const cJSON *a, const char *comp)
+{
+    const cJSON *e;
+    int i = 0;
+    if (all_digits(comp) && strtol(comp, NULL, 10) < cJSON_GetArraySize(a))
+        return (int)strtol(comp, NULL, 10);
+    cJSON_ArrayForEach(e, a) {
+        const cJSON *name = scn_item(e, "name");
+        if (cJSON_IsString(name) && strcmp(name->valuestring, comp) == 0) return i;
+        i++;
+    }
+    return -1;
+}
+
+/* The override path of assignment with array elements named by index
+ * ("objects.bunny.rotate" -> "objects.2.rotate"), as the tree is before
+ * the override; components the override will create stay as they are. */
+static void resolve_path(const cJSON *root, const char *assignment, char *out,
+                         size_t size)
+{
+    char comp[256];
+    const cJSON *node = root;
+    const char *p = assignment, *end = strchr(assignment, '=');
+    size_t len = 0;
+    out[0] = '\0';
+    if (!end) return;
+    while (p < end && len < size) {
+        size_t n = strcspn(p, ".=");
+        int idx;
+        snprintf(comp, sizeof comp, "%.*s", (int)n, p);
+        if (cJSON_IsArray(node) && (idx = element_index(node, comp)) >= 0) {
+            snprintf(comp, sizeof comp, "%d", idx);
+            node = cJSON_GetArrayItem(node, idx);
+        } else {
+            node = scn_item(node, comp);
+        }
+        len += (size_t)snprintf(out + len, size - len, "%s%s", len ? "." : "", comp);
+        p += n + (p[n] == '.');
+    }
+}
+
+/* Drops the origins at or below path: the override replaced them. */
+static void drop_origins(scn_tree *t, const char *path)
+{
+    size_t i, j = 0;
+    for (i = 0; i < t->norg; i++) {
+        if (under(path, t->org[i].tree)) {
+            free(t->org[i].tree);
+            free(t->org[i].src);
+        } else {
+            t->org[j++] = t->org[i];
+        }
+    }
+    t->norg = j;
+}
+
+int scn_apply_set(scn_tree *t, const char *assignment, const scn_origin *org,
+                  sl_error *err)
+{
+    char path[256];
+    resolve_path(t->root, assignment, path, sizeof path);
+    /* Includes are merged before overrides apply: a new list would be
+     * silently ignored. */
+    if (strcmp(path, "include") == 0 || strncmp(path, "include.", 8) == 0)
+        return err_set(err, NULL, 0, 0, "include", "'include' cannot be "
+                       "overridden: files are included before overrides apply");
+    if (js_set(t->root, assignment, err)) return -1;
+    drop_origins(t, path);
+    if (scn_tree_add_origin(t, path, org->kind, org->file, org->src, org->member))
+        return err_set(err, NULL, 0, 0, NULL, "out of memory");
+    return 0;
+}

@@ -1,0 +1,355 @@
+/* Typed values of a scene tree: numbers, colours, vectors (maybe
+ * animated), integers, flags, strings, enums and key checks. The same
+ * readers validate at load time (c->diag set) and read at frame time. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "scene_int.h"
+
+const scn_kind SCN_NUMBER = {1, false, "a number"};
+const scn_kind SCN_COLOUR = {3, true, "a colour: a number or [r, g, b]"};
+const scn_kind SCN_VEC3 = {3, false, "a vec3: [x, y, z]"};
+const scn_kind SCN_SCALE = {3, true, "a number or [x, y, z]"};
+
+static const char *const anim_keys[] = {"keys", "ease"};
+static const char *const eases[] = {"linear", "smooth"};
+
+cJSON *scn_item(const cJSON *obj, const char *key)
+{
+    return cJSON_GetObjectItemCaseSensitive(obj, key);
+}
+
+const char *scn_join(const scn_ctx *c, char *buf, size_t size,
+                     const char *path, const char *key)
+{
+    if (!c->diag) buf[0] = '\0';
+    else if (!path[0]) snprintf(buf, size, "%s", key);
+    else snprintf(buf, size, "%s.%s", path, key);
+    return buf;
+}
+
+const char *scn_joini(const scn_ctx *c, char *buf, size_t size,
+                      const char *path, int index)
+{
+    char key[16];
+    snprintf(key, sizeof key, "%d", index);
+    return scn_join(c, buf, size, path, key);
+}
+
+const char *scn_fmt_num(char buf[32], double v)
+{
+    if (v == floor(v) && fabs(v) < 1e15) snprintf(buf, 32, "%.0f", v);
+    else snprintf(buf, 32, "%g", v);
+    return buf;
+}
+
+const char *scn_fmt_list(char *buf, size_t size, const char *const *names,
+                         size_t n)
+{
+    size_t i, len = 0;
+    buf[0] = '\0';
+    for (i = 0; i < n && len < size; i++) {
+        const char *sep = i == 0 ? "" : i + 1 == n ? " or " : ", ";
+        int w = snprintf(buf + len, size - len, "%s%s", sep, names[i]);
+        if (w < 0) break;
+        len += (size_t)w;
+    }
+    return buf;
+}
+
+/* The range as words: "1..16384", "> 0 and < 180", ">= 0". */
+static const char *fmt_range(char *buf, size_t size, const scn_range *r)
+{
+    char lo[32], hi[32];
+    int has_lo = isfinite(r->lo), has_hi = isfinite(r->hi);
+    scn_fmt_num(lo, r->lo);
+    scn_fmt_num(hi, r->hi);
+    if (has_lo && has_hi && !r->open) snprintf(buf, size, "%s..%s", lo, hi);
+    else if (has_lo && has_hi)
+        snprintf(buf, size, "%s %s and %s %s", r->open & 1 ? ">" : ">=", lo,
+                 r->open & 2 ? "<" : "<=", hi);
+    else if (has_lo) snprintf(buf, size, "%s %s", r->open & 1 ? ">" : ">=", lo);
+    else snprintf(buf, size, "%s %s", r->open & 2 ? "<" : "<=", hi);
+    return buf;
+}
+
+static bool in_range(const scn_range *r, double v)
+{
+    if (!r) return true;
+    if (r->open & 1 ? v <= r->lo : v < r->lo) return false;
+    return r->open & 2 ? v < r->hi : v <= r->hi;
+}
+
+/* One finite number in range into *out; the message says `values` for a
+ * component of a vector. */
+static int rd_number(scn_ctx *c, const cJSON *v, const char *path,
+                     const char *name, const scn_range *r, bool component,
+                     float *out)
+{
+    char rs[96], ns[32];
+    if (!isfinite(v->valuedouble))
+        return scn_err(c, path, 0, "'%s' must be a finite number", name);
+    if (!in_range(r, v->valuedouble))
+        return scn_err(c, path, 0, "'%s'%s must be %s, not %s", name,
+                       component ? " values" : "", fmt_range(rs, sizeof rs, r),
+                       scn_fmt_num(ns, v->valuedouble));
+    *out = (float)v->valuedouble;
+    return 0;
+}
+
+/* A value of kind k that is not animated. */
+static int rd_plain(scn_ctx *c, const cJSON *v, const char *path,
+                    const char *name, const scn_kind *k, const scn_range *r,
+                    float *out)
+{
+    float tmp[4];
+    int i = 0, bad = 0;
+    const cJSON *e;
+    if (cJSON_IsNumber(v) && (k->n == 1 || k->splat)) {
+        if (rd_number(c, v, path, name, r, k->n > 1, &tmp[0])) return -1;
+        for (i = 1; i < k->n; i++) tmp[i] = tmp[0];
+    } else if (k->n > 1 && cJSON_IsArray(v) && cJSON_GetArraySize(v) == k->n) {
+        cJSON_ArrayForEach(e, v) {
+            if (!cJSON_IsNumber(e))
+                return scn_err(c, path, 0, "'%s' must be %s", name, k->what);
+            bad |= rd_number(c, e, path, name, r, true, &tmp[i++]);
+        }
+        if (bad) return -1;
+    } else {
+        return scn_err(c, path, 0, "'%s' must be %s", name, k->what);
+    }
+    memcpy(out, tmp, (size_t)k->n * sizeof *out);
+    return 0;
+}
+
+static float ease(int how, float t)
+{
+    return how == 1 ? t * t * (3.0f - 2.0f * t) : t;
+}
+
+/* One key [frame, value] of an animation into *frame and val. */
+static int rd_key(scn_ctx *c, const cJSON *key, const char *path,
+                  const char *name, const scn_kind *k, const scn_range *r,
+                  double *frame, float *val)
+{
+    char vp[256];
+    const cJSON *f = cJSON_GetArrayItem(key, 0);
+    if (!cJSON_IsArray(key) || cJSON_GetArraySize(key) != 2 ||
+        !cJSON_IsNumber(f) || !isfinite(f->valuedouble))
+        return scn_err(c, path, 0, "an animation key must be [frame, value]");
+    *frame = f->valuedouble;
+    return rd_plain(c, key->child->next, scn_joini(c, vp, sizeof vp, path, 1),
+                    name, k, r, val);
+}
+
+/* {"keys": [[frame, value], ...], "ease": ...} evaluated at c->frame: held
+ * before the first and after the last key, eased within each interval. */
+static int rd_anim(scn_ctx *c, const cJSON *v, const char *path,
+                   const char *name, const scn_kind *k, const scn_range *r,
+                   float *out)
+{
+    char kp[256], ip[256], fs[32], ps[32];
+    const cJSON *keys = scn_item(v, "keys"), *key;
+    float prev[4], cur[4], res[4];
+    double kf = 0.0, pf = 0.0;
+    int how = 0, i = 0, j, bad = 0, have = 0, done = 0;
+    if (c->no_anim)
+        return scn_err(c, path, 0, "'%s' cannot be animated (%s)", name,
+                       c->no_anim);
+    c->animated++;
+    bad |= scn_check_keys(c, v, path, "animation", anim_keys, 2) != 0;
+    bad |= scn_get_enum(c, v, path, "ease", "ease", eases, 2, &how);
+    scn_join(c, kp, sizeof kp, path, "keys");
+    if (!keys) return scn_err(c, path, 0, "an animation needs 'keys'");
+    if (!cJSON_IsArray(keys) || !keys->child)
+        return scn_err(c, kp, 0, "'keys' must be a non-empty array of [frame, value]");
+    for (key = keys->child; key; key = key->next, i++) {
+        scn_joini(c, ip, sizeof ip, kp, i);
+        if (rd_key(c, key, ip, name, k, r, &kf, cur)) { bad = 1; continue; }
+        if (have && kf <= pf) {
+            bad |= scn_err(c, ip, 0, "animation keys must be in increasing "
+                           "frame order (frame %s after %s)",
+                           scn_fmt_num(fs, kf), scn_fmt_num(ps, pf));
+            continue;
+        }
+        if (!done) {
+            float t = 1.0f;
+            if (have && c->frame < kf)
+                t = ease(how, (float)((c->frame - pf) / (kf - pf)));
+            for (j = 0; j < k->n; j++)
+                res[j] = have ? prev[j] + (cur[j] - prev[j]) * t : cur[j];
+            done = c->frame <= kf;
+        }
+        memcpy(prev, cur, (size_t)k->n * sizeof *cur);
+        pf = kf;
+        have = 1;
+        if (done && !c->diag) break;
+    }
+    if (bad || !have) return -1;
+    memcpy(out, res, (size_t)k->n * sizeof *out);
+    return 0;
+}
+
+int scn_rd_value(scn_ctx *c, const cJSON *v, const char *path,
+                 const char *name, const scn_kind *k, const scn_range *r,
+                 float *out)
+{
+    if (cJSON_IsObject(v)) return rd_anim(c, v, path, name, k, r, out);
+    return rd_plain(c, v, path, name, k, r, out);
+}
+
+int scn_get_value(scn_ctx *c, const cJSON *obj, const char *path,
+                  const char *key, const scn_kind *k, const scn_range *r,
+                  float *out)
+{
+    char p[256];
+    const cJSON *v = scn_item(obj, key);
+    if (!v) return 0;
+    return scn_rd_value(c, v, scn_join(c, p, sizeof p, path, key), key, k, r,
+                        out);
+}
+
+int scn_get_num(scn_ctx *c, const cJSON *obj, const char *path,
+                const char *key, const scn_range *r, float *out)
+{
+    return scn_get_value(c, obj, path, key, &SCN_NUMBER, r, out);
+}
+
+int scn_get_vec3(scn_ctx *c, const cJSON *obj, const char *path,
+                 const char *key, const scn_kind *k, const scn_range *r,
+                 vec3 *out)
+{
+    float f[3];
+    if (!scn_item(obj, key)) return 0;
+    if (scn_get_value(c, obj, path, key, k, r, f)) return -1;
+    *out = v3(f[0], f[1], f[2]);
+    return 0;
+}
+
+/* An animation where only a plain value may be: -1 (reported) or 0. */
+static int animated_here(scn_ctx *c, const cJSON *v, const char *path,
+                         const char *name)
+{
+    if (!cJSON_IsObject(v) || !scn_item(v, "keys")) return 0;
+    if (c->no_anim)
+        return scn_err(c, path, 0, "'%s' cannot be animated (%s)", name, c->no_anim);
+    return scn_err(c, path, 0, "'%s' cannot be animated", name);
+}
+
+int scn_rd_int(scn_ctx *c, const cJSON *v, const char *path, const char *name,
+               int lo, int hi, int *out)
+{
+    char ns[32];
+    double d = v->valuedouble;
+    if (animated_here(c, v, path, name)) return -1;
+    if (!cJSON_IsNumber(v) || !isfinite(d) || d != floor(d))
+        return scn_err(c, path, 0, "'%s' must be an integer", name);
+    if (d < lo || d > hi)
+        return scn_err(c, path, 0, "'%s' must be %d..%d, not %s", name, lo, hi,
+                       scn_fmt_num(ns, d));
+    *out = (int)d;
+    return 0;
+}
+
+int scn_get_int(scn_ctx *c, const cJSON *obj, const char *path,
+                const char *key, int lo, int hi, int *out)
+{
+    char p[256];
+    const cJSON *v = scn_item(obj, key);
+    if (!v) return 0;
+    return scn_rd_int(c, v, scn_join(c, p, sizeof p, path, key), key, lo, hi,
+                      out);
+}
+
+int scn_get_bool(scn_ctx *c, const cJSON *obj, const char *path,
+                 const char *key, bool *out)
+{
+    char p[256];
+    const cJSON *v = scn_item(obj, key);
+    if (!v) return 0;
+    scn_join(c, p, sizeof p, path, key);
+    if (animated_here(c, v, p, key)) return -1;
+    if (!cJSON_IsBool(v)) return scn_err(c, p, 0, "'%s' must be true or false", key);
+    *out = cJSON_IsTrue(v);
+    return 0;
+}
+
+int scn_get_string(scn_ctx *c, const cJSON *obj, const char *path,
+                   const char *key, const char **out)
+{
+    char p[256];
+    const cJSON *v = scn_item(obj, key);
+    if (!v) return 0;
+    if (!cJSON_IsString(v))
+        return scn_err(c, scn_join(c, p, sizeof p, path, key), 0,
+                       "'%s' must be a string", key);
+    *out = v->valuestring;
+    return 0;
+}
+
+int scn_rd_enum(scn_ctx *c, const cJSON *v, const char *path,
+                const char *name, const char *noun, const char *const *names,
+                size_t n, int *out)
+{
+    char list[256];
+    const char *near;
+    size_t i;
+    if (animated_here(c, v, path, name)) return -1;
+    if (!cJSON_IsString(v))
+        return scn_err(c, path, 0, "'%s' must be a string: %s", name,
+                       scn_fmt_list(list, sizeof list, names, n));
+    for (i = 0; i < n; i++)
+        if (strcmp(v->valuestring, names[i]) == 0) {
+            *out = (int)i;
+            return 0;
+        }
+    near = js_suggest(v->valuestring, names, n);
+    scn_fmt_list(list, sizeof list, names, n);
+    if (near)
+        return scn_err(c, path, 0, "unknown %s '%s' (did you mean '%s'?); "
+                       "expected %s", noun, v->valuestring, near, list);
+    return scn_err(c, path, 0, "unknown %s '%s'; expected %s", noun,
+                   v->valuestring, list);
+}
+
+int scn_get_enum(scn_ctx *c, const cJSON *obj, const char *path,
+                 const char *key, const char *noun, const char *const *names,
+                 size_t n, int *out)
+{
+    char p[256];
+    const cJSON *v = scn_item(obj, key);
+    if (!v) return 0;
+    return scn_rd_enum(c, v, scn_join(c, p, sizeof p, path, key), key, noun,
+                       names, n, out);
+}
+
+int scn_check_keys(scn_ctx *c, const cJSON *obj, const char *path,
+                   const char *noun, const char *const *keys, size_t n)
+{
+    char p[256];
+    const cJSON *m;
+    int unknown = 0;
+    size_t i;
+    if (!c->diag) return 0;
+    cJSON_ArrayForEach(m, obj) {
+        const char *near;
+        for (i = 0; i < n && strcmp(m->string, keys[i]) != 0; i++) continue;
+        if (i < n) continue;
+        unknown++;
+        scn_join(c, p, sizeof p, path, m->string);
+        near = js_suggest(m->string, keys, n);
+        if (near)
+            scn_err(c, p, 1, "unknown key '%s' in %s (did you mean '%s'?)",
+                    m->string, noun, near);
+        else
+            scn_err(c, p, 1, "unknown key '%s' in %s", m->string, noun);
+    }
+    return unknown;
+}
+
+int scn_need_object(scn_ctx *c, const cJSON *v, const char *path,
+                    const char *name)
+{
+    if (cJSON_IsObject(v)) return 0;
+    return scn_err(c, path, 0, "'%s' must be an object", name);
+}

@@ -1,0 +1,350 @@
+/* The render, camera, material and light sections: defaults from the
+ * scene format, every key's type and range, and the checks that tie keys
+ * together (near < far, what applies to which light type). */
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "scene_int.h"
+
+const char *const scn_shadings[3] = {"flat", "gouraud", "phong"};
+
+static const char *const render_keys[] = {
+    "width", "height", "shading", "specular", "samples", "perspective_correct",
+    "background", "cull", "encoding", "png_bits", "alpha", "exr_pixel", "aovs"};
+static const char *const speculars[] = {"blinn-phong", "phong"};
+static const char *const culls[] = {"back", "front", "none"};
+static const char *const encodings[] = {"srgb", "linear"};
+static const char *const exr_pixels[] = {"half", "float"};
+static const char *const aov_names[] = {"depth", "normal"};
+
+static const char *const camera_keys[] = {"type", "position", "target", "up",
+                                          "fov", "height", "near", "far"};
+static const char *const camera_types[] = {"perspective", "orthographic"};
+
+static const char *const material_keys[] = {
+    "diffuse", "ambient", "specular", "shininess", "emission", "color",
+    "two_sided", "texture", "texture_wrap", "texture_filter"};
+static const char *const wraps[] = {"repeat", "clamp"};
+static const char *const filters[] = {"nearest", "bilinear", "trilinear"};
+
+static const char *const light_keys[] = {
+    "type", "color", "intensity", "ambient", "diffuse", "specular",
+    "position", "direction", "attenuation", "cutoff", "exponent", "inner"};
+static const char *const light_types[] = {"point", "directional", "spot"};
+
+static const scn_range positive = {0.0, HUGE_VAL, 1};
+static const scn_range non_negative = {0.0, HUGE_VAL, 0};
+
+#define COUNT(a) (sizeof(a) / sizeof(a)[0])
+
+/* The path of key in obj when it is there, else of obj: where a message
+ * about key belongs. */
+static const char *key_or_obj(const scn_ctx *c, char *buf, size_t size,
+                              const cJSON *obj, const char *path,
+                              const char *key)
+{
+    if (!scn_item(obj, key)) return scn_join(c, buf, size, "", path);
+    return scn_join(c, buf, size, path, key);
+}
+
+void scn_default_render(render_settings *r)
+{
+    static const render_settings d = {
+        640, 480, SHADE_PHONG, SPEC_BLINN_PHONG, 1, true, {0, 0, 0, 0},
+        CULL_BACK, true, 8, false, false, 0};
+    *r = d;
+}
+
+/* [r, g, b, a] or a colour (opaque). */
+static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
+                           float *rgba)
+{
+    static const scn_kind rgba_kind = {3, true, "a colour: a number, [r, g, b] or [r, g, b, a]"};
+    char p[256];
+    const cJSON *v = scn_item(obj, "background"), *e;
+    float tmp[4];
+    int i = 0;
+    if (!v) return 0;
+    scn_join(c, p, sizeof p, path, "background");
+    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 4) {
+        if (scn_rd_value(c, v, p, "background", &rgba_kind, NULL, rgba)) return -1;
+        rgba[3] = 1.0f;
+        return 0;
+    }
+    cJSON_ArrayForEach(e, v) {
+        if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble))
+            return scn_err(c, p, 0, "'background' must be %s", rgba_kind.what);
+        tmp[i++] = (float)e->valuedouble;
+    }
+    memcpy(rgba, tmp, sizeof tmp);
+    return 0;
+}
+
+static int read_aovs(scn_ctx *c, const cJSON *obj, const char *path,
+                     unsigned *out)
+{
+    char p[256], ep[256];
+    const cJSON *v = scn_item(obj, "aovs"), *e;
+    unsigned bits = 0;
+    int i = 0, a, bad = 0;
+    if (!v) return 0;
+    scn_join(c, p, sizeof p, path, "aovs");
+    if (!cJSON_IsArray(v))
+        return scn_err(c, p, 0, "'aovs' must be an array of \"depth\" and \"normal\"");
+    cJSON_ArrayForEach(e, v) {
+        scn_joini(c, ep, sizeof ep, p, i++);
+        if (scn_rd_enum(c, e, ep, "aovs", "aov", aov_names, 2, &a)) bad = -1;
+        else bits |= 1u << a;
+    }
+    if (!bad) *out = bits;
+    return bad;
+}
+
+static int read_png_bits(scn_ctx *c, const cJSON *obj, const char *path,
+                         int *out)
+{
+    char p[256];
+    int bits;
+    const cJSON *v = scn_item(obj, "png_bits");
+    if (!v) return 0;
+    scn_join(c, p, sizeof p, path, "png_bits");
+    if (scn_rd_int(c, v, p, "png_bits", INT_MIN, INT_MAX, &bits)) return -1;
+    if (bits != 8 && bits != 16)
+        return scn_err(c, p, 0, "'png_bits' must be 8 or 16, not %d", bits);
+    *out = bits;
+    return 0;
+}
+
+/* Reads the enum key of obj into *field (an enum of the names' order). */
+#define GET_ENUM(key, noun, names, field)                                   \
+    do {                                                                    \
+        int e_ = (int)(field);                                              \
+        bad |= scn_get_enum(c, v, path, key, noun, names, COUNT(names), &e_); \
+        (field) = e_;                                                       \
+    } while (0)
+
+int scn_read_render(scn_ctx *c, const cJSON *v, const char *path,
+                    render_settings *out)
+{
+    const char *saved = c->no_anim;
+    int bad = 0, enc = !out->srgb, exr = out->exr_float;
+    if (!v) return 0;
+    if (scn_need_object(c, v, path, "render")) return -1;
+    c->no_anim = "render settings are the same for every frame";
+    scn_check_keys(c, v, path, "render", render_keys, COUNT(render_keys));
+    bad |= scn_get_int(c, v, path, "width", 1, 16384, &out->width);
+    bad |= scn_get_int(c, v, path, "height", 1, 16384, &out->height);
+    GET_ENUM("shading", "shading", scn_shadings, out->shading);
+    GET_ENUM("specular", "specular model", speculars, out->specular);
+    bad |= scn_get_int(c, v, path, "samples", 1, 8, &out->samples);
+    bad |= scn_get_bool(c, v, path, "perspective_correct", &out->perspective_correct);
+    bad |= read_background(c, v, path, out->background);
+    GET_ENUM("cull", "cull mode", culls, out->cull);
+    GET_ENUM("encoding", "encoding", encodings, enc);
+    bad |= read_png_bits(c, v, path, &out->png_bits);
+    bad |= scn_get_bool(c, v, path, "alpha", &out->alpha);
+    GET_ENUM("exr_pixel", "exr_pixel", exr_pixels, exr);
+    bad |= read_aovs(c, v, path, &out->aovs);
+    out->srgb = enc == 0;
+    out->exr_float = exr == 1;
+    c->no_anim = saved;
+    return bad;
+}
+
+void scn_default_camera(camera *cam)
+{
+    memset(cam, 0, sizeof *cam);
+    cam->position = v3(0, 0, 5);
+    cam->up = v3(0, 1, 0);
+    cam->fov = 45;
+    cam->height = 2;
+    cam->near = 0.1f;
+    cam->far = 1000;
+}
+
+/* near < far, a view direction, an up not along it. */
+static int check_camera(scn_ctx *c, const cJSON *v, const char *path,
+                        const camera *cam)
+{
+    char p[256], a[32], b[32];
+    vec3 dir = v3_sub(cam->target, cam->position);
+    if (cam->near >= cam->far)
+        return scn_err(c, key_or_obj(c, p, sizeof p, v, path, "far"), 0,
+                       "'near' (%s) must be less than 'far' (%s)",
+                       scn_fmt_num(a, cam->near), scn_fmt_num(b, cam->far));
+    if (v3_len(dir) == 0.0f)
+        return scn_err(c, key_or_obj(c, p, sizeof p, v, path, "target"), 0,
+                       "'position' and 'target' are the same point");
+    if (v3_len(v3_cross(cam->up, dir)) <= 1e-6f * v3_len(cam->up) * v3_len(dir))
+        return scn_err(c, key_or_obj(c, p, sizeof p, v, path, "up"), 0,
+                       "'up' is parallel to the view direction (target - position)");
+    return 0;
+}
+
+int scn_read_camera(scn_ctx *c, const cJSON *v, const char *path, camera *out)
+{
+    static const scn_range fov = {0.0, 180.0, 3};
+    int bad = 0, type = out->ortho;
+    if (v) {
+        if (scn_need_object(c, v, path, "camera")) return -1;
+        scn_check_keys(c, v, path, "camera", camera_keys, COUNT(camera_keys));
+        bad |= scn_get_enum(c, v, path, "type", "camera type", camera_types, 2, &type);
+        bad |= scn_get_vec3(c, v, path, "position", &SCN_VEC3, NULL, &out->position);
+        bad |= scn_get_vec3(c, v, path, "target", &SCN_VEC3, NULL, &out->target);
+        bad |= scn_get_vec3(c, v, path, "up", &SCN_VEC3, NULL, &out->up);
+        bad |= scn_get_num(c, v, path, "fov", &fov, &out->fov);
+        bad |= scn_get_num(c, v, path, "height", &positive, &out->height);
+        bad |= scn_get_num(c, v, path, "near", &positive, &out->near);
+        bad |= scn_get_num(c, v, path, "far", &positive, &out->far);
+        out->ortho = type == 1;
+    }
+    return bad ? -1 : check_camera(c, v, path, out);
+}
+
+void scn_default_material(material *m)
+{
+    memset(m, 0, sizeof *m);
+    m->kd = m->ka = v3(0.8f, 0.8f, 0.8f);
+    m->shininess = 32;
+}
+
+/* The texture keys are checked, then ignored with a warning. */
+static int read_texture(scn_ctx *c, const cJSON *v, const char *path)
+{
+    char p[256];
+    const char *file = NULL;
+    int bad = 0, e = 0;
+    bad |= scn_get_string(c, v, path, "texture", &file);
+    bad |= scn_get_enum(c, v, path, "texture_wrap", "texture_wrap", wraps, 2, &e);
+    bad |= scn_get_enum(c, v, path, "texture_filter", "texture_filter", filters, 3, &e);
+    if (file)
+        scn_warn(c, scn_join(c, p, sizeof p, path, "texture"), 1,
+                 "texture mapping is not supported yet; ignored");
+    return bad;
+}
+
+int scn_read_material(scn_ctx *c, const cJSON *v, const char *path,
+                      material *out)
+{
+    static const scn_range shininess = {0.0, 10000.0, 0};
+    char p[256];
+    int bad = 0;
+    scn_default_material(out);
+    scn_check_keys(c, v, path, "material", material_keys, COUNT(material_keys));
+    if (scn_item(v, "color") && scn_item(v, "diffuse"))
+        bad |= scn_err(c, scn_join(c, p, sizeof p, path, "color"), 1,
+                       "'color' is shorthand for 'diffuse'; give only one");
+    bad |= scn_get_vec3(c, v, path, "color", &SCN_COLOUR, NULL, &out->kd);
+    bad |= scn_get_vec3(c, v, path, "diffuse", &SCN_COLOUR, NULL, &out->kd);
+    out->ka = out->kd;
+    bad |= scn_get_vec3(c, v, path, "ambient", &SCN_COLOUR, NULL, &out->ka);
+    bad |= scn_get_vec3(c, v, path, "specular", &SCN_COLOUR, NULL, &out->ks);
+    bad |= scn_get_num(c, v, path, "shininess", &shininess, &out->shininess);
+    bad |= scn_get_vec3(c, v, path, "emission", &SCN_COLOUR, NULL, &out->emission);
+    bad |= scn_get_bool(c, v, path, "two_sided", &out->two_sided);
+    bad |= read_texture(c, v, path);
+    return bad;
+}
+
+/* Which light types each type-specific key applies to (bits of
+ * light_type), and how the message says it. */
+static const struct {
+    const char *key;
+    unsigned types;
+    const char *which;
+} applies[] = {
+    {"position", 1u << LIGHT_POINT | 1u << LIGHT_SPOT, "point and spot lights"},
+    {"direction", 1u << LIGHT_DIRECTIONAL | 1u << LIGHT_SPOT, "directional and spot lights"},
+    {"attenuation", 1u << LIGHT_POINT | 1u << LIGHT_SPOT, "point and spot lights"},
+    {"cutoff", 1u << LIGHT_SPOT, "spot lights"},
+    {"exponent", 1u << LIGHT_SPOT, "spot lights"},
+    {"inner", 1u << LIGHT_SPOT, "spot lights"},
+};
+
+/* Keys that do not apply to type, and required keys that are missing. */
+static int check_light_keys(scn_ctx *c, const cJSON *v, const char *path,
+                            light_type type)
+{
+    char p[256];
+    size_t i;
+    int bad = 0;
+    for (i = 0; i < COUNT(applies); i++) {
+        bool fits = applies[i].types & 1u << type;
+        if (scn_item(v, applies[i].key) && !fits)
+            bad |= scn_err(c, scn_join(c, p, sizeof p, path, applies[i].key), 1,
+                           "'%s' applies only to %s", applies[i].key,
+                           applies[i].which);
+        if (i < 2 && fits && !scn_item(v, applies[i].key))
+            bad |= scn_err(c, path, 0, "a %s light needs '%s'",
+                           light_types[type], applies[i].key);
+    }
+    return bad;
+}
+
+/* attenuation [c, l, q], non-negative and not all zero. */
+static int read_attenuation(scn_ctx *c, const cJSON *v, const char *path,
+                            float *att)
+{
+    static const scn_kind kind = {3, false, "[c, l, q]"};
+    char p[256];
+    float a[3];
+    if (!scn_item(v, "attenuation")) return 0;
+    if (scn_get_value(c, v, path, "attenuation", &kind, &non_negative, a)) return -1;
+    if (a[0] == 0.0f && a[1] == 0.0f && a[2] == 0.0f)
+        return scn_err(c, scn_join(c, p, sizeof p, path, "attenuation"), 0,
+                       "'attenuation' must not be all zero");
+    memcpy(att, a, sizeof a);
+    return 0;
+}
+
+/* The spot light's cone: cutoff, exponent, inner. */
+static int read_spot(scn_ctx *c, const cJSON *v, const char *path, light *out)
+{
+    static const scn_range cutoff_r = {0.0, 90.0, 0}, exponent_r = {0.0, 128.0, 0};
+    float cutoff = 45.0f, inner = 0.0f;
+    scn_range inner_r = {0.0, 90.0, 0};
+    int bad = 0;
+    bad |= scn_get_num(c, v, path, "cutoff", &cutoff_r, &cutoff);
+    bad |= scn_get_num(c, v, path, "exponent", &exponent_r, &out->exponent);
+    inner_r.hi = cutoff;
+    bad |= scn_get_num(c, v, path, "inner", &inner_r, &inner);
+    out->cos_cutoff = cosf(deg2rad(cutoff));
+    out->has_inner = scn_item(v, "inner") != NULL;
+    out->cos_inner = cosf(deg2rad(inner));
+    return bad;
+}
+
+int scn_read_light(scn_ctx *c, const cJSON *v, const char *path, light *out)
+{
+    char p[256];
+    vec3 color = v3(1, 1, 1), amb = v3(0, 0, 0), diff, spec;
+    float intensity = 1.0f;
+    int type = -1, bad = 0;
+    memset(out, 0, sizeof *out);
+    out->att[0] = 1.0f;
+    if (scn_need_object(c, v, path, "light")) return -1;
+    scn_check_keys(c, v, path, "light", light_keys, COUNT(light_keys));
+    if (!scn_item(v, "type")) return scn_err(c, path, 0, "a light needs 'type'");
+    if (scn_get_enum(c, v, path, "type", "light type", light_types, 3, &type)) return -1;
+    out->type = (light_type)type;
+    bad |= check_light_keys(c, v, path, out->type);
+    bad |= scn_get_vec3(c, v, path, "color", &SCN_COLOUR, NULL, &color);
+    bad |= scn_get_num(c, v, path, "intensity", NULL, &intensity);
+    bad |= scn_get_vec3(c, v, path, "ambient", &SCN_COLOUR, NULL, &amb);
+    diff = spec = color;
+    bad |= scn_get_vec3(c, v, path, "diffuse", &SCN_COLOUR, NULL, &diff);
+    bad |= scn_get_vec3(c, v, path, "specular", &SCN_COLOUR, NULL, &spec);
+    bad |= scn_get_vec3(c, v, path, "position", &SCN_VEC3, NULL, &out->position);
+    if (!scn_get_vec3(c, v, path, "direction", &SCN_VEC3, NULL, &out->direction) &&
+        scn_item(v, "direction") && v3_len(out->direction) == 0.0f)
+        bad |= scn_err(c, scn_join(c, p, sizeof p, path, "direction"), 0,
+                       "'direction' must not be zero");
+    out->direction = v3_norm(out->direction);
+    bad |= read_attenuation(c, v, path, out->att);
+    if (out->type == LIGHT_SPOT) bad |= read_spot(c, v, path, out);
+    out->ia = v3_scale(amb, intensity);
+    out->id = v3_scale(diff, intensity);
+    out->is = v3_scale(spec, intensity);
+    return bad;
+}

@@ -1,0 +1,327 @@
+/* The files of a scene: the scene file, the files it includes (nested,
+ * each once, cycles refused), duplicate keys in any of them, and the one
+ * tree they merge into. Included materials, meshes, lights and objects
+ * come first; a name defined later (in the including file, or in a later
+ * include) replaces an earlier one. */
+#define _XOPEN_SOURCE 700 /* realpath */
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "scene_int.h"
+
+static const char *const sections[] = {"materials", "meshes", "lights",
+                                       "objects"};
+
+typedef struct src_state {
+    scn_doc *doc;
+    sl_diag *diag;
+    char **real;     /* realpath of each file, parallel to doc->files */
+    size_t *order;   /* files in merge order: includes before includer */
+    size_t norder;
+    size_t *stack;   /* the chain of includes being read */
+    size_t depth;
+    size_t cap;
+} src_state;
+
+char *scn_dirname(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    size_t n = slash ? (size_t)(slash - path) + 1 : 0;
+    char *d = malloc(n + 1);
+    if (!d) return NULL;
+    memcpy(d, path, n);
+    d[n] = '\0';
+    return d;
+}
+
+char *scn_path_join(const char *dir, const char *rel)
+{
+    size_t a = rel[0] == '/' ? 0 : strlen(dir), b = strlen(rel);
+    char *p = malloc(a + b + 1);
+    if (!p) return NULL;
+    memcpy(p, dir, a);
+    memcpy(p + a, rel, b + 1);
+    return p;
+}
+
+/* A reading of files[k] alone, for messages about that file. */
+static void file_ctx(scn_doc *doc, size_t k, sl_diag *diag, scn_tree *t,
+                     scn_ctx *c)
+{
+    memset(t, 0, sizeof *t);
+    memset(c, 0, sizeof *c);
+    t->root = doc->files[k].root;
+    c->doc = doc;
+    c->tree = t;
+    c->diag = diag;
+    if (scn_tree_add_origin(t, "", ORG_FILE, k, "", 0)) c->tree = NULL;
+}
+
+static int push_oom(sl_diag *diag, const char *file)
+{
+    sl_error e;
+    err_set(&e, file, 0, 0, NULL, "out of memory");
+    err_push(diag, &e);
+    return -1;
+}
+
+/* Pushes msg at line:column of d; the JSON path is key below path. */
+static void push_at(sl_diag *diag, const js_doc *d, const char *key,
+                    const char *path, int line, int column, const char *msg)
+{
+    sl_error e;
+    err_set(&e, d->file, line, column, NULL, "%s", msg);
+    snprintf(e.path, sizeof e.path, "%s%s%s", path, path[0] ? "." : "", key);
+    scn_push_unique(diag, &e);
+}
+
+/* Reports each repeated key of every object below node (path names it). */
+static void check_dups(const js_doc *d, sl_diag *diag, const cJSON *node,
+                       char *path, size_t len, size_t size)
+{
+    const cJSON *m, *o;
+    int i = 0, j, line, col, fline, fcol;
+    char msg[512];
+    for (m = node->child; m; m = m->next, i++) {
+        size_t n = len;
+        if (cJSON_IsObject(node))
+            for (o = node->child, j = 0; o != m; o = o->next, j++) {
+                if (strcmp(o->string, m->string) != 0) continue;
+                if (scn_member_pos(d, path, i, 1, &line, &col) ||
+                    scn_member_pos(d, path, j, 1, &fline, &fcol)) {
+                    js_locate(d, path, 0, &line, &col);
+                    fline = line;
+                }
+                snprintf(msg, sizeof msg, "duplicate key '%s' (first at line %d)",
+                         m->string, fline);
+                push_at(diag, d, m->string, path, line, col, msg);
+                break;
+            }
+        if (!cJSON_IsObject(m) && !cJSON_IsArray(m)) continue;
+        if (cJSON_IsObject(node))
+            n += (size_t)snprintf(path + len, size - len, "%s%s", len ? "." : "", m->string);
+        else
+            n += (size_t)snprintf(path + len, size - len, "%s%d", len ? "." : "", i);
+        if (n < size) check_dups(d, diag, m, path, n, size);
+        path[len] = '\0';
+    }
+}
+
+static const char *type_name(const cJSON *v)
+{
+    if (cJSON_IsArray(v)) return "a JSON array";
+    if (cJSON_IsString(v)) return "a JSON string";
+    if (cJSON_IsNumber(v)) return "a JSON number";
+    if (cJSON_IsBool(v)) return "a JSON boolean";
+    return "JSON null";
+}
+
+/* Reads the file at path (real is its realpath, taken over) as
+ * files[*k]. Returns 0, or -1 when loading must stop. */
+static int add_file(src_state *st, const char *path, char *real, size_t *k)
+{
+    scn_doc *doc = st->doc;
+    sl_error e;
+    char buf[256] = "";
+    js_doc *d;
+    int line, col;
+    if (doc->nfiles == st->cap) {
+        size_t cap = st->cap ? st->cap * 2 : 4;
+        js_doc *f = realloc(doc->files, cap * sizeof *f);
+        char **r = f ? realloc(st->real, cap * sizeof *r) : NULL;
+        size_t *o = r ? realloc(st->order, cap * sizeof *o) : NULL;
+        size_t *s = o ? realloc(st->stack, cap * sizeof *s) : NULL;
+        if (f) doc->files = f;
+        if (r) st->real = r;
+        if (o) st->order = o;
+        if (!s) return free(real), push_oom(st->diag, path);
+        st->stack = s;
+        st->cap = doc->capfiles = cap;
+    }
+    d = &doc->files[doc->nfiles];
+    if (js_load(d, path, &e)) {
+        free(real);
+        err_push(st->diag, &e);
+        return -1;
+    }
+    st->real[doc->nfiles] = real;
+    *k = doc->nfiles++;
+    if (!cJSON_IsObject(d->root)) {
+        js_locate(d, "", 0, &line, &col);
+        snprintf(buf, sizeof buf, "%s is not a scene (expected an object)",
+                 type_name(d->root));
+        push_at(st->diag, d, "", "", line, col, buf);
+        return -1;
+    }
+    check_dups(d, st->diag, d->root, buf, 0, sizeof buf);
+    return 0;
+}
+
+/* Reports that entry i of files[k]'s include list closes a cycle. */
+static void cycle_error(src_state *st, scn_ctx *c, const char *path, size_t from)
+{
+    char msg[768];
+    size_t i, len = 0;
+    len += (size_t)snprintf(msg, sizeof msg, "include cycle: ");
+    for (i = from; i < st->depth && len < sizeof msg; i++)
+        len += (size_t)snprintf(msg + len, sizeof msg - len, "%s -> ",
+                                st->doc->files[st->stack[i]].file);
+    if (len < sizeof msg)
+        snprintf(msg + len, sizeof msg - len, "%s",
+                 st->doc->files[st->stack[from]].file);
+    scn_err(c, path, 0, "%s", msg);
+}
+
+static int visit(src_state *st, size_t k);
+
+/* Follows entry `path` (file name rel) of files[k]'s include list. Returns
+ * 0, or -1 when loading must stop. */
+static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
+                  const char *path)
+{
+    char *dir = scn_dirname(st->doc->files[k].file), *full = NULL, *real = NULL;
+    size_t i, j;
+    int r = 0;
+    if (!dir || !(full = scn_path_join(dir, rel))) goto oom;
+    if (!(real = realpath(full, NULL))) {
+        if (errno == ENOMEM) goto oom;
+        scn_err(c, path, 0, "cannot read included file '%s': %s", full,
+                strerror(errno));
+        goto done;
+    }
+    for (i = 0; i < st->depth; i++)
+        if (strcmp(st->real[st->stack[i]], real) == 0) break;
+    if (i < st->depth) {
+        cycle_error(st, c, path, i);
+        free(real);
+        goto done;
+    }
+    for (i = 0; i < st->doc->nfiles; i++)
+        if (strcmp(st->real[i], real) == 0) break;
+    if (i < st->doc->nfiles) free(real);  /* already merged: once is enough */
+    else r = add_file(st, full, real, &j) ? -1 : visit(st, j);
+done:
+    free(dir);
+    free(full);
+    return r;
+oom:
+    free(dir);
+    free(full);
+    return push_oom(st->diag, st->doc->files[k].file);
+}
+
+/* Checks files[k]'s top level, follows its includes depth first, then
+ * adds k to the merge order. Returns 0, or -1 when loading must stop. */
+static int visit(src_state *st, size_t k)
+{
+    scn_tree t;
+    scn_ctx c;
+    const cJSON *inc, *e;
+    char p[256];
+    int i = 0, r = 0;
+    file_ctx(st->doc, k, st->diag, &t, &c);
+    if (!c.tree) return push_oom(st->diag, st->doc->files[k].file);
+    if (k > 0) scn_check_top(&c, t.root, true);
+    for (i = 0; i < 4; i++) scn_section(&c, t.root, sections[i], i < 2);
+    inc = scn_item(t.root, "include");
+    if (inc && !cJSON_IsArray(inc)) {
+        scn_err(&c, "include", 0, "'include' must be an array of file names");
+        inc = NULL;
+    }
+    st->stack[st->depth++] = k;
+    i = 0;
+    cJSON_ArrayForEach(e, inc) {
+        scn_joini(&c, p, sizeof p, "include", i++);
+        if (!cJSON_IsString(e)) scn_err(&c, p, 0, "an include must be a file name");
+        else if ((r = follow(st, &c, k, e->valuestring, p))) break;
+    }
+    st->depth--;
+    st->order[st->norder++] = k;
+    scn_tree_free(&t);
+    return r;
+}
+
+/* Moves every entry of section s of files[k] into merged, recording where
+ * each came from. Returns 0 or -1 (out of memory). */
+static int merge_section(scn_doc *doc, size_t k, int s, cJSON *merged)
+{
+    cJSON *sec = scn_item(doc->files[k].root, sections[s]), *e;
+    char tp[256], sp[256];
+    int i = 0;
+    if (!sec || (s < 2 ? !cJSON_IsObject(sec) : !cJSON_IsArray(sec))) return 0;
+    while ((e = sec->child)) {
+        cJSON_DetachItemViaPointer(sec, e);
+        if (s < 2) {
+            snprintf(tp, sizeof tp, "%s.%s", sections[s], e->string);
+            snprintf(sp, sizeof sp, "%s", tp);
+            cJSON_DeleteItemFromObjectCaseSensitive(merged, e->string);
+            if (!cJSON_AddItemToObject(merged, e->string, e)) goto fail;
+        } else {
+            snprintf(tp, sizeof tp, "%s.%d", sections[s], cJSON_GetArraySize(merged));
+            snprintf(sp, sizeof sp, "%s.%d", sections[s], i++);
+            if (!cJSON_AddItemToArray(merged, e)) goto fail;
+        }
+        /* Without includes everything stays where it was: no entries. */
+        if (doc->nfiles > 1 && scn_tree_add_origin(&doc->base, tp, ORG_FILE, k, sp, 0))
+            return -1;
+    }
+    return 0;
+fail:
+    cJSON_Delete(e);
+    return -1;
+}
+
+/* Puts merged in place of section s of the scene file's root. */
+static void place_section(cJSON *root, int s, cJSON *merged)
+{
+    cJSON *old = scn_item(root, sections[s]);
+    if (old) cJSON_ReplaceItemInObjectCaseSensitive(root, sections[s], merged);
+    else if (merged->child) cJSON_AddItemToObject(root, sections[s], merged);
+    else cJSON_Delete(merged);
+}
+
+/* Merges the four sections of every file, in merge order, into files[0]. */
+static int merge(scn_doc *doc, const src_state *st)
+{
+    size_t i;
+    int s;
+    for (s = 0; s < 4; s++) {
+        cJSON *merged = s < 2 ? cJSON_CreateObject() : cJSON_CreateArray();
+        if (!merged) return -1;
+        for (i = 0; i < st->norder; i++)
+            if (merge_section(doc, st->order[i], s, merged)) {
+                cJSON_Delete(merged);
+                return -1;
+            }
+        place_section(doc->files[0].root, s, merged);
+    }
+    return 0;
+}
+
+int scn_src_load(scn_doc *doc, const char *path, sl_diag *diag)
+{
+    src_state st;
+    size_t i, k;
+    int r = -1;
+    char *real = realpath(path, NULL);
+    memset(&st, 0, sizeof st);
+    st.doc = doc;
+    st.diag = diag;
+    /* Without a realpath js_load reports why the file cannot be read. */
+    if (!real && !(real = scn_path_join("", path))) return push_oom(diag, path);
+    if (add_file(&st, path, real, &k) || visit(&st, 0)) goto done;
+    doc->base.root = doc->files[0].root;
+    if (merge(doc, &st)) {
+        push_oom(diag, path);
+        goto done;
+    }
+    r = 0;
+done:
+    for (i = 0; i < doc->nfiles; i++) free(st.real[i]);
+    free(st.real);
+    free(st.order);
+    free(st.stack);
+    return r;
+}

@@ -1,0 +1,60 @@
+/* Span shaders (shade_): fill one span of a band's colour, depth and
+ * normal buffers with flat, Gouraud or Phong shading behind a depth test.
+ *
+ * Attribute layout of a span (and of the raster vertices feeding it):
+ * a[SHADE_Z] is the depth key (cam_depth_key; smaller is nearer),
+ * a[SHADE_W] the perspective weight q (1/w when interpolation is
+ * perspective-correct, else 1) and the rest are attribute * q, so dividing
+ * by the interpolated q per pixel gives perspective-correct values and
+ * screen-linear ones alike. */
+#ifndef SL_SHADE_H
+#define SL_SHADE_H
+
+#include <stdbool.h>
+#include "light.h"
+#include "raster.h"
+#include "scene.h"
+#include "vec.h"
+
+enum {
+    SHADE_Z = 0,
+    SHADE_W = 1,
+    SHADE_C = 2, /* gouraud: the vertex colour */
+    SHADE_P = 2, /* phong: the world position */
+    SHADE_N = 5  /* gouraud (normal AOV only) and phong: the world normal */
+};
+
+/* How the polygons of one tag are shaded. Flat polygons each have their
+ * own surface (colour and normal precomputed, flipped when lit as a
+ * two-sided back face); smooth ones share one per object and facing. */
+typedef struct shade_surf {
+    const material *mat;  /* phong */
+    vec3 colour;          /* flat */
+    vec3 normal;          /* flat: the unit normal the colour was lit with */
+    shade_mode mode;
+    bool flip;            /* phong: light with -N (two-sided back face) */
+} shade_surf;
+
+/* The band being shaded: rows y0 .. y0 + rows - 1 of a width-wide sample
+ * grid. rgba is RGBA per sample, depth the depth key (+inf where empty),
+ * normal the normal AOV or NULL. spans and pixels count what was drawn. */
+typedef struct shade_band {
+    const shade_surf *surfs;
+    const light_env *env;
+    int width, y0;
+    float *rgba;
+    float *depth;
+    vec3 *normal;
+    long long spans, pixels;
+} shade_band;
+
+/* How many span attributes a polygon of mode m carries; want_normal says
+ * whether the normal AOV is being made. */
+int shade_attr_count(shade_mode m, bool want_normal);
+
+/* A ras_span_fn: shades span s into the shade_band ctx with its surface
+ * s->tag. Each pixel passing the depth test (less) gets its colour, alpha
+ * 1, its depth key and, when asked, its unit normal. */
+void shade_span(void *ctx, const ras_span *s);
+
+#endif

@@ -1,0 +1,229 @@
+/* The command line: options, messages, outputs and exit statuses of
+ * build/scanlit, run as a user would run it. */
+#include <check.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include "testpng.h"
+
+#ifndef BUILD_DIR
+#define BUILD_DIR "build"
+#endif
+#define TMP "build/tests/tmp/cli"
+
+static char err[16384];
+
+/* Runs scanlit with args from the project root; returns its exit status. */
+static int scanlit(const char *args)
+{
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "%s/scanlit %s >" TMP "/stdout.txt", getenv("BUILD") ? getenv("BUILD") : BUILD_DIR, args);
+    return tp_run(cmd, err, sizeof err);
+}
+
+static int file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+static void read_stdout(char *buf, size_t size)
+{
+    FILE *f = fopen(TMP "/stdout.txt", "r");
+    size_t n = f ? fread(buf, 1, size - 1, f) : 0;
+    buf[n] = 0;
+    if (f) fclose(f);
+}
+
+START_TEST(version_prints_the_version_and_exits_0)
+{
+    char out[256];
+    ck_assert_int_eq(scanlit("--version"), 0);
+    read_stdout(out, sizeof out);
+    ck_assert_str_eq(out, "scanlit 0.1.0\n");
+}
+END_TEST
+
+START_TEST(help_lists_the_options_and_exits_0)
+{
+    char out[4096];
+    ck_assert_int_eq(scanlit("--help"), 0);
+    read_stdout(out, sizeof out);
+    ck_assert_ptr_nonnull(strstr(out, "--output"));
+    ck_assert_ptr_nonnull(strstr(out, "--set PATH=VALUE"));
+    ck_assert_ptr_nonnull(strstr(out, "--check"));
+}
+END_TEST
+
+START_TEST(usage_errors_exit_2)
+{
+    ck_assert_int_eq(scanlit(""), 2);
+    ck_assert_ptr_nonnull(strstr(err, "no scene file given"));
+    ck_assert_int_eq(scanlit("--frobnicate tests/scenes/small.json"), 2);
+    ck_assert_ptr_nonnull(strstr(err, "unknown option '--frobnicate'"));
+    ck_assert_int_eq(scanlit("-s 64by48 tests/scenes/small.json"), 2);
+    ck_assert_ptr_nonnull(strstr(err, "WIDTHxHEIGHT"));
+    ck_assert_int_eq(scanlit("--shading toon tests/scenes/small.json"), 2);
+    ck_assert_int_eq(scanlit("-D nothing tests/scenes/small.json"), 2);
+    ck_assert_int_eq(scanlit("-o"), 2);
+    ck_assert_ptr_nonnull(strstr(err, "needs a value"));
+}
+END_TEST
+
+START_TEST(invalid_scene_exits_2_with_position_and_suggestion)
+{
+    ck_assert_int_eq(scanlit("-o " TMP "/typo.png tests/scenes/typo.json"), 2);
+    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/typo.json:2:27: error: "));
+    ck_assert_ptr_nonnull(strstr(err, "did you mean 'height'?"));
+    ck_assert(!file_exists(TMP "/typo.png"));
+}
+END_TEST
+
+START_TEST(missing_scene_file_exits_2)
+{
+    ck_assert_int_eq(scanlit("tests/scenes/no-such-file.json"), 2);
+    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/no-such-file.json"));
+}
+END_TEST
+
+START_TEST(check_validates_and_renders_nothing)
+{
+    ck_assert_int_eq(scanlit("--check -o " TMP "/checked.png tests/scenes/small.json"), 0);
+    ck_assert(!file_exists(TMP "/checked.png"));
+    ck_assert_int_eq(scanlit("--check tests/scenes/small.json tests/scenes/typo.json"), 2);
+}
+END_TEST
+
+START_TEST(output_option_writes_a_png_of_the_scene_size)
+{
+    tp_image im;
+    ck_assert_int_eq(scanlit("-o " TMP "/small.png tests/scenes/small.json"), 0);
+    ck_assert_int_eq(tp_read(TMP "/small.png", &im), 0);
+    ck_assert_int_eq(im.width, 64);
+    ck_assert_int_eq(im.height, 48);
+    ck_assert_int_eq(im.channels, 3);
+    tp_free(&im);
+}
+END_TEST
+
+START_TEST(size_and_set_override_the_scene)
+{
+    tp_image im;
+    ck_assert_int_eq(scanlit("-s 40x30 -o " TMP "/sized.png tests/scenes/small.json"), 0);
+    ck_assert_int_eq(tp_read(TMP "/sized.png", &im), 0);
+    ck_assert_int_eq(im.width, 40);
+    ck_assert_int_eq(im.height, 30);
+    tp_free(&im);
+    ck_assert_int_eq(scanlit("-D render.width=20 --set render.alpha=true -o "
+                             TMP "/set.png tests/scenes/small.json"), 0);
+    ck_assert_int_eq(tp_read(TMP "/set.png", &im), 0);
+    ck_assert_int_eq(im.width, 20);
+    ck_assert_int_eq(im.channels, 4);
+    tp_free(&im);
+}
+END_TEST
+
+START_TEST(bad_override_value_exits_2)
+{
+    ck_assert_int_eq(scanlit("-D render.width=0 tests/scenes/small.json"), 2);
+    ck_assert_ptr_nonnull(strstr(err, "render.width=0"));
+}
+END_TEST
+
+START_TEST(shading_option_changes_the_picture)
+{
+    /* A sphere: flat facets against a smooth gradient. */
+    tp_image a, b;
+    size_t i, n, differ = 0;
+    ck_assert_int_eq(scanlit("--shading flat -D objects.box.mesh.primitive=sphere -o "
+                             TMP "/sflat.png tests/scenes/small.json"), 0);
+    ck_assert_int_eq(scanlit("--shading phong -D objects.box.mesh.primitive=sphere -o "
+                             TMP "/sphong.png tests/scenes/small.json"), 0);
+    ck_assert_int_eq(tp_read(TMP "/sflat.png", &a), 0);
+    ck_assert_int_eq(tp_read(TMP "/sphong.png", &b), 0);
+    n = (size_t)a.width * a.height * a.channels;
+    for (i = 0; i < n; i++) differ += a.data[i] != b.data[i];
+    ck_assert_uint_gt(differ, 100);
+    tp_free(&a);
+    tp_free(&b);
+}
+END_TEST
+
+START_TEST(default_output_is_the_scene_name_in_the_current_directory)
+{
+    char cmd[8192], cwd[1024];
+    ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
+    snprintf(cmd, sizeof cmd, "cd " TMP " && %s/%s/scanlit %s/tests/scenes/small.json",
+             cwd, getenv("BUILD") ? getenv("BUILD") : BUILD_DIR, cwd);
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 0);
+    ck_assert(file_exists(TMP "/small.png"));
+}
+END_TEST
+
+START_TEST(exr_extension_writes_openexr)
+{
+    FILE *f;
+    unsigned char magic[4] = {0};
+    ck_assert_int_eq(scanlit("-o " TMP "/small.exr tests/scenes/small.json"), 0);
+    f = fopen(TMP "/small.exr", "rb");
+    ck_assert_ptr_nonnull(f);
+    ck_assert_int_eq(fread(magic, 1, 4, f), 4);
+    fclose(f);
+    /* the OpenEXR magic number 20000630 */
+    ck_assert(magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01);
+}
+END_TEST
+
+START_TEST(unwritable_output_exits_1_naming_job_and_frame)
+{
+    FILE *f = fopen(TMP "/afile", "w");
+    ck_assert_ptr_nonnull(f);
+    fclose(f);
+    ck_assert_int_eq(scanlit("-o " TMP "/afile/x.png tests/scenes/small.json"), 1);
+    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/small.json: error: job 1 frame 1:"));
+}
+END_TEST
+
+START_TEST(missing_output_directories_are_created)
+{
+    ck_assert_int_eq(scanlit("-o " TMP "/new/deeper/x.png tests/scenes/small.json"), 0);
+    ck_assert(file_exists(TMP "/new/deeper/x.png"));
+}
+END_TEST
+
+static void add(Suite *s, const char *name, const TTest *t)
+{
+    TCase *tc = tcase_create(name);
+    tcase_set_timeout(tc, 60);
+    tcase_add_test(tc, t);
+    suite_add_tcase(s, tc);
+}
+
+int main(void)
+{
+    Suite *s = suite_create("cli");
+    SRunner *sr;
+    int failed;
+    if (system("rm -rf " TMP " && mkdir -p " TMP) != 0) return 1;
+    add(s, "version", version_prints_the_version_and_exits_0);
+    add(s, "help", help_lists_the_options_and_exits_0);
+    add(s, "usage_errors", usage_errors_exit_2);
+    add(s, "invalid_scene", invalid_scene_exits_2_with_position_and_suggestion);
+    add(s, "missing_scene", missing_scene_file_exits_2);
+    add(s, "check", check_validates_and_renders_nothing);
+    add(s, "output", output_option_writes_a_png_of_the_scene_size);
+    add(s, "overrides", size_and_set_override_the_scene);
+    add(s, "bad_override", bad_override_value_exits_2);
+    add(s, "shading_option", shading_option_changes_the_picture);
+    add(s, "default_output", default_output_is_the_scene_name_in_the_current_directory);
+    add(s, "exr", exr_extension_writes_openexr);
+    add(s, "unwritable_output", unwritable_output_exits_1_naming_job_and_frame);
+    add(s, "mkdir", missing_output_directories_are_created);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}

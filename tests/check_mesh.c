@@ -1,0 +1,904 @@
+/* Unit tests of meshes (src/mesh.c, primitive.c, mesh_obj.c, mesh_ply.c).
+ * Run from the project root: data files are read from tests/data, binary
+ * PLY files are written to build/tests/tmp, models come from
+ * ../shared/models when it exists. Expected values are worked by hand in
+ * the comments. */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include "mesh.h"
+
+#define TOL 1e-5f
+#define TMP "build/tests/tmp"
+
+/* ---- helpers ---- */
+
+/* A mesh of nv positions and nf faces of the given sizes over idx. */
+static void build(mesh *m, uint32_t nv, const float (*p)[3], uint32_t nf, const uint32_t *sizes,
+                  const uint32_t *idx)
+{
+    uint32_t i, nc = 0;
+    for (i = 0; i < nf; i++) nc += sizes[i];
+    ck_assert_int_eq(mesh_alloc(m, nv, nf, nc, 0, 0), 0);
+    for (i = 0; i < nv; i++) m->pos[i] = v3(p[i][0], p[i][1], p[i][2]);
+    for (i = 0, nc = 0; i < nf; nc += sizes[i++]) m->face_start[i] = nc;
+    memcpy(m->index, idx, nc * sizeof *idx);
+}
+
+/* The 8-vertex cube [-1, 1]^3: vertex i has x, y, z = +1 where bit 0, 1,
+ * 2 of i is set. Each face listed counter-clockwise seen from outside
+ * (Newell's sum worked out per face: +8 along its outward axis). */
+static void shared_cube(mesh *m)
+{
+    static const uint32_t sizes[6] = {4, 4, 4, 4, 4, 4};
+    static const uint32_t idx[24] = {1, 3, 7, 5, 0, 4, 6, 2, 2, 6, 7, 3,
+                                     0, 1, 5, 4, 4, 5, 7, 6, 0, 2, 3, 1};
+    float p[8][3];
+    int i;
+    for (i = 0; i < 8; i++) {
+        p[i][0] = i & 1 ? 1.0f : -1.0f;
+        p[i][1] = i & 2 ? 1.0f : -1.0f;
+        p[i][2] = i & 4 ? 1.0f : -1.0f;
+    }
+    build(m, 8, (const float(*)[3])p, 6, sizes, idx);
+}
+
+/* a is (x, y, z) within tol; tol 0 asks for exact equality. */
+static void assert_vec(vec3 a, float x, float y, float z, float tol)
+{
+    if (tol == 0) {
+        ck_assert_float_eq(a.x, x);
+        ck_assert_float_eq(a.y, y);
+        ck_assert_float_eq(a.z, z);
+        return;
+    }
+    ck_assert_float_eq_tol(a.x, x, tol);
+    ck_assert_float_eq_tol(a.y, y, tol);
+    ck_assert_float_eq_tol(a.z, z, tol);
+}
+
+static void load_ok(mesh *m, const char *path)
+{
+    sl_error err;
+    memset(&err, 0, sizeof err);
+    if (mesh_load_file(m, path, &err) != 0)
+        ck_abort_msg("%s:%d: %s", err.file, err.line, err.message);
+    ck_assert_int_eq(mesh_validate(m, path, &err), 0);
+}
+
+/* Loading path fails at line with a message containing msg. */
+static void load_fails(const char *path, int line, const char *msg)
+{
+    mesh m;
+    sl_error err;
+    memset(&err, 0, sizeof err);
+    ck_assert_int_eq(mesh_load_file(&m, path, &err), -1);
+    ck_assert_ptr_null(m.pos);
+    ck_assert_str_eq(err.file, path);
+    ck_assert_int_eq(err.line, line);
+    if (!strstr(err.message, msg)) ck_abort_msg("%s: message '%s' lacks '%s'", path, err.message, msg);
+}
+
+static uint32_t corners(const mesh *m, uint32_t f) { return m->face_start[f + 1] - m->face_start[f]; }
+static uint32_t corner(const mesh *m, uint32_t f, uint32_t k) { return m->index[m->face_start[f] + k]; }
+
+/* ---- mesh.c ---- */
+
+START_TEST(alloc_sets_counts)
+{
+    mesh m;
+    ck_assert_int_eq(mesh_alloc(&m, 5, 2, 7, 1, 0), 0);
+    ck_assert_uint_eq(m.nverts, 5);
+    ck_assert_uint_eq(m.nfaces, 2);
+    ck_assert_uint_eq(m.face_start[0], 0);
+    ck_assert_uint_eq(m.face_start[2], 7);
+    ck_assert_ptr_nonnull(m.nrm);
+    ck_assert_ptr_null(m.uv);
+    mesh_free(&m);
+    ck_assert_ptr_null(m.pos);
+}
+END_TEST
+
+START_TEST(validate_names_face_and_index)
+{
+    static const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    static const uint32_t sizes[2] = {3, 3}, idx[6] = {0, 1, 2, 0, 2, 5};
+    mesh m;
+    sl_error err;
+    build(&m, 4, p, 2, sizes, idx);
+    ck_assert_int_eq(mesh_validate(&m, "inline.json", &err), -1);
+    ck_assert_str_eq(err.file, "inline.json");
+    ck_assert_str_eq(err.message, "face 1: index 5 out of range (mesh has 4 vertices)");
+    m.index[5] = 3;
+    ck_assert_int_eq(mesh_validate(&m, "inline.json", &err), 0);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(validate_rejects_short_faces)
+{
+    static const float p[3][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}};
+    static const uint32_t sizes[2] = {3, 2}, idx[5] = {0, 1, 2, 0, 1};
+    mesh m;
+    sl_error err;
+    build(&m, 3, p, 2, sizes, idx);
+    ck_assert_int_eq(mesh_validate(&m, "f", &err), -1);
+    ck_assert_str_eq(err.message, "face 1: 2 corners (a face needs at least 3)");
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(validate_rejects_non_finite)
+{
+    static const float p[3][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}};
+    static const uint32_t sizes[1] = {3}, idx[3] = {0, 1, 2};
+    mesh m;
+    sl_error err;
+    build(&m, 3, p, 1, sizes, idx);
+    m.pos[2].y = INFINITY;
+    ck_assert_int_eq(mesh_validate(&m, "f", &err), -1);
+    ck_assert_str_eq(err.message, "vertex 2: position is not finite");
+    m.pos[2].y = 1;
+    m.uv = calloc(3, sizeof *m.uv);
+    m.uv[1].v = NAN;
+    ck_assert_int_eq(mesh_validate(&m, "f", &err), -1);
+    ck_assert_str_eq(err.message, "vertex 1: uv is not finite");
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(face_normal_is_newell)
+{
+    /* triangle (0,0,0) (2,0,0) (0,3,0): area 3, so (0, 0, 6); the
+     * pentagon of pentagon.obj counter-clockwise in XY: +Z, length twice
+     * the area 5/2 * sin 72 = 2.377641, i.e. 4.755283; a quad far from
+     * the origin keeps its exact (0, 0, 2). */
+    static const float p[12][3] = {{0, 0, 0},       {2, 0, 0},        {0, 3, 0},
+                                   {1, 0, 0},       {0.309017f, 0.951057f, 0},
+                                   {-0.809017f, 0.587785f, 0}, {-0.809017f, -0.587785f, 0},
+                                   {0.309017f, -0.951057f, 0}, {1e4f, 1e4f, 0},
+                                   {1e4f + 1, 1e4f, 0}, {1e4f + 1, 1e4f + 1, 0}, {1e4f, 1e4f + 1, 0}};
+    static const uint32_t sizes[3] = {3, 5, 4}, idx[12] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
+    mesh m;
+    build(&m, 12, p, 3, sizes, idx);
+    assert_vec(mesh_face_normal(&m, 0), 0, 0, 6, TOL);
+    assert_vec(mesh_face_normal(&m, 1), 0, 0, 4.755283f, 1e-4f);
+    assert_vec(mesh_face_normal(&m, 2), 0, 0, 2, TOL);
+    mesh_free(&m);
+}
+END_TEST
+
+/* Vertices 0 (0,0,0) and 1 (2,0,0) are shared by A = (0,1,2) with
+ * 2 = (0,2,0), Newell (0,0,4), and B = (0,3,1) with 3 = (0,0,1), Newell
+ * (0,2,0). Area weighting gives 0 and 1 the normal of (0,2,4):
+ * (0, 0.4472136, 0.8944272); averaging unit normals would give 45 degrees. */
+static void two_faces(mesh *m)
+{
+    static const float p[4][3] = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0, 0, 1}};
+    static const uint32_t sizes[2] = {3, 3}, idx[6] = {0, 1, 2, 0, 3, 1};
+    build(m, 4, p, 2, sizes, idx);
+}
+
+START_TEST(normals_are_area_weighted)
+{
+    mesh m;
+    two_faces(&m);
+    ck_assert_int_eq(mesh_compute_normals(&m, 180), 0);
+    ck_assert_uint_eq(m.nverts, 4);
+    assert_vec(m.nrm[0], 0, 0.4472136f, 0.8944272f, TOL);
+    assert_vec(m.nrm[1], 0, 0.4472136f, 0.8944272f, TOL);
+    assert_vec(m.nrm[2], 0, 0, 1, TOL);
+    assert_vec(m.nrm[3], 0, 1, 0, TOL);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(normals_split_at_crease)
+{
+    /* the faces meet at 90 degrees: at 60 vertices 0 and 1 split, 6 in
+     * all, each corner with its own face's normal and the same position */
+    mesh m;
+    uint32_t c;
+    two_faces(&m);
+    ck_assert_int_eq(mesh_compute_normals(&m, 60), 0);
+    ck_assert_uint_eq(m.nverts, 6);
+    for (c = 0; c < 3; c++) assert_vec(m.nrm[corner(&m, 0, c)], 0, 0, 1, TOL);
+    for (c = 0; c < 3; c++) assert_vec(m.nrm[corner(&m, 1, c)], 0, 1, 0, TOL);
+    assert_vec(m.pos[corner(&m, 1, 0)], 0, 0, 0, 0);
+    assert_vec(m.pos[corner(&m, 1, 2)], 2, 0, 0, 0);
+    ck_assert_uint_eq(corner(&m, 0, 0), 0); /* the first group keeps the vertex */
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(normals_cube_keeps_flat_faces_at_60)
+{
+    mesh m;
+    uint32_t f, c;
+    shared_cube(&m);
+    ck_assert_int_eq(mesh_compute_normals(&m, 60), 0);
+    ck_assert_uint_eq(m.nverts, 24);
+    for (f = 0; f < 6; f++) {
+        vec3 n = v3_norm(mesh_face_normal(&m, f));
+        for (c = 0; c < 4; c++) {
+            vec3 v = m.nrm[corner(&m, f, c)];
+            assert_vec(v, n.x, n.y, n.z, TOL);
+            ck_assert_float_eq_tol(fabsf(v.x) + fabsf(v.y) + fabsf(v.z), 1, TOL);
+        }
+    }
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(normals_cube_smooth_at_180)
+{
+    /* three equal faces at each corner: the diagonal (+-1,+-1,+-1)/sqrt 3 */
+    mesh m;
+    uint32_t v;
+    const float d = 0.5773503f;
+    shared_cube(&m);
+    ck_assert_int_eq(mesh_compute_normals(&m, 180), 0);
+    ck_assert_uint_eq(m.nverts, 8);
+    for (v = 0; v < 8; v++)
+        assert_vec(m.nrm[v], d * m.pos[v].x, d * m.pos[v].y, d * m.pos[v].z, TOL);
+    mesh_free(&m);
+}
+END_TEST
+
+/* Apex 0 at (0,1,0) over a ring of 8 at radius 1, y = 0. A side's normal
+ * is (m, d) / sqrt(1 + d^2) for m its mid direction and d = cos 22.5 =
+ * 0.9238795: neighbours differ by acos((cos 45 + d^2)/(1 + d^2)) = 32.6
+ * degrees, opposite sides by 94.5. */
+static void fan(mesh *m)
+{
+    float p[9][3] = {{0, 1, 0}};
+    uint32_t sizes[8], idx[24], j;
+    for (j = 0; j < 8; j++) {
+        p[1 + j][0] = (float)sin(SL_PI * j / 4);
+        p[1 + j][2] = (float)cos(SL_PI * j / 4);
+        sizes[j] = 3;
+        idx[3 * j] = 1 + j, idx[3 * j + 1] = 1 + (j + 1) % 8, idx[3 * j + 2] = 0;
+    }
+    build(m, 9, (const float(*)[3])p, 8, sizes, idx);
+}
+
+START_TEST(normals_join_faces_through_neighbours)
+{
+    /* at 40 each side joins its neighbours, so the whole fan is one group
+     * although opposite sides differ by more: no vertex splits, and the
+     * apex normal is straight up */
+    mesh m;
+    fan(&m);
+    ck_assert_int_eq(mesh_compute_normals(&m, 40), 0);
+    ck_assert_uint_eq(m.nverts, 9);
+    assert_vec(m.nrm[0], 0, 1, 0, TOL);
+    mesh_free(&m);
+    /* at 20 every side is alone: 8 apex copies and 2 per ring vertex */
+    fan(&m);
+    ck_assert_int_eq(mesh_compute_normals(&m, 20), 0);
+    ck_assert_uint_eq(m.nverts, 24);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(normals_ignore_degenerate_faces)
+{
+    /* (0,1,3) is collinear: zero area. Vertex 3 has only it and keeps a
+     * zero normal, never NaN; it splits nothing at any angle. */
+    static const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}};
+    static const uint32_t sizes[2] = {3, 3}, idx[6] = {0, 1, 2, 0, 1, 3};
+    static const float angles[2] = {180, 30};
+    mesh m;
+    int a;
+    for (a = 0; a < 2; a++) {
+        build(&m, 4, p, 2, sizes, idx);
+        ck_assert_int_eq(mesh_compute_normals(&m, angles[a]), 0);
+        ck_assert_uint_eq(m.nverts, 4);
+        assert_vec(m.nrm[0], 0, 0, 1, 0);
+        assert_vec(m.nrm[1], 0, 0, 1, 0);
+        assert_vec(m.nrm[3], 0, 0, 0, 0);
+        mesh_free(&m);
+    }
+}
+END_TEST
+
+START_TEST(normals_split_keeps_uvs_and_existing_normals)
+{
+    mesh m;
+    uint32_t f, c, v;
+    shared_cube(&m);
+    m.uv = malloc(8 * sizeof *m.uv);
+    for (v = 0; v < 8; v++) m.uv[v] = (vec2){(float)v, 10.0f + v};
+    ck_assert_int_eq(mesh_compute_normals(&m, 45), 0);
+    /* every corner still sees the uv of the cube vertex at its position */
+    for (f = 0; f < 6; f++)
+        for (c = 0; c < 4; c++) {
+            uint32_t i = corner(&m, f, c);
+            vec3 p = m.pos[i];
+            float orig = (p.x > 0) + 2 * (p.y > 0) + 4 * (p.z > 0);
+            ck_assert_float_eq(m.uv[i].u, orig);
+            ck_assert_float_eq(m.uv[i].v, 10 + orig);
+        }
+    /* a mesh that has normals keeps them */
+    m.nrm[0] = v3(7, 7, 7);
+    ck_assert_int_eq(mesh_compute_normals(&m, 45), 0);
+    assert_vec(m.nrm[0], 7, 7, 7, 0);
+    mesh_free(&m);
+}
+END_TEST
+
+/* ---- primitive.c ---- */
+
+/* Normals unit; each face's Newell normal on the side of its vertex
+ * normals (counter-clockwise seen from outside); for a shape around the
+ * origin also away from it, and every vertex normal too. */
+static void check_outward(const mesh *m, int convex)
+{
+    sl_error err;
+    uint32_t f, v, c;
+    ck_assert_int_eq(mesh_validate(m, "primitive", &err), 0);
+    ck_assert_ptr_nonnull(m->nrm);
+    ck_assert_ptr_nonnull(m->uv);
+    for (v = 0; v < m->nverts; v++) {
+        ck_assert_float_eq_tol(v3_len(m->nrm[v]), 1, TOL);
+        if (convex) ck_assert(v3_dot(m->nrm[v], m->pos[v]) > 0);
+    }
+    for (f = 0; f < m->nfaces; f++) {
+        vec3 n = mesh_face_normal(m, f), avg = {0, 0, 0}, centre = {0, 0, 0};
+        for (c = 0; c < corners(m, f); c++) {
+            avg = v3_add(avg, m->nrm[corner(m, f, c)]);
+            centre = v3_add(centre, m->pos[corner(m, f, c)]);
+        }
+        ck_assert_msg(v3_dot(n, avg) > 0, "face %u turns inwards", f);
+        if (convex) ck_assert_msg(v3_dot(n, centre) > 0, "face %u faces the centre", f);
+    }
+}
+
+/* No face wraps around the texture: its u values span at most half. */
+static void check_no_wrap(const mesh *m, uint32_t first_face, uint32_t nfaces)
+{
+    uint32_t f, c;
+    for (f = first_face; f < first_face + nfaces; f++) {
+        float lo = 10, hi = -10;
+        for (c = 0; c < corners(m, f); c++) {
+            float u = m->uv[corner(m, f, c)].u;
+            lo = u < lo ? u : lo;
+            hi = u > hi ? u : hi;
+        }
+        ck_assert_msg(hi - lo <= 0.5f, "face %u spans u %g .. %g", f, lo, hi);
+    }
+}
+
+START_TEST(sphere_counts_and_orientation)
+{
+    /* 8 segments, 4 rings: 3 inner rings of 9 (seam repeated) + 8 per
+     * pole = 43 vertices; 8 + 8 pole triangles and 2 bands of 8 quads */
+    mesh m;
+    uint32_t v, f, tris = 0;
+    ck_assert_int_eq(mesh_sphere(&m, 2, 8, 4), 0);
+    ck_assert_uint_eq(m.nverts, 43);
+    ck_assert_uint_eq(m.nfaces, 32);
+    for (f = 0; f < m.nfaces; f++) tris += corners(&m, f) == 3;
+    ck_assert_uint_eq(tris, 16);
+    for (v = 0; v < m.nverts; v++) {
+        vec3 p = v3_scale(m.pos[v], 0.5f);
+        assert_vec(m.nrm[v], p.x, p.y, p.z, TOL);
+    }
+    check_outward(&m, 1);
+    check_no_wrap(&m, 0, m.nfaces);
+    mesh_free(&m);
+}
+END_TEST
+
+/* Number of distinct positions. */
+static uint32_t distinct_positions(const mesh *m)
+{
+    uint32_t i, j, n = 0;
+    for (i = 0; i < m->nverts; i++) {
+        for (j = 0; j < i && memcmp(&m->pos[i], &m->pos[j], sizeof(vec3)) != 0; j++) continue;
+        n += j == i;
+    }
+    return n;
+}
+
+START_TEST(icosphere_counts_and_orientation)
+{
+    /* the icosahedron: 12 points, 20 faces; each subdivision makes 4 of
+     * every face and one point per edge: 2 levels give 320 faces and
+     * 12 + 30 + 120 = 162 points; points lie on the sphere */
+    static const int levels[2] = {0, 2};
+    static const uint32_t faces[2] = {20, 320}, points[2] = {12, 162};
+    mesh m;
+    uint32_t v;
+    int i;
+    for (i = 0; i < 2; i++) {
+        ck_assert_int_eq(mesh_icosphere(&m, 3, levels[i]), 0);
+        ck_assert_uint_eq(m.nfaces, faces[i]);
+        ck_assert_uint_eq(distinct_positions(&m), points[i]);
+        for (v = 0; v < m.nverts; v++) ck_assert_float_eq_tol(v3_len(m.pos[v]), 3, 1e-5f * 3);
+        check_outward(&m, 1);
+        check_no_wrap(&m, 0, m.nfaces);
+        mesh_free(&m);
+    }
+}
+END_TEST
+
+START_TEST(cube_has_flat_quads)
+{
+    mesh m;
+    uint32_t f, c;
+    ck_assert_int_eq(mesh_cube(&m, v3(2, 4, 6)), 0);
+    ck_assert_uint_eq(m.nverts, 24);
+    ck_assert_uint_eq(m.nfaces, 6);
+    for (f = 0; f < 6; f++) {
+        vec3 n = v3_norm(mesh_face_normal(&m, f));
+        ck_assert_uint_eq(corners(&m, f), 4);
+        ck_assert_float_eq_tol(fabsf(n.x) + fabsf(n.y) + fabsf(n.z), 1, TOL);
+        for (c = 0; c < 4; c++) {
+            vec3 p = m.pos[corner(&m, f, c)];
+            assert_vec(m.nrm[corner(&m, f, c)], n.x, n.y, n.z, TOL);
+            assert_vec(v3(fabsf(p.x), fabsf(p.y), fabsf(p.z)), 1, 2, 3, 0);
+        }
+    }
+    check_outward(&m, 1);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(plane_counts_and_facing)
+{
+    /* 3 x 2 quads: 4 x 3 vertices over x in [-1, 1], z in [-2, 2] */
+    mesh m;
+    uint32_t v, f;
+    ck_assert_int_eq(mesh_plane(&m, 2, 4, 3, 2), 0);
+    ck_assert_uint_eq(m.nverts, 12);
+    ck_assert_uint_eq(m.nfaces, 6);
+    assert_vec(m.pos[0], -1, 0, -2, 0);
+    assert_vec(m.pos[11], 1, 0, 2, 0);
+    for (v = 0; v < 12; v++) assert_vec(m.nrm[v], 0, 1, 0, 0);
+    for (f = 0; f < 6; f++) {
+        vec3 n = mesh_face_normal(&m, f);
+        /* each quad is 2/3 by 2: Newell (0, 2 * 4/3, 0) */
+        assert_vec(n, 0, 8.0f / 3, 0, TOL);
+    }
+    check_outward(&m, 0);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(cylinder_and_cone_counts)
+{
+    /* 8 segments. Cylinder: 2 rings of 9 + 2 caps of 8 = 34 vertices,
+     * 8 quads + 2 octagons; without caps 18 and 8. Cone: a base ring of 9,
+     * 8 apex copies, a base of 8 = 25 vertices, 8 triangles + 1 octagon;
+     * without caps 17 and 8. */
+    mesh m;
+    ck_assert_int_eq(mesh_cylinder(&m, 1, 2, 8, 1), 0);
+    ck_assert_uint_eq(m.nverts, 34);
+    ck_assert_uint_eq(m.nfaces, 10);
+    ck_assert_uint_eq(corners(&m, 8), 8);
+    check_outward(&m, 1);
+    check_no_wrap(&m, 0, 8);
+    mesh_free(&m);
+    ck_assert_int_eq(mesh_cylinder(&m, 1, 2, 8, 0), 0);
+    ck_assert_uint_eq(m.nverts, 18);
+    ck_assert_uint_eq(m.nfaces, 8);
+    mesh_free(&m);
+    ck_assert_int_eq(mesh_cone(&m, 1, 2, 8, 1), 0);
+    ck_assert_uint_eq(m.nverts, 25);
+    ck_assert_uint_eq(m.nfaces, 9);
+    /* apex on top; the side normal of radius 1, height 2: (2, 1)/sqrt 5 */
+    assert_vec(m.pos[corner(&m, 0, 2)], 0, 1, 0, 0);
+    assert_vec(m.nrm[0], 0, 0.4472136f, 0.8944272f, TOL);
+    check_outward(&m, 1);
+    check_no_wrap(&m, 0, 8);
+    mesh_free(&m);
+    ck_assert_int_eq(mesh_cone(&m, 1, 2, 8, 0), 0);
+    ck_assert_uint_eq(m.nverts, 17);
+    ck_assert_uint_eq(m.nfaces, 8);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(torus_counts_and_orientation)
+{
+    /* 8 segments x 6 rings, both seams repeated: 9 x 7 = 63 vertices,
+     * 48 quads; every point is minor away from the main circle */
+    mesh m;
+    uint32_t v;
+    ck_assert_int_eq(mesh_torus(&m, 2, 0.5f, 8, 6), 0);
+    ck_assert_uint_eq(m.nverts, 63);
+    ck_assert_uint_eq(m.nfaces, 48);
+    for (v = 0; v < m.nverts; v++) {
+        vec3 p = m.pos[v];
+        float r = sqrtf(p.x * p.x + p.z * p.z) - 2;
+        ck_assert_float_eq_tol(sqrtf(r * r + p.y * p.y), 0.5f, TOL);
+    }
+    check_outward(&m, 0);
+    check_no_wrap(&m, 0, m.nfaces);
+    mesh_free(&m);
+}
+END_TEST
+
+/* ---- mesh_obj.c ---- */
+
+START_TEST(obj_reads_each_index_form)
+{
+    /* the same triangle as v, v/vt, v//vn and v/vt/vn: uvs (0,0) (1,0)
+     * (0.25,1) and the normal (0,0,1) where given */
+    static const char *const files[4] = {"tests/data/tri_v.obj", "tests/data/tri_vt.obj",
+                                         "tests/data/tri_vn.obj", "tests/data/tri_vtvn.obj"};
+    mesh m;
+    int i;
+    for (i = 0; i < 4; i++) {
+        load_ok(&m, files[i]);
+        ck_assert_uint_eq(m.nverts, 3);
+        ck_assert_uint_eq(m.nfaces, 1);
+        ck_assert_uint_eq(corner(&m, 0, 0), 0);
+        ck_assert_uint_eq(corner(&m, 0, 2), 2);
+        assert_vec(m.pos[1], 1, 0, 0, 0);
+        assert_vec(m.pos[2], 0, 1, 0, 0);
+        ck_assert(!m.uv == !(i & 1));
+        ck_assert(!m.nrm == !(i & 2));
+        if (m.uv) {
+            ck_assert_float_eq(m.uv[2].u, 0.25f);
+            ck_assert_float_eq(m.uv[2].v, 1);
+        }
+        if (m.nrm) assert_vec(m.nrm[1], 0, 0, 1, 0);
+        mesh_free(&m);
+    }
+}
+END_TEST
+
+START_TEST(obj_negative_indices_count_back)
+{
+    /* "f -3 -2 -1" after 3 vertices is 0 1 2; "f -4 -2 -1" after 4 is 0 2 3 */
+    mesh m;
+    load_ok(&m, "tests/data/negative.obj");
+    ck_assert_uint_eq(m.nverts, 4);
+    ck_assert_uint_eq(m.nfaces, 2);
+    ck_assert_uint_eq(corner(&m, 0, 0), 0);
+    ck_assert_uint_eq(corner(&m, 0, 2), 2);
+    ck_assert_uint_eq(corner(&m, 1, 0), 0);
+    ck_assert_uint_eq(corner(&m, 1, 1), 2);
+    ck_assert_uint_eq(corner(&m, 1, 2), 3);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(obj_pentagon_and_ignored_statements)
+{
+    mesh m;
+    load_ok(&m, "tests/data/pentagon.obj");
+    ck_assert_uint_eq(m.nverts, 5);
+    ck_assert_uint_eq(m.nfaces, 1);
+    ck_assert_uint_eq(corners(&m, 0), 5);
+    ck_assert_uint_eq(corner(&m, 0, 4), 4);
+    assert_vec(m.pos[3], -0.809017f, -0.587785f, 0, 0);
+    mesh_free(&m);
+    load_ok(&m, "tests/data/crlf.obj");
+    ck_assert_uint_eq(m.nverts, 3);
+    assert_vec(m.pos[2], 0, 2, 0, 0);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(obj_distinct_triples_get_own_vertices)
+{
+    /* triples (1,1) (2,2) (3,3) | (1,5) (3,3) (4,4): five distinct, the
+     * second face reusing vertex 2 for (3,3) */
+    mesh m;
+    load_ok(&m, "tests/data/seam.obj");
+    ck_assert_uint_eq(m.nverts, 5);
+    ck_assert_uint_eq(corner(&m, 1, 0), 3);
+    ck_assert_uint_eq(corner(&m, 1, 1), 2);
+    ck_assert_uint_eq(corner(&m, 1, 2), 4);
+    assert_vec(m.pos[3], 0, 0, 0, 0);
+    ck_assert_float_eq(m.uv[3].u, 0.5f);
+    ck_assert_float_eq(m.uv[0].u, 0);
+    assert_vec(m.pos[4], 0, 1, 0, 0);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(obj_parses_number_forms)
+{
+    mesh m;
+    load_ok(&m, "tests/data/numbers.obj");
+    assert_vec(m.pos[0], -150, 0.125f, 0.5f, 0);
+    assert_vec(m.pos[1], 0.001f, 0, 12345678901234567890.0f, 0);
+    ck_assert(signbit(m.pos[1].y));
+    assert_vec(m.pos[2], 3.14159265f, 25, -7, 0);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(obj_errors_name_the_line)
+{
+    load_fails("tests/data/bad_number.obj", 3, "bad number '3x'");
+    load_fails("tests/data/bad_nan.obj", 2, "bad number 'nan'");
+    load_fails("tests/data/bad_range.obj", 2, "bad number '1e39'");
+    load_fails("tests/data/bad_index.obj", 4, "vertex index 4 out of range (3 in the file)");
+    load_fails("tests/data/bad_negative.obj", 3, "vertex index -3 out of range (2 read so far)");
+    load_fails("tests/data/bad_zero.obj", 5, "vertex index 0 (OBJ counts from 1)");
+    load_fails("tests/data/bad_uv_index.obj", 6, "uv index 7 out of range (1 in the file)");
+    load_fails("tests/data/bad_short.obj", 4, "a face needs at least 3 corners, found 2");
+    load_fails("tests/data/bad_unknown.obj", 4, "unknown statement 'foo'");
+    load_fails("tests/data/bad_corner.obj", 4, "malformed face corner '2/'");
+}
+END_TEST
+
+/* ---- mesh_ply.c ---- */
+
+START_TEST(ply_ascii_reads_and_skips)
+{
+    mesh m;
+    load_ok(&m, "tests/data/quad_ascii.ply");
+    ck_assert_uint_eq(m.nverts, 4);
+    ck_assert_uint_eq(m.nfaces, 1);
+    ck_assert_uint_eq(corners(&m, 0), 4);
+    assert_vec(m.pos[2], 1, 1, 0, 0);
+    assert_vec(m.nrm[3], 0, 0, 1, 0);
+    ck_assert_float_eq(m.uv[1].u, 1);
+    ck_assert_float_eq(m.uv[3].v, 1);
+    assert_vec(mesh_face_normal(&m, 0), 0, 0, 2, 0);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(ply_tristrips_keep_orientation)
+{
+    /* strips 0 1 2 3 | 2 3 4 5 | 0 0 1 give (0,1,2) (2,1,3) (2,3,4)
+     * (4,3,5); (0,0,1) is degenerate and dropped. The grid has even
+     * vertices on top, so every triangle is counter-clockwise in XY. */
+    static const uint32_t want[4][3] = {{0, 1, 2}, {2, 1, 3}, {2, 3, 4}, {4, 3, 5}};
+    mesh m;
+    uint32_t f, c;
+    load_ok(&m, "tests/data/strips.ply");
+    ck_assert_uint_eq(m.nfaces, 4);
+    for (f = 0; f < 4; f++) {
+        for (c = 0; c < 3; c++) ck_assert_uint_eq(corner(&m, f, c), want[f][c]);
+        assert_vec(mesh_face_normal(&m, f), 0, 0, 1, 0);
+    }
+    mesh_free(&m);
+}
+END_TEST
+
+/* Appends value v of size bytes in the given byte order. */
+static void put(FILE *fp, uint64_t v, int size, int big)
+{
+    int i;
+    for (i = 0; i < size; i++) fputc((int)(v >> 8 * (big ? size - 1 - i : i)) & 0xff, fp);
+}
+
+static void put_f32(FILE *fp, float f, int big)
+{
+    uint32_t u;
+    memcpy(&u, &f, 4);
+    put(fp, u, 4, big);
+}
+
+static void put_f64(FILE *fp, double d, int big)
+{
+    uint64_t u;
+    memcpy(&u, &d, 8);
+    put(fp, u, 8, big);
+}
+
+static const char ply_header_fmt[] =
+    "ply\nformat %s 1.0\nelement vertex 4\nproperty double x\nproperty float y\n"
+    "property short z\nproperty uchar quality\nproperty float nx\nproperty float ny\n"
+    "property float nz\nproperty float texture_u\nproperty float texture_v\n"
+    "element junk 1\nproperty list ushort float values\nproperty int id\n"
+    "element face 2\nproperty list uchar uint vertex_indices\nend_header\n";
+
+/* Writes the unit square at z = -2 as a quad (0 1 2 3) and a triangle
+ * (0 2 bad), with a junk element between, in binary of either byte
+ * order; cut drops bytes from the end. Returns the header's length. */
+static long write_binary_ply(const char *path, int big, uint32_t bad, int cut)
+{
+    static const float xy[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    char header[1024];
+    long n;
+    int i;
+    FILE *fp = fopen(path, "wb");
+    ck_assert_ptr_nonnull(fp);
+    n = snprintf(header, sizeof header, ply_header_fmt,
+                 big ? "binary_big_endian" : "binary_little_endian");
+    fputs(header, fp);
+    for (i = 0; i < 4; i++) {
+        put_f64(fp, xy[i][0], big);
+        put_f32(fp, xy[i][1], big);
+        put(fp, (uint16_t)-2, 2, big);
+        put(fp, 200, 1, big);
+        put_f32(fp, 0, big), put_f32(fp, 0, big), put_f32(fp, -1, big);
+        put_f32(fp, xy[i][0], big), put_f32(fp, xy[i][1], big);
+    }
+    put(fp, 3, 2, big);
+    put_f32(fp, 1.5f, big), put_f32(fp, 2.5f, big), put_f32(fp, 3.5f, big);
+    put(fp, 77, 4, big);
+    put(fp, 4, 1, big);
+    for (i = 0; i < 4; i++) put(fp, (uint32_t)i, 4, big);
+    put(fp, 3, 1, big);
+    put(fp, 0, 4, big), put(fp, 2, 4, big), put(fp, bad, 4, big);
+    fclose(fp);
+    if (cut) ck_assert_int_eq(truncate(path, n + 188 - cut), 0);
+    return n;
+}
+
+START_TEST(ply_binary_both_byte_orders)
+{
+    static const char *const paths[2] = {TMP "/le.ply", TMP "/be.ply"};
+    mesh m;
+    int big;
+    for (big = 0; big < 2; big++) {
+        write_binary_ply(paths[big], big, 3, 0);
+        load_ok(&m, paths[big]);
+        ck_assert_uint_eq(m.nverts, 4);
+        ck_assert_uint_eq(m.nfaces, 2);
+        ck_assert_uint_eq(corners(&m, 0), 4);
+        ck_assert_uint_eq(corners(&m, 1), 3);
+        ck_assert_uint_eq(corner(&m, 1, 2), 3);
+        assert_vec(m.pos[2], 1, 1, -2, 0);
+        assert_vec(m.nrm[1], 0, 0, -1, 0);
+        ck_assert_float_eq(m.uv[2].u, 1);
+        ck_assert_float_eq(m.uv[3].v, 1);
+        mesh_free(&m);
+    }
+}
+END_TEST
+
+START_TEST(ply_errors_name_line_or_byte)
+{
+    char want[128];
+    long h;
+    load_fails("tests/data/bad_index.ply", 13, "index 3 out of range (mesh has 3 vertices)");
+    load_fails("tests/data/bad_header.ply", 6, "unknown property type 'quad'");
+    /* data: 4 vertices of 35 bytes, the junk 18, the quad 17, then the
+     * triangle's count and two indices: its third index at 140+18+17+9 */
+    h = write_binary_ply(TMP "/bad_index.ply", 0, 9, 0);
+    snprintf(want, sizeof want, "at byte %ld: index 9 out of range (mesh has 4 vertices)", h + 184);
+    load_fails(TMP "/bad_index.ply", 0, want);
+    h = write_binary_ply(TMP "/short.ply", 1, 3, 2);
+    snprintf(want, sizeof want, "at byte %ld: data ends early", h + 184);
+    load_fails(TMP "/short.ply", 0, want);
+}
+END_TEST
+
+START_TEST(load_file_picks_format_by_content)
+{
+    mesh m;
+    load_ok(&m, "tests/data/ply_named.obj");
+    ck_assert_uint_eq(m.nverts, 3);
+    ck_assert_uint_eq(m.nfaces, 1);
+    mesh_free(&m);
+    load_fails("tests/data/unknown.txt", 0, "unknown mesh format");
+    load_fails("tests/data/no_such_file.obj", 0, "cannot open");
+}
+END_TEST
+
+START_TEST(load_file_of_a_whole_page)
+{
+    /* a file that fills whole pages has no room for the sentinel in its
+     * last page: read instead of mapped, with the same result */
+    long page = sysconf(_SC_PAGESIZE);
+    const char *body = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    FILE *fp = fopen(TMP "/page.obj", "wb");
+    long i;
+    mesh m;
+    ck_assert_ptr_nonnull(fp);
+    fputs(body, fp);
+    for (i = (long)strlen(body); i < page - 1; i++) fputc('#', fp);
+    fputc('\n', fp);
+    fclose(fp);
+    load_ok(&m, TMP "/page.obj");
+    ck_assert_uint_eq(m.nverts, 3);
+    ck_assert_uint_eq(m.nfaces, 1);
+    assert_vec(m.pos[2], 0, 1, 0, 0);
+    mesh_free(&m);
+}
+END_TEST
+
+/* ---- the shared models ---- */
+
+#define MODELS "../shared/models"
+
+START_TEST(models_load_with_their_counts)
+{
+    /* counts of v and f lines (grep); where the file has vt or vn, the
+     * vertices are its distinct v/vt/vn triples (counted with awk), and
+     * igea's faces are its strips' non-degenerate triangles (counted with
+     * a script) */
+    static const struct {
+        const char *file;
+        uint32_t nverts, nfaces;
+    } models[] = {{"stanford-bunny.obj", 35947, 69451}, {"teapot.obj", 3644, 6320},
+                  {"suzanne.obj", 507, 500},            {"spot.obj", 3225, 5856},
+                  {"cow.obj", 2903, 5804},              {"fandisk.obj", 6475, 12946},
+                  {"beast.obj", 33963, 32364},          {"nefertiti.obj", 49971, 99938},
+                  {"homer.obj", 6002, 12000},           {"igea.ply", 134345, 268686}};
+    struct stat st;
+    char path[256];
+    mesh m;
+    size_t i;
+    uint32_t f, v, sizes[7] = {0};
+    if (stat(MODELS, &st) != 0) {
+        printf("skipped: " MODELS " not found\n");
+        return;
+    }
+    for (i = 0; i < sizeof models / sizeof *models; i++) {
+        snprintf(path, sizeof path, MODELS "/%s", models[i].file);
+        load_ok(&m, path);
+        ck_assert_msg(m.nverts == models[i].nverts && m.nfaces == models[i].nfaces,
+                      "%s: %u vertices, %u faces", path, m.nverts, m.nfaces);
+        if (strcmp(models[i].file, "beast.obj") == 0) {
+            ck_assert_ptr_nonnull(m.uv);
+            for (f = 0; f < m.nfaces; f++) sizes[corners(&m, f) < 7 ? corners(&m, f) : 0]++;
+            ck_assert_uint_eq(sizes[3], 124);
+            ck_assert_uint_eq(sizes[4], 32228);
+            ck_assert_uint_eq(sizes[5], 10);
+            ck_assert_uint_eq(sizes[6], 2);
+        }
+        ck_assert_int_eq(mesh_compute_normals(&m, 180), 0);
+        for (v = 0; v < m.nverts; v++) ck_assert(isfinite(v3_len(m.nrm[v])));
+        mesh_free(&m);
+    }
+}
+END_TEST
+
+static void add(Suite *s, const char *name, const TTest *test)
+{
+    TCase *tc = tcase_create(name);
+    tcase_add_test(tc, test);
+    suite_add_tcase(s, tc);
+}
+
+int main(void)
+{
+    Suite *s = suite_create("mesh");
+    SRunner *sr;
+    int failed;
+    mkdir("build", 0777);
+    mkdir("build/tests", 0777);
+    mkdir(TMP, 0777);
+    add(s, "alloc_sets_counts", alloc_sets_counts);
+    add(s, "validate_names_face_and_index", validate_names_face_and_index);
+    add(s, "validate_rejects_short_faces", validate_rejects_short_faces);
+    add(s, "validate_rejects_non_finite", validate_rejects_non_finite);
+    add(s, "face_normal_is_newell", face_normal_is_newell);
+    add(s, "normals_are_area_weighted", normals_are_area_weighted);
+    add(s, "normals_split_at_crease", normals_split_at_crease);
+    add(s, "normals_cube_keeps_flat_faces_at_60", normals_cube_keeps_flat_faces_at_60);
+    add(s, "normals_cube_smooth_at_180", normals_cube_smooth_at_180);
+    add(s, "normals_join_faces_through_neighbours", normals_join_faces_through_neighbours);
+    add(s, "normals_ignore_degenerate_faces", normals_ignore_degenerate_faces);
+    add(s, "normals_split_keeps_uvs_and_existing_normals", normals_split_keeps_uvs_and_existing_normals);
+    add(s, "sphere_counts_and_orientation", sphere_counts_and_orientation);
+    add(s, "icosphere_counts_and_orientation", icosphere_counts_and_orientation);
+    add(s, "cube_has_flat_quads", cube_has_flat_quads);
+    add(s, "plane_counts_and_facing", plane_counts_and_facing);
+    add(s, "cylinder_and_cone_counts", cylinder_and_cone_counts);
+    add(s, "torus_counts_and_orientation", torus_counts_and_orientation);
+    add(s, "obj_reads_each_index_form", obj_reads_each_index_form);
+    add(s, "obj_negative_indices_count_back", obj_negative_indices_count_back);
+    add(s, "obj_pentagon_and_ignored_statements", obj_pentagon_and_ignored_statements);
+    add(s, "obj_distinct_triples_get_own_vertices", obj_distinct_triples_get_own_vertices);
+    add(s, "obj_parses_number_forms", obj_parses_number_forms);
+    add(s, "obj_errors_name_the_line", obj_errors_name_the_line);
+    add(s, "ply_ascii_reads_and_skips", ply_ascii_reads_and_skips);
+    add(s, "ply_tristrips_keep_orientation", ply_tristrips_keep_orientation);
+    add(s, "ply_binary_both_byte_orders", ply_binary_both_byte_orders);
+    add(s, "ply_errors_name_line_or_byte", ply_errors_name_line_or_byte);
+    add(s, "load_file_picks_format_by_content", load_file_picks_format_by_content);
+    add(s, "load_file_of_a_whole_page", load_file_of_a_whole_page);
+    add(s, "models_load_with_their_counts", models_load_with_their_counts);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}

@@ -1,0 +1,556 @@
+/* Tests of the frame pipeline (src/render.c and what it calls) on frames
+ * built by hand. Unless a test says otherwise the camera sits at the
+ * origin looking down -Z with a 90 degree field of view on a 32 x 32
+ * image, so at depth d the view is 2d wide and pixel centre (c, r) looks
+ * along (x, y) = ((c + 0.5) / 16 - 1, 1 - (r + 0.5) / 16) * d. */
+#include <check.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "mesh.h"
+#include "render.h"
+
+#define S 32
+#define TOL 1e-4f
+
+typedef struct fixture {
+    scn_frame f;
+    material mat[4];
+    light lights[2];
+    scn_object obj[4];
+    mesh mesh[4];
+    int nmesh;
+    img im;
+    sl_stats st;
+} fixture;
+
+/* An emissive white material (colour 1 whatever the lights) as mat[0]. */
+static void fx_init(fixture *x)
+{
+    memset(x, 0, sizeof *x);
+    x->f.render.width = x->f.render.height = S;
+    x->f.render.shading = SHADE_FLAT;
+    x->f.render.samples = 1;
+    x->f.render.perspective_correct = true;
+    x->f.render.cull = CULL_BACK;
+    x->f.camera.position = v3(0, 0, 0);
+    x->f.camera.target = v3(0, 0, -1);
+    x->f.camera.up = v3(0, 1, 0);
+    x->f.camera.fov = 90;
+    x->f.camera.height = 2;
+    x->f.camera.near = 0.1f;
+    x->f.camera.far = 100;
+    x->mat[0].emission = v3(1, 1, 1);
+    x->f.materials = x->mat;
+    x->f.nmaterials = 4;
+    x->f.lights = x->lights;
+    x->f.objects = x->obj;
+}
+
+static void fx_free(fixture *x)
+{
+    int i;
+    for (i = 0; i < x->nmesh; i++) mesh_free(&x->mesh[i]);
+    img_free(&x->im);
+}
+
+/* A one-face mesh of n corners at p (normals nrm, or the face normal
+ * (0,0,1) repeated when nrm is NULL). */
+static mesh *fx_face(fixture *x, int n, const vec3 *p, const vec3 *nrm)
+{
+    mesh *m = &x->mesh[x->nmesh++];
+    int i;
+    ck_assert_int_eq(mesh_alloc(m, (uint32_t)n, 1, (uint32_t)n, 1, 0), 0);
+    for (i = 0; i < n; i++) {
+        m->pos[i] = p[i];
+        m->nrm[i] = nrm ? nrm[i] : v3(0, 0, 1);
+        m->index[i] = (uint32_t)i;
+    }
+    return m;
+}
+
+/* A square of half-size h at depth z (facing +Z, CCW from the camera),
+ * centred at (cx, cy). */
+static mesh *fx_square(fixture *x, float cx, float cy, float h, float z)
+{
+    vec3 p[4];
+    p[0] = v3(cx - h, cy - h, z);
+    p[1] = v3(cx + h, cy - h, z);
+    p[2] = v3(cx + h, cy + h, z);
+    p[3] = v3(cx - h, cy + h, z);
+    return fx_face(x, 4, p, NULL);
+}
+
+static void fx_object(fixture *x, const mesh *m, int mat, shade_mode mode)
+{
+    scn_object *o = &x->obj[x->f.nobjects++];
+    o->mesh = m;
+    o->mat = &x->mat[mat];
+    o->shading = mode;
+    o->model = m4_identity();
+    o->normal = m4_normal_matrix(&o->model);
+    o->name = NULL;
+}
+
+static void fx_render(fixture *x)
+{
+    sl_error e;
+    ck_assert_int_eq(render_frame(&x->f, &x->im, &x->st, &e), 0);
+    ck_assert_int_eq(x->im.width, x->f.render.width);
+}
+
+static const float *px(const fixture *x, int c, int r)
+{
+    return x->im.rgba + 4 * ((size_t)r * (size_t)x->im.width + (size_t)c);
+}
+
+static int covered(const fixture *x, int c, int r) { return px(x, c, r)[3] > 0.5f; }
+
+static int count_covered(const fixture *x)
+{
+    int c, r, n = 0;
+    for (r = 0; r < x->im.height; r++)
+        for (c = 0; c < x->im.width; c++) n += covered(x, c, r);
+    return n;
+}
+
+START_TEST(triangle_crossing_near_plane_covers_floor_only)
+{
+    /* A floor triangle at y = -1 from z = +10 (behind the eye) to
+     * z = -100. A row r looks down along y = 1 - (r + 0.5) / 16 and meets
+     * the floor at depth d = 1 / -y: rows 16 (d = 32) to 31 (d = 1.03)
+     * see it, across the whole width (the triangle is wider than 2d
+     * there); rows 0-15 look at or above the horizon. Without near-plane
+     * clipping, the corners behind the eye would project upside down into
+     * the top half. Its normal is +Y, facing the eye, so back-face culling
+     * must keep it although two corners are behind the camera. */
+    fixture x;
+    vec3 p[3];
+    int c, r;
+    fx_init(&x);
+    p[0] = v3(-1000, -1, 10);
+    p[1] = v3(1000, -1, 10);
+    p[2] = v3(0, -1, -100);
+    fx_object(&x, fx_face(&x, 3, p, NULL), 0, SHADE_FLAT);
+    fx_render(&x);
+    for (r = 0; r < S; r++)
+        for (c = 0; c < S; c++) {
+            const float *v = px(&x, c, r);
+            float want = r >= 16 ? 1.0f : 0.0f;
+            ck_assert_msg(v[3] == want && v[0] == want, "pixel (%d,%d): %g", c, r, v[3]);
+        }
+    ck_assert_int_eq(x.st.triangles_in, 1);
+    ck_assert_int_eq(x.st.polygons_drawn, 1);
+    ck_assert_int_eq(x.st.pixels, 16 * S);
+    fx_free(&x);
+}
+END_TEST
+
+START_TEST(camera_inside_box_covers_every_pixel)
+{
+    /* From the centre of a closed cube every ray hits a wall: with culling
+     * off every pixel is covered exactly (alpha 1, emissive colour 1). The
+     * walls face outwards, so seen from inside they are all back faces:
+     * culling back faces leaves nothing, culling front faces everything. */
+    static const cull_mode modes[3] = {CULL_NONE, CULL_FRONT, CULL_BACK};
+    static const int want[3] = {S * S, S * S, 0};
+    int k, c, r;
+    for (k = 0; k < 3; k++) {
+        fixture x;
+        fx_init(&x);
+        ck_assert_int_eq(mesh_cube(&x.mesh[x.nmesh++], v3(2, 2, 2)), 0);
+        x.f.camera.target = v3(1, 0.3f, 0.2f); /* looking into a corner region */
+        x.f.render.cull = modes[k];
+        fx_object(&x, &x.mesh[0], 0, SHADE_FLAT);
+        fx_render(&x);
+        ck_assert_int_eq(count_covered(&x), want[k]);
+        for (r = 0; r < S; r++)
+            for (c = 0; c < S; c++)
+                ck_assert_float_eq(px(&x, c, r)[0], want[k] ? 1.0f : 0.0f);
+        fx_free(&x);
+    }
+}
+END_TEST
+
+START_TEST(back_face_culling_modes)
+{
+    /* Two squares at z = -2: the left one counter-clockwise seen from the
+     * camera (front), the right one clockwise (back). Pixel (8,16) sees
+     * the left one (x = -0.97 at d = 2), pixel (24,16) the right one. */
+    static const cull_mode modes[3] = {CULL_BACK, CULL_FRONT, CULL_NONE};
+    static const int left[3] = {1, 0, 1}, right[3] = {0, 1, 1}, drawn[3] = {1, 1, 2};
+    int k;
+    for (k = 0; k < 3; k++) {
+        fixture x;
+        vec3 p[4];
+        fx_init(&x);
+        x.f.render.cull = modes[k];
+        fx_object(&x, fx_square(&x, -1, 0, 0.8f, -2), 0, SHADE_FLAT);
+        p[0] = v3(0.2f, -0.8f, -2);
+        p[1] = v3(0.2f, 0.8f, -2);
+        p[2] = v3(1.8f, 0.8f, -2);
+        p[3] = v3(1.8f, -0.8f, -2);
+        fx_object(&x, fx_face(&x, 4, p, NULL), 0, SHADE_FLAT);
+        fx_render(&x);
+        ck_assert_int_eq(covered(&x, 8, 16), left[k]);
+        ck_assert_int_eq(covered(&x, 24, 16), right[k]);
+        ck_assert_int_eq(x.st.triangles_in, 2);
+        ck_assert_int_eq(x.st.polygons_drawn, drawn[k]);
+        fx_free(&x);
+    }
+}
+END_TEST
+
+START_TEST(two_sided_back_face_lit_with_flipped_normal)
+{
+    /* A square at z = -2 wound clockwise seen from the camera (normal
+     * -Z, away from the eye), lit by a directional light travelling along
+     * -Z (L = +Z), kd = 0.5, cull none. With its own normal N.L = -1:
+     * black. Two-sided, it is lit with -N = +Z: N.L = 1, colour 0.5. */
+    int two, mode;
+    for (two = 0; two < 2; two++)
+        for (mode = SHADE_FLAT; mode <= SHADE_PHONG; mode++) {
+            fixture x;
+            vec3 p[4], n[4];
+            int i;
+            fx_init(&x);
+            x.f.render.cull = CULL_NONE;
+            x.mat[1].kd = v3(0.5f, 0.5f, 0.5f);
+            x.mat[1].two_sided = two;
+            x.lights[0].type = LIGHT_DIRECTIONAL;
+            x.lights[0].direction = v3(0, 0, -1);
+            x.lights[0].id = v3(1, 1, 1);
+            x.f.nlights = 1;
+            p[0] = v3(-1, -1, -2); p[1] = v3(-1, 1, -2);
+            p[2] = v3(1, 1, -2);   p[3] = v3(1, -1, -2);
+            for (i = 0; i < 4; i++) n[i] = v3(0, 0, -1);
+            fx_object(&x, fx_face(&x, 4, p, n), 1, (shade_mode)mode);
+            fx_render(&x);
+            ck_assert_float_eq_tol(px(&x, 16, 16)[0], two ? 0.5f : 0.0f, TOL);
+            ck_assert_float_eq(px(&x, 16, 16)[3], 1.0f);
+            fx_free(&x);
+        }
+}
+END_TEST
+
+START_TEST(shading_modes_match_lighting_equation_under_directional_light)
+{
+    /* A square at z = -2 facing the camera, directional light along -Z so
+     * N.L = 1 everywhere, kd = 0.5, no ambient or specular: every mode
+     * gives exactly 0.5 at every covered pixel. */
+    int mode, c, r;
+    for (mode = SHADE_FLAT; mode <= SHADE_PHONG; mode++) {
+        fixture x;
+        fx_init(&x);
+        x.mat[1].kd = v3(0.5f, 0.25f, 0.125f);
+        x.lights[0].type = LIGHT_DIRECTIONAL;
+        x.lights[0].direction = v3(0, 0, -1);
+        x.lights[0].id = v3(1, 1, 1);
+        x.f.nlights = 1;
+        fx_object(&x, fx_square(&x, 0, 0, 1, -2), 1, (shade_mode)mode);
+        fx_render(&x);
+        /* the square spans x, y in [-1, 1] at d = 2: pixels 8..23 */
+        ck_assert_int_eq(count_covered(&x), 16 * 16);
+        for (r = 8; r < 24; r++)
+            for (c = 8; c < 24; c++) {
+                ck_assert_float_eq_tol(px(&x, c, r)[0], 0.5f, TOL);
+                ck_assert_float_eq_tol(px(&x, c, r)[1], 0.25f, TOL);
+                ck_assert_float_eq_tol(px(&x, c, r)[2], 0.125f, TOL);
+            }
+        fx_free(&x);
+    }
+}
+END_TEST
+
+/* A point light and a specular material over a square at z = -2 whose
+ * top-left corner (-1.4375, 1.4375) projects exactly onto the centre of
+ * pixel (4, 4): ((4 + 0.5) / 16 - 1) * 2 = -1.4375. It covers columns and
+ * rows 4..26 (the centres 27.5 are on its right and bottom edges). */
+static void point_lit_square(fixture *x, shade_mode mode, light_env *env)
+{
+    fx_init(x);
+    x->mat[1].kd = v3(0.8f, 0.6f, 0.4f);
+    x->mat[1].ks = v3(0.5f, 0.5f, 0.5f);
+    x->mat[1].shininess = 8;
+    x->lights[0].type = LIGHT_POINT;
+    x->lights[0].position = v3(0.5f, 0.3f, 0);
+    x->lights[0].id = x->lights[0].is = v3(1, 1, 1);
+    x->lights[0].att[0] = 1;
+    x->f.nlights = 1;
+    fx_object(x, fx_square(x, 0, 0, 1.4375f, -2), 1, mode);
+    env->lights = x->lights;
+    env->nlights = 1;
+    env->ambient = v3(0, 0, 0);
+    env->specular = SPEC_BLINN_PHONG;
+    env->eye = v3(0, 0, 0);
+}
+
+/* The world point on the plane z = -2 seen through pixel centre (c, r). */
+static vec3 on_plane(int c, int r)
+{
+    return v3(((c + 0.5f) / 16 - 1) * 2, (1 - (r + 0.5f) / 16) * 2, -2);
+}
+
+START_TEST(gouraud_pixel_at_vertex_has_vertex_colour)
+{
+    fixture x;
+    light_env env;
+    vec3 want;
+    point_lit_square(&x, SHADE_GOURAUD, &env);
+    fx_render(&x);
+    want = light_shade(&env, &x.mat[1], v3(-1.4375f, 1.4375f, -2), v3(0, 0, 1));
+    ck_assert(covered(&x, 4, 4) && !covered(&x, 3, 4) && !covered(&x, 4, 3));
+    ck_assert_float_eq_tol(px(&x, 4, 4)[0], want.x, TOL);
+    ck_assert_float_eq_tol(px(&x, 4, 4)[1], want.y, TOL);
+    ck_assert_float_eq_tol(px(&x, 4, 4)[2], want.z, TOL);
+    fx_free(&x);
+}
+END_TEST
+
+START_TEST(phong_evaluates_lighting_at_each_pixel)
+{
+    /* Phong must give the lighting equation at the world point each pixel
+     * centre sees (perspective-correct position, renormalised normal). */
+    static const int at[4][2] = {{4, 4}, {10, 7}, {16, 16}, {26, 20}};
+    fixture x;
+    light_env env;
+    int k;
+    point_lit_square(&x, SHADE_PHONG, &env);
+    fx_render(&x);
+    for (k = 0; k < 4; k++) {
+        vec3 want = light_shade(&env, &x.mat[1], on_plane(at[k][0], at[k][1]), v3(0, 0, 1));
+        const float *v = px(&x, at[k][0], at[k][1]);
+        ck_assert_float_eq_tol(v[0], want.x, TOL);
+        ck_assert_float_eq_tol(v[1], want.y, TOL);
+        ck_assert_float_eq_tol(v[2], want.z, TOL);
+    }
+    fx_free(&x);
+}
+END_TEST
+
+START_TEST(flat_uses_centroid_and_face_normal)
+{
+    /* One colour over the polygon: the equation at its centroid (0,0,-2)
+     * with its Newell normal +Z. */
+    fixture x;
+    light_env env;
+    vec3 want;
+    point_lit_square(&x, SHADE_FLAT, &env);
+    fx_render(&x);
+    want = light_shade(&env, &x.mat[1], v3(0, 0, -2), v3(0, 0, 1));
+    ck_assert_float_eq_tol(px(&x, 4, 4)[0], want.x, TOL);
+    ck_assert_float_eq_tol(px(&x, 26, 26)[1], want.y, TOL);
+    ck_assert_float_eq_tol(px(&x, 16, 9)[2], want.z, TOL);
+    fx_free(&x);
+}
+END_TEST
+
+START_TEST(perspective_correct_differs_on_slanted_quad)
+{
+    /* A floor quad y = -1, x = -1.5 .. 1.5, from z = -1 to z = -3 (wider
+     * than the view at its near edge, but inside the guard band, so it is
+     * drawn whole and scissored), Gouraud, lit by a directional light with
+     * L = +Z and kd = 1: the near corners' normals are +Z (colour 1), the
+     * far ones' +Y (colour 0), so the colour is 1 - t with t the
+     * object-space fraction from near to far.
+     * Row 26 looks along y = 1 - 26.5/16 = -0.65625 and meets the floor at
+     * d = 1/0.65625 = 1.523810: t = (d - 1)/2 = 0.261905, colour 0.738095.
+     * Screen-linear: the near edge is at pixel y = 32, the far edge at
+     * (1 + 1/3) * 16 = 21.3333, so row 26.5 is (32 - 26.5) / 10.6667 =
+     * 0.515625 of the way: colour 0.484375 - darker, as expected of
+     * interpolation that ignores foreshortening. */
+    int pc;
+    for (pc = 0; pc < 2; pc++) {
+        fixture x;
+        vec3 p[4], n[4];
+        fx_init(&x);
+        x.f.render.perspective_correct = pc;
+        x.mat[1].kd = v3(1, 1, 1);
+        x.lights[0].type = LIGHT_DIRECTIONAL;
+        x.lights[0].direction = v3(0, 0, -1);
+        x.lights[0].id = v3(1, 1, 1);
+        x.f.nlights = 1;
+        p[0] = v3(-1.5f, -1, -1); p[1] = v3(1.5f, -1, -1);
+        p[2] = v3(1.5f, -1, -3);  p[3] = v3(-1.5f, -1, -3);
+        n[0] = n[1] = v3(0, 0, 1);
+        n[2] = n[3] = v3(0, 1, 0);
+        fx_object(&x, fx_face(&x, 4, p, n), 1, SHADE_GOURAUD);
+        fx_render(&x);
+        ck_assert_float_eq_tol(px(&x, 16, 26)[0], pc ? 0.738095f : 0.484375f, TOL);
+        fx_free(&x);
+    }
+}
+END_TEST
+
+START_TEST(depth_test_keeps_nearer_quad)
+{
+    /* A red square at z = -2 and a green one at z = -3 overlapping at the
+     * centre: red wins whichever is drawn first. */
+    int order;
+    for (order = 0; order < 2; order++) {
+        fixture x;
+        mesh *near, *far;
+        fx_init(&x);
+        x.mat[1].emission = v3(1, 0, 0);
+        x.mat[2].emission = v3(0, 1, 0);
+        near = fx_square(&x, 0, 0, 1, -2);
+        far = fx_square(&x, 0, 0, 2, -3);
+        if (order) {
+            fx_object(&x, far, 2, SHADE_FLAT);
+            fx_object(&x, near, 1, SHADE_FLAT);
+        } else {
+            fx_object(&x, near, 1, SHADE_FLAT);
+            fx_object(&x, far, 2, SHADE_FLAT);
+        }
+        fx_render(&x);
+        ck_assert_float_eq(px(&x, 16, 16)[0], 1.0f);
+        ck_assert_float_eq(px(&x, 16, 16)[1], 0.0f);
+        /* pixel 6 looks at x = (6.5/16 - 1) d: -1.1875 at d = 2 (outside
+         * red), -1.78 at d = 3 (inside green) */
+        ck_assert_float_eq(px(&x, 6, 16)[0], 0.0f);
+        ck_assert_float_eq(px(&x, 6, 16)[1], 1.0f);
+        fx_free(&x);
+    }
+}
+END_TEST
+
+START_TEST(supersampling_box_filters_edge_pixel)
+{
+    /* Orthographic, view 2 units high: pixel column c spans
+     * x = c/16 - 1 .. (c+1)/16 - 1. A square's left edge at x = -0.34375
+     * is the middle of column 10 (10.5/16 - 1). With 2 x 2 samples at
+     * 10.25 and 10.75 only the right half is in: alpha and colour 0.5 (on
+     * a transparent black background). With 1 sample the centre lies on
+     * the left edge and is in. */
+    int n;
+    for (n = 1; n <= 2; n++) {
+        fixture x;
+        vec3 p[4];
+        int r;
+        fx_init(&x);
+        x.f.camera.ortho = true;
+        x.f.render.samples = n;
+        p[0] = v3(-0.34375f, -2, -2); p[1] = v3(2, -2, -2);
+        p[2] = v3(2, 2, -2);          p[3] = v3(-0.34375f, 2, -2);
+        fx_object(&x, fx_face(&x, 4, p, NULL), 0, SHADE_FLAT);
+        fx_render(&x);
+        for (r = 0; r < S; r++) {
+            ck_assert_float_eq(px(&x, 9, r)[3], 0.0f);
+            ck_assert_float_eq(px(&x, 10, r)[3], n == 2 ? 0.5f : 1.0f);
+            ck_assert_float_eq(px(&x, 10, r)[0], n == 2 ? 0.5f : 1.0f);
+            ck_assert_float_eq(px(&x, 11, r)[3], 1.0f);
+        }
+        fx_free(&x);
+    }
+}
+END_TEST
+
+START_TEST(depth_aov_is_view_axis_distance)
+{
+    /* A square at z = -4 filling the view: depth 4 at every pixel (the
+     * distance along the view axis, not along the ray); normal +Z. The
+     * same with an orthographic camera at z = -3. A half-size square
+     * leaves the border as background: +inf, normal 0. */
+    int ortho;
+    for (ortho = 0; ortho < 2; ortho++) {
+        fixture x;
+        float d = ortho ? 3.0f : 4.0f;
+        int c, r;
+        fx_init(&x);
+        x.f.camera.ortho = ortho;
+        x.f.render.aovs = AOV_DEPTH | AOV_NORMAL;
+        fx_object(&x, fx_square(&x, 0, 0, ortho ? 0.5f : 2.0f, -d), 0, SHADE_PHONG);
+        fx_render(&x);
+        ck_assert_ptr_nonnull(x.im.depth);
+        ck_assert_ptr_nonnull(x.im.normal);
+        for (r = 0; r < S; r++)
+            for (c = 0; c < S; c++) {
+                size_t i = (size_t)r * S + (size_t)c;
+                int in = c >= 8 && c < 24 && r >= 8 && r < 24;
+                if (in) {
+                    ck_assert_float_eq_tol(x.im.depth[i], d, TOL);
+                    ck_assert_float_eq_tol(x.im.normal[i].z, 1.0f, TOL);
+                } else {
+                    ck_assert(isinf(x.im.depth[i]) && x.im.depth[i] > 0);
+                    ck_assert_float_eq(x.im.normal[i].z, 0.0f);
+                }
+            }
+        fx_free(&x);
+    }
+}
+END_TEST
+
+START_TEST(degenerate_geometry_renders_safely)
+{
+    /* A triangle with a corner at the eye (w = 0) and one beside it, a
+     * triangle with corners 1e30 away, a zero-area triangle and a
+     * two-corner face: nothing may crash or produce NaN, and every pixel
+     * is background (alpha 0) or covered (alpha 1). The huge triangle at
+     * z = -2 is the wedge |x| <= -y below its apex (0, 0, -2), so each of
+     * the rows 16-31 (below the view's centre) sees some of it. */
+    fixture x;
+    vec3 p[3];
+    int c, r, covered_rows = 0;
+    fx_init(&x);
+    x.f.render.cull = CULL_NONE;
+    x.f.render.aovs = AOV_DEPTH | AOV_NORMAL;
+    p[0] = v3(0, 0, 0); p[1] = v3(1, 0, -1); p[2] = v3(0, 1, 0);
+    fx_object(&x, fx_face(&x, 3, p, NULL), 0, SHADE_PHONG);
+    p[0] = v3(-1e30f, -1e30f, -2); p[1] = v3(1e30f, -1e30f, -2); p[2] = v3(0, 0, -2);
+    fx_object(&x, fx_face(&x, 3, p, NULL), 0, SHADE_GOURAUD);
+    p[0] = v3(0.1f, 0.1f, -1); p[1] = v3(0.2f, 0.2f, -1); p[2] = v3(0.3f, 0.3f, -1);
+    fx_object(&x, fx_face(&x, 3, p, NULL), 0, SHADE_FLAT);
+    fx_object(&x, fx_face(&x, 2, p, NULL), 0, SHADE_FLAT);
+    fx_render(&x);
+    for (r = 0; r < S; r++) {
+        int row_covered = 0;
+        for (c = 0; c < S; c++) {
+            const float *v = px(&x, c, r);
+            ck_assert(v[3] == 0.0f || v[3] == 1.0f);
+            ck_assert(isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]));
+            ck_assert(!isnan(x.im.depth[r * S + c]));
+            row_covered |= v[3] == 1.0f;
+        }
+        covered_rows += row_covered;
+    }
+    ck_assert_int_ge(covered_rows, 16);
+    fx_free(&x);
+}
+END_TEST
+
+static Suite *render_suite(void)
+{
+    Suite *s = suite_create("render");
+    struct { const char *name; const TTest *fn; } cases[] = {
+        {"near_plane", triangle_crossing_near_plane_covers_floor_only},
+        {"inside_box", camera_inside_box_covers_every_pixel},
+        {"culling", back_face_culling_modes},
+        {"two_sided", two_sided_back_face_lit_with_flipped_normal},
+        {"directional", shading_modes_match_lighting_equation_under_directional_light},
+        {"gouraud_vertex", gouraud_pixel_at_vertex_has_vertex_colour},
+        {"phong_pixels", phong_evaluates_lighting_at_each_pixel},
+        {"flat_centroid", flat_uses_centroid_and_face_normal},
+        {"perspective", perspective_correct_differs_on_slanted_quad},
+        {"depth_test", depth_test_keeps_nearer_quad},
+        {"samples", supersampling_box_filters_edge_pixel},
+        {"depth_aov", depth_aov_is_view_axis_distance},
+        {"degenerate", degenerate_geometry_renders_safely},
+    };
+    size_t i;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        TCase *tc = tcase_create(cases[i].name);
+        tcase_add_test(tc, cases[i].fn);
+        suite_add_tcase(s, tc);
+    }
+    return s;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(render_suite());
+    int failed;
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}

@@ -1,0 +1,84 @@
+#include <png.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include "testpng.h"
+
+int tp_read(const char *path, tp_image *im)
+{
+    FILE *f;
+    png_structp rd;
+    png_infop info;
+    png_bytepp volatile rows = NULL; /* volatile: survives libpng's longjmp */
+    volatile int ok = -1;
+    int y, x;
+    size_t rowbytes;
+    memset(im, 0, sizeof *im);
+    if (!(f = fopen(path, "rb"))) return -1;
+    rd = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    info = rd ? png_create_info_struct(rd) : NULL;
+    if (!info || setjmp(png_jmpbuf(rd))) goto done;
+    png_init_io(rd, f);
+    png_read_info(rd, info);
+    im->width = (int)png_get_image_width(rd, info);
+    im->height = (int)png_get_image_height(rd, info);
+    im->channels = png_get_channels(rd, info);
+    im->bits = png_get_bit_depth(rd, info);
+    im->has_srgb_chunk = png_get_valid(rd, info, PNG_INFO_sRGB) != 0;
+    rowbytes = png_get_rowbytes(rd, info);
+    rows = calloc((size_t)im->height, sizeof *rows);
+    im->data = malloc((size_t)im->width * im->height * im->channels * sizeof *im->data);
+    if (!rows || !im->data) goto done;
+    for (y = 0; y < im->height; y++)
+        if (!(rows[y] = malloc(rowbytes))) goto done;
+    png_read_image(rd, rows);
+    for (y = 0; y < im->height; y++)
+        for (x = 0; x < im->width * im->channels; x++)
+            im->data[(size_t)y * im->width * im->channels + x] =
+                im->bits == 16 ? (uint16_t)(rows[y][2 * x] << 8 | rows[y][2 * x + 1])
+                               : rows[y][x];
+    ok = 0;
+done:
+    if (rows)
+        for (y = 0; y < im->height; y++) free(rows[y]);
+    free(rows);
+    png_destroy_read_struct(&rd, &info, NULL);
+    fclose(f);
+    if (ok != 0) tp_free(im);
+    return ok;
+}
+
+void tp_free(tp_image *im)
+{
+    free(im->data);
+    im->data = NULL;
+}
+
+int tp_write_rgb8(const char *path, int width, int height, const uint8_t *rgb)
+{
+    png_image p;
+    memset(&p, 0, sizeof p);
+    p.version = PNG_IMAGE_VERSION;
+    p.width = (png_uint_32)width;
+    p.height = (png_uint_32)height;
+    p.format = PNG_FORMAT_RGB;
+    return png_image_write_to_file(&p, path, 0, rgb, 0, NULL) ? 0 : -1;
+}
+
+int tp_run(const char *cmd, char *err, size_t size)
+{
+    char full[8192];
+    FILE *f;
+    size_t n = 0;
+    int st;
+    snprintf(full, sizeof full, "(%s) 2>build/tests/tmp/stderr.txt", cmd);
+    st = system(full);
+    err[0] = 0;
+    if ((f = fopen("build/tests/tmp/stderr.txt", "r"))) {
+        n = fread(err, 1, size - 1, f);
+        err[n] = 0;
+        fclose(f);
+    }
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}

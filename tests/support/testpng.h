@@ -1,0 +1,27 @@
+/* PNG reading and writing for the tests, straight through libpng, so that
+ * tests check what a file really holds (tp_). */
+#ifndef TESTPNG_H
+#define TESTPNG_H
+
+#include <stdint.h>
+
+/* A decoded PNG: samples widened to 16 bits (8-bit values v become v), in
+ * file order, channels per pixel as stored. */
+typedef struct tp_image {
+    int width, height, channels, bits;
+    int has_srgb_chunk;
+    uint16_t *data;
+} tp_image;
+
+/* Reads path; returns 0, or -1 when it is missing or not a PNG. */
+int tp_read(const char *path, tp_image *im);
+void tp_free(tp_image *im);
+
+/* Writes an 8-bit RGB PNG of width*height*3 bytes; returns 0 or -1. */
+int tp_write_rgb8(const char *path, int width, int height, const uint8_t *rgb);
+
+/* Runs a shell command, returns its exit status (-1 when it did not exit),
+ * with its standard error in err (NUL-terminated, truncated to size). */
+int tp_run(const char *cmd, char *err, size_t size);
+
+#endif
