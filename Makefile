@@ -74,16 +74,14 @@ deps:
 demo: deps
 	@$(MAKE) --no-print-directory all
 	@mkdir -p out
-	@for s in $(SCENES); do \
-	    echo "  render $$s"; \
-	    $(BIN) -o out/$$(basename $$s .json).png $$s || exit 1; \
-	done
+	cd out && ../$(BIN) --progress $(SCENES:%=../%)
+	@echo "images in out/"
 
 # Renders scenes/ into tests/golden/: look at every image before committing.
 golden: all
 	@for s in $(SCENES); do \
 	    echo "  golden $$s"; \
-	    $(BIN) -o tests/golden/$$(basename $$s .json).png $$s || exit 1; \
+	    $(BIN) -q -f 1 -o tests/golden/$$(basename $$s .json).png $$s || exit 1; \
 	done
 
 check: deps

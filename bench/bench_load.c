@@ -2,19 +2,20 @@
  * on mesh files and measures the loader's peak heap against the final
  * mesh.
  *
- *   bench_load [-n RUNS] [-a SMOOTH_ANGLE] FILE...
+ *   bench_load FILE [RUNS [SMOOTH_ANGLE]]
  *
+ * RUNS defaults to 5; with SMOOTH_ANGLE each run also times
+ * mesh_compute_normals at that angle on the loaded mesh.
  * Peak heap is tracked by replacing malloc, calloc, realloc and free with
  * counting wrappers around glibc's __libc_* functions (glibc only). The
  * loader maps the file (not heap) unless its size is a multiple of the page
  * size, when it reads it into a heap buffer that the peak then includes.
- * The process's peak RSS growth over the first load of each file is
- * printed too: it counts the mapped file pages as well. */
+ * The process's peak RSS growth over the first load is printed too: it
+ * counts the mapped file pages as well. */
 #include <sys/resource.h>
 #include <malloc.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 #include <time.h>
 #include "mesh.h"
 
@@ -141,18 +142,11 @@ static int bench(const char *path, int runs, float angle)
 
 int main(int argc, char **argv)
 {
-    int runs = 5, i, rc = 0;
-    float angle = -1;
-    for (i = 1; i < argc && argv[i][0] == '-'; i += 2) {
-        if (i + 1 >= argc) break;
-        if (strcmp(argv[i], "-n") == 0) runs = atoi(argv[i + 1]);
-        else if (strcmp(argv[i], "-a") == 0) angle = (float)atof(argv[i + 1]);
-        else break;
-    }
-    if (i >= argc || runs < 1) {
-        fprintf(stderr, "usage: bench_load [-n RUNS] [-a SMOOTH_ANGLE] FILE...\n");
+    int runs = argc > 2 ? atoi(argv[2]) : 5;
+    float angle = argc > 3 ? (float)atof(argv[3]) : -1;
+    if (argc < 2 || argc > 4 || runs < 1) {
+        fprintf(stderr, "usage: bench_load FILE [RUNS [SMOOTH_ANGLE]]\n");
         return 2;
     }
-    for (; i < argc; i++) rc |= bench(argv[i], runs, angle);
-    return rc;
+    return bench(argv[1], runs, angle);
 }

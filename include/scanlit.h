@@ -78,6 +78,11 @@ size_t sl_scene_job_count(const sl_scene *s);
 /* Fills info for job i; returns 0, or -1 when i is out of range. */
 int sl_scene_job(const sl_scene *s, size_t i, sl_job_info *info);
 
+/* The i-th file the scene was made from (the file itself, its includes,
+ * the scenes of a job list, the mesh files), as make should know it; NULL
+ * past the end. Owned by the scene. */
+const char *sl_scene_dep(const sl_scene *s, size_t i);
+
 /* Expands the '#' run of pattern with frame, zero-padded to its length,
  * into buf. Returns 0, or -1 when buf is too small. */
 int sl_output_path(const char *pattern, int frame, char *buf, size_t size);

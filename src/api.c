@@ -53,6 +53,11 @@ int sl_scene_job(const sl_scene *s, size_t i, sl_job_info *info)
     return scn_job(s->doc, i, info);
 }
 
+const char *sl_scene_dep(const sl_scene *s, size_t i)
+{
+    return scn_dep(s->doc, i);
+}
+
 int sl_output_path(const char *pattern, int frame, char *buf, size_t size)
 {
     const char *run = strchr(pattern, '#');
@@ -92,8 +97,7 @@ sl_image *sl_render(const sl_scene *s, size_t job, int frame,
     }
     if (scn_frame_build(s->doc, job, frame, &f, err) != 0) goto fail;
     out->fmt = format_of(&f.render);
-    (void)opt;
-    if (render_frame(&f, &out->im, stats, err) != 0) {
+    if (render_frame(&f, opt, &out->im, stats, err) != 0) {
         scn_frame_free(&f);
         goto fail;
     }

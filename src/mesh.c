@@ -76,10 +76,10 @@ int mesh_validate(const mesh *m, const char *file, sl_error *err)
                                m->index[c], m->nverts);
     }
     for (v = 0; v < m->nverts; v++) {
-        const char *what = !finite3(m->pos[v])                    ? "position"
-                           : m->nrm && !finite3(m->nrm[v])        ? "normal"
-                           : m->uv && !(isfinite(m->uv[v].u) && isfinite(m->uv[v].v)) ? "uv"
-                                                                  : NULL;
+        const char *what = NULL;
+        if (!finite3(m->pos[v])) what = "position";
+        else if (m->nrm && !finite3(m->nrm[v])) what = "normal";
+        else if (m->uv && !(isfinite(m->uv[v].u) && isfinite(m->uv[v].v))) what = "uv";
         if (what) return err_set(err, file, 0, 0, NULL, "vertex %u: %s is not finite", v, what);
     }
     return 0;
@@ -175,9 +175,9 @@ static void sum_normals(const mesh *m, const uint32_t *index, const vec3 *fn, ve
 }
 
 /* Allocates the scratch and builds the vertex-to-corner rows by counting
- * sort. Returns the largest number of corners at one vertex, or -1 (out of
- * memory) with w to be freed by the caller. */
-static long crease_setup(const mesh *m, crease_work *w)
+ * sort; the per-vertex arrays get room for the most corners at a vertex.
+ * Returns 0, or -1 (out of memory) with w to be freed by the caller. */
+static int crease_setup(const mesh *m, crease_work *w)
 {
     uint32_t nc = m->face_start[m->nfaces], f, c, v, maxdeg = 0;
     w->fn = alloc_n(m->nfaces, sizeof *w->fn);
@@ -205,8 +205,7 @@ static long crease_setup(const mesh *m, crease_work *w)
     w->start[0] = 0;
     w->parent = alloc_n(maxdeg, sizeof *w->parent);
     w->label = alloc_n(maxdeg, sizeof *w->label);
-    if (!w->parent || !w->label) return -1;
-    return (long)maxdeg;
+    return w->parent && w->label ? 0 : -1;
 }
 
 static uint32_t uf_find(uint32_t *parent, uint32_t i)
@@ -387,11 +386,14 @@ static int file_open(const char *path, file_buf *fb, sl_error *err)
     int fd = open(path, O_RDONLY), rc = 0;
     memset(fb, 0, sizeof *fb);
     if (fd < 0) return err_set(err, path, 0, 0, NULL, "cannot open: %s", strerror(errno));
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
+    if (fstat(fd, &st) != 0)
+        rc = err_set(err, path, 0, 0, NULL, "cannot read: %s", strerror(errno));
+    else if (!S_ISREG(st.st_mode))
         rc = err_set(err, path, 0, 0, NULL, "cannot read: not a regular file");
     else if ((uintmax_t)st.st_size >= SIZE_MAX)
         rc = err_set(err, path, 0, 0, NULL, "too large to read");
-    fb->len = (size_t)st.st_size;
+    else
+        fb->len = (size_t)st.st_size;
     if (rc == 0 && map_file(fd, fb->len, fb) < 0 && read_all(fd, fb->len, fb) < 0) {
         rc = err_set(err, path, 0, 0, NULL, "cannot read: %s",
                      fb->data ? strerror(errno) : "out of memory");
@@ -404,8 +406,8 @@ static int file_open(const char *path, file_buf *fb, sl_error *err)
 static int has_obj_extension(const char *path)
 {
     size_t n = strlen(path);
-    const char *e = path + n - 4;
-    return n >= 4 && e[0] == '.' && (e[1] | 32) == 'o' && (e[2] | 32) == 'b' && (e[3] | 32) == 'j';
+    const char *e = n >= 4 ? path + n - 4 : "";
+    return e[0] == '.' && (e[1] | 32) == 'o' && (e[2] | 32) == 'b' && (e[3] | 32) == 'j';
 }
 
 int mesh_load_file(mesh *m, const char *path, sl_error *err)

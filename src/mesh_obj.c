@@ -54,9 +54,17 @@ static const char *const ignored[] = {
     "con", "mg", "bevel", "c_interp", "d_interp", "lod", "maplib", "usemap",
     "shadow_obj", "trace_obj", "ctech", "stech"};
 
-/* '\r' counts as a blank so that CRLF files read like LF ones. */
-static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-static int is_eol(char c) { return c == '\n' || c == '\0' || c == '#'; }
+/* Character classes, one lookup per character in the hot loops. '\r'
+ * counts as a blank so that CRLF files read like LF ones; a line's data
+ * ends at '\n', '#' or the NUL after the buffer. */
+enum { BLANK = 1, EOL = 2 };
+static const unsigned char cclass[256] = {
+    [' '] = BLANK, ['\t'] = BLANK, ['\r'] = BLANK, ['\n'] = EOL, ['\0'] = EOL, ['#'] = EOL};
+
+static int is_blank(char c) { return cclass[(unsigned char)c] & BLANK; }
+static int is_eol(char c) { return cclass[(unsigned char)c] & EOL; }
+/* The end of a word: a blank or the end of the line. */
+static int is_end(char c) { return cclass[(unsigned char)c] != 0; }
 
 /* Classifies the statement whose keyword starts at p; *after is set to
  * the first character after the keyword. */
@@ -64,7 +72,7 @@ static int keyword(const char *p, const char **after)
 {
     const char *q = p;
     size_t n, i;
-    while (!is_blank(*q) && !is_eol(*q)) q++;
+    while (!is_end(*q)) q++;
     *after = q;
     n = (size_t)(q - p);
     if (n == 0) return KW_NONE;
@@ -92,10 +100,10 @@ static void count_face(const char *p, obj_counts *n)
     for (p = skip_blanks(p); !is_eol(*p); p = skip_blanks(p)) {
         int slash = 0;
         n->corners++;
-        for (; !is_blank(*p) && !is_eol(*p); p++)
+        for (; !is_end(*p); p++)
             if (*p == '/') {
                 slash++;
-                if (!is_blank(p[1]) && !is_eol(p[1]) && p[1] != '/')
+                if (!is_end(p[1]) && p[1] != '/')
                     slash == 1 ? n->with_vt++ : n->with_vn++;
             }
     }
@@ -129,7 +137,7 @@ static int count_file(const char *buf, const char *end, obj_counts *n, const cha
 static int bad(obj_reader *r, const char *msg, const char *at)
 {
     int n = 0;
-    while (n < 24 && !is_blank(at[n]) && !is_eol(at[n])) n++;
+    while (n < 24 && !is_end(at[n])) n++;
     return err_set(r->err, r->path, r->line, 0, NULL, "%s '%.*s'", msg, n, at);
 }
 
@@ -142,7 +150,7 @@ static const char *numbers(obj_reader *r, const char *p, float *out, int min, in
     for (p = skip_blanks(p); !is_eol(*p); p = skip_blanks(p)) {
         float x;
         const char *q = mesh_scan_float(p, &x);
-        if (!q || !(is_blank(*q) || is_eol(*q))) return bad(r, "bad number", p), NULL;
+        if (!q || !is_end(*q)) return bad(r, "bad number", p), NULL;
         if (k == max) {
             err_set(r->err, r->path, r->line, 0, NULL, "'%s' takes at most %d numbers", what, max);
             return NULL;
@@ -203,7 +211,7 @@ static const char *corner(obj_reader *r, const char *p, uint32_t t[3])
             if (field(r, &p, r->nvn, r->tvn, "normal", &t[2], start) < 0) return NULL;
         }
     }
-    if (!is_blank(*p) && !is_eol(*p)) return bad(r, "malformed face corner", start), NULL;
+    if (!is_end(*p)) return bad(r, "malformed face corner", start), NULL;
     return p;
 }
 

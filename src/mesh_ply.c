@@ -39,7 +39,7 @@ typedef struct ply_element {
 
 typedef struct ply_header {
     ply_format format;
-    int has_format;
+    int has_format, has_vertex;
     int nelements;
     ply_element el[MAX_ELEMENTS];
     int has_role[NROLES];
@@ -128,11 +128,12 @@ static int role_of(ply_kind k, const char *w, size_t n, int list)
  * element. Returns 0, or -1 with the error set. */
 static int header_property(ply_reader *r, ply_header *h, const char *p, const char *end)
 {
-    ply_element *e = h->el + h->nelements - 1;
+    ply_element *e;
     ply_prop *pr;
     const char *w;
     size_t n = next_word(&p, end, &w);
     if (h->nelements == 0) return fail_at(r, r->p, "property before any element");
+    e = h->el + h->nelements - 1;
     if (e->nprops == MAX_PROPS) return fail_at(r, r->p, "more than %d properties", MAX_PROPS);
     pr = e->props + e->nprops++;
     pr->count_type = T_NONE;
@@ -145,7 +146,7 @@ static int header_property(ply_reader *r, ply_header *h, const char *p, const ch
     n = next_word(&p, end, &w);
     if (n == 0) return fail_at(r, r->p, "property without a name");
     pr->role = role_of(e->kind, w, n, pr->count_type != T_NONE);
-    if (pr->role != R_NONE) {
+    if (pr->role != R_NONE && pr->role != R_INDICES) {
         if (h->has_role[pr->role]) return fail_at(r, r->p, "property '%.*s' given twice", (int)n, w);
         h->has_role[pr->role] = 1;
     }
@@ -171,7 +172,11 @@ static int header_element(ply_reader *r, ply_header *h, const char *p, const cha
               : word_is(w, n, "face") ? EL_FACE
               : word_is(w, n, "tristrips") ? EL_STRIPS
                                        : EL_OTHER;
-    if (e->kind == EL_VERTEX) h->nverts = e->count;
+    if (e->kind == EL_VERTEX) {
+        if (h->has_vertex) return fail_at(r, r->p, "a second vertex element");
+        h->has_vertex = 1;
+        h->nverts = e->count;
+    }
     h->nelements++;
     return 0;
 }
@@ -224,13 +229,15 @@ static int read_header(ply_reader *r, ply_header *h)
         r->p = nl + 1;
     }
     if (rc < 0) return -1;
-    if (!h->has_format) return fail_at(r, r->p, "header without a format line");
+    if (!h->has_format) return err_set(r->err, r->path, 0, 0, NULL, "header without a format line");
+    for (k = R_X; k <= R_Z; k++)
+        if (!h->has_role[k])
+            return err_set(r->err, r->path, 0, 0, NULL, "no vertex element with x, y and z");
     for (k = 0; k < h->nelements; k++) need += min_size(h->el + k, h->format);
     if (need > (uint64_t)(r->end - r->p) + 1) /* + 1: the last ascii value's separator */
-        return fail_at(r, r->p, "the header's element counts need more data than the file holds");
+        return err_set(r->err, r->path, 0, 0, NULL,
+                       "the header's element counts need more data than the file holds");
     r->format = h->format;
-    for (k = R_X; k <= R_Z; k++)
-        if (!h->has_role[k]) return fail_at(r, r->p, "no vertex element with x, y and z");
     return 0;
 }
 

@@ -2,6 +2,7 @@
  * band by band (rasterise into the band's sample buffers, box-filter them
  * into the output rows). */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -13,7 +14,7 @@
 #include "shade.h"
 
 /* Sample rows per band, about: bands hold whole output rows. */
-enum { BAND_SAMPLES = 32 };
+enum { BAND_SAMPLES = 32, MAX_THREADS = 256 };
 
 /* Per-frame data that bands only read, so bands can run on threads. */
 typedef struct frame_ctx {
@@ -160,34 +161,90 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
     return ras_table_build(&fc->table, &in);
 }
 
-int render_frame(const scn_frame *f, img *out, sl_stats *stats, sl_error *err)
+/* Bands handed out to the threads of one frame. */
+typedef struct band_pool {
+    const frame_ctx *fc;
+    const volatile sig_atomic_t *cancel;
+    pthread_mutex_t lock;   /* guards next, the totals and failed */
+    int next;
+    int failed;             /* 1 out of memory, 2 cancelled */
+    long long spans, pixels;
+} band_pool;
+
+/* Takes the next band; returns -1 when none is left or the frame is off. */
+static int pool_take(band_pool *p)
+{
+    int b = -1;
+    pthread_mutex_lock(&p->lock);
+    if (!p->failed && p->cancel && *p->cancel) p->failed = 2;
+    if (!p->failed && p->next < p->fc->table.nbands) b = p->next++;
+    pthread_mutex_unlock(&p->lock);
+    return b;
+}
+
+/* A band filler: its own buffers, bands from the pool until none is left. */
+static void *band_worker(void *arg)
+{
+    band_pool *p = arg;
+    band_buf bb;
+    int b, failed = band_alloc(&bb, p->fc);
+    while (!failed && (b = pool_take(p)) >= 0) failed = render_band(p->fc, b, &bb);
+    pthread_mutex_lock(&p->lock);
+    if (failed) p->failed = 1;
+    p->spans += bb.spans;
+    p->pixels += bb.pixels;
+    pthread_mutex_unlock(&p->lock);
+    band_free(&bb);
+    return NULL;
+}
+
+/* Fills every band on up to threads threads, the calling one among them.
+ * Returns 0, 1 (out of memory) or 2 (cancelled). */
+static int fill_bands(const frame_ctx *fc, int threads, band_pool *p)
+{
+    pthread_t th[MAX_THREADS];
+    int k, started = 0;
+    if (threads > fc->table.nbands) threads = fc->table.nbands;
+    if (threads > MAX_THREADS) threads = MAX_THREADS;
+    if (pthread_mutex_init(&p->lock, NULL)) return 1;
+    p->fc = fc;
+    for (k = 1; k < threads; k++)
+        if (pthread_create(&th[started], NULL, band_worker, p) == 0) started++;
+    band_worker(p);
+    for (k = 0; k < started; k++) pthread_join(th[k], NULL);
+    pthread_mutex_destroy(&p->lock);
+    return p->failed;
+}
+
+int render_frame(const scn_frame *f, const sl_render_options *opt, img *out,
+                 sl_stats *stats, sl_error *err)
 {
     double t0 = now_ms();
     frame_ctx fc;
-    band_buf bb;
-    int b;
+    band_pool pool;
+    int failed = 1;
     memset(&fc, 0, sizeof fc);
-    memset(&bb, 0, sizeof bb);
+    memset(&pool, 0, sizeof pool);
+    pool.cancel = opt ? opt->cancel : NULL;
     if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
-    if (frame_setup(&fc, f, out) || band_alloc(&bb, &fc)) goto fail;
-    for (b = 0; b < fc.table.nbands; b++)
-        if (render_band(&fc, b, &bb)) goto fail;
+    if (frame_setup(&fc, f, out)) goto fail;
+    if ((failed = fill_bands(&fc, opt && opt->threads > 1 ? opt->threads : 1, &pool)))
+        goto fail;
     if (stats) {
         stats->triangles_in = fc.geo.faces_in;
         stats->polygons_drawn = (long long)fc.geo.npolys;
-        stats->spans = bb.spans;
-        stats->pixels = bb.pixels;
+        stats->spans = pool.spans;
+        stats->pixels = pool.pixels;
     }
-    band_free(&bb);
     ras_table_free(&fc.table);
     geo_free(&fc.geo);
     if (stats) stats->ms = now_ms() - t0;
     return 0;
 fail:
-    band_free(&bb);
     ras_table_free(&fc.table);
     geo_free(&fc.geo);
     img_free(out);
+    if (failed == 2) return err_set(err, NULL, 0, 0, NULL, "cancelled");
     return err_set(err, NULL, 0, 0, NULL, "out of memory rendering a %dx%d frame",
                    f->render.width, f->render.height);
 }

@@ -7,33 +7,6 @@
 #include <string.h>
 #include "scene_int.h"
 
-static int push_oom(sl_diag *diag, const char *file)
-{
-    sl_error e;
-    err_set(&e, file, 0, 0, NULL, "out of memory");
-    err_push(diag, &e);
-    return -1;
-}
-
-/* Applies opt's --set overrides in order; the first bad one stops the
- * load (later ones may depend on it). */
-static int apply_sets(scn_doc *doc, const sl_load_options *opt, sl_diag *diag)
-{
-    char text[1024];
-    scn_origin org = {NULL, ORG_SET, 0, text, 0};
-    sl_error e;
-    size_t i;
-    for (i = 0; i < opt->nsets; i++) {
-        snprintf(text, sizeof text, "--set %s", opt->sets[i]);
-        if (scn_apply_set(&doc->base, opt->sets[i], &org, &e)) {
-            snprintf(e.file, sizeof e.file, "%s", text);
-            err_push(diag, &e);
-            return -1;
-        }
-    }
-    return 0;
-}
-
 /* opt->shading, checked like a shading key, into doc->shading. */
 static int read_shading(scn_doc *doc, const char *shading, sl_diag *diag)
 {
@@ -51,7 +24,7 @@ static int read_shading(scn_doc *doc, const char *shading, sl_diag *diag)
     if (!v || scn_tree_add_origin(&t, "", ORG_SET, 0, text, 0)) {
         cJSON_Delete(v);
         scn_tree_free(&t);
-        return push_oom(diag, text);
+        return scn_push_oom(diag, text);
     }
     r = scn_rd_enum(&c, v, "", "--shading", "shading", scn_shadings, 3, &mode);
     doc->shading = mode;
@@ -60,6 +33,7 @@ static int read_shading(scn_doc *doc, const char *shading, sl_diag *diag)
     return r;
 }
 
+/* A reading of tree t of doc at frame; diag NULL reports nothing. */
 static void ctx_init(scn_ctx *c, const scn_doc *doc, const scn_tree *t,
                      sl_diag *diag, int frame)
 {
@@ -70,9 +44,10 @@ static void ctx_init(scn_ctx *c, const scn_doc *doc, const scn_tree *t,
     c->frame = (float)frame;
 }
 
-/* Reads every job's tree at its first frame, loading meshes. Returns 0
- * (errors reported), or -1 when out of memory. */
-static int validate_jobs(scn_doc *doc, sl_diag *diag, int *animated)
+/* Reads every job's tree at its first frame, loading meshes, and notes
+ * which jobs animate values that constrain each other. Returns 0 (errors reported), or -1 when out of
+ * memory. */
+static int validate_jobs(scn_doc *doc, sl_diag *diag)
 {
     size_t i, j;
     for (i = 0; i < doc->njobs; i++) {
@@ -84,7 +59,7 @@ static int validate_jobs(scn_doc *doc, sl_diag *diag, int *animated)
             if (doc->jobs[j].tree == job->tree && doc->jobs[j].first == job->first)
                 break;
         if (j < i) {
-            animated[i] = animated[j];
+            job->animated = doc->jobs[j].animated;
             continue;
         }
         ctx_init(&c, doc, job->tree, diag, job->first);
@@ -94,69 +69,59 @@ static int validate_jobs(scn_doc *doc, sl_diag *diag, int *animated)
             return -1;
         }
         scn_frame_free(&f);
-        animated[i] = c.animated > 0;
+        ctx_init(&c, doc, job->tree, NULL, job->first);
+        scn_read_constrained(&c);
+        job->animated = c.animated > 0;
     }
     return 0;
 }
 
 /* Animated values stay in range between keys, but values that constrain
  * each other (the camera's up and view direction, a spot's inner and
- * cutoff) may not: read every other frame of an animated job too, and
- * report the first frame that fails. */
-static int check_frames(scn_doc *doc, sl_diag *diag, const int *animated)
+ * cutoff) may not: read those at every other frame of an animated job
+ * too, and report the first frame that fails. */
+static void check_frames(const scn_doc *doc, sl_diag *diag)
 {
     size_t i;
     int fr;
     for (i = 0; i < doc->njobs; i++) {
         const scn_jobdef *job = &doc->jobs[i];
-        for (fr = job->first + 1; animated[i] && fr <= job->last; fr++) {
+        for (fr = job->first + 1; job->animated && fr <= job->last; fr++) {
             sl_diag tmp;
-            scn_frame f;
             scn_ctx c;
             sl_error e;
+            size_t k = 0;
             sl_diag_init(&tmp);
             ctx_init(&c, doc, job->tree, &tmp, fr);
-            if (scn_read_frame(&c, &f, &e)) {
+            scn_read_constrained(&c);
+            if (!sl_diag_errors(&tmp)) {
                 sl_diag_free(&tmp);
-                err_push(diag, &e);
-                return -1;
+                continue;
             }
-            scn_frame_free(&f);
-            if (sl_diag_errors(&tmp)) {
-                size_t k = 0;
-                while (tmp.items[k].severity != SL_ERROR) k++;
-                e = tmp.items[k];
-                snprintf(e.message + strlen(e.message),
-                         sizeof e.message - strlen(e.message), " (at frame %d)", fr);
-                sl_diag_free(&tmp);
-                scn_push_unique(diag, &e);
-                break;
-            }
+            while (tmp.items[k].severity != SL_ERROR) k++;
+            e = tmp.items[k];
+            snprintf(e.message + strlen(e.message),
+                     sizeof e.message - strlen(e.message), " (at frame %d)", fr);
             sl_diag_free(&tmp);
+            scn_push_unique(diag, &e);
+            break;
         }
     }
-    return 0;
 }
 
-/* Everything after the files are read: overrides, jobs, validation. */
+/* Everything after the files are read: overrides, jobs, validation.
+ * Returns 0, or -1 when anything was wrong (reported). */
 static int load_rest(scn_doc *doc, const char *path, const sl_load_options *opt,
                      sl_diag *diag, size_t errors_before)
 {
-    int *animated = NULL, r = -1;
-    if (apply_sets(doc, opt, diag)) return -1;
+    /* A job list's overrides are for its scenes. */
+    if (!scn_is_job_list(doc->base.root) && scn_apply_sets(&doc->base, opt, diag))
+        return -1;
     if (opt->shading && read_shading(doc, opt->shading, diag)) return -1;
-    if (scn_jobs_load(doc, path, diag)) return push_oom(diag, path);
-    if (!(animated = calloc(doc->njobs, sizeof *animated)))
-        return push_oom(diag, path);
-    if (validate_jobs(doc, diag, animated)) goto done;
+    if (scn_jobs_load(doc, path, opt, diag) || validate_jobs(doc, diag)) return -1;
     scn_mesh_sort_refs(doc);
-    if (sl_diag_errors(diag) == errors_before &&
-        check_frames(doc, diag, animated))
-        goto done;
-    r = sl_diag_errors(diag) == errors_before ? 0 : -1;
-done:
-    free(animated);
-    return r;
+    if (sl_diag_errors(diag) == errors_before) check_frames(doc, diag);
+    return sl_diag_errors(diag) > errors_before ? -1 : 0;
 }
 
 /* Where entry i of d sorts: its file (ranked by first mention since
@@ -191,11 +156,11 @@ scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag)
     size_t before = sl_diag_errors(diag), start = diag->count;
     scn_doc *doc = calloc(1, sizeof *doc);
     if (!doc) {
-        push_oom(diag, path);
+        scn_push_oom(diag, path);
         return NULL;
     }
     doc->shading = -1;
-    if (scn_src_load(doc, path, diag) ||
+    if (scn_src_load(doc, path, &doc->base, diag) ||
         load_rest(doc, path, opt ? opt : &none, diag, before)) {
         scn_free(doc);
         doc = NULL;
@@ -228,6 +193,16 @@ int scn_job(const scn_doc *doc, size_t i, sl_job_info *info)
     info->first = doc->jobs[i].first;
     info->last = doc->jobs[i].last;
     return 0;
+}
+
+const char *scn_dep(const scn_doc *doc, size_t i)
+{
+    size_t k;
+    if (i < doc->nfiles) return doc->files[i].file;
+    i -= doc->nfiles;
+    for (k = 0; k < doc->nmeshes; k++)
+        if (doc->meshes[k].file && i-- == 0) return doc->meshes[k].file;
+    return NULL;
 }
 
 int scn_frame_build(const scn_doc *doc, size_t job, int frame, scn_frame *out,

@@ -77,6 +77,11 @@ size_t scn_job_count(const scn_doc *doc);
  * strings stay owned by doc. */
 int scn_job(const scn_doc *doc, size_t i, sl_job_info *info);
 
+/* The i-th file the document was read from: the scene or job list, its
+ * includes, the scenes of a job list, then the mesh files. NULL past the
+ * end; the strings stay owned by doc. */
+const char *scn_dep(const scn_doc *doc, size_t i);
+
 /* Builds job's frame as plain data. Returns 0, or -1 with err filled (out
  * of memory) and out empty. */
 int scn_frame_build(const scn_doc *doc, size_t job, int frame, scn_frame *out,

@@ -16,8 +16,6 @@ static const char *const object_keys[] = {"mesh", "material", "translate",
 
 void scn_check_top(scn_ctx *c, const cJSON *root, bool included)
 {
-    char ns[32];
-    const cJSON *v = scn_item(root, "scanlit");
     size_t i;
     scn_check_keys(c, root, "", included ? "an included file" : "scene",
                    top_keys, COUNT(top_keys));
@@ -26,6 +24,13 @@ void scn_check_top(scn_ctx *c, const cJSON *root, bool included)
             scn_err(c, not_included[i], 1, "'%s' is not allowed in an included "
                     "file (only materials, meshes, lights and objects)",
                     not_included[i]);
+    scn_check_version(c, root);
+}
+
+void scn_check_version(scn_ctx *c, const cJSON *root)
+{
+    char ns[32];
+    const cJSON *v = scn_item(root, "scanlit");
     if (v && !cJSON_IsNumber(v))
         scn_err(c, "scanlit", 0, "'scanlit' must be 1 (the format version)");
     else if (v && v->valuedouble != 1.0)
@@ -145,6 +150,8 @@ static int read_transform(scn_ctx *c, const cJSON *v, const char *path,
     return bad;
 }
 
+/* One object: mesh, material, transform and shading into out. Returns 0
+ * or -1 (reported; out keeps what was valid). */
 static int read_object(scn_ctx *c, const cJSON *root, const cJSON *v,
                        const char *path, scn_frame *f, int *next_inline,
                        scn_object *out)
@@ -190,6 +197,7 @@ static int read_materials(scn_ctx *c, const cJSON *root, scn_frame *f,
     return 0;
 }
 
+/* Every light into f. Returns 0 or -1 (out of memory). */
 static int read_lights(scn_ctx *c, const cJSON *root, scn_frame *f)
 {
     char p[256];
@@ -203,6 +211,8 @@ static int read_lights(scn_ctx *c, const cJSON *root, scn_frame *f)
     return 0;
 }
 
+/* Every object into f; inline materials take the slots from next_inline
+ * on. Returns 0 or -1 (out of memory). */
 static int read_objects(scn_ctx *c, const cJSON *root, scn_frame *f,
                         int next_inline)
 {
@@ -216,6 +226,19 @@ static int read_objects(scn_ctx *c, const cJSON *root, scn_frame *f,
         read_object(c, root, e, p, f, &next_inline, &f->objects[f->nobjects++]);
     }
     return 0;
+}
+
+void scn_read_constrained(scn_ctx *c)
+{
+    char p[256];
+    const cJSON *root = c->tree->root, *e;
+    camera cam;
+    light l;
+    int i = 0;
+    scn_default_camera(&cam);
+    scn_read_camera(c, scn_item(root, "camera"), "camera", &cam);
+    cJSON_ArrayForEach(e, scn_section(c, root, "lights", false))
+        scn_read_light(c, e, scn_joini(c, p, sizeof p, "lights", i++), &l);
 }
 
 int scn_read_frame(scn_ctx *c, scn_frame *out, sl_error *err)

@@ -30,10 +30,11 @@ typedef struct scn_origin {
 } scn_origin;
 
 /* A tree the readers read, with the origins of its moved or overridden
- * parts; anything not covered sits at the same path in files[0]. */
+ * parts; anything not covered sits at the same path in files[base_file]. */
 typedef struct scn_tree {
     cJSON *root;
     bool owns_root;
+    size_t base_file;
     scn_origin *org;
     size_t norg, caporg;
 } scn_tree;
@@ -43,6 +44,7 @@ typedef struct scn_tree {
 typedef struct scn_mesh {
     const cJSON *spec;
     char *dir;
+    char *file;       /* the mesh file, resolved; NULL for other meshes */
     mesh *m;
 } scn_mesh;
 
@@ -56,13 +58,23 @@ typedef struct scn_meshref {
 typedef struct scn_jobdef {
     char *output;
     int first, last;
-    scn_tree *tree;   /* &doc->base, or a tree of its own */
+    scn_tree *tree;   /* its scene's tree, or one of its own */
+    bool owns_tree;
+    bool animated;    /* animates the camera or lights: checked at every frame */
 } scn_jobdef;
 
+/* A scene of a job list, loaded once however many jobs name it. */
+typedef struct scn_scene {
+    char *real;       /* its realpath, to know it again */
+    scn_tree tree;
+} scn_scene;
+
 struct scn_doc {
-    js_doc *files;    /* [0] the scene file, then every included file */
+    js_doc *files;    /* [0] the file loaded, then every file it brings in */
     size_t nfiles, capfiles;
-    scn_tree base;    /* files[0].root with includes merged and --set applied */
+    scn_tree base;    /* files[0] with includes merged and --set applied */
+    scn_scene **scenes; /* a job list's scenes */
+    size_t nscenes;
     scn_jobdef *jobs;
     size_t njobs;
     scn_mesh *meshes;
@@ -92,13 +104,13 @@ int scn_tree_add_origin(scn_tree *t, const char *tree_path, scn_org_kind kind,
                         size_t file, const char *src, int member);
 int scn_tree_copy_origins(scn_tree *dst, const scn_tree *src);
 void scn_tree_free(scn_tree *t);
-/* Index of the file the value at path came from (0 for an override). */
-size_t scn_origin_file(const scn_tree *t, const char *path);
 /* Reports an error (or a warning) at the value at path, or at its key. */
 int scn_err(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
     SL_PRINTF(4, 5);
 void scn_warn(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
     SL_PRINTF(4, 5);
+/* Appends "FILE: out of memory" to d; returns -1. */
+int scn_push_oom(sl_diag *d, const char *file);
 /* Appends e to d unless the same message at the same place is there. */
 int scn_push_unique(sl_diag *d, const sl_error *e);
 /* Position of the key (or value) of member `member` of the object at
@@ -120,12 +132,16 @@ int scn_tree_add_origin_from(scn_tree *t, const char *tree_path,
 void scn_locate_origin(const scn_doc *doc, const scn_origin *o, int want_key,
                        sl_error *e);
 
+/* Applies opt's --set overrides to t in order; the first bad one stops
+ * (later ones may depend on it). Returns 0, or -1 (reported). */
+int scn_apply_sets(scn_tree *t, const sl_load_options *opt, sl_diag *diag);
+
 /* ---- scene_src.c: files, includes ---- */
 
-/* Loads path and every file it includes into doc->files and builds
- * doc->base. Returns 0 (with any errors reported), or -1 when reading must
- * stop (a file that is not JSON, out of memory). */
-int scn_src_load(scn_doc *doc, const char *path, sl_diag *diag);
+/* Adds the file at path and every file it includes to doc->files and
+ * builds their merged tree into t. Returns 0 (with any errors reported),
+ * or -1 when reading must stop (a file that is not JSON, out of memory). */
+int scn_src_load(scn_doc *doc, const char *path, scn_tree *t, sl_diag *diag);
 /* The directory part of path, with its trailing '/', or "" (malloc'd). */
 char *scn_dirname(const char *path);
 /* rel resolved against dir (as scn_dirname gives it), malloc'd. */
@@ -199,10 +215,20 @@ const char *scn_fmt_num(char buf[32], double v);
 /* "a, b or c" into buf. */
 const char *scn_fmt_list(char *buf, size_t size, const char *const *names,
                          size_t n);
+/* obj's member key (case-sensitive), or NULL (also when obj is not an
+ * object). */
 cJSON *scn_item(const cJSON *obj, const char *key);
+/* Sets obj's member key to item (taken over), replacing any. Returns 0,
+ * or -1 when out of memory (item freed, obj as it was). cJSON's own
+ * replace does not check its copy of the key. */
+int scn_put(cJSON *obj, const char *key, cJSON *item);
 
 /* ---- scene_sect.c: render, camera, materials, lights ---- */
 
+/* The defaults of each section, and its reader: v is the section (NULL
+ * when absent: out keeps what it holds); render and camera read over out,
+ * material and light start from the defaults. Each returns 0 or -1
+ * (reported). */
 void scn_default_render(render_settings *r);
 void scn_default_camera(camera *cam);
 void scn_default_material(material *m);
@@ -230,20 +256,29 @@ void scn_mesh_free_all(scn_doc *doc);
 /* Checks the top-level keys and the version of root (an included file
  * when included). */
 void scn_check_top(scn_ctx *c, const cJSON *root, bool included);
+/* 'scanlit', when present, must be 1. */
+void scn_check_version(scn_ctx *c, const cJSON *root);
 /* Section key of root when it has the right type (an object of named
  * entries, or an array); NULL when absent or reported as wrong. */
 const cJSON *scn_section(scn_ctx *c, const cJSON *root, const char *key,
                          bool named);
 
+/* Reads, at c->frame, only what holds values that constrain each other:
+ * the camera and the lights (for checking animated frames). */
+void scn_read_constrained(scn_ctx *c);
 /* Reads the tree of c into out at c->frame. Returns 0, or -1 when out of
  * memory (validation errors are counted in c->errors). */
 int scn_read_frame(scn_ctx *c, scn_frame *out, sl_error *err);
 
 /* ---- scene_job.c: jobs ---- */
 
-/* Reads the jobs of doc->base (or makes the default one). Returns 0 with
- * any errors reported, or -1 when out of memory. */
-int scn_jobs_load(scn_doc *doc, const char *scene_path, sl_diag *diag);
+/* Reads the jobs of doc->base (or makes the default one); for a job list
+ * also loads its scenes, with opt's overrides. Returns 0 with any errors
+ * reported, or -1 when loading must stop. */
+int scn_jobs_load(scn_doc *doc, const char *path, const sl_load_options *opt,
+                  sl_diag *diag);
+/* Whether root is a job list: it has jobs and no objects. */
+bool scn_is_job_list(const cJSON *root);
 void scn_jobs_free(scn_doc *doc);
 
 #endif

@@ -1,5 +1,9 @@
-/* The jobs of a scene file: output pattern, frame range, and the render,
- * camera, ambient and set overrides, which give a job a tree of its own. */
+/* The jobs of a scene file, or of a job list: output pattern, frame
+ * range, and the render, camera, ambient and set overrides, which give a
+ * job a tree of its own; a job list's jobs name their scenes, each loaded
+ * once (their own jobs are not used: the list says what to render). */
+#define _XOPEN_SOURCE 700 /* realpath */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,6 +11,9 @@
 #include "scene_int.h"
 
 #define COUNT(a) (sizeof(a) / sizeof(a)[0])
+/* Frame numbers go up to a million: far more than anyone renders, and few
+ * enough that an animated job can be checked at every frame at load. */
+#define MAX_FRAME 1000000
 
 static const char *const job_keys[] = {"scene", "output", "frames", "render",
                                        "camera", "ambient", "set"};
@@ -40,7 +47,7 @@ static int read_frames(scn_ctx *c, const cJSON *v, const char *path,
     if (!f) return 0;
     scn_join(c, p, sizeof p, path, "frames");
     if (cJSON_IsNumber(f)) {
-        if (scn_rd_int(c, f, p, "frames", 1, 1000000000, &b)) return -1;
+        if (scn_rd_int(c, f, p, "frames", 1, MAX_FRAME, &b)) return -1;
         job->first = 1;
         job->last = b;
         return 0;
@@ -48,9 +55,9 @@ static int read_frames(scn_ctx *c, const cJSON *v, const char *path,
     if (!cJSON_IsArray(f) || cJSON_GetArraySize(f) != 2)
         return scn_err(c, p, 0, "'frames' must be N or [first, last]");
     if (scn_rd_int(c, f->child, scn_joini(c, ep, sizeof ep, p, 0), "frames",
-                   0, 1000000000, &a) ||
+                   0, MAX_FRAME, &a) ||
         scn_rd_int(c, f->child->next, scn_joini(c, ep, sizeof ep, p, 1),
-                   "frames", 0, 1000000000, &b))
+                   "frames", 0, MAX_FRAME, &b))
         return -1;
     if (a > b)
         return scn_err(c, p, 0, "'frames' [%d, %d]: the first frame is after the last", a, b);
@@ -98,12 +105,9 @@ static int merge_over(scn_ctx *c, scn_tree *t, const cJSON *v, const char *path,
     cJSON_ArrayForEach(m, src) {
         snprintf(tp, sizeof tp, "%s.%s", key, m->string);
         scn_join(c, p, sizeof p, path, tp);
-        if (!(copy = cJSON_Duplicate(m, true))) return -1;
-        if (scn_item(dst, m->string))
-            cJSON_ReplaceItemInObjectCaseSensitive(dst, m->string, copy);
-        else
-            cJSON_AddItemToObject(dst, m->string, copy);
-        if (scn_tree_add_origin_from(t, tp, &c->doc->base, p)) return -1;
+        if (!(copy = cJSON_Duplicate(m, true)) || scn_put(dst, m->string, copy))
+            return -1;
+        if (scn_tree_add_origin_from(t, tp, c->tree, p)) return -1;
     }
     return 0;
 }
@@ -120,7 +124,7 @@ static int apply_job_sets(scn_ctx *c, scn_tree *t, const cJSON *v,
     int k = 0;
     scn_join(c, p, sizeof p, path, "set");
     if (!set || scn_need_object(c, set, p, "set")) return 0;
-    scn_origin_of(&c->doc->base, p, &org, src, sizeof src);
+    scn_origin_of(c->tree, p, &org, src, sizeof src);
     if (org.kind == ORG_FILE) org.kind = ORG_MEMBER;
     for (m = set->child; m; m = m->next, k++) {
         char *val = cJSON_PrintUnformatted(m), *text;
@@ -141,89 +145,168 @@ static int apply_job_sets(scn_ctx *c, scn_tree *t, const cJSON *v,
     return 0;
 }
 
-/* Gives job a tree of its own when it overrides anything. Returns 0 or
- * -1 (out of memory). */
-static int job_tree(scn_ctx *c, scn_doc *doc, const cJSON *v, const char *path,
-                    scn_jobdef *job)
+/* Gives job scene's tree, or a copy of its own when it overrides
+ * anything. Returns 0 or -1 (out of memory). */
+static int job_tree(scn_ctx *c, scn_tree *scene, const cJSON *v,
+                    const char *path, scn_jobdef *job)
 {
     scn_tree *t;
-    job->tree = &doc->base;
+    job->tree = scene;
     if (!scn_item(v, "render") && !scn_item(v, "camera") &&
         !scn_item(v, "ambient") && !scn_item(v, "set"))
         return 0;
     if (!(t = calloc(1, sizeof *t))) return -1;
     job->tree = t;
+    job->owns_tree = true;
     t->owns_root = true;
-    if (!(t->root = cJSON_Duplicate(doc->base.root, true)) ||
-        scn_tree_copy_origins(t, &doc->base) ||
+    t->base_file = scene->base_file;
+    if (!(t->root = cJSON_Duplicate(scene->root, true)) ||
+        scn_tree_copy_origins(t, scene) ||
         merge_over(c, t, v, path, "render") || merge_over(c, t, v, path, "camera"))
         return -1;
     if (scn_item(v, "ambient")) {
         char p[256];
         cJSON *copy = cJSON_Duplicate(scn_item(v, "ambient"), true);
-        if (!copy) return -1;
-        if (scn_item(t->root, "ambient"))
-            cJSON_ReplaceItemInObjectCaseSensitive(t->root, "ambient", copy);
-        else
-            cJSON_AddItemToObject(t->root, "ambient", copy);
-        if (scn_tree_add_origin_from(t, "ambient", &doc->base,
+        if (!copy || scn_put(t->root, "ambient", copy)) return -1;
+        if (scn_tree_add_origin_from(t, "ambient", c->tree,
                                      scn_join(c, p, sizeof p, path, "ambient")))
             return -1;
     }
     return apply_job_sets(c, t, v, path);
 }
 
-static int read_job(scn_ctx *c, scn_doc *doc, const cJSON *v, const char *path,
-                    const char *scene, scn_jobdef *job)
+/* The scene of a job list's job, loaded (with opt's overrides) the first
+ * time a job names it. Returns 0 with *out set, or NULL and 0 when it is
+ * unusable (reported), or -1 when loading must stop. */
+static int list_scene(scn_ctx *c, const char *file, const char *path,
+                      const sl_load_options *opt, scn_tree **out)
+{
+    scn_doc *doc = c->loading;
+    char *real = realpath(file, NULL);
+    scn_scene *sc, **a;
+    size_t i;
+    *out = NULL;
+    if (!real) {
+        scn_err(c, path, 0, "cannot read scene '%s': %s", file, strerror(errno));
+        return 0;
+    }
+    for (i = 0; i < doc->nscenes; i++)
+        if (strcmp(doc->scenes[i]->real, real) == 0) break;
+    if (i < doc->nscenes) {
+        free(real);
+        *out = &doc->scenes[i]->tree;
+        return 0;
+    }
+    a = realloc(doc->scenes, (doc->nscenes + 1) * sizeof *a);
+    sc = a ? calloc(1, sizeof *sc) : NULL;
+    if (a) doc->scenes = a;
+    if (!sc) {
+        free(real);
+        return scn_err(c, path, 0, "out of memory");
+    }
+    sc->real = real;
+    doc->scenes[doc->nscenes++] = sc;
+    if (scn_src_load(doc, file, &sc->tree, c->diag)) return -1;
+    if (scn_is_job_list(sc->tree.root)) {
+        scn_err(c, path, 0, "'%s' is a job list, not a scene", file);
+        return 0;
+    }
+    if (scn_apply_sets(&sc->tree, opt, c->diag)) return -1;
+    *out = &sc->tree;
+    return 0;
+}
+
+/* A job list's job: its scene, frames, output and overrides. */
+static int read_list_job(scn_ctx *c, const cJSON *v, const char *path,
+                         const char *list, const sl_load_options *opt,
+                         scn_jobdef *job)
+{
+    char p[256];
+    const char *name = NULL;
+    char *dir, *file;
+    scn_tree *scene = NULL;
+    int r = 0;
+    if (scn_get_string(c, v, path, "scene", &name) || !name) {
+        if (!name) scn_err(c, path, 0, "a job in a job list needs 'scene'");
+        return 0;
+    }
+    dir = scn_dirname(list);
+    file = dir ? scn_path_join(dir, name) : NULL;
+    free(dir);
+    if (!file) return scn_err(c, path, 0, "out of memory");
+    r = list_scene(c, file, scn_join(c, p, sizeof p, path, "scene"), opt, &scene);
+    if (r == 0) read_output(c, v, path, file, job);
+    if (r == 0 && scene) r = job_tree(c, scene, v, path, job);
+    free(file);
+    return r;
+}
+
+/* One job: frames and output, then in a scene its overrides of the
+ * scene, in a job list its scene too. */
+static int read_job(scn_ctx *c, const cJSON *v, const char *path,
+                    const char *file, const sl_load_options *opt, bool list,
+                    scn_jobdef *job)
 {
     char p[256];
     job->first = job->last = 1;
-    job->tree = &doc->base;
+    job->tree = &c->loading->base;
     if (!cJSON_IsObject(v)) {
         scn_err(c, path, 0, "an entry of 'jobs' must be an object");
         return 0;
     }
     scn_check_keys(c, v, path, "job", job_keys, COUNT(job_keys));
+    read_frames(c, v, path, job);
+    if (list) return read_list_job(c, v, path, file, opt, job);
     if (scn_item(v, "scene"))
         scn_err(c, scn_join(c, p, sizeof p, path, "scene"), 1, "'scene' is for "
                 "job lists (files with 'jobs' and no 'objects'), not for a scene's jobs");
-    read_frames(c, v, path, job);
-    read_output(c, v, path, scene, job);
-    return job_tree(c, doc, v, path, job);
+    read_output(c, v, path, file, job);
+    return job_tree(c, &c->loading->base, v, path, job);
 }
 
-int scn_jobs_load(scn_doc *doc, const char *scene_path, sl_diag *diag)
+bool scn_is_job_list(const cJSON *root)
 {
+    const cJSON *jobs = scn_item(root, "jobs");
+    return cJSON_IsArray(jobs) && jobs->child && !scn_item(root, "objects");
+}
+
+int scn_jobs_load(scn_doc *doc, const char *path, const sl_load_options *opt,
+                  sl_diag *diag)
+{
+    static const char *const list_keys[] = {"scanlit", "jobs"};
     scn_ctx c;
     char p[256];
     const cJSON *jobs, *e;
+    bool list = scn_is_job_list(doc->base.root);
     size_t n;
     memset(&c, 0, sizeof c);
-    c.doc = doc;
+    c.doc = c.loading = doc;
     c.tree = &doc->base;
     c.diag = diag;
     c.no_anim = "jobs are not animated";
+    if (list) {
+        scn_check_keys(&c, doc->base.root, "", "job list", list_keys, 2);
+        scn_check_version(&c, doc->base.root);
+    }
     jobs = scn_section(&c, doc->base.root, "jobs", false);
     n = jobs ? (size_t)cJSON_GetArraySize(jobs) : 0;
-    if (n && !scn_item(doc->base.root, "objects")) {
-        scn_err(&c, "jobs", 0, "job lists (files with 'jobs' and no 'objects') "
-                "are not supported yet");
-        return 0;
-    }
-    if (!(doc->jobs = calloc(n ? n : 1, sizeof *doc->jobs))) return -1;
+    if (!(doc->jobs = calloc(n ? n : 1, sizeof *doc->jobs))) goto oom;
     if (n == 0) {
         doc->njobs = 1;
         doc->jobs[0].first = doc->jobs[0].last = 1;
         doc->jobs[0].tree = &doc->base;
-        doc->jobs[0].output = default_output(scene_path, 1, 1);
+        doc->jobs[0].output = default_output(path, 1, 1);
         return doc->jobs[0].output ? 0 : -1;
     }
     cJSON_ArrayForEach(e, jobs) {
         scn_jobdef *job = &doc->jobs[doc->njobs++];
         scn_joini(&c, p, sizeof p, "jobs", (int)doc->njobs - 1);
-        if (read_job(&c, doc, e, p, scene_path, job)) return -1;
+        if (read_job(&c, e, p, path, opt, list, job)) return -1;
     }
     return 0;
+oom:
+    scn_err(&c, "", 0, "out of memory");
+    return -1;
 }
 
 void scn_jobs_free(scn_doc *doc)
@@ -231,10 +314,16 @@ void scn_jobs_free(scn_doc *doc)
     size_t i;
     for (i = 0; i < doc->njobs; i++) {
         free(doc->jobs[i].output);
-        if (doc->jobs[i].tree != &doc->base) {
+        if (doc->jobs[i].owns_tree) {
             scn_tree_free(doc->jobs[i].tree);
             free(doc->jobs[i].tree);
         }
     }
     free(doc->jobs);
+    for (i = 0; i < doc->nscenes; i++) {
+        scn_tree_free(&doc->scenes[i]->tree);
+        free(doc->scenes[i]->real);
+        free(doc->scenes[i]);
+    }
+    free(doc->scenes);
 }

@@ -66,6 +66,7 @@ typedef struct mesh_params {
     bool has_nrm, has_uv;
 } mesh_params;
 
+/* The defaults of the table above for prim. */
 static void default_params(mesh_params *p, int prim)
 {
     static const mesh_params d = {
@@ -110,6 +111,8 @@ static double polygons(const mesh_params *p)
     }
 }
 
+/* The primitive's name, keys and parameters into p; refuses one that
+ * would be too big. Returns 0 or -1 (reported). */
 static int read_primitive(scn_ctx *c, const cJSON *spec, const char *path,
                           mesh_params *p)
 {
@@ -210,34 +213,43 @@ static int check_attr(scn_ctx *c, const cJSON *spec, const char *path,
     return 0;
 }
 
+/* Reports what is wrong with corner k (value x) of face f. */
+static int corner_error(scn_ctx *c, const char *path, uint32_t f, int k,
+                        const cJSON *x, uint32_t nverts)
+{
+    char fp[256], ip[256];
+    scn_joini(c, ip, sizeof ip, scn_joini(c, fp, sizeof fp, path, (int)f), k);
+    if (!cJSON_IsNumber(x) || x->valuedouble != floor(x->valuedouble))
+        return scn_err(c, ip, 0, "face %lu: corner %d is not a vertex index",
+                       (unsigned long)f, k);
+    return scn_err(c, ip, 0, "face %lu: index %.0f out of range (mesh has %lu "
+                   "vertices)", (unsigned long)f, x->valuedouble,
+                   (unsigned long)nverts);
+}
+
 /* Walks the faces; checks them (m NULL: counts into p) or fills m. */
 static int walk_faces(scn_ctx *c, const cJSON *a, const char *path,
                       mesh_params *p, mesh *m)
 {
-    char fp[256], ip[256];
+    char fp[256];
     const cJSON *f, *x;
     uint32_t nf = 0, nc = 0;
     int k;
     for (f = a->child; f; f = f->next, nf++) {
-        scn_joini(c, fp, sizeof fp, path, (int)nf);
-        if (!cJSON_IsArray(f))
-            return scn_err(c, fp, 0, "face %lu must be an array of vertex indices",
+        if (!m && !cJSON_IsArray(f))
+            return scn_err(c, scn_joini(c, fp, sizeof fp, path, (int)nf), 0,
+                           "face %lu must be an array of vertex indices",
                            (unsigned long)nf);
-        if (cJSON_GetArraySize(f) < 3)
-            return scn_err(c, fp, 0, "face %lu has %d corners; a face needs at least 3",
+        if (!m && cJSON_GetArraySize(f) < 3)
+            return scn_err(c, scn_joini(c, fp, sizeof fp, path, (int)nf), 0,
+                           "face %lu has %d corners; a face needs at least 3",
                            (unsigned long)nf, cJSON_GetArraySize(f));
         if (m) m->face_start[nf] = nc;
         for (x = f->child, k = 0; x; x = x->next, k++, nc++) {
             double d = x->valuedouble;
-            if (m) { m->index[nc] = (uint32_t)d; continue; }
-            scn_joini(c, ip, sizeof ip, fp, k);
-            if (!cJSON_IsNumber(x) || d != floor(d))
-                return scn_err(c, ip, 0, "face %lu: corner %d is not a vertex index",
-                               (unsigned long)nf, k);
-            if (d < 0 || d >= p->nverts)
-                return scn_err(c, ip, 0, "face %lu: index %.0f out of range "
-                               "(mesh has %lu vertices)", (unsigned long)nf, d,
-                               (unsigned long)p->nverts);
+            if (m) m->index[nc] = (uint32_t)d;
+            else if (!cJSON_IsNumber(x) || d != floor(d) || d < 0 || d >= p->nverts)
+                return corner_error(c, path, nf, k, x, p->nverts);
         }
     }
     p->nfaces = nf;
@@ -245,6 +257,8 @@ static int walk_faces(scn_ctx *c, const cJSON *a, const char *path,
     return 0;
 }
 
+/* Checks an inline mesh, counting its vertices, faces and corners into p.
+ * Returns 0 or -1 (reported). */
 static int read_inline(scn_ctx *c, const cJSON *spec, const char *path,
                        mesh_params *p)
 {
@@ -295,6 +309,7 @@ static int read_params(scn_ctx *c, const cJSON *spec, const char *path,
     return r;
 }
 
+/* Makes the primitive p describes. Returns 0 or -1 (out of memory). */
 static int build_primitive(const mesh_params *p, mesh *m)
 {
     switch (p->prim) {
@@ -309,6 +324,8 @@ static int build_primitive(const mesh_params *p, mesh *m)
     }
 }
 
+/* Fills a mesh from the checked inline spec (p holds its counts).
+ * Returns 0 or -1 (out of memory). */
 static int build_inline(scn_ctx *c, const cJSON *spec, mesh_params *p, mesh *m)
 {
     if (mesh_alloc(m, p->nverts, p->nfaces, p->ncorners, p->has_nrm, p->has_uv))
@@ -350,6 +367,13 @@ done:
     return r;
 }
 
+/* Frees a mesh made by build (NULL is fine). */
+static void free_mesh(mesh *m)
+{
+    if (m) mesh_free(m);
+    free(m);
+}
+
 /* Builds the mesh p describes, with vertex normals; NULL when that failed
  * (reported). */
 static mesh *build(scn_ctx *c, const cJSON *spec, const char *path,
@@ -368,11 +392,12 @@ static mesh *build(scn_ctx *c, const cJSON *spec, const char *path,
     if (!r && !m->nrm && (r = mesh_compute_normals(m, p->smooth)))
         scn_err(c, path, 0, "out of memory");
     if (!r) return m;
-    mesh_free(m);
-    free(m);
+    free_mesh(m);
     return NULL;
 }
 
+/* Registers that spec resolved to mesh i. Returns 0 or -1 (out of
+ * memory). */
 static int add_ref(scn_doc *doc, const cJSON *spec, size_t i)
 {
     if (doc->nrefs == doc->caprefs) {
@@ -388,18 +413,24 @@ static int add_ref(scn_doc *doc, const cJSON *spec, size_t i)
 }
 
 /* Adds a loaded mesh (m may be NULL: it failed) made from spec in dir,
- * taking dir over. Returns its index, or -1 when out of memory. */
+ * taking m and dir over. Returns its index, or -1 when out of memory
+ * (both freed). */
 static long add_mesh(scn_doc *doc, const cJSON *spec, char *dir, mesh *m)
 {
     if (doc->nmeshes == doc->capmeshes) {
         size_t cap = doc->capmeshes ? doc->capmeshes * 2 : 8;
         scn_mesh *a = realloc(doc->meshes, cap * sizeof *a);
-        if (!a) return -1;
+        if (!a) {
+            free_mesh(m);
+            free(dir);
+            return -1;
+        }
         doc->meshes = a;
         doc->capmeshes = cap;
     }
     doc->meshes[doc->nmeshes].spec = spec;
     doc->meshes[doc->nmeshes].dir = dir;
+    doc->meshes[doc->nmeshes].file = NULL;
     doc->meshes[doc->nmeshes].m = m;
     return (long)doc->nmeshes++;
 }
@@ -423,9 +454,11 @@ static long find_loaded(const scn_doc *doc, const cJSON *spec, const char *dir)
  * path: an include's own, or the scene's for an override. */
 static char *file_dir(const scn_ctx *c, const char *path)
 {
-    char p[256];
+    char p[256], buf[512];
+    scn_origin o;
     snprintf(p, sizeof p, "%s.file", path);
-    return scn_dirname(c->doc->files[scn_origin_file(c->tree, p)].file);
+    scn_origin_of(c->tree, p, &o, buf, sizeof buf);
+    return scn_dirname(c->doc->files[o.kind == ORG_SET ? 0 : o.file].file);
 }
 
 int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path)
@@ -441,13 +474,15 @@ int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path)
     dir = p.kind == MK_FILE ? file_dir(c, path) : scn_path_join("", "");
     if (!dir) return scn_err(c, path, 0, "out of memory");
     if ((i = find_loaded(doc, spec, dir)) >= 0) free(dir);
-    else if ((i = add_mesh(doc, spec, dir, build(c, spec, path, &p, dir))) < 0)
-        free(dir);
+    else if ((i = add_mesh(doc, spec, dir, build(c, spec, path, &p, dir))) >= 0 &&
+             p.kind == MK_FILE && !(doc->meshes[i].file = scn_path_join(dir, p.file)))
+        i = -1;
     if (i < 0 || add_ref(doc, spec, (size_t)i))
         return scn_err(c, path, 0, "out of memory");
     return doc->meshes[i].m ? 0 : -1;
 }
 
+/* Orders registrations by spec address, for bsearch. */
 static int cmp_ref(const void *a, const void *b)
 {
     uintptr_t x = (uintptr_t)((const scn_meshref *)a)->spec;
@@ -473,9 +508,9 @@ void scn_mesh_free_all(scn_doc *doc)
 {
     size_t i;
     for (i = 0; i < doc->nmeshes; i++) {
-        if (doc->meshes[i].m) mesh_free(doc->meshes[i].m);
-        free(doc->meshes[i].m);
+        free_mesh(doc->meshes[i].m);
         free(doc->meshes[i].dir);
+        free(doc->meshes[i].file);
     }
     free(doc->meshes);
     free(doc->refs);

@@ -7,6 +7,7 @@
 #include <string.h>
 #include "scene_int.h"
 
+/* A malloc'd copy of s, or NULL. */
 static char *dup_str(const char *s)
 {
     size_t n = strlen(s) + 1;
@@ -77,7 +78,8 @@ void scn_tree_free(scn_tree *t)
 }
 
 /* The entry covering path: the longest prefix, the later of equals (an
- * override comes after what it overrides). NULL: files[0], same path. */
+ * override comes after what it overrides). NULL: the tree's own file, at
+ * the same path. */
 static const scn_origin *find_origin(const scn_tree *t, const char *path)
 {
     const scn_origin *best = NULL;
@@ -92,12 +94,6 @@ static const scn_origin *find_origin(const scn_tree *t, const char *path)
     return best;
 }
 
-size_t scn_origin_file(const scn_tree *t, const char *path)
-{
-    const scn_origin *o = find_origin(t, path);
-    return o && o->kind != ORG_SET ? o->file : 0;
-}
-
 int scn_origin_of(const scn_tree *t, const char *path, scn_origin *out,
                   char *buf, size_t size)
 {
@@ -106,6 +102,7 @@ int scn_origin_of(const scn_tree *t, const char *path, scn_origin *out,
     memset(out, 0, sizeof *out);
     out->src = buf;
     if (!o) {
+        out->file = t->base_file;
         snprintf(buf, size, "%s", path);
         return 1;
     }
@@ -154,6 +151,14 @@ static void locate(const scn_doc *doc, const scn_tree *t, const char *path,
     scn_locate_origin(doc, &o, want_key && (exact || o.kind != ORG_MEMBER), e);
 }
 
+int scn_push_oom(sl_diag *d, const char *file)
+{
+    sl_error e;
+    err_set(&e, file, 0, 0, NULL, "out of memory");
+    err_push(d, &e);
+    return -1;
+}
+
 int scn_push_unique(sl_diag *d, const sl_error *e)
 {
     size_t i;
@@ -167,6 +172,7 @@ int scn_push_unique(sl_diag *d, const sl_error *e)
     return err_push(d, e);
 }
 
+/* Formats the message and pushes it, placed where path came from. */
 static void report(scn_ctx *c, int severity, const char *path, int want_key,
                    const char *fmt, va_list ap)
 {
@@ -304,7 +310,8 @@ static int element_index(const cJSON *a, const char *comp)
 
 /* The override path of assignment with array elements named by index
  * ("objects.bunny.rotate" -> "objects.2.rotate"), as the tree is before
- * the override; components the override will create stay as they are. */
+ * the override, cut after the first component the override will create:
+ * everything from there on is the override's. */
 static void resolve_path(const cJSON *root, const char *assignment, char *out,
                          size_t size)
 {
@@ -314,7 +321,7 @@ static void resolve_path(const cJSON *root, const char *assignment, char *out,
     size_t len = 0;
     out[0] = '\0';
     if (!end) return;
-    while (p < end && len < size) {
+    while (p < end && len < size && node) {
         size_t n = strcspn(p, ".=");
         int idx;
         snprintf(comp, sizeof comp, "%.*s", (int)n, p);
@@ -358,5 +365,22 @@ int scn_apply_set(scn_tree *t, const char *assignment, const scn_origin *org,
     drop_origins(t, path);
     if (scn_tree_add_origin(t, path, org->kind, org->file, org->src, org->member))
         return err_set(err, NULL, 0, 0, NULL, "out of memory");
+    return 0;
+}
+
+int scn_apply_sets(scn_tree *t, const sl_load_options *opt, sl_diag *diag)
+{
+    char text[1024];
+    scn_origin org = {NULL, ORG_SET, 0, text, 0};
+    sl_error e;
+    size_t i;
+    for (i = 0; i < opt->nsets; i++) {
+        snprintf(text, sizeof text, "--set %s", opt->sets[i]);
+        if (scn_apply_set(t, opt->sets[i], &org, &e)) {
+            snprintf(e.file, sizeof e.file, "%s", text);
+            err_push(diag, &e);
+            return -1;
+        }
+    }
     return 0;
 }

@@ -19,6 +19,17 @@ cJSON *scn_item(const cJSON *obj, const char *key)
     return cJSON_GetObjectItemCaseSensitive(obj, key);
 }
 
+int scn_put(cJSON *obj, const char *key, cJSON *item)
+{
+    cJSON *old = scn_item(obj, key);
+    if (!cJSON_AddItemToObject(obj, key, item)) {
+        cJSON_Delete(item);
+        return -1;
+    }
+    if (old) cJSON_Delete(cJSON_DetachItemViaPointer(obj, old));
+    return 0;
+}
+
 const char *scn_join(const scn_ctx *c, char *buf, size_t size,
                      const char *path, const char *key)
 {
@@ -73,6 +84,7 @@ static const char *fmt_range(char *buf, size_t size, const scn_range *r)
     return buf;
 }
 
+/* Whether v is within r (NULL: anything). */
 static bool in_range(const scn_range *r, double v)
 {
     if (!r) return true;
@@ -122,6 +134,7 @@ static int rd_plain(scn_ctx *c, const cJSON *v, const char *path,
     return 0;
 }
 
+/* t eased: 0 linear, 1 smoothstep. */
 static float ease(int how, float t)
 {
     return how == 1 ? t * t * (3.0f - 2.0f * t) : t;

@@ -81,6 +81,7 @@ static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
     return 0;
 }
 
+/* aovs: a list of "depth" and "normal" into AOV_* bits. */
 static int read_aovs(scn_ctx *c, const cJSON *obj, const char *path,
                      unsigned *out)
 {
@@ -101,6 +102,7 @@ static int read_aovs(scn_ctx *c, const cJSON *obj, const char *path,
     return bad;
 }
 
+/* png_bits: 8 or 16. */
 static int read_png_bits(scn_ctx *c, const cJSON *obj, const char *path,
                          int *out)
 {

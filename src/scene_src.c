@@ -23,6 +23,8 @@ typedef struct src_state {
     size_t *stack;   /* the chain of includes being read */
     size_t depth;
     size_t cap;
+    size_t first;    /* this load's files are files[first..] */
+    size_t root;     /* the file loaded */
 } src_state;
 
 char *scn_dirname(const char *path)
@@ -53,18 +55,10 @@ static void file_ctx(scn_doc *doc, size_t k, sl_diag *diag, scn_tree *t,
     memset(t, 0, sizeof *t);
     memset(c, 0, sizeof *c);
     t->root = doc->files[k].root;
+    t->base_file = k;
     c->doc = doc;
     c->tree = t;
     c->diag = diag;
-    if (scn_tree_add_origin(t, "", ORG_FILE, k, "", 0)) c->tree = NULL;
-}
-
-static int push_oom(sl_diag *diag, const char *file)
-{
-    sl_error e;
-    err_set(&e, file, 0, 0, NULL, "out of memory");
-    err_push(diag, &e);
-    return -1;
 }
 
 /* Pushes msg at line:column of d; the JSON path is key below path. */
@@ -109,6 +103,7 @@ static void check_dups(const js_doc *d, sl_diag *diag, const cJSON *node,
     }
 }
 
+/* What a root that is not an object is, for the message. */
 static const char *type_name(const cJSON *v)
 {
     if (cJSON_IsArray(v)) return "a JSON array";
@@ -116,6 +111,33 @@ static const char *type_name(const cJSON *v)
     if (cJSON_IsNumber(v)) return "a JSON number";
     if (cJSON_IsBool(v)) return "a JSON boolean";
     return "JSON null";
+}
+
+/* Room for one more file in doc->files and in st's arrays (which are
+ * indexed like doc->files). Returns 0 or -1 (out of memory). */
+static int grow(src_state *st)
+{
+    scn_doc *doc = st->doc;
+    size_t need = doc->nfiles + 1;
+    if (need > doc->capfiles) {
+        size_t cap = doc->capfiles ? doc->capfiles * 2 : 4;
+        js_doc *f = realloc(doc->files, cap * sizeof *f);
+        if (!f) return -1;
+        doc->files = f;
+        doc->capfiles = cap;
+    }
+    if (need > st->cap) {
+        size_t cap = need * 2;
+        char **r = realloc(st->real, cap * sizeof *r);
+        size_t *o = r ? realloc(st->order, cap * sizeof *o) : NULL;
+        size_t *k = o ? realloc(st->stack, cap * sizeof *k) : NULL;
+        if (r) st->real = r;
+        if (o) st->order = o;
+        if (!k) return -1;
+        st->stack = k;
+        st->cap = cap;
+    }
+    return 0;
 }
 
 /* Reads the file at path (real is its realpath, taken over) as
@@ -127,18 +149,9 @@ static int add_file(src_state *st, const char *path, char *real, size_t *k)
     char buf[256] = "";
     js_doc *d;
     int line, col;
-    if (doc->nfiles == st->cap) {
-        size_t cap = st->cap ? st->cap * 2 : 4;
-        js_doc *f = realloc(doc->files, cap * sizeof *f);
-        char **r = f ? realloc(st->real, cap * sizeof *r) : NULL;
-        size_t *o = r ? realloc(st->order, cap * sizeof *o) : NULL;
-        size_t *s = o ? realloc(st->stack, cap * sizeof *s) : NULL;
-        if (f) doc->files = f;
-        if (r) st->real = r;
-        if (o) st->order = o;
-        if (!s) return free(real), push_oom(st->diag, path);
-        st->stack = s;
-        st->cap = doc->capfiles = cap;
+    if (grow(st)) {
+        free(real);
+        return scn_push_oom(st->diag, path);
     }
     d = &doc->files[doc->nfiles];
     if (js_load(d, path, &e)) {
@@ -159,7 +172,7 @@ static int add_file(src_state *st, const char *path, char *real, size_t *k)
     return 0;
 }
 
-/* Reports that entry i of files[k]'s include list closes a cycle. */
+/* Reports at path (an include entry) that it leads back to stack[from]. */
 static void cycle_error(src_state *st, scn_ctx *c, const char *path, size_t from)
 {
     char msg[768];
@@ -198,7 +211,7 @@ static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
         free(real);
         goto done;
     }
-    for (i = 0; i < st->doc->nfiles; i++)
+    for (i = st->first; i < st->doc->nfiles; i++)
         if (strcmp(st->real[i], real) == 0) break;
     if (i < st->doc->nfiles) free(real);  /* already merged: once is enough */
     else r = add_file(st, full, real, &j) ? -1 : visit(st, j);
@@ -209,7 +222,7 @@ done:
 oom:
     free(dir);
     free(full);
-    return push_oom(st->diag, st->doc->files[k].file);
+    return scn_push_oom(st->diag, st->doc->files[k].file);
 }
 
 /* Checks files[k]'s top level, follows its includes depth first, then
@@ -222,8 +235,7 @@ static int visit(src_state *st, size_t k)
     char p[256];
     int i = 0, r = 0;
     file_ctx(st->doc, k, st->diag, &t, &c);
-    if (!c.tree) return push_oom(st->diag, st->doc->files[k].file);
-    if (k > 0) scn_check_top(&c, t.root, true);
+    if (k != st->root) scn_check_top(&c, t.root, true);
     for (i = 0; i < 4; i++) scn_section(&c, t.root, sections[i], i < 2);
     inc = scn_item(t.root, "include");
     if (inc && !cJSON_IsArray(inc)) {
@@ -239,13 +251,13 @@ static int visit(src_state *st, size_t k)
     }
     st->depth--;
     st->order[st->norder++] = k;
-    scn_tree_free(&t);
     return r;
 }
 
-/* Moves every entry of section s of files[k] into merged, recording where
- * each came from. Returns 0 or -1 (out of memory). */
-static int merge_section(scn_doc *doc, size_t k, int s, cJSON *merged)
+/* Moves every entry of section s of files[k] into merged, recording in t
+ * where each came from. Returns 0 or -1 (out of memory). */
+static int merge_section(scn_doc *doc, const src_state *st, size_t k, int s,
+                         cJSON *merged, scn_tree *t)
 {
     cJSON *sec = scn_item(doc->files[k].root, sections[s]), *e;
     char tp[256], sp[256];
@@ -264,7 +276,7 @@ static int merge_section(scn_doc *doc, size_t k, int s, cJSON *merged)
             if (!cJSON_AddItemToArray(merged, e)) goto fail;
         }
         /* Without includes everything stays where it was: no entries. */
-        if (doc->nfiles > 1 && scn_tree_add_origin(&doc->base, tp, ORG_FILE, k, sp, 0))
+        if (st->norder > 1 && scn_tree_add_origin(t, tp, ORG_FILE, k, sp, 0))
             return -1;
     }
     return 0;
@@ -273,17 +285,20 @@ fail:
     return -1;
 }
 
-/* Puts merged in place of section s of the scene file's root. */
-static void place_section(cJSON *root, int s, cJSON *merged)
+/* Puts merged (taken over) in place of section s of root, unless both
+ * are empty. Returns 0 or -1 (out of memory). */
+static int place_section(cJSON *root, int s, cJSON *merged)
 {
-    cJSON *old = scn_item(root, sections[s]);
-    if (old) cJSON_ReplaceItemInObjectCaseSensitive(root, sections[s], merged);
-    else if (merged->child) cJSON_AddItemToObject(root, sections[s], merged);
-    else cJSON_Delete(merged);
+    if (!scn_item(root, sections[s]) && !merged->child) {
+        cJSON_Delete(merged);
+        return 0;
+    }
+    return scn_put(root, sections[s], merged);
 }
 
-/* Merges the four sections of every file, in merge order, into files[0]. */
-static int merge(scn_doc *doc, const src_state *st)
+/* Merges the four sections of every file, in merge order, into the root
+ * file's tree. */
+static int merge(scn_doc *doc, const src_state *st, scn_tree *t)
 {
     size_t i;
     int s;
@@ -291,35 +306,37 @@ static int merge(scn_doc *doc, const src_state *st)
         cJSON *merged = s < 2 ? cJSON_CreateObject() : cJSON_CreateArray();
         if (!merged) return -1;
         for (i = 0; i < st->norder; i++)
-            if (merge_section(doc, st->order[i], s, merged)) {
+            if (merge_section(doc, st, st->order[i], s, merged, t)) {
                 cJSON_Delete(merged);
                 return -1;
             }
-        place_section(doc->files[0].root, s, merged);
+        if (place_section(t->root, s, merged)) return -1;
     }
     return 0;
 }
 
-int scn_src_load(scn_doc *doc, const char *path, sl_diag *diag)
+int scn_src_load(scn_doc *doc, const char *path, scn_tree *t, sl_diag *diag)
 {
     src_state st;
-    size_t i, k;
+    size_t i;
     int r = -1;
     char *real = realpath(path, NULL);
     memset(&st, 0, sizeof st);
     st.doc = doc;
     st.diag = diag;
+    st.first = doc->nfiles;
     /* Without a realpath js_load reports why the file cannot be read. */
-    if (!real && !(real = scn_path_join("", path))) return push_oom(diag, path);
-    if (add_file(&st, path, real, &k) || visit(&st, 0)) goto done;
-    doc->base.root = doc->files[0].root;
-    if (merge(doc, &st)) {
-        push_oom(diag, path);
+    if (!real && !(real = scn_path_join("", path))) return scn_push_oom(diag, path);
+    if (add_file(&st, path, real, &st.root) || visit(&st, st.root)) goto done;
+    t->root = doc->files[st.root].root;
+    t->base_file = st.root;
+    if (merge(doc, &st, t)) {
+        scn_push_oom(diag, path);
         goto done;
     }
     r = 0;
 done:
-    for (i = 0; i < doc->nfiles; i++) free(st.real[i]);
+    for (i = st.first; i < doc->nfiles; i++) free(st.real[i]);
     free(st.real);
     free(st.order);
     free(st.stack);

@@ -14,18 +14,8 @@
 #include <unistd.h>
 #include "image.h"
 #include "scene.h"
+#include "testexr.h"
 #include "testpng.h"
-
-/* The OpenEXRCore headers use anonymous unions, which -std=c99 -Wpedantic
- * rejects outside system headers. */
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpedantic"
-#endif
-#include <openexr.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
 
 #define TMP_ROOT "build/tests/tmp"
 
@@ -207,68 +197,6 @@ static void png_expect(const tp_image *b, const unsigned want[3][4])
     ck_assert_uint_eq(png_at(b, 0, 1, 0), 0);
 }
 
-/* ---- reading EXR back ---- */
-
-static exr_context_t exr_open(const char *path)
-{
-    exr_context_t ctxt = NULL;
-    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    ck_assert_int_eq(exr_start_read(&ctxt, path, &init), EXR_ERR_SUCCESS);
-    return ctxt;
-}
-
-/* Decodes channel name of part 0 into out (width * height elements of
- * elem bytes, as type): HALF gives the raw half bits. The other channels
- * are decoded into a scratch buffer: OpenEXRCore 3.1's fast unpackers do
- * not all honour a NULL decode_to_ptr. */
-static void exr_channel(exr_context_t ctxt, const char *name,
-                        exr_pixel_type_t type, void *out, int elem)
-{
-    exr_decode_pipeline_t dec = EXR_DECODE_PIPELINE_INITIALIZER;
-    exr_attr_box2i_t dw;
-    int32_t lines, y, width;
-    int c, found = 0;
-    size_t plane;
-    uint8_t *junk;
-    ck_assert_int_eq(exr_get_data_window(ctxt, 0, &dw), EXR_ERR_SUCCESS);
-    ck_assert_int_eq(exr_get_scanlines_per_chunk(ctxt, 0, &lines),
-                     EXR_ERR_SUCCESS);
-    width = dw.max.x - dw.min.x + 1;
-    plane = (size_t)width * (size_t)(dw.max.y - dw.min.y + 1) * 4;
-    junk = malloc(plane * 8);
-    ck_assert_ptr_nonnull(junk);
-    for (y = dw.min.y; y <= dw.max.y; y += lines) {
-        exr_chunk_info_t ci;
-        size_t row0 = (size_t)(y - dw.min.y) * (size_t)width * elem;
-        ck_assert_int_eq(exr_read_scanline_chunk_info(ctxt, 0, y, &ci),
-                         EXR_ERR_SUCCESS);
-        ck_assert_int_eq(y == dw.min.y
-                             ? exr_decoding_initialize(ctxt, 0, &ci, &dec)
-                             : exr_decoding_update(ctxt, 0, &ci, &dec),
-                         EXR_ERR_SUCCESS);
-        ck_assert_int_le(dec.channel_count, 8);
-        for (c = 0; c < dec.channel_count; c++) {
-            exr_coding_channel_info_t *ch = &dec.channels[c];
-            int mine = strcmp(ch->channel_name, name) == 0;
-            found |= mine;
-            ch->decode_to_ptr = (mine ? (uint8_t *)out : junk + c * plane) +
-                                row0;
-            ch->user_pixel_stride = elem;
-            ch->user_line_stride = elem * width;
-            ch->user_data_type = (uint16_t)type;
-            ch->user_bytes_per_element = (int16_t)elem;
-        }
-        ck_assert_msg(found, "no channel %s", name);
-        if (y == dw.min.y)
-            ck_assert_int_eq(exr_decoding_choose_default_routines(ctxt, 0,
-                                                                  &dec),
-                             EXR_ERR_SUCCESS);
-        ck_assert_int_eq(exr_decoding_run(ctxt, 0, &dec), EXR_ERR_SUCCESS);
-    }
-    exr_decoding_destroy(ctxt, &dec);
-    free(junk);
-}
-
 /* The EXR probe: W x H with H above one ZIP chunk (16 lines), so the
  * second, short chunk is exercised too. Sample k of the RGBA plane is
  * exr_values[k % EXR_NV], which gives every channel different values. */
@@ -323,7 +251,7 @@ static exr_context_t exr_roundtrip(const char *name, unsigned aovs,
     ck_assert_msg(img_write(&im, path, &fmt, &err) == 0, "%s", err.message);
     img_free(&im);
     assert_only(dir, "out.exr");
-    return exr_open(path);
+    return tx_open(path);
 }
 
 static const char *const rgba_names[4] = {"R", "G", "B", "A"};
@@ -456,7 +384,7 @@ START_TEST(exr_half_values)
     float f[EXR_N];
     int c, i;
     for (c = 0; c < 4; c++) {
-        exr_channel(ctxt, rgba_names[c], EXR_PIXEL_HALF, h, 2);
+        tx_channel(ctxt, rgba_names[c], EXR_PIXEL_HALF, h, 2);
         for (i = 0; i < EXR_N; i++) {
             int k = (i * 4 + c) % EXR_NV;
             if (isnan(exr_values[k]))
@@ -472,7 +400,7 @@ START_TEST(exr_half_values)
      * 1.7001953125, -0.25 and 1000 exactly. R of pixel i is value
      * 4i mod 13: 1.7 at i = 0, -0.25 at i = 10 (40 = 39 + 1), 1000 at
      * i = 7 (28 = 26 + 2). */
-    exr_channel(ctxt, "R", EXR_PIXEL_FLOAT, f, 4);
+    tx_channel(ctxt, "R", EXR_PIXEL_FLOAT, f, 4);
     ck_assert_float_eq(f[0], 1.7001953125f);
     ck_assert_float_eq(f[10], -0.25f);
     ck_assert_float_eq(f[7], 1000.0f);
@@ -490,7 +418,7 @@ START_TEST(exr_float_values)
     float f[EXR_N];
     int c, i;
     for (c = 0; c < 4; c++) {
-        exr_channel(ctxt, rgba_names[c], EXR_PIXEL_FLOAT, f, 4);
+        tx_channel(ctxt, rgba_names[c], EXR_PIXEL_FLOAT, f, 4);
         for (i = 0; i < EXR_N; i++) {
             float want = exr_values[(i * 4 + c) % EXR_NV];
             if (isnan(want))
@@ -567,11 +495,11 @@ START_TEST(exr_aov_planes)
     uint16_t r[EXR_N];
     int i;
     assert_channels(ctxt, names, types, 8);
-    exr_channel(ctxt, "Z", EXR_PIXEL_FLOAT, z, 4);
-    exr_channel(ctxt, "N.X", EXR_PIXEL_FLOAT, nx, 4);
-    exr_channel(ctxt, "N.Y", EXR_PIXEL_FLOAT, ny, 4);
-    exr_channel(ctxt, "N.Z", EXR_PIXEL_FLOAT, nz, 4);
-    exr_channel(ctxt, "R", EXR_PIXEL_HALF, r, 2);
+    tx_channel(ctxt, "Z", EXR_PIXEL_FLOAT, z, 4);
+    tx_channel(ctxt, "N.X", EXR_PIXEL_FLOAT, nx, 4);
+    tx_channel(ctxt, "N.Y", EXR_PIXEL_FLOAT, ny, 4);
+    tx_channel(ctxt, "N.Z", EXR_PIXEL_FLOAT, nz, 4);
+    tx_channel(ctxt, "R", EXR_PIXEL_HALF, r, 2);
     ck_assert(isinf(z[0]) && z[0] > 0);
     for (i = 1; i < EXR_N; i++) ck_assert_float_eq(z[i], (float)i * 0.5f);
     for (i = 0; i < EXR_N; i++) {
@@ -603,7 +531,7 @@ START_TEST(extension_is_case_insensitive)
     tp_free(&b);
     snprintf(path, sizeof path, "%s/b.Exr", dir);
     ck_assert_int_eq(img_write(&im, path, &fmt, &err), 0);
-    ctxt = exr_open(path);
+    ctxt = tx_open(path);
     exr_finish(&ctxt);
     ck_assert_int_eq(entries(dir, NULL, 0), 2);
     img_free(&im);

@@ -605,6 +605,20 @@ START_TEST(obj_distinct_triples_get_own_vertices)
 }
 END_TEST
 
+START_TEST(obj_partial_normals_are_dropped)
+{
+    /* normals only when every corner has one: here indices stay the v
+     * numbers and normals are left to mesh_compute_normals */
+    mesh m;
+    load_ok(&m, "tests/data/partial_normals.obj");
+    ck_assert_ptr_null(m.nrm);
+    ck_assert_ptr_null(m.uv);
+    ck_assert_uint_eq(m.nverts, 4);
+    ck_assert_uint_eq(corner(&m, 1, 2), 3);
+    mesh_free(&m);
+}
+END_TEST
+
 START_TEST(obj_parses_number_forms)
 {
     mesh m;
@@ -758,6 +772,8 @@ START_TEST(ply_errors_name_line_or_byte)
     long h;
     load_fails("tests/data/bad_index.ply", 13, "index 3 out of range (mesh has 3 vertices)");
     load_fails("tests/data/bad_header.ply", 6, "unknown property type 'quad'");
+    /* 1000 vertices of 12 bytes in a file with 10 bytes of data */
+    load_fails("tests/data/bad_count.ply", 0, "need more data than the file holds");
     /* data: 4 vertices of 35 bytes, the junk 18, the quad 17, then the
      * triangle's count and two indices: its third index at 140+18+17+9 */
     h = write_binary_ply(TMP "/bad_index.ply", 0, 9, 0);
@@ -887,6 +903,7 @@ int main(void)
     add(s, "obj_negative_indices_count_back", obj_negative_indices_count_back);
     add(s, "obj_pentagon_and_ignored_statements", obj_pentagon_and_ignored_statements);
     add(s, "obj_distinct_triples_get_own_vertices", obj_distinct_triples_get_own_vertices);
+    add(s, "obj_partial_normals_are_dropped", obj_partial_normals_are_dropped);
     add(s, "obj_parses_number_forms", obj_parses_number_forms);
     add(s, "obj_errors_name_the_line", obj_errors_name_the_line);
     add(s, "ply_ascii_reads_and_skips", ply_ascii_reads_and_skips);

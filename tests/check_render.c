@@ -95,7 +95,7 @@ static void fx_object(fixture *x, const mesh *m, int mat, shade_mode mode)
 static void fx_render(fixture *x)
 {
     sl_error e;
-    ck_assert_int_eq(render_frame(&x->f, &x->im, &x->st, &e), 0);
+    ck_assert_int_eq(render_frame(&x->f, NULL, &x->im, &x->st, &e), 0);
     ck_assert_int_eq(x->im.width, x->f.render.width);
 }
 
@@ -518,6 +518,55 @@ START_TEST(degenerate_geometry_renders_safely)
 }
 END_TEST
 
+START_TEST(bands_on_threads_give_identical_pixels)
+{
+    /* A Phong-lit sphere over several bands, on 1 and on 3 threads: the
+     * bands are independent, so every float of the image is the same. */
+    fixture x;
+    sl_render_options opt = {3, NULL};
+    sl_error e;
+    img one;
+    mesh *m;
+    fx_init(&x);
+    x.f.render.width = 96;
+    x.f.render.height = 200;
+    x.lights[0].type = LIGHT_DIRECTIONAL;
+    x.lights[0].id = x.lights[0].is = v3(1, 1, 1);
+    x.lights[0].direction = v3_norm(v3(-1, -1, -1));
+    x.f.nlights = 1;
+    x.mat[1].kd = v3(0.8f, 0.5f, 0.2f);
+    x.mat[1].ks = v3(0.5f, 0.5f, 0.5f);
+    x.mat[1].shininess = 20;
+    m = &x.mesh[x.nmesh++];
+    ck_assert_int_eq(mesh_sphere(m, 1, 24, 12), 0);
+    fx_object(&x, m, 1, SHADE_PHONG);
+    x.obj[0].model = m4_translate(v3(0, 0, -3));
+    x.obj[0].normal = m4_normal_matrix(&x.obj[0].model);
+    fx_render(&x);
+    one = x.im;
+    ck_assert_int_eq(render_frame(&x.f, &opt, &x.im, NULL, &e), 0);
+    ck_assert_int_gt(count_covered(&x), 1000);
+    ck_assert(memcmp(one.rgba, x.im.rgba, sizeof(float) * 4 * 96 * 200) == 0);
+    img_free(&one);
+    fx_free(&x);
+}
+END_TEST
+
+START_TEST(cancel_flag_stops_the_frame)
+{
+    fixture x;
+    volatile sig_atomic_t stop = 1;
+    sl_render_options opt = {2, &stop};
+    sl_error e;
+    fx_init(&x);
+    fx_object(&x, fx_square(&x, 0, 0, 1, -2), 0, SHADE_FLAT);
+    ck_assert_int_eq(render_frame(&x.f, &opt, &x.im, NULL, &e), -1);
+    ck_assert_str_eq(e.message, "cancelled");
+    ck_assert_ptr_null(x.im.rgba);
+    fx_free(&x);
+}
+END_TEST
+
 static Suite *render_suite(void)
 {
     Suite *s = suite_create("render");
@@ -535,6 +584,8 @@ static Suite *render_suite(void)
         {"samples", supersampling_box_filters_edge_pixel},
         {"depth_aov", depth_aov_is_view_axis_distance},
         {"degenerate", degenerate_geometry_renders_safely},
+        {"threads", bands_on_threads_give_identical_pixels},
+        {"cancel", cancel_flag_stops_the_frame},
     };
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {

@@ -185,6 +185,41 @@ START_TEST(light_defaults)
 }
 END_TEST
 
+/* The primitives' defaults (the table in src/scene_mesh.c): a sphere of
+ * radius 1 with 32 x 16 = 512 faces, an icosphere of 20 * 4^2 = 320, a
+ * torus of 48 x 24 = 1152 reaching out to 0.75 + 0.25 = 1, a 2 x 2 plane
+ * of one quad. */
+START_TEST(primitive_defaults)
+{
+    scn_doc *doc = load_ok("primitives.json",
+        "{\"objects\": [{\"mesh\": {\"primitive\": \"sphere\"}},"
+        "  {\"mesh\": {\"primitive\": \"icosphere\"}}, {\"mesh\": {\"primitive\": \"torus\"}},"
+        "  {\"mesh\": {\"primitive\": \"plane\"}}]}", NULL);
+    scn_frame f;
+    const mesh *m;
+    float reach = 0;
+    uint32_t i;
+    build(doc, 0, 1, &f);
+    m = f.objects[0].mesh;
+    ck_assert_uint_eq(m->nfaces, 512);
+    for (i = 0; i < m->nverts; i++) ck_assert_float_eq_tol(v3_len(m->pos[i]), 1, 1e-4f);
+    ck_assert_uint_eq(f.objects[1].mesh->nfaces, 320);
+    m = f.objects[2].mesh;
+    ck_assert_uint_eq(m->nfaces, 1152);
+    for (i = 0; i < m->nverts; i++)
+        if (v3_len(m->pos[i]) > reach) reach = v3_len(m->pos[i]);
+    ck_assert_float_eq_tol(reach, 1, 1e-4f);
+    m = f.objects[3].mesh;
+    ck_assert_uint_eq(m->nfaces, 1);
+    for (i = 0; i < m->nverts; i++) {
+        ck_assert_float_eq_tol(fabsf(m->pos[i].x), 1, TOL);
+        ck_assert_float_eq_tol(fabsf(m->pos[i].z), 1, TOL);
+    }
+    scn_frame_free(&f);
+    scn_free(doc);
+}
+END_TEST
+
 /* A colour written as one number g is [g, g, g]. */
 START_TEST(colour_shorthand)
 {
@@ -545,6 +580,45 @@ START_TEST(jobs_override_per_job)
 }
 END_TEST
 
+/* A job list: each job names a scene (next to the list), loaded once;
+ * the job's frames, output and overrides apply, the scene's own jobs
+ * do not; --set overrides reach every scene. */
+START_TEST(job_list_jobs_name_scenes)
+{
+    static const char *const sets[] = {"render.height=10"};
+    sl_load_options opt = {sets, 1, NULL};
+    char path[512];
+    sl_job_info job;
+    scn_doc *doc;
+    scn_frame f;
+    write_file(path, sizeof path, "list/scenes/box.json",
+        "{\"render\": {\"width\": 64}, \"jobs\": [{\"output\": \"not-this.png\"}],"
+        " \"objects\": [{\"name\": \"box\", \"mesh\": {\"primitive\": \"cube\"}}]}");
+    doc = load_ok("list/list.json",
+        "{\"scanlit\": 1, \"jobs\": ["
+        "  {\"scene\": \"scenes/box.json\", \"output\": \"a.png\", \"render\": {\"width\": 32}},"
+        "  {\"scene\": \"scenes/box.json\", \"frames\": [2, 3],"
+        "   \"set\": {\"objects.box.translate\": [1, 0, 0]}}]}", &opt);
+    ck_assert_uint_eq(scn_job_count(doc), 2);
+    scn_job(doc, 0, &job);
+    ck_assert_str_eq(job.output, "a.png");
+    build(doc, 0, 1, &f);
+    ck_assert_int_eq(f.render.width, 32);
+    ck_assert_int_eq(f.render.height, 10);
+    assert_v3(m4_point(&f.objects[0].model, v3(0, 0, 0)), 0, 0, 0);
+    scn_frame_free(&f);
+    scn_job(doc, 1, &job);
+    ck_assert_str_eq(job.output, "box-####.png");
+    ck_assert_int_eq(job.first, 2);
+    ck_assert_int_eq(job.last, 3);
+    build(doc, 1, 2, &f);
+    ck_assert_int_eq(f.render.width, 64);
+    assert_v3(m4_point(&f.objects[0].model, v3(0, 0, 0)), 1, 0, 0);
+    scn_frame_free(&f);
+    scn_free(doc);
+}
+END_TEST
+
 /* translate keys [1, 0] .. [11, 10] on x, linear and smooth:
  * frame 3: t = 0.2; linear 2; smooth 0.2^2 * (3 - 0.4) * 10 = 1.04.
  * frame 0 holds the first key (0), frame 20 the last (10).
@@ -666,6 +740,7 @@ static Suite *scene_suite(void)
     Suite *s = suite_create("scene");
     add(s, "minimal_scene_has_spec_defaults", minimal_scene_has_spec_defaults);
     add(s, "light_defaults", light_defaults);
+    add(s, "primitive_defaults", primitive_defaults);
     add(s, "colour_shorthand", colour_shorthand);
     add(s, "color_sets_diffuse_and_ambient", color_sets_diffuse_and_ambient);
     add(s, "light_intensity_premultiplied", light_intensity_premultiplied);
@@ -682,6 +757,7 @@ static Suite *scene_suite(void)
     add(s, "include_cycle_refused", include_cycle_refused);
     add(s, "include_error_at_its_own_position", include_error_at_its_own_position);
     add(s, "jobs_override_per_job", jobs_override_per_job);
+    add(s, "job_list_jobs_name_scenes", job_list_jobs_name_scenes);
     add(s, "animation_linear_and_smooth", animation_linear_and_smooth);
     add(s, "animation_checked_at_every_frame", animation_checked_at_every_frame);
     add(s, "texture_warns", texture_warns);

@@ -207,6 +207,42 @@ static int render_plan(const cli *c, const plan *p)
     return failed ? EXIT_FRAME_FAILED : 0;
 }
 
+/* Writes path as make reads it: spaces and '#' escaped, '$' doubled. */
+static void put_make_word(const char *path)
+{
+    for (; *path; path++) {
+        if (*path == ' ' || *path == '#' || *path == '\\') putchar('\\');
+        if (*path == '$') putchar('$');
+        putchar(*path);
+    }
+}
+
+/* Prints "OUTPUT: FILES" for every frame, then an empty rule for each
+ * file (as gcc -MP does), so that make does not stop when one is removed. */
+static void print_deps(const plan *p, const cli *c, sl_scene *const *scenes)
+{
+    size_t i, k;
+    int f;
+    for (i = 0; i < p->n; i++) {
+        const char *dep;
+        put_make_word(p->tasks[i].output);
+        putchar(':');
+        for (k = 0; (dep = sl_scene_dep(p->tasks[i].scene, k)); k++) {
+            putchar(' ');
+            put_make_word(dep);
+        }
+        putchar('\n');
+    }
+    for (f = 0; f < c->nfiles; f++) {
+        const char *dep;
+        for (k = 0; (dep = sl_scene_dep(scenes[f], k)); k++) {
+            putchar('\n');
+            put_make_word(dep);
+            fputs(":\n", stdout);
+        }
+    }
+}
+
 int cli_run(const cli *c, sl_scene *const *scenes)
 {
     plan p;
@@ -217,7 +253,9 @@ int cli_run(const cli *c, sl_scene *const *scenes)
         plan_free(&p);
         return EXIT_USAGE;
     }
-    if (c->list)
+    if (c->deps)
+        print_deps(&p, c, scenes);
+    else if (c->list)
         for (i = 0; i < p.n; i++) printf("%s\n", p.tasks[i].output);
     else
         status = render_plan(c, &p);

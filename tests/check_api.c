@@ -1,0 +1,103 @@
+/* The public API end to end: output paths, dependencies, and the depth and
+ * normal AOVs of an EXR read back through OpenEXRCore. */
+#include <check.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include "scanlit.h"
+#include "testexr.h"
+
+#define W 64
+
+START_TEST(output_path_pads_the_frame_number)
+{
+    char buf[64];
+    ck_assert_int_eq(sl_output_path("out/f-####.png", 7, buf, sizeof buf), 0);
+    ck_assert_str_eq(buf, "out/f-0007.png");
+    ck_assert_int_eq(sl_output_path("f-#.exr", 123, buf, sizeof buf), 0);
+    ck_assert_str_eq(buf, "f-123.exr");
+    ck_assert_int_eq(sl_output_path("still.png", 3, buf, sizeof buf), 0);
+    ck_assert_str_eq(buf, "still.png");
+    ck_assert_int_eq(sl_output_path("f-####.png", 1, buf, 8), -1);
+}
+END_TEST
+
+START_TEST(dependencies_are_the_scene_and_its_mesh_files)
+{
+    sl_diag d;
+    sl_scene *s;
+    sl_diag_init(&d);
+    s = sl_scene_load("tests/scenes/tetra.json", NULL, &d);
+    ck_assert_ptr_nonnull(s);
+    ck_assert_str_eq(sl_scene_dep(s, 0), "tests/scenes/tetra.json");
+    ck_assert_str_eq(sl_scene_dep(s, 1), "tests/scenes/tetra.obj");
+    ck_assert_ptr_null(sl_scene_dep(s, 2));
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
+START_TEST(depth_and_normal_aovs_hold_known_values)
+{
+    /* Pixel (c, r) of the 4-unit orthographic view looks at
+     * x = (c + 0.5) / 16 - 2. Column 16 (x = -0.97) sees the front square
+     * at z = 0: depth 5, normal (0, 0, 1). Column 48 (x = 1.03125) sees
+     * the square turned 30 degrees about Y through (1, 0, 0): its normal
+     * is (sin 30, 0, cos 30) and its plane 0.5 (x - 1) + cos30 z = 0, so
+     * z = -0.5 * 0.03125 / cos30 = -0.018042 and depth 5.018042. Row 2
+     * (y = 1.84) is above both squares: depth +inf. */
+    sl_diag d;
+    sl_error e;
+    sl_scene *s;
+    sl_image *im;
+    exr_context_t x;
+    static float z[W * W], nx[W * W], ny[W * W], nz[W * W];
+    int mid = 32 * W;
+    sl_diag_init(&d);
+    s = sl_scene_load("tests/scenes/aov.json", NULL, &d);
+    ck_assert_ptr_nonnull(s);
+    im = sl_render(s, 0, 1, NULL, NULL, &e);
+    ck_assert_ptr_nonnull(im);
+    mkdir("build/tests/tmp", 0777);
+    ck_assert_int_eq(sl_image_write(im, "build/tests/tmp/aov.exr", &e), 0);
+    x = tx_open("build/tests/tmp/aov.exr");
+    tx_channel(x, "Z", EXR_PIXEL_FLOAT, z, 4);
+    tx_channel(x, "N.X", EXR_PIXEL_FLOAT, nx, 4);
+    tx_channel(x, "N.Y", EXR_PIXEL_FLOAT, ny, 4);
+    tx_channel(x, "N.Z", EXR_PIXEL_FLOAT, nz, 4);
+    exr_finish(&x);
+    ck_assert_float_eq_tol(z[mid + 16], 5.0f, 1e-4f);
+    ck_assert_float_eq_tol(nx[mid + 16], 0.0f, 1e-5f);
+    ck_assert_float_eq_tol(ny[mid + 16], 0.0f, 1e-5f);
+    ck_assert_float_eq_tol(nz[mid + 16], 1.0f, 1e-5f);
+    ck_assert_float_eq_tol(z[mid + 48], 5.018042f, 1e-4f);
+    ck_assert_float_eq_tol(nx[mid + 48], 0.5f, 1e-5f);
+    ck_assert_float_eq_tol(ny[mid + 48], 0.0f, 1e-5f);
+    ck_assert_float_eq_tol(nz[mid + 48], 0.8660254f, 1e-5f);
+    ck_assert(isinf(z[2 * W + 16]) && z[2 * W + 16] > 0);
+    sl_image_free(im);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("api");
+    TCase *t1 = tcase_create("output_path"), *t2 = tcase_create("deps"),
+          *t3 = tcase_create("aovs");
+    SRunner *sr;
+    int failed;
+    tcase_add_test(t1, output_path_pads_the_frame_number);
+    tcase_add_test(t2, dependencies_are_the_scene_and_its_mesh_files);
+    tcase_add_test(t3, depth_and_normal_aovs_hold_known_values);
+    suite_add_tcase(s, t1);
+    suite_add_tcase(s, t2);
+    suite_add_tcase(s, t3);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}

@@ -1,0 +1,311 @@
+/* Batch work through build/scanlit: jobs and frames, threads and shards
+ * giving the same bytes, --list, --resume, failures that do not stop the
+ * others, signals, and the make and xargs recipes of the manual. */
+#include <check.h>
+#include <dirent.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#include "testpng.h"
+
+#define TMP "build/tests/tmp/batch"
+
+static char err[16384];
+static char root[1024];
+
+/* Runs "cd DIR && scanlit ARGS"; returns the exit status. */
+static int run_in(const char *dir, const char *args)
+{
+    char cmd[8192];
+    snprintf(cmd, sizeof cmd, "mkdir -p %s && cd %s && %s/%s/scanlit %s >stdout.txt",
+             dir, dir, root, getenv("BUILD") ? getenv("BUILD") : "build", args);
+    return tp_run(cmd, err, sizeof err);
+}
+
+static int sh(const char *cmd)
+{
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* The contents of a small file into buf. */
+static void slurp(const char *path, char *buf, size_t size)
+{
+    FILE *f = fopen(path, "r");
+    size_t n = f ? fread(buf, 1, size - 1, f) : 0;
+    buf[n] = 0;
+    if (f) fclose(f);
+}
+
+static int count_lines(const char *s)
+{
+    int n = 0;
+    for (; *s; s++) n += *s == '\n';
+    return n;
+}
+
+START_TEST(list_prints_every_output_of_the_job)
+{
+    char out[8192];
+    ck_assert_int_eq(run_in(TMP "/list", "--list ../../../../../tests/scenes/spin.json"), 0);
+    slurp(TMP "/list/stdout.txt", out, sizeof out);
+    ck_assert_int_eq(count_lines(out), 24);
+    ck_assert(strncmp(out, "spin/f-001.png\nspin/f-002.png\n", 30) == 0);
+    ck_assert_ptr_nonnull(strstr(out, "spin/f-024.png\n"));
+    ck_assert_int_eq(run_in(TMP "/list", "--list -f 3-5 ../../../../../tests/scenes/spin.json"), 0);
+    slurp(TMP "/list/stdout.txt", out, sizeof out);
+    ck_assert_str_eq(out, "spin/f-003.png\nspin/f-004.png\nspin/f-005.png\n");
+}
+END_TEST
+
+START_TEST(shards_partition_the_frame_list)
+{
+    char all[8192], part[8192], joined[8192] = "";
+    int k;
+    ck_assert_int_eq(run_in(TMP "/shard", "--list ../../../../../tests/scenes/spin.json"), 0);
+    slurp(TMP "/shard/stdout.txt", all, sizeof all);
+    for (k = 1; k <= 5; k++) {
+        char args[256];
+        snprintf(args, sizeof args, "--list --shard %d/5 ../../../../../tests/scenes/spin.json", k);
+        ck_assert_int_eq(run_in(TMP "/shard", args), 0);
+        slurp(TMP "/shard/stdout.txt", part, sizeof part);
+        /* 24 frames in 5 near-equal shares: 5 5 5 5 4 */
+        ck_assert_int_eq(count_lines(part), k < 5 ? 5 : 4);
+        strcat(joined, part);
+    }
+    /* Every frame exactly once: sorted, the shares are the whole list. */
+    {
+        FILE *f = fopen(TMP "/shard/joined.txt", "w");
+        fputs(joined, f);
+        fclose(f);
+        f = fopen(TMP "/shard/all.txt", "w");
+        fputs(all, f);
+        fclose(f);
+    }
+    ck_assert_int_eq(sh("sort " TMP "/shard/joined.txt > " TMP "/shard/a && sort " TMP
+                        "/shard/all.txt > " TMP "/shard/b && cmp -s " TMP "/shard/a " TMP "/shard/b"), 0);
+}
+END_TEST
+
+/* sha256 of every frame of a run into TMP/NAME.sums. */
+static void render_and_hash(const char *name, const char *args)
+{
+    char dir[512], cmd[1024];
+    snprintf(dir, sizeof dir, TMP "/%s", name);
+    ck_assert_int_eq(run_in(dir, args), 0);
+    snprintf(cmd, sizeof cmd, "cd %s && sha256sum spin/*.png > ../%s.sums", dir, name);
+    ck_assert_int_eq(sh(cmd), 0);
+}
+
+START_TEST(threads_and_shards_write_identical_bytes)
+{
+    const char *scene = " ../../../../../tests/scenes/spin.json";
+    char args[512], a[8192], b[8192];
+    const char *runs[] = {"j2", "j8", "shards"};
+    int k, i;
+    snprintf(args, sizeof args, "-j1%s", scene);
+    render_and_hash("j1", args);
+    snprintf(args, sizeof args, "-j2%s", scene);
+    render_and_hash("j2", args);
+    snprintf(args, sizeof args, "-j8%s", scene);
+    render_and_hash("j8", args);
+    for (k = 1; k <= 3; k++) {
+        snprintf(args, sizeof args, "-j2 --shard %d/3%s", k, scene);
+        ck_assert_int_eq(run_in(TMP "/shards", args), 0);
+    }
+    ck_assert_int_eq(sh("cd " TMP "/shards && sha256sum spin/*.png > ../shards.sums"), 0);
+    slurp(TMP "/j1.sums", a, sizeof a);
+    ck_assert_int_eq(count_lines(a), 24);
+    for (i = 0; i < 3; i++) {
+        char path[256];
+        snprintf(path, sizeof path, TMP "/%s.sums", runs[i]);
+        slurp(path, b, sizeof b);
+        ck_assert_msg(strcmp(a, b) == 0, "%s differs from -j1", runs[i]);
+    }
+    /* and the frames differ from each other: it does turn */
+    ck_assert(strncmp(a, a + strcspn(a, "\n") + 1, 64) != 0);
+}
+END_TEST
+
+START_TEST(resume_skips_frames_that_exist)
+{
+    char out[64];
+    FILE *f;
+    ck_assert_int_eq(sh("mkdir -p " TMP "/resume/spin && echo marker > " TMP "/resume/spin/f-002.png"), 0);
+    ck_assert_int_eq(run_in(TMP "/resume", "--resume -f 1-3 ../../../../../tests/scenes/spin.json"), 0);
+    slurp(TMP "/resume/spin/f-002.png", out, sizeof out);
+    ck_assert_str_eq(out, "marker\n");
+    f = fopen(TMP "/resume/spin/f-003.png", "rb");
+    ck_assert_ptr_nonnull(f);
+    fclose(f);
+}
+END_TEST
+
+START_TEST(a_failed_frame_does_not_stop_the_others)
+{
+    /* Frame 2's output directory is a file: that frame fails, 1 and 3 are
+     * written, the run exits 1 naming the job and frame. */
+    ck_assert_int_eq(sh("mkdir -p " TMP "/fail/spin && mkdir " TMP "/fail/spin/f-002.png"), 0);
+    ck_assert_int_eq(run_in(TMP "/fail", "-j1 -f 1-3 ../../../../../tests/scenes/spin.json"), 1);
+    ck_assert_ptr_nonnull(strstr(err, "spin.json: error: job 1 frame 2: "));
+    ck_assert_int_eq(sh("test -s " TMP "/fail/spin/f-001.png && test -s " TMP "/fail/spin/f-003.png"), 0);
+}
+END_TEST
+
+/* Starts scanlit on the slow scene, sends sig after a moment, and checks
+ * the exit status and that only complete images are left. */
+static void interrupt_with(int sig, int want)
+{
+    char dir[256], bin[1536], scene[1536];
+    pid_t pid;
+    int st;
+    struct timespec pause = {0, 600000000};
+    snprintf(dir, sizeof dir, TMP "/sig%d", sig);
+    snprintf(bin, sizeof bin, "%s/%s/scanlit", root, getenv("BUILD") ? getenv("BUILD") : "build");
+    snprintf(scene, sizeof scene, "%s/tests/scenes/slow.json", root);
+    mkdir(dir, 0777);
+    pid = fork();
+    ck_assert_int_ge(pid, 0);
+    if (pid == 0) {
+        if (chdir(dir) != 0) _exit(99);
+        if (!freopen("/dev/null", "w", stderr)) _exit(97);
+        execl(bin, bin, "-j2", scene, (char *)NULL);
+        _exit(98);
+    }
+    nanosleep(&pause, NULL);
+    kill(pid, sig);
+    ck_assert_int_eq(waitpid(pid, &st, 0), pid);
+    ck_assert(WIFEXITED(st));
+    ck_assert_int_eq(WEXITSTATUS(st), want);
+    {
+        char cmd[512];
+        /* some frames were written, not all, and no temporary file is left */
+        snprintf(cmd, sizeof cmd, "n=$(ls %s/slow | wc -l); test $n -gt 0 && test $n -lt 400", dir);
+        ck_assert_int_eq(sh(cmd), 0);
+        snprintf(cmd, sizeof cmd, "test -z \"$(find %s -name '.*' -type f)\"", dir);
+        ck_assert_int_eq(sh(cmd), 0);
+        /* each image that is there is complete */
+        {
+            DIR *d;
+            struct dirent *e;
+            snprintf(cmd, sizeof cmd, "%s/slow", dir);
+            d = opendir(cmd);
+            ck_assert_ptr_nonnull(d);
+            while ((e = readdir(d))) {
+                char path[1024];
+                tp_image im;
+                if (e->d_name[0] == '.') continue;
+                snprintf(path, sizeof path, "%s/slow/%s", dir, e->d_name);
+                ck_assert_msg(tp_read(path, &im) == 0, "%s is not a whole PNG", path);
+                tp_free(&im);
+            }
+            closedir(d);
+        }
+    }
+}
+
+START_TEST(sigint_stops_the_run_with_130_leaving_no_partial_file)
+{
+    interrupt_with(SIGINT, 130);
+}
+END_TEST
+
+START_TEST(sigterm_stops_the_run_with_143_leaving_no_partial_file)
+{
+    interrupt_with(SIGTERM, 143);
+}
+END_TEST
+
+START_TEST(xargs_runs_the_shards_in_parallel)
+{
+    /* The manual's recipe: one process per shard, two at a time. */
+    char cmd[4096], sums[8192], ref[8192];
+    render_and_hash("xref", "-j1 ../../../../../tests/scenes/spin.json");
+    snprintf(cmd, sizeof cmd, "mkdir -p " TMP "/xargs && cd " TMP "/xargs && "
+             "seq 1 4 | xargs -P 2 -I K %s/%s/scanlit -q -j1 --shard K/4 %s/tests/scenes/spin.json && "
+             "sha256sum spin/*.png > ../xargs.sums", root,
+             getenv("BUILD") ? getenv("BUILD") : "build", root);
+    ck_assert_int_eq(sh(cmd), 0);
+    slurp(TMP "/xargs.sums", sums, sizeof sums);
+    slurp(TMP "/xref.sums", ref, sizeof ref);
+    ck_assert_int_eq(count_lines(sums), 24);
+    ck_assert_str_eq(sums, ref);
+}
+END_TEST
+
+/* The manual's Makefile: the outputs from --list, their inputs from -M,
+ * one recipe per job's output pattern. */
+static const char makefile[] =
+    "SCENES = tetra.json spin.json\n"
+    "FRAMES := $(shell $(SCANLIT) --list $(SCENES))\n"
+    "all: $(FRAMES)\n"
+    "tetra/f-%.png:\n\t$(SCANLIT) -q -j1 -f $* tetra.json\n"
+    "spin/f-%.png:\n\t$(SCANLIT) -q -j1 -f $* spin.json\n"
+    "deps.mk: $(SCENES)\n\t$(SCANLIT) -M $(SCENES) > $@\n"
+    "include deps.mk\n";
+
+START_TEST(make_rerenders_only_the_frames_whose_inputs_changed)
+{
+    char cmd[4096], log[16384];
+    FILE *f;
+    ck_assert_int_eq(sh("mkdir -p " TMP "/make && cp tests/scenes/tetra.json tests/scenes/tetra.obj "
+                        "tests/scenes/spin.json " TMP "/make/"), 0);
+    f = fopen(TMP "/make/Makefile", "w");
+    ck_assert_ptr_nonnull(f);
+    fputs(makefile, f);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "cd " TMP "/make && make -s -j2 SCANLIT=%s/%s/scanlit > log.txt 2>&1",
+             root, getenv("BUILD") ? getenv("BUILD") : "build");
+    ck_assert_int_eq(sh(cmd), 0);
+    ck_assert_int_eq(sh("ls " TMP "/make/tetra/*.png " TMP "/make/spin/*.png | wc -l | grep -qx 27"), 0);
+    /* Up to date now; then the mesh file changes: only tetra's frames. */
+    snprintf(cmd, sizeof cmd, "cd " TMP "/make && make -q SCANLIT=%s/%s/scanlit", root,
+             getenv("BUILD") ? getenv("BUILD") : "build");
+    ck_assert_int_eq(sh(cmd), 0);
+    ck_assert_int_eq(sh("sleep 0.05 && echo '# changed' >> " TMP "/make/tetra.obj"), 0);
+    snprintf(cmd, sizeof cmd, "cd " TMP "/make && make -j2 SCANLIT=%s/%s/scanlit > log.txt 2>&1",
+             root, getenv("BUILD") ? getenv("BUILD") : "build");
+    ck_assert_int_eq(sh(cmd), 0);
+    slurp(TMP "/make/log.txt", log, sizeof log);
+    ck_assert_int_eq(count_lines(log), 3);
+    ck_assert_ptr_nonnull(strstr(log, "-f 1 tetra.json"));
+    ck_assert_ptr_nonnull(strstr(log, "-f 3 tetra.json"));
+    ck_assert_ptr_null(strstr(log, "spin.json"));
+}
+END_TEST
+
+static void add(Suite *s, const char *name, const TTest *t)
+{
+    TCase *tc = tcase_create(name);
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, t);
+    suite_add_tcase(s, tc);
+}
+
+int main(void)
+{
+    Suite *s = suite_create("batch");
+    SRunner *sr;
+    int failed;
+    if (!getcwd(root, sizeof root)) return 1;
+    if (sh("rm -rf " TMP " && mkdir -p " TMP) != 0) return 1;
+    add(s, "list", list_prints_every_output_of_the_job);
+    add(s, "shards", shards_partition_the_frame_list);
+    add(s, "identical_bytes", threads_and_shards_write_identical_bytes);
+    add(s, "resume", resume_skips_frames_that_exist);
+    add(s, "failed_frame", a_failed_frame_does_not_stop_the_others);
+    add(s, "sigint", sigint_stops_the_run_with_130_leaving_no_partial_file);
+    add(s, "sigterm", sigterm_stops_the_run_with_143_leaving_no_partial_file);
+    add(s, "xargs", xargs_runs_the_shards_in_parallel);
+    add(s, "make", make_rerenders_only_the_frames_whose_inputs_changed);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}
