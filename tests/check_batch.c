@@ -259,16 +259,16 @@ START_TEST(make_rerenders_only_the_frames_whose_inputs_changed)
     ck_assert_ptr_nonnull(f);
     fputs(makefile, f);
     fclose(f);
-    snprintf(cmd, sizeof cmd, "cd " TMP "/make && make -s -j2 SCANLIT=%s/%s/scanlit > log.txt 2>&1",
+    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -s -j2 SCANLIT=%s/%s/scanlit > log.txt 2>&1",
              root, getenv("BUILD") ? getenv("BUILD") : "build");
     ck_assert_int_eq(sh(cmd), 0);
     ck_assert_int_eq(sh("ls " TMP "/make/tetra/*.png " TMP "/make/spin/*.png | wc -l | grep -qx 27"), 0);
     /* Up to date now; then the mesh file changes: only tetra's frames. */
-    snprintf(cmd, sizeof cmd, "cd " TMP "/make && make -q SCANLIT=%s/%s/scanlit", root,
+    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -q SCANLIT=%s/%s/scanlit", root,
              getenv("BUILD") ? getenv("BUILD") : "build");
     ck_assert_int_eq(sh(cmd), 0);
     ck_assert_int_eq(sh("sleep 0.05 && echo '# changed' >> " TMP "/make/tetra.obj"), 0);
-    snprintf(cmd, sizeof cmd, "cd " TMP "/make && make -j2 SCANLIT=%s/%s/scanlit > log.txt 2>&1",
+    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -j2 SCANLIT=%s/%s/scanlit 2>&1 | grep scanlit > log.txt",
              root, getenv("BUILD") ? getenv("BUILD") : "build");
     ck_assert_int_eq(sh(cmd), 0);
     slurp(TMP "/make/log.txt", log, sizeof log);
