@@ -1,0 +1,110 @@
+/* The real meshes of ../shared/models render: each is framed by its
+ * bounding box and rendered at 320x240 through the public API, every face
+ * submitted and a fair share of the image covered. The images stay in
+ * build/tests/models/ to be looked at. Skips, saying so, when the folder
+ * is absent (a fresh clone has none). */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include "mesh.h"
+#include "scanlit.h"
+
+#define MODELS "../shared/models"
+#define OUT "build/tests/models"
+
+static const char *const models[] = {
+    "stanford-bunny.obj", "teapot.obj", "suzanne.obj", "spot.obj", "cow.obj",
+    "fandisk.obj", "beast.obj", "nefertiti.obj", "homer.obj", "igea.ply"};
+
+/* Writes a scene that frames the mesh at path (centre c, radius r) seen
+ * from the front-right and above, with culling off (some models are not
+ * consistently oriented). */
+static void write_scene(const char *scene, const char *path, vec3 c, float r)
+{
+    FILE *f = fopen(scene, "w");
+    ck_assert_ptr_nonnull(f);
+    fprintf(f,
+            "{\"render\": {\"width\": 320, \"height\": 240, \"shading\": \"gouraud\", \"cull\": \"none\"},\n"
+            " \"camera\": {\"position\": [%g, %g, %g], \"target\": [%g, %g, %g], \"fov\": 40,\n"
+            "            \"near\": %g, \"far\": %g},\n"
+            " \"lights\": [{\"type\": \"directional\", \"direction\": [-0.5, -0.7, -1]}],\n"
+            " \"materials\": {\"clay\": {\"diffuse\": [0.8, 0.7, 0.6], \"two_sided\": true}},\n"
+            " \"meshes\": {\"m\": {\"file\": \"%s\"}},\n"
+            " \"objects\": [{\"mesh\": \"m\", \"material\": \"clay\"}]}\n",
+            c.x + 1.2 * r, c.y + 0.8 * r, c.z + 2.4 * r, c.x, c.y, c.z, 0.01 * r, 10 * r, path);
+    fclose(f);
+}
+
+START_TEST(model_renders_every_face)
+{
+    char path[512], scene[512], png[512], rel[512];
+    const char *name = models[_i];
+    mesh m;
+    sl_error e;
+    sl_diag d;
+    sl_scene *s;
+    sl_image *im;
+    sl_stats st;
+    vec3 lo = v3(INFINITY, INFINITY, INFINITY), hi = v3(-INFINITY, -INFINITY, -INFINITY);
+    const float *px;
+    uint32_t i;
+    long covered = 0;
+    snprintf(path, sizeof path, MODELS "/%s", name);
+    ck_assert_msg(mesh_load_file(&m, path, &e) == 0, "%s: %s", name, e.message);
+    for (i = 0; i < m.nverts; i++) {
+        lo = v3(fminf(lo.x, m.pos[i].x), fminf(lo.y, m.pos[i].y), fminf(lo.z, m.pos[i].z));
+        hi = v3(fmaxf(hi.x, m.pos[i].x), fmaxf(hi.y, m.pos[i].y), fmaxf(hi.z, m.pos[i].z));
+    }
+    /* the scene is in build/tests/tmp: meshes resolve against it */
+    snprintf(rel, sizeof rel, "../../../" MODELS "/%s", name);
+    snprintf(scene, sizeof scene, "build/tests/tmp/model-%s.json", name);
+    write_scene(scene, rel, v3_scale(v3_add(lo, hi), 0.5f), 0.5f * v3_len(v3_sub(hi, lo)));
+    sl_diag_init(&d);
+    s = sl_scene_load(scene, NULL, &d);
+    ck_assert_msg(s != NULL, "%s: %s", name, d.count ? d.items[0].message : "?");
+    im = sl_render(s, 0, 1, NULL, &st, &e);
+    ck_assert_msg(im != NULL, "%s: %s", name, e.message);
+    ck_assert_int_eq(st.triangles_in, (long long)m.nfaces);
+    px = sl_image_pixels(im);
+    for (i = 0; i < 320 * 240; i++) covered += px[4 * i + 3] > 0.5f;
+    /* a model framed by its bounding sphere covers well over 5% */
+    ck_assert_msg(covered > 320 * 240 / 20, "%s covers %ld pixels", name, covered);
+    snprintf(png, sizeof png, OUT "/%.*s.png", (int)(strrchr(name, '.') - name), name);
+    ck_assert_int_eq(sl_image_write(im, png, &e), 0);
+    sl_image_free(im);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+    mesh_free(&m);
+}
+END_TEST
+
+START_TEST(models_folder_absent)
+{
+    printf("skipped: " MODELS " not found; the models are not rendered\n");
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("models");
+    TCase *tc = tcase_create("models_render");
+    struct stat st;
+    SRunner *sr;
+    int failed;
+    mkdir("build/tests/tmp", 0777);
+    tcase_set_timeout(tc, 60);
+    if (stat(MODELS, &st) == 0)
+        tcase_add_loop_test(tc, model_renders_every_face, 0,
+                            (int)(sizeof models / sizeof *models));
+    else
+        tcase_add_test(tc, models_folder_absent);
+    suite_add_tcase(s, tc);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}
