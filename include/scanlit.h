@@ -62,7 +62,10 @@ typedef struct sl_scene sl_scene;
 
 /* Reads, overrides and validates the scene file at path and loads its
  * meshes. Returns NULL when anything is wrong; every error found is added
- * to diag (warnings may be added on success too). */
+ * to diag (warnings may be added on success too). One kind of error does
+ * not stop the load: a mesh file that cannot be loaded fails only the
+ * frames of the jobs that need it, so the scene is returned with that
+ * error in diag, and sl_render fails for those jobs with it. */
 sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
                         sl_diag *diag);
 void sl_scene_free(sl_scene *s);

@@ -120,8 +120,8 @@ static int load_rest(scn_doc *doc, const char *path, const sl_load_options *opt,
     if (opt->shading && read_shading(doc, opt->shading, diag)) return -1;
     if (scn_jobs_load(doc, path, opt, diag) || validate_jobs(doc, diag)) return -1;
     scn_mesh_sort_refs(doc);
-    if (sl_diag_errors(diag) == errors_before) check_frames(doc, diag);
-    return sl_diag_errors(diag) > errors_before ? -1 : 0;
+    if (sl_diag_errors(diag) - doc->deferred == errors_before) check_frames(doc, diag);
+    return sl_diag_errors(diag) - doc->deferred > errors_before ? -1 : 0;
 }
 
 /* Where entry i of d sorts: its file (ranked by first mention since

@@ -68,7 +68,10 @@ typedef struct scn_doc scn_doc;
 
 /* Loads the scene file at path: JSON with comments, overrides from opt,
  * validation against the scene format, meshes loaded once. Returns NULL
- * when anything is wrong, with every error found added to diag. */
+ * when anything is wrong, with every error found added to diag, except
+ * that a mesh file that cannot be loaded fails only the jobs that use it:
+ * its error is in diag, the document is returned, and scn_frame_build
+ * fails for those jobs with that error. */
 scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag);
 void scn_free(scn_doc *doc);
 

@@ -106,6 +106,7 @@ static int read_object_mesh(scn_ctx *c, const cJSON *root, const cJSON *v,
     }
     if (c->loading) return scn_mesh_spec(c, spec, specpath);
     out->mesh = scn_mesh_find(c->doc, spec);
+    if (!out->mesh && !c->failure) c->failure = scn_mesh_failure(c->doc, spec);
     return 0;
 }
 
@@ -258,6 +259,11 @@ int scn_read_frame(scn_ctx *c, scn_frame *out, sl_error *err)
         read_objects(c, root, out, nnamed)) {
         scn_frame_free(out);
         return err_set(err, NULL, 0, 0, NULL, "out of memory");
+    }
+    if (c->failure) {
+        scn_frame_free(out);
+        *err = *c->failure;
+        return -1;
     }
     return 0;
 }

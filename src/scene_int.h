@@ -46,6 +46,7 @@ typedef struct scn_mesh {
     char *dir;
     char *file;       /* the mesh file, resolved; NULL for other meshes */
     mesh *m;
+    sl_error *failure; /* why the mesh file could not be loaded, or NULL */
 } scn_mesh;
 
 /* Which mesh a spec node of some tree resolved to: sorted by spec for
@@ -82,6 +83,7 @@ struct scn_doc {
     scn_meshref *refs;
     size_t nrefs, caprefs;
     int shading;      /* a shade_mode forced on every object, or -1 */
+    size_t deferred;  /* errors in diag that fail only the jobs needing them */
 };
 
 /* One reading of a tree. diag NULL means the tree is known to be valid and
@@ -95,6 +97,7 @@ typedef struct scn_ctx {
     float frame;
     const char *no_anim; /* why values here cannot be animated, or NULL */
     int errors;          /* errors reported by this reading */
+    const sl_error *failure; /* building a frame: a mesh it needs failed */
     int animated;        /* animated values seen */
 } scn_ctx;
 
@@ -106,6 +109,9 @@ int scn_tree_copy_origins(scn_tree *dst, const scn_tree *src);
 void scn_tree_free(scn_tree *t);
 /* Reports an error (or a warning) at the value at path, or at its key. */
 int scn_err(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
+    SL_PRINTF(4, 5);
+/* Fills out with an error at the value at path, reporting nothing. */
+void scn_place(scn_ctx *c, const char *path, sl_error *out, const char *fmt, ...)
     SL_PRINTF(4, 5);
 void scn_warn(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
     SL_PRINTF(4, 5);
@@ -247,6 +253,8 @@ int scn_read_light(scn_ctx *c, const cJSON *v, const char *path, light *out);
 int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path);
 /* The mesh registered for spec, or NULL. */
 const mesh *scn_mesh_find(const scn_doc *doc, const cJSON *spec);
+/* Why the mesh of spec could not be loaded from its file, or NULL. */
+const sl_error *scn_mesh_failure(const scn_doc *doc, const cJSON *spec);
 /* Sorts the registrations for scn_mesh_find, once loading is done. */
 void scn_mesh_sort_refs(scn_doc *doc);
 void scn_mesh_free_all(scn_doc *doc);

@@ -336,29 +336,26 @@ static int build_inline(scn_ctx *c, const cJSON *spec, mesh_params *p, mesh *m)
     return walk_faces(c, scn_item(spec, "faces"), "", p, m);
 }
 
-/* Reads the mesh file of spec, resolved against dir; a failure is
- * reported (at the file's own line when it has one). */
+/* Reads the mesh file of spec, resolved against dir. A file that cannot
+ * be opened is placed at 'file' in the scene, one that cannot be read at
+ * its own line; either fills fail and returns -1. */
 static int build_file(scn_ctx *c, const mesh_params *p, const char *dir,
-                      const char *path, mesh *m)
+                      const char *path, mesh *m, sl_error *fail)
 {
     char fp[256];
     char *full = scn_path_join(dir, p->file);
-    sl_error e;
     FILE *f;
     int r = -1;
     if (!full) return scn_err(c, path, 0, "out of memory");
     scn_join(c, fp, sizeof fp, path, "file");
-    /* A file that is not there is the scene's mistake: say so at 'file'. */
     f = fopen(full, "rb");
     if (!f) {
-        scn_err(c, fp, 0, "cannot read mesh file '%s': %s", full, strerror(errno));
+        scn_place(c, fp, fail, "cannot read mesh file '%s': %s", full, strerror(errno));
         goto done;
     }
     fclose(f);
-    if (mesh_load_file(m, full, &e)) {
-        snprintf(e.path, sizeof e.path, "%s", fp);
-        scn_push_unique(c->diag, &e);
-        c->errors++;
+    if (mesh_load_file(m, full, fail)) {
+        snprintf(fail->path, sizeof fail->path, "%s", fp);
         goto done;
     }
     r = 0;
@@ -374,10 +371,10 @@ static void free_mesh(mesh *m)
     free(m);
 }
 
-/* Builds the mesh p describes, with vertex normals; NULL when that failed
- * (reported). */
+/* Builds the mesh p describes, with vertex normals; NULL when that failed:
+ * reported, or for a mesh file that could not be loaded, in fail. */
 static mesh *build(scn_ctx *c, const cJSON *spec, const char *path,
-                   mesh_params *p, const char *dir)
+                   mesh_params *p, const char *dir, sl_error *fail)
 {
     mesh *m = calloc(1, sizeof *m);
     int r;
@@ -385,7 +382,7 @@ static mesh *build(scn_ctx *c, const cJSON *spec, const char *path,
         scn_err(c, path, 0, "out of memory");
         return NULL;
     }
-    if (p->kind == MK_FILE) r = build_file(c, p, dir, path, m);
+    if (p->kind == MK_FILE) r = build_file(c, p, dir, path, m, fail);
     else if ((r = p->kind == MK_PRIM ? build_primitive(p, m)
                                      : build_inline(c, spec, p, m)))
         scn_err(c, path, 0, "out of memory");
@@ -431,6 +428,7 @@ static long add_mesh(scn_doc *doc, const cJSON *spec, char *dir, mesh *m)
     doc->meshes[doc->nmeshes].spec = spec;
     doc->meshes[doc->nmeshes].dir = dir;
     doc->meshes[doc->nmeshes].file = NULL;
+    doc->meshes[doc->nmeshes].failure = NULL;
     doc->meshes[doc->nmeshes].m = m;
     return (long)doc->nmeshes++;
 }
@@ -461,6 +459,37 @@ static char *file_dir(const scn_ctx *c, const char *path)
     return scn_dirname(c->doc->files[o.kind == ORG_SET ? 0 : o.file].file);
 }
 
+/* A mesh file that could not be loaded is not the scene's fault alone: it
+ * is an error in diag, but only the jobs that need the mesh fail, so that
+ * one missing file does not stop a whole job list. Returns 0, or -1 when
+ * out of memory. */
+static int defer_failure(scn_ctx *c, scn_mesh *sm, const sl_error *fail)
+{
+    size_t before = sl_diag_errors(c->diag);
+    if (!(sm->failure = malloc(sizeof *sm->failure))) return -1;
+    *sm->failure = *fail;
+    scn_push_unique(c->diag, fail);
+    c->loading->deferred += sl_diag_errors(c->diag) - before;
+    return 0;
+}
+
+/* Loads the mesh of spec in dir into a new entry of doc. Returns its
+ * index, or -1 when out of memory. */
+static long load_mesh(scn_ctx *c, const cJSON *spec, const char *path,
+                      mesh_params *p, char *dir)
+{
+    scn_doc *doc = c->loading;
+    sl_error fail;
+    mesh *m;
+    long i;
+    fail.message[0] = 0;
+    m = build(c, spec, path, p, dir, &fail);
+    if ((i = add_mesh(doc, spec, dir, m)) < 0 || p->kind != MK_FILE) return i;
+    if (!(doc->meshes[i].file = scn_path_join(doc->meshes[i].dir, p->file))) return -1;
+    if (!m && fail.message[0] && defer_failure(c, &doc->meshes[i], &fail)) return -1;
+    return i;
+}
+
 int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path)
 {
     scn_doc *doc = c->loading;
@@ -468,18 +497,16 @@ int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path)
     char *dir;
     long i;
     if (doc && (i = find_loaded(doc, spec, NULL)) >= 0)
-        return doc->meshes[i].m ? 0 : -1;
+        return doc->meshes[i].m || doc->meshes[i].failure ? 0 : -1;
     if (read_params(c, spec, path, &p)) return -1;
     if (!doc) return 0;
     dir = p.kind == MK_FILE ? file_dir(c, path) : scn_path_join("", "");
     if (!dir) return scn_err(c, path, 0, "out of memory");
     if ((i = find_loaded(doc, spec, dir)) >= 0) free(dir);
-    else if ((i = add_mesh(doc, spec, dir, build(c, spec, path, &p, dir))) >= 0 &&
-             p.kind == MK_FILE && !(doc->meshes[i].file = scn_path_join(dir, p.file)))
-        i = -1;
+    else i = load_mesh(c, spec, path, &p, dir);
     if (i < 0 || add_ref(doc, spec, (size_t)i))
         return scn_err(c, path, 0, "out of memory");
-    return doc->meshes[i].m ? 0 : -1;
+    return doc->meshes[i].m || doc->meshes[i].failure ? 0 : -1;
 }
 
 /* Orders registrations by spec address, for bsearch. */
@@ -495,13 +522,26 @@ void scn_mesh_sort_refs(scn_doc *doc)
     if (doc->nrefs) qsort(doc->refs, doc->nrefs, sizeof *doc->refs, cmp_ref);
 }
 
-const mesh *scn_mesh_find(const scn_doc *doc, const cJSON *spec)
+/* The entry spec resolved to at load time, or NULL. */
+static const scn_mesh *lookup(const scn_doc *doc, const cJSON *spec)
 {
     scn_meshref key, *r;
     key.spec = spec;
     if (!doc->nrefs) return NULL;
     r = bsearch(&key, doc->refs, doc->nrefs, sizeof key, cmp_ref);
-    return r ? doc->meshes[r->mesh].m : NULL;
+    return r ? &doc->meshes[r->mesh] : NULL;
+}
+
+const mesh *scn_mesh_find(const scn_doc *doc, const cJSON *spec)
+{
+    const scn_mesh *sm = lookup(doc, spec);
+    return sm ? sm->m : NULL;
+}
+
+const sl_error *scn_mesh_failure(const scn_doc *doc, const cJSON *spec)
+{
+    const scn_mesh *sm = lookup(doc, spec);
+    return sm ? sm->failure : NULL;
 }
 
 void scn_mesh_free_all(scn_doc *doc)
@@ -511,6 +551,7 @@ void scn_mesh_free_all(scn_doc *doc)
         free_mesh(doc->meshes[i].m);
         free(doc->meshes[i].dir);
         free(doc->meshes[i].file);
+        free(doc->meshes[i].failure);
     }
     free(doc->meshes);
     free(doc->refs);

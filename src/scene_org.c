@@ -185,6 +185,17 @@ static void report(scn_ctx *c, int severity, const char *path, int want_key,
     scn_push_unique(c->diag, &e);
 }
 
+void scn_place(scn_ctx *c, const char *path, sl_error *out, const char *fmt, ...)
+{
+    va_list ap;
+    char msg[sizeof out->message];
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    err_set(out, NULL, 0, 0, path, "%s", msg);
+    locate(c->doc, c->tree, path, 0, out);
+}
+
 int scn_err(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
 {
     va_list ap;

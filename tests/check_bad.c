@@ -55,7 +55,9 @@ static size_t read_sets(const char *path, char sets[][256], const char **ptrs)
     return n;
 }
 
-/* Loads tests/bad/name with its overrides; doc must be NULL. */
+/* Loads tests/bad/name with its overrides; doc must be NULL, unless the
+ * error is a mesh file that cannot be loaded: then the document loads but
+ * its frame fails with that same error. */
 static void load_bad(const char *name, sl_diag *d)
 {
     char path[512], sets_path[512], sets[MAX_SETS][256];
@@ -67,7 +69,13 @@ static void load_bad(const char *name, sl_diag *d)
     opt.sets = ptrs;
     opt.nsets = read_sets(sets_path, sets, ptrs);
     doc = scn_load(path, &opt, d);
-    ck_assert_msg(doc == NULL, "%s loaded", path);
+    if (doc) {
+        scn_frame f;
+        sl_error e;
+        ck_assert_msg(sl_diag_errors(d) > 0, "%s loaded", path);
+        ck_assert_msg(scn_frame_build(doc, 0, 1, &f, &e) == -1, "%s renders", path);
+        ck_assert_str_eq(e.message, d->items[0].message);
+    }
     scn_free(doc);
 }
 

@@ -157,6 +157,22 @@ START_TEST(a_failed_frame_does_not_stop_the_others)
 }
 END_TEST
 
+START_TEST(an_unreadable_mesh_fails_only_the_jobs_that_need_it)
+{
+    /* The job list's second job renders a scene whose mesh file is
+     * missing: its frame fails, the three others are written. */
+    ck_assert_int_eq(run_in(TMP "/list2", "-j2 ../../../../../tests/scenes/joblist.json"), 1);
+    ck_assert_ptr_nonnull(strstr(err, "joblist.json: error: job 2 frame 1: "));
+    ck_assert_ptr_nonnull(strstr(err, "cannot read mesh file"));
+    ck_assert_ptr_null(strstr(err, "job 1 frame"));
+    ck_assert_int_eq(sh("cd " TMP "/list2/list && test -s spin-1.png && test -s spin-2.png && "
+                        "test -s big.png && test ! -e broken.png"), 0);
+    /* --check finds it, and that is an invalid run */
+    ck_assert_int_eq(run_in(TMP "/list2", "--check ../../../../../tests/scenes/joblist.json"), 2);
+    ck_assert_ptr_nonnull(strstr(err, "broken.json:3:31: error: cannot read mesh file"));
+}
+END_TEST
+
 /* Starts scanlit on the slow scene, sends sig after a moment, and checks
  * the exit status and that only complete images are left. */
 static void interrupt_with(int sig, int want)
@@ -299,6 +315,7 @@ int main(void)
     add(s, "identical_bytes", threads_and_shards_write_identical_bytes);
     add(s, "resume", resume_skips_frames_that_exist);
     add(s, "failed_frame", a_failed_frame_does_not_stop_the_others);
+    add(s, "unreadable_mesh", an_unreadable_mesh_fails_only_the_jobs_that_need_it);
     add(s, "sigint", sigint_stops_the_run_with_130_leaving_no_partial_file);
     add(s, "sigterm", sigterm_stops_the_run_with_143_leaving_no_partial_file);
     add(s, "xargs", xargs_runs_the_shards_in_parallel);

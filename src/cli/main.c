@@ -241,7 +241,9 @@ static int load_all(const cli *c, sl_scene **scenes)
         sl_diag_init(&d);
         scenes[i] = sl_scene_load(c->files[i], &opt, &d);
         print_diag(&d, c->quiet);
-        bad |= scenes[i] == NULL;
+        /* A mesh file that cannot be read fails only its jobs' frames,
+         * but --check is there to find it. */
+        bad |= scenes[i] == NULL || (c->check && sl_diag_errors(&d) > 0);
         sl_diag_free(&d);
     }
     return bad ? -1 : 0;
