@@ -9,19 +9,8 @@
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
+#include "exr_c99.h"
 #include "image_io.h"
-
-/* The OpenEXRCore headers use anonymous unions (C11), which -std=c99
- * -Wpedantic rejects; they are found through -I, so they do not get the
- * system-header exemption. */
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpedantic"
-#endif
-#include <openexr.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
 
 /* The most planes an image has: R G B A Z N.X N.Y N.Z. */
 #define EXR_MAX_PLANES 8

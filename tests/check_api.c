@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include "scanlit.h"
 #include "testexr.h"
+#include "testsuite.h"
 
 #define W 64
 
@@ -85,19 +86,8 @@ END_TEST
 int main(void)
 {
     Suite *s = suite_create("api");
-    TCase *t1 = tcase_create("output_path"), *t2 = tcase_create("deps"),
-          *t3 = tcase_create("aovs");
-    SRunner *sr;
-    int failed;
-    tcase_add_test(t1, output_path_pads_the_frame_number);
-    tcase_add_test(t2, dependencies_are_the_scene_and_its_mesh_files);
-    tcase_add_test(t3, depth_and_normal_aovs_hold_known_values);
-    suite_add_tcase(s, t1);
-    suite_add_tcase(s, t2);
-    suite_add_tcase(s, t3);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    ts_add(s, "output_path", output_path_pads_the_frame_number, 0);
+    ts_add(s, "deps", dependencies_are_the_scene_and_its_mesh_files, 0);
+    ts_add(s, "aovs", depth_and_normal_aovs_hold_known_values, 0);
+    return ts_run(s);
 }

@@ -2,16 +2,7 @@
 #ifndef TESTEXR_H
 #define TESTEXR_H
 
-/* The OpenEXRCore headers use anonymous unions, which -std=c99 -Wpedantic
- * rejects outside system headers. */
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpedantic"
-#endif
-#include <openexr.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include "exr_c99.h"
 
 /* Opens path for reading; fails the test when it cannot. */
 exr_context_t tx_open(const char *path);
