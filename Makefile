@@ -39,7 +39,7 @@ TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT = $(wildcard tests/support/*.c)
 SCENES   = $(wildcard scenes/*.json)
 
-.PHONY: all demo check tests deps install uninstall clean bench golden
+.PHONY: all demo check tests deps install uninstall clean bench golden memcheck
 
 all: $(BIN) $(LIB)
 
@@ -87,6 +87,16 @@ golden: all
 check: deps
 	@$(MAKE) --no-print-directory tests
 	@BUILD=$(BUILD) sh tests/run.sh $(TEST_BIN)
+
+# Every suite in one process under valgrind: no invalid access, no leak.
+memcheck: deps
+	@$(MAKE) --no-print-directory tests
+	@for t in $(TEST_BIN); do \
+	    echo "  memcheck $$t"; \
+	    CK_FORK=no valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect \
+	        --error-exitcode=9 $$t > $(BUILD)/tests/memcheck.log 2>&1 || \
+	        { cat $(BUILD)/tests/memcheck.log; exit 1; }; \
+	done
 
 $(BUILD)/bench_load: bench/bench_load.c $(LIB)
 	$(CC) $(ALL_CFLAGS) $< $(LIB) $(LIBS) -o $@

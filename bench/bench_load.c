@@ -8,10 +8,12 @@
  * mesh_compute_normals at that angle on the loaded mesh.
  * Peak heap is tracked by replacing malloc, calloc, realloc and free with
  * counting wrappers around glibc's __libc_* functions (glibc only). The
- * loader maps the file (not heap) unless its size is a multiple of the page
- * size, when it reads it into a heap buffer that the peak then includes.
+ * loader maps the file (not heap) unless mapping fails, when it reads it
+ * into a heap buffer that the peak then includes.
  * The process's peak RSS growth over the first load is printed too: it
- * counts the mapped file pages as well. */
+ * counts the mapped file pages as well, and as ru_maxrss is the kernel's
+ * high-water mark it keeps the peak even though the loader gives the
+ * file's pages back as it parses. Later loads would not show theirs. */
 #include <sys/resource.h>
 #include <malloc.h>
 #include <stdio.h>

@@ -1,5 +1,6 @@
 /* Internal to the mesh importers (mesh_): the loaders behind
- * mesh_load_file and the number scanners the text formats share. */
+ * mesh_load_file, the file source they read, and the number scanners the
+ * text formats share. */
 #ifndef SL_MESH_IO_H
 #define SL_MESH_IO_H
 
@@ -9,10 +10,38 @@
 #include <stdint.h>
 #include "mesh.h"
 
-/* buf holds the len bytes of the file at path, followed by a NUL. Each
- * returns 0 with m a valid mesh, or -1 with err filled and m empty. */
-int mesh_load_obj(mesh *m, const char *path, const char *buf, size_t len, sl_error *err);
-int mesh_load_ply(mesh *m, const char *path, const char *buf, size_t len, sl_error *err);
+/* A mesh file's bytes as the importers see them: data holds the len bytes
+ * followed by a NUL, which the parsers use as a sentinel. mapped says data
+ * is a private read-only mapping of the file, whose pages can be given
+ * back while parsing and are read again from the page cache if touched. */
+typedef struct mesh_src {
+    const char *data;
+    size_t len;
+    int mapped;
+} mesh_src;
+
+/* Each returns 0 with m a valid mesh, or -1 with err filled and m empty. */
+int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, sl_error *err);
+int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err);
+
+/* How many parsed bytes a parser lets pile up before giving their pages
+ * back: the file's share of the peak memory, against one system call per
+ * step (cheap at this size next to faulting the step's pages in). */
+#define MESH_RELEASE_STEP ((size_t)256 << 10)
+
+/* Gives back the whole pages of a mapped source in [from, to), from being
+ * data or a value this returned; should the system refuse, they are only
+ * kept. Returns the end of that range (to rounded down to a page), also
+ * for a heap buffer, which is always kept. */
+const char *mesh_src_release(const mesh_src *src, const char *from, const char *to);
+
+/* The call a parser makes as it goes: kept is where the pages it still
+ * holds start (data at the start of a pass), at where it has parsed to.
+ * Returns the new kept; the bytes before at stay readable either way. */
+static inline const char *mesh_src_done(const mesh_src *src, const char *kept, const char *at)
+{
+    return (size_t)(at - kept) < MESH_RELEASE_STEP ? kept : mesh_src_release(src, kept, at);
+}
 
 /* Scans a decimal number at s: [+-] digits [. digits] [(e|E) [+-] digits],
  * digits possibly all after the point. Returns the end of the number with

@@ -11,7 +11,9 @@
  * range is an error naming file:line.
  *
  * Two passes over the buffer: the first counts statements and corners so
- * that every array is allocated once at its exact size. A mesh has uvs when
+ * that every array is allocated once at its exact size. Each pass gives
+ * back the file's pages behind it as it goes (mesh_src_done), so the peak
+ * is the mesh and a step of the file, not both whole. A mesh has uvs when
  * any corner names a vt (others get uv 0 0) and normals only when every
  * corner names a vn. With neither, an index is the v number itself; else
  * each distinct (v, vt, vn) triple becomes one vertex, found through a hash
@@ -111,10 +113,9 @@ static void count_face(const char *p, obj_counts *n)
 
 /* The first pass. Returns 0, or -1 with err filled when the counts do not
  * fit a mesh. */
-static int count_file(const char *buf, const char *end, obj_counts *n, const char *path,
-                      sl_error *err)
+static int count_file(const mesh_src *src, obj_counts *n, const char *path, sl_error *err)
 {
-    const char *p = buf, *after;
+    const char *p = src->data, *end = p + src->len, *kept = p, *after;
     memset(n, 0, sizeof *n);
     while (p < end) {
         const char *nl;
@@ -127,6 +128,7 @@ static int count_file(const char *buf, const char *end, obj_counts *n, const cha
         }
         nl = memchr(after, '\n', (size_t)(end - after));
         p = nl ? nl + 1 : end;
+        kept = mesh_src_done(src, kept, p);
     }
     if (n->v >= NONE || n->vt >= NONE || n->vn >= NONE || n->f >= NONE || n->corners >= NONE)
         return err_set(err, path, 0, 0, NULL, "too large: more than %u vertices or corners",
@@ -318,14 +320,15 @@ static const char *statement(obj_reader *r, const char *p)
 }
 
 /* The second pass. Returns 0, or -1 with the error set. */
-static int parse(obj_reader *r, const char *buf, const char *end)
+static int parse(obj_reader *r, const mesh_src *src)
 {
-    const char *p = buf;
+    const char *p = src->data, *end = p + src->len, *kept = p;
     for (r->line = 1; p < end; r->line++, p++) {
         if (!(p = statement(r, skip_blanks(p)))) return -1;
         if (*p == '#') p += strcspn(p, "\n");
         if (p < end && *p != '\n')
             return err_set(r->err, r->path, r->line, 0, NULL, "NUL byte in a text file");
+        kept = mesh_src_done(src, kept, p);
     }
     return 0;
 }
@@ -381,7 +384,7 @@ static int gather(obj_reader *r)
     return 0;
 }
 
-int mesh_load_obj(mesh *m, const char *path, const char *buf, size_t len, sl_error *err)
+int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, sl_error *err)
 {
     obj_counts n;
     obj_reader r;
@@ -391,7 +394,7 @@ int mesh_load_obj(mesh *m, const char *path, const char *buf, size_t len, sl_err
     r.path = path;
     r.err = err;
     r.m = m;
-    if (count_file(buf, buf + len, &n, path, err) < 0) return -1;
+    if (count_file(src, &n, path, err) < 0) return -1;
     r.use_vt = n.with_vt > 0;
     r.use_vn = n.corners > 0 && n.with_vn == n.corners;
     r.tv = (uint32_t)n.v;
@@ -403,7 +406,7 @@ int mesh_load_obj(mesh *m, const char *path, const char *buf, size_t len, sl_err
         err_set(err, path, 0, 0, NULL, "out of memory");
         goto fail;
     }
-    if (parse(&r, buf, buf + len) < 0) goto fail;
+    if (parse(&r, src) < 0) goto fail;
     if (!direct && gather(&r) < 0) {
         err_set(err, path, 0, 0, NULL, "out of memory");
         goto fail;

@@ -5,7 +5,8 @@
  * From element "face": the list vertex_indices (or vertex_index). From
  * element "tristrips": the list vertex_indices, where -1 restarts a strip.
  * Every other element and property, lists included, is read past. Errors
- * name the line for ascii data and the byte offset for binary data.
+ * name the line for ascii data and the byte offset for binary data. One
+ * pass, giving back the file's pages behind it as it goes.
  */
 #include <stdarg.h>
 #include <stdio.h>
@@ -46,11 +47,13 @@ typedef struct ply_header {
     uint32_t nverts;
 } ply_header;
 
-/* Where the data is being read. line counts newlines for ascii data. */
+/* Where the data is being read. line counts newlines for ascii data;
+ * kept is where the pages not yet given back start. */
 typedef struct ply_reader {
     const char *path;
     sl_error *err;
-    const unsigned char *base, *p, *end;
+    const mesh_src *src;
+    const unsigned char *base, *p, *end, *kept;
     ply_format format;
     int line;
 } ply_reader;
@@ -333,6 +336,13 @@ static int skip_prop(ply_reader *r, const ply_prop *pr)
 
 /* ---- elements ---- */
 
+/* Called after each vertex or element item: the data before r->p is done. */
+static void done(ply_reader *r)
+{
+    r->kept = (const unsigned char *)mesh_src_done(r->src, (const char *)r->kept,
+                                                   (const char *)r->p);
+}
+
 /* Reads the vertex element into m (allocated for it). */
 static int read_vertices(ply_reader *r, const ply_element *e, mesh *m)
 {
@@ -356,6 +366,7 @@ static int read_vertices(ply_reader *r, const ply_element *e, mesh *m)
         m->pos[v] = v3(a[R_X], a[R_Y], a[R_Z]);
         if (m->nrm) m->nrm[v] = v3(a[R_NX], a[R_NY], a[R_NZ]);
         if (m->uv) m->uv[v] = (vec2){a[R_U], a[R_V]};
+        done(r);
     }
     return 0;
 }
@@ -454,7 +465,7 @@ static int read_element(ply_reader *r, const ply_element *e, uint32_t nverts, fa
     int k;
     if (e->kind == EL_FACE && fl_reserve(fl, e->count, 3 * (uint64_t)e->count) < 0)
         return fail_at(r, r->p, "out of memory");
-    for (i = 0; i < e->count; i++)
+    for (i = 0; i < e->count; i++) {
         for (k = 0; k < e->nprops; k++) {
             const ply_prop *pr = e->props + k;
             int rc = pr->role != R_INDICES ? skip_prop(r, pr)
@@ -462,6 +473,8 @@ static int read_element(ply_reader *r, const ply_element *e, uint32_t nverts, fa
                                            : read_strip(r, pr, nverts, fl);
             if (rc < 0) return -1;
         }
+        done(r);
+    }
     return 0;
 }
 
@@ -479,7 +492,7 @@ static void fl_move(face_list *fl, mesh *m)
     memset(fl, 0, sizeof *fl);
 }
 
-int mesh_load_ply(mesh *m, const char *path, const char *buf, size_t len, sl_error *err)
+int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err)
 {
     ply_reader r;
     ply_header *h = malloc(sizeof *h);
@@ -488,8 +501,9 @@ int mesh_load_ply(mesh *m, const char *path, const char *buf, size_t len, sl_err
     memset(m, 0, sizeof *m);
     r.path = path;
     r.err = err;
-    r.base = r.p = (const unsigned char *)buf;
-    r.end = r.base + len;
+    r.src = src;
+    r.base = r.p = r.kept = (const unsigned char *)src->data;
+    r.end = r.base + src->len;
     r.format = FMT_ASCII;
     if (!h) {
         err_set(err, path, 0, 0, NULL, "out of memory");

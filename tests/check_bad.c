@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "scene.h"
+#include "testsuite.h"
 
 #define BAD_DIR "tests/bad"
 #define MAX_SETS 8
@@ -142,32 +143,23 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("bad");
-    TCase *tc;
-    SRunner *sr;
-    int failed, i;
+    Suite *s;
+    int status, i;
     ncorpus = scandir(BAD_DIR, &corpus, is_scene, alphasort);
     if (ncorpus < 0) {
         fprintf(stderr, "cannot list %s: run from the project root\n", BAD_DIR);
         return 1;
     }
-    tc = tcase_create("first_message_is_the_expected_one");
-    tcase_add_loop_test(tc, first_message_is_the_expected_one, 0, ncorpus);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("corpus_has_forty_scenes");
-    tcase_add_test(tc, corpus_has_forty_scenes);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("every_error_of_a_file_is_reported");
-    tcase_add_test(tc, every_error_of_a_file_is_reported);
-    suite_add_tcase(s, tc);
-    tc = tcase_create("override_errors_name_the_override");
-    tcase_add_test(tc, override_errors_name_the_override);
-    suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
+    s = suite_create("bad");
+    ts_add_loop(s, "first_message_is_the_expected_one",
+                first_message_is_the_expected_one, 0, ncorpus);
+    ts_add(s, "corpus_has_forty_scenes", corpus_has_forty_scenes, 0);
+    ts_add(s, "every_error_of_a_file_is_reported",
+           every_error_of_a_file_is_reported, 0);
+    ts_add(s, "override_errors_name_the_override",
+           override_errors_name_the_override, 0);
+    status = ts_run(s);
     for (i = 0; i < ncorpus; i++) free(corpus[i]);
     free(corpus);
-    return failed ? 1 : 0;
+    return status;
 }

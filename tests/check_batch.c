@@ -12,18 +12,21 @@
 #include <time.h>
 #include <unistd.h>
 #include "testpng.h"
+#include "testsuite.h"
 
 #define TMP "build/tests/tmp/batch"
 
 static char err[16384];
 static char root[1024];
+/* ROOT/$BUILD/scanlit: the tests run it from other directories. */
+static char bin[1536];
 
 /* Runs "cd DIR && scanlit ARGS"; returns the exit status. */
 static int run_in(const char *dir, const char *args)
 {
     char cmd[8192];
-    snprintf(cmd, sizeof cmd, "mkdir -p %s && cd %s && %s/%s/scanlit %s >stdout.txt",
-             dir, dir, root, getenv("BUILD") ? getenv("BUILD") : "build", args);
+    snprintf(cmd, sizeof cmd, "mkdir -p %s && cd %s && %s %s >stdout.txt",
+             dir, dir, bin, args);
     return tp_run(cmd, err, sizeof err);
 }
 
@@ -177,12 +180,11 @@ END_TEST
  * the exit status and that only complete images are left. */
 static void interrupt_with(int sig, int want)
 {
-    char dir[256], bin[1536], scene[1536];
+    char dir[256], scene[1536];
     pid_t pid;
     int st;
     struct timespec pause = {0, 600000000};
     snprintf(dir, sizeof dir, TMP "/sig%d", sig);
-    snprintf(bin, sizeof bin, "%s/%s/scanlit", root, getenv("BUILD") ? getenv("BUILD") : "build");
     snprintf(scene, sizeof scene, "%s/tests/scenes/slow.json", root);
     mkdir(dir, 0777);
     pid = fork();
@@ -243,9 +245,8 @@ START_TEST(xargs_runs_the_shards_in_parallel)
     char cmd[4096], sums[8192], ref[8192];
     render_and_hash("xref", "-j1 ../../../../../tests/scenes/spin.json");
     snprintf(cmd, sizeof cmd, "mkdir -p " TMP "/xargs && cd " TMP "/xargs && "
-             "seq 1 4 | xargs -P 2 -I K %s/%s/scanlit -q -j1 --shard K/4 %s/tests/scenes/spin.json && "
-             "sha256sum spin/*.png > ../xargs.sums", root,
-             getenv("BUILD") ? getenv("BUILD") : "build", root);
+             "seq 1 4 | xargs -P 2 -I K %s -q -j1 --shard K/4 %s/tests/scenes/spin.json && "
+             "sha256sum spin/*.png > ../xargs.sums", bin, root);
     ck_assert_int_eq(sh(cmd), 0);
     slurp(TMP "/xargs.sums", sums, sizeof sums);
     slurp(TMP "/xref.sums", ref, sizeof ref);
@@ -275,17 +276,16 @@ START_TEST(make_rerenders_only_the_frames_whose_inputs_changed)
     ck_assert_ptr_nonnull(f);
     fputs(makefile, f);
     fclose(f);
-    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -s -j2 SCANLIT=%s/%s/scanlit > log.txt 2>&1",
-             root, getenv("BUILD") ? getenv("BUILD") : "build");
+    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -s -j2 SCANLIT=%s > log.txt 2>&1",
+             bin);
     ck_assert_int_eq(sh(cmd), 0);
     ck_assert_int_eq(sh("ls " TMP "/make/tetra/*.png " TMP "/make/spin/*.png | wc -l | grep -qx 27"), 0);
     /* Up to date now; then the mesh file changes: only tetra's frames. */
-    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -q SCANLIT=%s/%s/scanlit", root,
-             getenv("BUILD") ? getenv("BUILD") : "build");
+    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -q SCANLIT=%s", bin);
     ck_assert_int_eq(sh(cmd), 0);
     ck_assert_int_eq(sh("sleep 0.05 && echo '# changed' >> " TMP "/make/tetra.obj"), 0);
-    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -j2 SCANLIT=%s/%s/scanlit 2>&1 | grep scanlit > log.txt",
-             root, getenv("BUILD") ? getenv("BUILD") : "build");
+    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -j2 SCANLIT=%s 2>&1 | grep scanlit > log.txt",
+             bin);
     ck_assert_int_eq(sh(cmd), 0);
     slurp(TMP "/make/log.txt", log, sizeof log);
     ck_assert_int_eq(count_lines(log), 3);
@@ -295,34 +295,29 @@ START_TEST(make_rerenders_only_the_frames_whose_inputs_changed)
 }
 END_TEST
 
-static void add(Suite *s, const char *name, const TTest *t)
-{
-    TCase *tc = tcase_create(name);
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, t);
-    suite_add_tcase(s, tc);
-}
+/* Seconds a test may take: each test runs build/scanlit many times. */
+#define TIMEOUT 120
 
 int main(void)
 {
     Suite *s = suite_create("batch");
-    SRunner *sr;
-    int failed;
     if (!getcwd(root, sizeof root)) return 1;
+    snprintf(bin, sizeof bin, "%s/%s/scanlit", root, getenv("BUILD") ? getenv("BUILD") : "build");
     if (sh("rm -rf " TMP " && mkdir -p " TMP) != 0) return 1;
-    add(s, "list", list_prints_every_output_of_the_job);
-    add(s, "shards", shards_partition_the_frame_list);
-    add(s, "identical_bytes", threads_and_shards_write_identical_bytes);
-    add(s, "resume", resume_skips_frames_that_exist);
-    add(s, "failed_frame", a_failed_frame_does_not_stop_the_others);
-    add(s, "unreadable_mesh", an_unreadable_mesh_fails_only_the_jobs_that_need_it);
-    add(s, "sigint", sigint_stops_the_run_with_130_leaving_no_partial_file);
-    add(s, "sigterm", sigterm_stops_the_run_with_143_leaving_no_partial_file);
-    add(s, "xargs", xargs_runs_the_shards_in_parallel);
-    add(s, "make", make_rerenders_only_the_frames_whose_inputs_changed);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    ts_add(s, "list", list_prints_every_output_of_the_job, TIMEOUT);
+    ts_add(s, "shards", shards_partition_the_frame_list, TIMEOUT);
+    ts_add(s, "identical_bytes",
+           threads_and_shards_write_identical_bytes, TIMEOUT);
+    ts_add(s, "resume", resume_skips_frames_that_exist, TIMEOUT);
+    ts_add(s, "failed_frame", a_failed_frame_does_not_stop_the_others, TIMEOUT);
+    ts_add(s, "unreadable_mesh",
+           an_unreadable_mesh_fails_only_the_jobs_that_need_it, TIMEOUT);
+    ts_add(s, "sigint",
+           sigint_stops_the_run_with_130_leaving_no_partial_file, TIMEOUT);
+    ts_add(s, "sigterm",
+           sigterm_stops_the_run_with_143_leaving_no_partial_file, TIMEOUT);
+    ts_add(s, "xargs", xargs_runs_the_shards_in_parallel, TIMEOUT);
+    ts_add(s, "make",
+           make_rerenders_only_the_frames_whose_inputs_changed, TIMEOUT);
+    return ts_run(s);
 }

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "testpng.h"
+#include "testsuite.h"
 
 #ifndef BUILD_DIR
 #define BUILD_DIR "build"
@@ -15,11 +16,17 @@
 
 static char err[16384];
 
+/* The directory make built scanlit in: $BUILD, else BUILD_DIR. */
+static const char *build_dir(void)
+{
+    return getenv("BUILD") ? getenv("BUILD") : BUILD_DIR;
+}
+
 /* Runs scanlit with args from the project root; returns its exit status. */
 static int scanlit(const char *args)
 {
     char cmd[4096];
-    snprintf(cmd, sizeof cmd, "%s/scanlit %s >" TMP "/stdout.txt", getenv("BUILD") ? getenv("BUILD") : BUILD_DIR, args);
+    snprintf(cmd, sizeof cmd, "%s/scanlit %s >" TMP "/stdout.txt", build_dir(), args);
     return tp_run(cmd, err, sizeof err);
 }
 
@@ -156,7 +163,7 @@ START_TEST(default_output_is_the_scene_name_in_the_current_directory)
     char cmd[8192], cwd[1024];
     ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
     snprintf(cmd, sizeof cmd, "cd " TMP " && %s/%s/scanlit %s/tests/scenes/small.json",
-             cwd, getenv("BUILD") ? getenv("BUILD") : BUILD_DIR, cwd);
+             cwd, build_dir(), cwd);
     ck_assert_int_eq(tp_run(cmd, err, sizeof err), 0);
     ck_assert(file_exists(TMP "/small.png"));
 }
@@ -193,37 +200,29 @@ START_TEST(missing_output_directories_are_created)
 }
 END_TEST
 
-static void add(Suite *s, const char *name, const TTest *t)
-{
-    TCase *tc = tcase_create(name);
-    tcase_set_timeout(tc, 60);
-    tcase_add_test(tc, t);
-    suite_add_tcase(s, tc);
-}
+/* Seconds a test may take: each test runs build/scanlit. */
+#define TIMEOUT 60
 
 int main(void)
 {
     Suite *s = suite_create("cli");
-    SRunner *sr;
-    int failed;
     if (system("rm -rf " TMP " && mkdir -p " TMP) != 0) return 1;
-    add(s, "version", version_prints_the_version_and_exits_0);
-    add(s, "help", help_lists_the_options_and_exits_0);
-    add(s, "usage_errors", usage_errors_exit_2);
-    add(s, "invalid_scene", invalid_scene_exits_2_with_position_and_suggestion);
-    add(s, "missing_scene", missing_scene_file_exits_2);
-    add(s, "check", check_validates_and_renders_nothing);
-    add(s, "output", output_option_writes_a_png_of_the_scene_size);
-    add(s, "overrides", size_and_set_override_the_scene);
-    add(s, "bad_override", bad_override_value_exits_2);
-    add(s, "shading_option", shading_option_changes_the_picture);
-    add(s, "default_output", default_output_is_the_scene_name_in_the_current_directory);
-    add(s, "exr", exr_extension_writes_openexr);
-    add(s, "unwritable_output", unwritable_output_exits_1_naming_job_and_frame);
-    add(s, "mkdir", missing_output_directories_are_created);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    ts_add(s, "version", version_prints_the_version_and_exits_0, TIMEOUT);
+    ts_add(s, "help", help_lists_the_options_and_exits_0, TIMEOUT);
+    ts_add(s, "usage_errors", usage_errors_exit_2, TIMEOUT);
+    ts_add(s, "invalid_scene",
+           invalid_scene_exits_2_with_position_and_suggestion, TIMEOUT);
+    ts_add(s, "missing_scene", missing_scene_file_exits_2, TIMEOUT);
+    ts_add(s, "check", check_validates_and_renders_nothing, TIMEOUT);
+    ts_add(s, "output", output_option_writes_a_png_of_the_scene_size, TIMEOUT);
+    ts_add(s, "overrides", size_and_set_override_the_scene, TIMEOUT);
+    ts_add(s, "bad_override", bad_override_value_exits_2, TIMEOUT);
+    ts_add(s, "shading_option", shading_option_changes_the_picture, TIMEOUT);
+    ts_add(s, "default_output",
+           default_output_is_the_scene_name_in_the_current_directory, TIMEOUT);
+    ts_add(s, "exr", exr_extension_writes_openexr, TIMEOUT);
+    ts_add(s, "unwritable_output",
+           unwritable_output_exits_1_naming_job_and_frame, TIMEOUT);
+    ts_add(s, "mkdir", missing_output_directories_are_created, TIMEOUT);
+    return ts_run(s);
 }

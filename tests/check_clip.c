@@ -2,9 +2,9 @@
  * worked by hand in the comments. */
 #include <check.h>
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 #include "clip.h"
+#include "testsuite.h"
 
 #define TOL 1e-6f
 
@@ -190,34 +190,16 @@ START_TEST(concave_polygon_crossing_plane_many_times)
 }
 END_TEST
 
-static Suite *clip_suite(void)
-{
-    Suite *s = suite_create("clip");
-    struct { const char *name; const TTest *fn; } cases[] = {
-        {"near_crossing", triangle_crossing_near_becomes_quad},
-        {"behind", polygon_behind_camera_is_removed},
-        {"inside", polygon_inside_is_unchanged},
-        {"guard_band", guard_band_keeps_polygon_off_the_side},
-        {"huge", huge_coordinates_clip_to_finite_corners},
-        {"non_finite", non_finite_corner_removes_polygon},
-        {"shared_edge", shared_edge_clips_identically_both_ways},
-        {"concave", concave_polygon_crossing_plane_many_times},
-    };
-    size_t i;
-    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        TCase *tc = tcase_create(cases[i].name);
-        tcase_add_test(tc, cases[i].fn);
-        suite_add_tcase(s, tc);
-    }
-    return s;
-}
-
 int main(void)
 {
-    SRunner *sr = srunner_create(clip_suite());
-    int failed;
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    Suite *s = suite_create("clip");
+    ts_add(s, "near_crossing", triangle_crossing_near_becomes_quad, 0);
+    ts_add(s, "behind", polygon_behind_camera_is_removed, 0);
+    ts_add(s, "inside", polygon_inside_is_unchanged, 0);
+    ts_add(s, "guard_band", guard_band_keeps_polygon_off_the_side, 0);
+    ts_add(s, "huge", huge_coordinates_clip_to_finite_corners, 0);
+    ts_add(s, "non_finite", non_finite_corner_removes_polygon, 0);
+    ts_add(s, "shared_edge", shared_edge_clips_identically_both_ways, 0);
+    ts_add(s, "concave", concave_polygon_crossing_plane_many_times, 0);
+    return ts_run(s);
 }

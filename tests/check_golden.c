@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include "scanlit.h"
 #include "testpng.h"
+#include "testsuite.h"
 
 #define MAX_SCENES 64
 /* A channel may differ by this much (8-bit units) at any pixel... */
@@ -109,20 +110,12 @@ END_TEST
 int main(void)
 {
     Suite *s = suite_create("golden");
-    TCase *tc = tcase_create("scenes_match_golden_images");
-    SRunner *sr;
-    int failed;
     mkdir("build", 0777);
     mkdir("build/tests", 0777);
     mkdir("build/tests/golden", 0777);
     mkdir("build/tests/tmp", 0777);
     find_scenes();
-    tcase_set_timeout(tc, 120);
-    tcase_add_loop_test(tc, scene_matches_its_golden_image, 0, nscenes);
-    suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    ts_add_loop(s, "scenes_match_golden_images",
+                scene_matches_its_golden_image, 120, nscenes);
+    return ts_run(s);
 }

@@ -16,6 +16,7 @@
 #include "scene.h"
 #include "testexr.h"
 #include "testpng.h"
+#include "testsuite.h"
 
 #define TMP_ROOT "build/tests/tmp"
 
@@ -185,16 +186,21 @@ static void png_roundtrip(const char *name, const img_format *fmt,
     rm_rf(dir);
 }
 
-/* Checks the samples of row 0 and the NaN of row 1 against want[x][c]. */
-static void png_expect(const tp_image *b, const unsigned want[3][4])
+/* Round-trips the probe as name with fmt (png_roundtrip) and checks the
+ * samples of row 0 and the NaN of row 1 against want[x][c]. */
+static void png_expect(const char *name, img_format fmt,
+                       const unsigned want[3][4])
 {
+    tp_image b;
     int x, c;
+    png_roundtrip(name, &fmt, &b);
     for (x = 0; x < 3; x++)
-        for (c = 0; c < b->channels; c++)
-            ck_assert_msg(png_at(b, x, 0, c) == want[x][c],
+        for (c = 0; c < b.channels; c++)
+            ck_assert_msg(png_at(&b, x, 0, c) == want[x][c],
                           "pixel %d channel %d: %u, want %u", x, c,
-                          png_at(b, x, 0, c), want[x][c]);
-    ck_assert_uint_eq(png_at(b, 0, 1, 0), 0);
+                          png_at(&b, x, 0, c), want[x][c]);
+    ck_assert_uint_eq(png_at(&b, 0, 1, 0), 0);
+    tp_free(&b);
 }
 
 /* The EXR probe: W x H with H above one ZIP chunk (16 lines), so the
@@ -316,11 +322,7 @@ START_TEST(png_8bit_srgb_rgb)
      * 136.96 -> 137. No alpha channel. */
     static const unsigned want[3][4] = {
         {188, 7, 255, 0}, {0, 255, 0, 0}, {118, 225, 137, 0}};
-    img_format fmt = format(true, 8, false, false);
-    tp_image b;
-    png_roundtrip("png8srgb", &fmt, &b);
-    png_expect(&b, want);
-    tp_free(&b);
+    png_expect("png8srgb", format(true, 8, false, false), want);
 }
 END_TEST
 
@@ -332,11 +334,7 @@ START_TEST(png_8bit_linear_rgba)
      * -0.25 -> 0. */
     static const unsigned want[3][4] = {
         {128, 1, 255, 128}, {0, 255, 0, 255}, {46, 191, 64, 0}};
-    img_format fmt = format(false, 8, true, false);
-    tp_image b;
-    png_roundtrip("png8lin", &fmt, &b);
-    png_expect(&b, want);
-    tp_free(&b);
+    png_expect("png8lin", format(false, 8, true, false), want);
 }
 END_TEST
 
@@ -352,11 +350,7 @@ START_TEST(png_16bit_srgb_rgba)
         {48192, 1693, 65535, 32768},
         {0, 65535, 0, 65535},
         {30235, 57725, 35199, 0}};
-    img_format fmt = format(true, 16, true, false);
-    tp_image b;
-    png_roundtrip("png16srgb", &fmt, &b);
-    png_expect(&b, want);
-    tp_free(&b);
+    png_expect("png16srgb", format(true, 16, true, false), want);
 }
 END_TEST
 
@@ -367,11 +361,7 @@ START_TEST(png_16bit_linear_rgb)
      * -> 16383.75+0.5 -> 16384. */
     static const unsigned want[3][4] = {
         {32768, 131, 65535, 0}, {0, 65535, 0, 0}, {11796, 49151, 16384, 0}};
-    img_format fmt = format(false, 16, false, false);
-    tp_image b;
-    png_roundtrip("png16lin", &fmt, &b);
-    png_expect(&b, want);
-    tp_free(&b);
+    png_expect("png16lin", format(false, 16, false, false), want);
 }
 END_TEST
 
@@ -717,71 +707,60 @@ static int write_limited(const char *path, const img_format *fmt,
     return rc;
 }
 
+/* write_limited to dir/name must fail with EFBIG's reason, naming the
+ * file and leaving dir empty. */
+static void expect_efbig(const char *dir, const char *name,
+                         const img_format *fmt)
+{
+    char path[600];
+    sl_error err;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    ck_assert_int_eq(write_limited(path, fmt, &err), -1);
+    ck_assert_str_eq(err.file, path);
+    ck_assert_msg(strstr(err.message, strerror(EFBIG)) != NULL, "%s",
+                  err.message);
+    ck_assert_int_eq(entries(dir, NULL, 0), 0);
+}
+
 START_TEST(failed_write_leaves_nothing)
 {
     /* The encoders fail part way (the file grows past the limit): -1,
      * the system's reason, and no temporary file left. */
-    char dir[512], path[600];
+    char dir[512];
     img_format png16 = format(false, 16, true, false);
     img_format exrf = format(false, 8, false, true);
-    sl_error err;
     scratch("efbig", dir, sizeof dir);
-    snprintf(path, sizeof path, "%s/out.png", dir);
-    ck_assert_int_eq(write_limited(path, &png16, &err), -1);
-    ck_assert_str_eq(err.file, path);
-    ck_assert_msg(strstr(err.message, strerror(EFBIG)) != NULL, "%s",
-                  err.message);
-    ck_assert_int_eq(entries(dir, NULL, 0), 0);
-    snprintf(path, sizeof path, "%s/out.exr", dir);
-    ck_assert_int_eq(write_limited(path, &exrf, &err), -1);
-    ck_assert_str_eq(err.file, path);
-    ck_assert_msg(strstr(err.message, strerror(EFBIG)) != NULL, "%s",
-                  err.message);
-    ck_assert_int_eq(entries(dir, NULL, 0), 0);
+    expect_efbig(dir, "out.png", &png16);
+    expect_efbig(dir, "out.exr", &exrf);
     rm_rf(dir);
 }
 END_TEST
 
-static void add(Suite *s, const char *name, const TTest *t)
-{
-    TCase *tc = tcase_create(name);
-    tcase_add_test(tc, t);
-    suite_add_tcase(s, tc);
-}
-
-static Suite *image_suite(void)
-{
-    Suite *s = suite_create("image");
-    add(s, "alloc_planes_follow_aovs", alloc_planes_follow_aovs);
-    add(s, "srgb_transfer_function", srgb_transfer_function);
-    add(s, "png_8bit_srgb_rgb", png_8bit_srgb_rgb);
-    add(s, "png_8bit_linear_rgba", png_8bit_linear_rgba);
-    add(s, "png_16bit_srgb_rgba", png_16bit_srgb_rgba);
-    add(s, "png_16bit_linear_rgb", png_16bit_linear_rgb);
-    add(s, "exr_half_values", exr_half_values);
-    add(s, "exr_float_values", exr_float_values);
-    add(s, "exr_header_zip_and_channels", exr_header_zip_and_channels);
-    add(s, "exr_aov_planes", exr_aov_planes);
-    add(s, "extension_is_case_insensitive", extension_is_case_insensitive);
-    add(s, "unsupported_extension_is_an_error",
-        unsupported_extension_is_an_error);
-    add(s, "bad_png_bits_is_an_error", bad_png_bits_is_an_error);
-    add(s, "missing_directories_are_created", missing_directories_are_created);
-    add(s, "existing_file_is_replaced", existing_file_is_replaced);
-    add(s, "directory_that_is_a_file_fails_cleanly",
-        directory_that_is_a_file_fails_cleanly);
-    add(s, "unwritable_directory_fails_cleanly",
-        unwritable_directory_fails_cleanly);
-    add(s, "failed_write_leaves_nothing", failed_write_leaves_nothing);
-    return s;
-}
-
 int main(void)
 {
-    SRunner *sr = srunner_create(image_suite());
-    int failed;
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    Suite *s = suite_create("image");
+    ts_add(s, "alloc_planes_follow_aovs", alloc_planes_follow_aovs, 0);
+    ts_add(s, "srgb_transfer_function", srgb_transfer_function, 0);
+    ts_add(s, "png_8bit_srgb_rgb", png_8bit_srgb_rgb, 0);
+    ts_add(s, "png_8bit_linear_rgba", png_8bit_linear_rgba, 0);
+    ts_add(s, "png_16bit_srgb_rgba", png_16bit_srgb_rgba, 0);
+    ts_add(s, "png_16bit_linear_rgb", png_16bit_linear_rgb, 0);
+    ts_add(s, "exr_half_values", exr_half_values, 0);
+    ts_add(s, "exr_float_values", exr_float_values, 0);
+    ts_add(s, "exr_header_zip_and_channels", exr_header_zip_and_channels, 0);
+    ts_add(s, "exr_aov_planes", exr_aov_planes, 0);
+    ts_add(s, "extension_is_case_insensitive",
+           extension_is_case_insensitive, 0);
+    ts_add(s, "unsupported_extension_is_an_error",
+           unsupported_extension_is_an_error, 0);
+    ts_add(s, "bad_png_bits_is_an_error", bad_png_bits_is_an_error, 0);
+    ts_add(s, "missing_directories_are_created",
+           missing_directories_are_created, 0);
+    ts_add(s, "existing_file_is_replaced", existing_file_is_replaced, 0);
+    ts_add(s, "directory_that_is_a_file_fails_cleanly",
+           directory_that_is_a_file_fails_cleanly, 0);
+    ts_add(s, "unwritable_directory_fails_cleanly",
+           unwritable_directory_fails_cleanly, 0);
+    ts_add(s, "failed_write_leaves_nothing", failed_write_leaves_nothing, 0);
+    return ts_run(s);
 }

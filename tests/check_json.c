@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "json.h"
+#include "testsuite.h"
 
 /* Parses text that must be valid; the caller frees d. */
 static void parse_ok(js_doc *d, const char *text)
@@ -511,63 +512,53 @@ START_TEST(set_error_not_an_object)
 }
 END_TEST
 
-static Suite *json_suite(void)
-{
-    const struct { const char *name; const TTest *test; } cases[] = {
-        {"comments_both_kinds_blanked", comments_both_kinds_blanked},
-        {"comments_inside_strings_untouched", comments_inside_strings_untouched},
-        {"comments_unterminated_block_reported", comments_unterminated_block_reported},
-        {"comments_keep_columns_of_multibyte_text", comments_keep_columns_of_multibyte_text},
-        {"fault_empty_file", fault_empty_file},
-        {"fault_binary_data", fault_binary_data},
-        {"fault_truncated", fault_truncated},
-        {"fault_unexpected_token", fault_unexpected_token},
-        {"fault_trailing_comma", fault_trailing_comma},
-        {"fault_missing_comma", fault_missing_comma},
-        {"fault_missing_colon_or_value", fault_missing_colon_or_value},
-        {"fault_single_quotes", fault_single_quotes},
-        {"fault_unquoted_words", fault_unquoted_words},
-        {"fault_invalid_escape", fault_invalid_escape},
-        {"fault_trailing_garbage", fault_trailing_garbage},
-        {"fault_nesting_too_deep", fault_nesting_too_deep},
-        {"load_reads_file", load_reads_file},
-        {"load_reports_unreadable_file", load_reports_unreadable_file},
-        {"line_col_counts_utf8_characters", line_col_counts_utf8_characters},
-        {"line_col_skips_byte_order_mark", line_col_skips_byte_order_mark},
-        {"locate_nested_keys", locate_nested_keys},
-        {"locate_array_indices", locate_array_indices},
-        {"locate_want_key", locate_want_key},
-        {"locate_escaped_keys", locate_escaped_keys},
-        {"locate_missing_path_gives_ancestor", locate_missing_path_gives_ancestor},
-        {"suggest_near_words", suggest_near_words},
-        {"suggest_far_words", suggest_far_words},
-        {"suggest_ties_take_first", suggest_ties_take_first},
-        {"set_object_keys", set_object_keys},
-        {"set_creates_intermediate_objects", set_creates_intermediate_objects},
-        {"set_array_index_and_append", set_array_index_and_append},
-        {"set_array_element_by_name", set_array_element_by_name},
-        {"set_bare_word_is_string", set_bare_word_is_string},
-        {"set_error_malformed_assignment", set_error_malformed_assignment},
-        {"set_error_no_such_element", set_error_no_such_element},
-        {"set_error_no_named_object", set_error_no_named_object},
-        {"set_error_not_an_object", set_error_not_an_object},
-    };
-    Suite *s = suite_create("json");
-    size_t i;
-    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        TCase *tc = tcase_create(cases[i].name);
-        tcase_add_test(tc, cases[i].test);
-        suite_add_tcase(s, tc);
-    }
-    return s;
-}
-
 int main(void)
 {
-    SRunner *sr = srunner_create(json_suite());
-    int failed;
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    Suite *s = suite_create("json");
+    ts_add(s, "comments_both_kinds_blanked", comments_both_kinds_blanked, 0);
+    ts_add(s, "comments_inside_strings_untouched",
+           comments_inside_strings_untouched, 0);
+    ts_add(s, "comments_unterminated_block_reported",
+           comments_unterminated_block_reported, 0);
+    ts_add(s, "comments_keep_columns_of_multibyte_text",
+           comments_keep_columns_of_multibyte_text, 0);
+    ts_add(s, "fault_empty_file", fault_empty_file, 0);
+    ts_add(s, "fault_binary_data", fault_binary_data, 0);
+    ts_add(s, "fault_truncated", fault_truncated, 0);
+    ts_add(s, "fault_unexpected_token", fault_unexpected_token, 0);
+    ts_add(s, "fault_trailing_comma", fault_trailing_comma, 0);
+    ts_add(s, "fault_missing_comma", fault_missing_comma, 0);
+    ts_add(s, "fault_missing_colon_or_value", fault_missing_colon_or_value, 0);
+    ts_add(s, "fault_single_quotes", fault_single_quotes, 0);
+    ts_add(s, "fault_unquoted_words", fault_unquoted_words, 0);
+    ts_add(s, "fault_invalid_escape", fault_invalid_escape, 0);
+    ts_add(s, "fault_trailing_garbage", fault_trailing_garbage, 0);
+    ts_add(s, "fault_nesting_too_deep", fault_nesting_too_deep, 0);
+    ts_add(s, "load_reads_file", load_reads_file, 0);
+    ts_add(s, "load_reports_unreadable_file", load_reports_unreadable_file, 0);
+    ts_add(s, "line_col_counts_utf8_characters",
+           line_col_counts_utf8_characters, 0);
+    ts_add(s, "line_col_skips_byte_order_mark",
+           line_col_skips_byte_order_mark, 0);
+    ts_add(s, "locate_nested_keys", locate_nested_keys, 0);
+    ts_add(s, "locate_array_indices", locate_array_indices, 0);
+    ts_add(s, "locate_want_key", locate_want_key, 0);
+    ts_add(s, "locate_escaped_keys", locate_escaped_keys, 0);
+    ts_add(s, "locate_missing_path_gives_ancestor",
+           locate_missing_path_gives_ancestor, 0);
+    ts_add(s, "suggest_near_words", suggest_near_words, 0);
+    ts_add(s, "suggest_far_words", suggest_far_words, 0);
+    ts_add(s, "suggest_ties_take_first", suggest_ties_take_first, 0);
+    ts_add(s, "set_object_keys", set_object_keys, 0);
+    ts_add(s, "set_creates_intermediate_objects",
+           set_creates_intermediate_objects, 0);
+    ts_add(s, "set_array_index_and_append", set_array_index_and_append, 0);
+    ts_add(s, "set_array_element_by_name", set_array_element_by_name, 0);
+    ts_add(s, "set_bare_word_is_string", set_bare_word_is_string, 0);
+    ts_add(s, "set_error_malformed_assignment",
+           set_error_malformed_assignment, 0);
+    ts_add(s, "set_error_no_such_element", set_error_no_such_element, 0);
+    ts_add(s, "set_error_no_named_object", set_error_no_named_object, 0);
+    ts_add(s, "set_error_not_an_object", set_error_not_an_object, 0);
+    return ts_run(s);
 }

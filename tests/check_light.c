@@ -1,8 +1,8 @@
 /* Unit tests of the lighting equation (src/light.c). Every expected value is
  * worked by hand in the comment above its assertion. */
 #include <check.h>
-#include <stdlib.h>
 #include "light.h"
+#include "testsuite.h"
 
 #define TOL 1e-5f
 
@@ -295,41 +295,24 @@ START_TEST(lights_sum_linearly)
 }
 END_TEST
 
-static void add(Suite *s, const char *name, const TTest *t)
-{
-    TCase *tc = tcase_create(name);
-    tcase_add_test(tc, t);
-    suite_add_tcase(s, tc);
-}
-
-static Suite *light_suite(void)
-{
-    Suite *s = suite_create("light");
-    add(s, "lambert_cosine_law", lambert_cosine_law);
-    add(s, "attenuation_factor", attenuation_factor);
-    add(s, "spot_cone_edge", spot_cone_edge);
-    add(s, "spot_exponent", spot_exponent);
-    add(s, "spot_inner_smoothstep", spot_inner_smoothstep);
-    add(s, "spot_inner_wider_than_cutoff_is_hard_edge",
-        spot_inner_wider_than_cutoff_is_hard_edge);
-    add(s, "phong_highlight", phong_highlight);
-    add(s, "blinn_phong_highlight", blinn_phong_highlight);
-    add(s, "zero_pow_zero_is_one", zero_pow_zero_is_one);
-    add(s, "light_behind_surface_is_dark", light_behind_surface_is_dark);
-    add(s, "emission_and_global_ambient_unlit",
-        emission_and_global_ambient_unlit);
-    add(s, "light_ambient_scaled_by_att_and_spot",
-        light_ambient_scaled_by_att_and_spot);
-    add(s, "lights_sum_linearly", lights_sum_linearly);
-    return s;
-}
-
 int main(void)
 {
-    SRunner *sr = srunner_create(light_suite());
-    int failed;
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    Suite *s = suite_create("light");
+    ts_add(s, "lambert_cosine_law", lambert_cosine_law, 0);
+    ts_add(s, "attenuation_factor", attenuation_factor, 0);
+    ts_add(s, "spot_cone_edge", spot_cone_edge, 0);
+    ts_add(s, "spot_exponent", spot_exponent, 0);
+    ts_add(s, "spot_inner_smoothstep", spot_inner_smoothstep, 0);
+    ts_add(s, "spot_inner_wider_than_cutoff_is_hard_edge",
+           spot_inner_wider_than_cutoff_is_hard_edge, 0);
+    ts_add(s, "phong_highlight", phong_highlight, 0);
+    ts_add(s, "blinn_phong_highlight", blinn_phong_highlight, 0);
+    ts_add(s, "zero_pow_zero_is_one", zero_pow_zero_is_one, 0);
+    ts_add(s, "light_behind_surface_is_dark", light_behind_surface_is_dark, 0);
+    ts_add(s, "emission_and_global_ambient_unlit",
+           emission_and_global_ambient_unlit, 0);
+    ts_add(s, "light_ambient_scaled_by_att_and_spot",
+           light_ambient_scaled_by_att_and_spot, 0);
+    ts_add(s, "lights_sum_linearly", lights_sum_linearly, 0);
+    return ts_run(s);
 }

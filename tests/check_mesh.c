@@ -800,7 +800,7 @@ END_TEST
 START_TEST(load_file_of_a_whole_page)
 {
     /* a file that fills whole pages has no room for the sentinel in its
-     * last page: read instead of mapped, with the same result */
+     * last page: the NUL comes from a zero page mapped after it */
     long page = sysconf(_SC_PAGESIZE);
     const char *body = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
     FILE *fp = fopen(TMP "/page.obj", "wb");
@@ -816,6 +816,45 @@ START_TEST(load_file_of_a_whole_page)
     ck_assert_uint_eq(m.nfaces, 1);
     assert_vec(m.pos[2], 0, 1, 0, 0);
     mesh_free(&m);
+}
+END_TEST
+
+START_TEST(large_files_load_whole_as_pages_are_given_back)
+{
+    /* N vertices (i, 0.5, -i) and N - 2 triangles (i, i+1, i+2) fill about
+     * 1.2 MB, so the importers give pages back several times on the way
+     * (and the OBJ, read twice, reads them again); the OBJ's last face
+     * -1 -2 -3 is the last three vertices backwards */
+    enum { N = 30000 };
+    static const char *const paths[2] = {TMP "/large.obj", TMP "/large.ply"};
+    mesh m;
+    uint32_t i, last;
+    int ply;
+    for (ply = 0; ply < 2; ply++) {
+        FILE *fp = fopen(paths[ply], "w");
+        ck_assert_ptr_nonnull(fp);
+        if (ply)
+            fprintf(fp, "ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\n"
+                        "property float y\nproperty float z\nelement face %d\n"
+                        "property list uchar int vertex_indices\nend_header\n", N, N - 2);
+        for (i = 0; i < N; i++) fprintf(fp, ply ? "%u 0.5 -%u\n" : "v %u 0.5 -%u\n", i, i);
+        for (i = !ply; i + 2 < N + !ply; i++)
+            fprintf(fp, ply ? "3 %u %u %u\n" : "f %u %u %u\n", i, i + 1, i + 2);
+        if (!ply) fputs("f -1 -2 -3\n", fp);
+        fclose(fp);
+        load_ok(&m, paths[ply]);
+        ck_assert_uint_eq(m.nverts, N);
+        ck_assert_uint_eq(m.nfaces, N - 2 + !ply);
+        assert_vec(m.pos[0], 0, 0.5f, 0, 0);
+        assert_vec(m.pos[N / 2], N / 2, 0.5f, -(N / 2), 0);
+        assert_vec(m.pos[N - 1], N - 1, 0.5f, -(N - 1), 0);
+        ck_assert_uint_eq(corner(&m, N / 2, 0), N / 2);
+        last = m.nfaces - 1;
+        ck_assert_uint_eq(corner(&m, last, 0), ply ? N - 3 : N - 1);
+        ck_assert_uint_eq(corner(&m, last, 2), ply ? N - 1 : N - 3);
+        mesh_free(&m);
+        remove(paths[ply]);
+    }
 }
 END_TEST
 
@@ -912,6 +951,8 @@ int main(void)
     add(s, "ply_errors_name_line_or_byte", ply_errors_name_line_or_byte);
     add(s, "load_file_picks_format_by_content", load_file_picks_format_by_content);
     add(s, "load_file_of_a_whole_page", load_file_of_a_whole_page);
+    add(s, "large_files_load_whole_as_pages_are_given_back",
+        large_files_load_whole_as_pages_are_given_back);
     add(s, "models_load_with_their_counts", models_load_with_their_counts);
     sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

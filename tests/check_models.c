@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include "mesh.h"
 #include "scanlit.h"
+#include "testsuite.h"
 
 #define MODELS "../shared/models"
 #define OUT "build/tests/models"
@@ -90,21 +91,12 @@ END_TEST
 int main(void)
 {
     Suite *s = suite_create("models");
-    TCase *tc = tcase_create("models_render");
     struct stat st;
-    SRunner *sr;
-    int failed;
     mkdir("build/tests/tmp", 0777);
-    tcase_set_timeout(tc, 60);
     if (stat(MODELS, &st) == 0)
-        tcase_add_loop_test(tc, model_renders_every_face, 0,
-                            (int)(sizeof models / sizeof *models));
+        ts_add_loop(s, "models_render", model_renders_every_face, 60,
+                    (int)(sizeof models / sizeof *models));
     else
-        tcase_add_test(tc, models_folder_absent);
-    suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+        ts_add(s, "models_render", models_folder_absent, 60);
+    return ts_run(s);
 }

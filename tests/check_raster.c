@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "raster.h"
+#include "testsuite.h"
 
 #define W 97
 #define H 61
@@ -66,14 +67,14 @@ static void count_span(void *ctx, const ras_span *sp)
     c->spans++;
 }
 
-/* Fills soup s over a width x height image in bands of band_rows rows and
- * returns the per-pixel counts (caller frees). */
-static int *fill(const soup *s, int width, int height, int band_rows)
+/* Rasterises soup s over a width x height image in bands of band_rows
+ * rows, handing every span to fn with ctx. */
+static void scan(const soup *s, int width, int height, int band_rows,
+                 ras_span_fn fn, void *ctx)
 {
     ras_input in;
     ras_table t;
     ras_work w;
-    cover c;
     int b;
     in.verts = s->v;
     in.index = s->idx;
@@ -82,25 +83,36 @@ static int *fill(const soup *s, int width, int height, int band_rows)
     in.width = width;
     in.height = height;
     in.band_rows = band_rows;
+    ck_assert_int_eq(ras_table_build(&t, &in), 0);
+    ras_work_init(&w);
+    for (b = 0; b < t.nbands; b++)
+        ck_assert_int_eq(ras_band(&t, b, &w, fn, ctx), 0);
+    ras_work_free(&w);
+    ras_table_free(&t);
+}
+
+/* Fills soup s over a width x height image in bands of band_rows rows and
+ * returns the per-pixel counts (caller frees). */
+static int *fill(const soup *s, int width, int height, int band_rows)
+{
+    cover c;
     c.width = width;
     c.height = height;
     c.spans = 0;
     c.n = calloc((size_t)width * height, sizeof *c.n);
     ck_assert_ptr_nonnull(c.n);
-    ck_assert_int_eq(ras_table_build(&t, &in), 0);
-    ras_work_init(&w);
-    for (b = 0; b < t.nbands; b++)
-        ck_assert_int_eq(ras_band(&t, b, &w, count_span, &c), 0);
-    ras_work_free(&w);
-    ras_table_free(&t);
+    scan(s, width, height, band_rows, count_span, &c);
     return c.n;
 }
 
-static void assert_exactly_once(const int *n)
+/* Fills soup s over the W x H viewport in bands of band_rows rows and
+ * checks that it covers every pixel exactly once. */
+static void assert_covers_once(const soup *s, int band_rows)
 {
-    int i;
+    int i, *n = fill(s, W, H, band_rows);
     for (i = 0; i < W * H; i++)
         ck_assert_msg(n[i] == 1, "pixel (%d,%d) covered %d times", i % W, i / W, n[i]);
+    free(n);
 }
 
 static int total(const int *n, int count)
@@ -151,7 +163,7 @@ static void jittered_grid(soup *s, int grid[GY + 1][GX + 1], unsigned seed)
 START_TEST(random_triangulation_covers_every_pixel_once)
 {
     static soup s;
-    int grid[GY + 1][GX + 1], i, j, *n;
+    int grid[GY + 1][GX + 1], i, j;
     unsigned seed = 7;
     memset(&s, 0, sizeof s);
     jittered_grid(&s, grid, 12345);
@@ -166,16 +178,14 @@ START_TEST(random_triangulation_covers_every_pixel_once)
             if (flip) { add_tri(&s, a, b, d); add_tri(&s, d, c, b); }
             else { add_tri(&s, a, b, c); add_tri(&s, a, d, c); }
         }
-    n = fill(&s, W, H, 7);
-    assert_exactly_once(n);
-    free(n);
+    assert_covers_once(&s, 7);
 }
 END_TEST
 
 START_TEST(fan_around_interior_point_covers_every_pixel_once)
 {
     static soup s;
-    int rim[64], k, centre, *n;
+    int rim[64], k, centre;
     memset(&s, 0, sizeof s);
     centre = add_vert(&s, 37.5, 22.5, 0.0f); /* on a pixel centre */
     for (k = 0; k < 64; k++) {
@@ -190,9 +200,7 @@ START_TEST(fan_around_interior_point_covers_every_pixel_once)
         rim[k] = add_vert(&s, x, y, 0.0f);
     }
     for (k = 0; k < 64; k++) add_tri(&s, centre, rim[k], rim[(k + 1) % 64]);
-    n = fill(&s, W, H, 16);
-    assert_exactly_once(n);
-    free(n);
+    assert_covers_once(&s, 16);
 }
 END_TEST
 
@@ -202,7 +210,7 @@ START_TEST(grid_of_hexagons_covers_every_pixel_once)
      * plus a shared, jittered midpoint on its top and bottom edges, so the
      * polygons have six corners and some are not convex. */
     static soup s;
-    int grid[GY + 1][GX + 1], mid[GY + 1][GX], i, j, *n;
+    int grid[GY + 1][GX + 1], mid[GY + 1][GX], i, j;
     unsigned seed = 99;
     memset(&s, 0, sizeof s);
     jittered_grid(&s, grid, 777);
@@ -221,9 +229,7 @@ START_TEST(grid_of_hexagons_covers_every_pixel_once)
             k[3] = grid[j + 1][i + 1]; k[4] = mid[j + 1][i]; k[5] = grid[j + 1][i];
             add_poly(&s, k, 6);
         }
-    n = fill(&s, W, H, 5);
-    assert_exactly_once(n);
-    free(n);
+    assert_covers_once(&s, 5);
 }
 END_TEST
 
@@ -331,15 +337,13 @@ START_TEST(huge_polygon_covers_image_once)
      * one whose corners are clamped from 1e30: both cover each pixel once
      * with no overflow in the edge arithmetic. */
     static soup s;
-    int *n, k;
+    int k;
     for (k = 0; k < 2; k++) {
         double r = k ? 1e30 : 1e6;
         memset(&s, 0, sizeof s);
         add_tri(&s, add_vert(&s, -r, -r, 0.0f), add_vert(&s, r, -r, 0.0f),
                 add_vert(&s, 0.3, r, 0.0f));
-        n = fill(&s, W, H, 8);
-        assert_exactly_once(n);
-        free(n);
+        assert_covers_once(&s, 8);
     }
 }
 END_TEST
@@ -362,26 +366,12 @@ START_TEST(attributes_are_prestepped_to_pixel_centres)
      * must be reproduced exactly at every covered centre, whichever row
      * and column the spans start on. */
     static soup s;
-    ras_input in;
-    ras_table t;
-    ras_work w;
-    int count = 0, b;
+    int count = 0;
     memset(&s, 0, sizeof s);
     add_tri(&s, add_vert(&s, 1.25, 0.75, 1.25f + 1.5f),
             add_vert(&s, 30.0625, 9.5, 30.0625f + 19.0f),
             add_vert(&s, 7.5, 27.125, 7.5f + 54.25f));
-    in.verts = s.v;
-    in.index = s.idx;
-    in.polys = s.p;
-    in.npolys = 1;
-    in.width = 32;
-    in.height = 32;
-    in.band_rows = 8;
-    ck_assert_int_eq(ras_table_build(&t, &in), 0);
-    ras_work_init(&w);
-    for (b = 0; b < t.nbands; b++) ck_assert_int_eq(ras_band(&t, b, &w, check_linear, &count), 0);
-    ras_work_free(&w);
-    ras_table_free(&t);
+    scan(&s, 32, 32, 8, check_linear, &count);
     /* area = |(28.8125)(26.375) - (8.75)(6.25)| / 2 = 352.62...; the count
      * of covered centres is within a perimeter of it */
     ck_assert_int_gt(count, 300);
@@ -389,35 +379,18 @@ START_TEST(attributes_are_prestepped_to_pixel_centres)
 }
 END_TEST
 
-static Suite *raster_suite(void)
-{
-    Suite *s = suite_create("raster");
-    struct { const char *name; const TTest *fn; } cases[] = {
-        {"random_triangulation", random_triangulation_covers_every_pixel_once},
-        {"fan", fan_around_interior_point_covers_every_pixel_once},
-        {"hexagon_grid", grid_of_hexagons_covers_every_pixel_once},
-        {"top_left_square", top_left_rule_on_pixel_centre_square},
-        {"top_left_slanted", top_left_rule_on_slanted_edges},
-        {"degenerate", degenerate_polygon_covers_nothing},
-        {"offscreen", offscreen_polygons_cover_nothing},
-        {"huge", huge_polygon_covers_image_once},
-        {"prestep", attributes_are_prestepped_to_pixel_centres},
-    };
-    size_t i;
-    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        TCase *tc = tcase_create(cases[i].name);
-        tcase_add_test(tc, cases[i].fn);
-        suite_add_tcase(s, tc);
-    }
-    return s;
-}
-
 int main(void)
 {
-    SRunner *sr = srunner_create(raster_suite());
-    int failed;
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    Suite *s = suite_create("raster");
+    ts_add(s, "random_triangulation",
+           random_triangulation_covers_every_pixel_once, 0);
+    ts_add(s, "fan", fan_around_interior_point_covers_every_pixel_once, 0);
+    ts_add(s, "hexagon_grid", grid_of_hexagons_covers_every_pixel_once, 0);
+    ts_add(s, "top_left_square", top_left_rule_on_pixel_centre_square, 0);
+    ts_add(s, "top_left_slanted", top_left_rule_on_slanted_edges, 0);
+    ts_add(s, "degenerate", degenerate_polygon_covers_nothing, 0);
+    ts_add(s, "offscreen", offscreen_polygons_cover_nothing, 0);
+    ts_add(s, "huge", huge_polygon_covers_image_once, 0);
+    ts_add(s, "prestep", attributes_are_prestepped_to_pixel_centres, 0);
+    return ts_run(s);
 }

@@ -9,6 +9,7 @@
 #include <string.h>
 #include "mesh.h"
 #include "render.h"
+#include "testsuite.h"
 
 #define S 32
 #define TOL 1e-4f
@@ -92,6 +93,15 @@ static void fx_object(fixture *x, const mesh *m, int mat, shade_mode mode)
     o->name = NULL;
 }
 
+/* A white directional light travelling along -Z (L = +Z), the only one. */
+static void fx_light_along_minus_z(fixture *x)
+{
+    x->lights[0].type = LIGHT_DIRECTIONAL;
+    x->lights[0].direction = v3(0, 0, -1);
+    x->lights[0].id = v3(1, 1, 1);
+    x->f.nlights = 1;
+}
+
 static void fx_render(fixture *x)
 {
     sl_error e;
@@ -102,6 +112,14 @@ static void fx_render(fixture *x)
 static const float *px(const fixture *x, int c, int r)
 {
     return x->im.rgba + 4 * ((size_t)r * (size_t)x->im.width + (size_t)c);
+}
+
+/* Checks the colour of pixel v, within TOL. */
+static void assert_rgb(const float *v, vec3 want)
+{
+    ck_assert_float_eq_tol(v[0], want.x, TOL);
+    ck_assert_float_eq_tol(v[1], want.y, TOL);
+    ck_assert_float_eq_tol(v[2], want.z, TOL);
 }
 
 static int covered(const fixture *x, int c, int r) { return px(x, c, r)[3] > 0.5f; }
@@ -217,10 +235,7 @@ START_TEST(two_sided_back_face_lit_with_flipped_normal)
             x.f.render.cull = CULL_NONE;
             x.mat[1].kd = v3(0.5f, 0.5f, 0.5f);
             x.mat[1].two_sided = two;
-            x.lights[0].type = LIGHT_DIRECTIONAL;
-            x.lights[0].direction = v3(0, 0, -1);
-            x.lights[0].id = v3(1, 1, 1);
-            x.f.nlights = 1;
+            fx_light_along_minus_z(&x);
             p[0] = v3(-1, -1, -2); p[1] = v3(-1, 1, -2);
             p[2] = v3(1, 1, -2);   p[3] = v3(1, -1, -2);
             for (i = 0; i < 4; i++) n[i] = v3(0, 0, -1);
@@ -243,20 +258,14 @@ START_TEST(shading_modes_match_lighting_equation_under_directional_light)
         fixture x;
         fx_init(&x);
         x.mat[1].kd = v3(0.5f, 0.25f, 0.125f);
-        x.lights[0].type = LIGHT_DIRECTIONAL;
-        x.lights[0].direction = v3(0, 0, -1);
-        x.lights[0].id = v3(1, 1, 1);
-        x.f.nlights = 1;
+        fx_light_along_minus_z(&x);
         fx_object(&x, fx_square(&x, 0, 0, 1, -2), 1, (shade_mode)mode);
         fx_render(&x);
         /* the square spans x, y in [-1, 1] at d = 2: pixels 8..23 */
         ck_assert_int_eq(count_covered(&x), 16 * 16);
         for (r = 8; r < 24; r++)
-            for (c = 8; c < 24; c++) {
-                ck_assert_float_eq_tol(px(&x, c, r)[0], 0.5f, TOL);
-                ck_assert_float_eq_tol(px(&x, c, r)[1], 0.25f, TOL);
-                ck_assert_float_eq_tol(px(&x, c, r)[2], 0.125f, TOL);
-            }
+            for (c = 8; c < 24; c++)
+                assert_rgb(px(&x, c, r), v3(0.5f, 0.25f, 0.125f));
         fx_free(&x);
     }
 }
@@ -300,9 +309,7 @@ START_TEST(gouraud_pixel_at_vertex_has_vertex_colour)
     fx_render(&x);
     want = light_shade(&env, &x.mat[1], v3(-1.4375f, 1.4375f, -2), v3(0, 0, 1));
     ck_assert(covered(&x, 4, 4) && !covered(&x, 3, 4) && !covered(&x, 4, 3));
-    ck_assert_float_eq_tol(px(&x, 4, 4)[0], want.x, TOL);
-    ck_assert_float_eq_tol(px(&x, 4, 4)[1], want.y, TOL);
-    ck_assert_float_eq_tol(px(&x, 4, 4)[2], want.z, TOL);
+    assert_rgb(px(&x, 4, 4), want);
     fx_free(&x);
 }
 END_TEST
@@ -319,10 +326,7 @@ START_TEST(phong_evaluates_lighting_at_each_pixel)
     fx_render(&x);
     for (k = 0; k < 4; k++) {
         vec3 want = light_shade(&env, &x.mat[1], on_plane(at[k][0], at[k][1]), v3(0, 0, 1));
-        const float *v = px(&x, at[k][0], at[k][1]);
-        ck_assert_float_eq_tol(v[0], want.x, TOL);
-        ck_assert_float_eq_tol(v[1], want.y, TOL);
-        ck_assert_float_eq_tol(v[2], want.z, TOL);
+        assert_rgb(px(&x, at[k][0], at[k][1]), want);
     }
     fx_free(&x);
 }
@@ -366,10 +370,7 @@ START_TEST(perspective_correct_differs_on_slanted_quad)
         fx_init(&x);
         x.f.render.perspective_correct = pc;
         x.mat[1].kd = v3(1, 1, 1);
-        x.lights[0].type = LIGHT_DIRECTIONAL;
-        x.lights[0].direction = v3(0, 0, -1);
-        x.lights[0].id = v3(1, 1, 1);
-        x.f.nlights = 1;
+        fx_light_along_minus_z(&x);
         p[0] = v3(-1.5f, -1, -1); p[1] = v3(1.5f, -1, -1);
         p[2] = v3(1.5f, -1, -3);  p[3] = v3(-1.5f, -1, -3);
         n[0] = n[1] = v3(0, 0, 1);
@@ -567,41 +568,24 @@ START_TEST(cancel_flag_stops_the_frame)
 }
 END_TEST
 
-static Suite *render_suite(void)
-{
-    Suite *s = suite_create("render");
-    struct { const char *name; const TTest *fn; } cases[] = {
-        {"near_plane", triangle_crossing_near_plane_covers_floor_only},
-        {"inside_box", camera_inside_box_covers_every_pixel},
-        {"culling", back_face_culling_modes},
-        {"two_sided", two_sided_back_face_lit_with_flipped_normal},
-        {"directional", shading_modes_match_lighting_equation_under_directional_light},
-        {"gouraud_vertex", gouraud_pixel_at_vertex_has_vertex_colour},
-        {"phong_pixels", phong_evaluates_lighting_at_each_pixel},
-        {"flat_centroid", flat_uses_centroid_and_face_normal},
-        {"perspective", perspective_correct_differs_on_slanted_quad},
-        {"depth_test", depth_test_keeps_nearer_quad},
-        {"samples", supersampling_box_filters_edge_pixel},
-        {"depth_aov", depth_aov_is_view_axis_distance},
-        {"degenerate", degenerate_geometry_renders_safely},
-        {"threads", bands_on_threads_give_identical_pixels},
-        {"cancel", cancel_flag_stops_the_frame},
-    };
-    size_t i;
-    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        TCase *tc = tcase_create(cases[i].name);
-        tcase_add_test(tc, cases[i].fn);
-        suite_add_tcase(s, tc);
-    }
-    return s;
-}
-
 int main(void)
 {
-    SRunner *sr = srunner_create(render_suite());
-    int failed;
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    Suite *s = suite_create("render");
+    ts_add(s, "near_plane", triangle_crossing_near_plane_covers_floor_only, 0);
+    ts_add(s, "inside_box", camera_inside_box_covers_every_pixel, 0);
+    ts_add(s, "culling", back_face_culling_modes, 0);
+    ts_add(s, "two_sided", two_sided_back_face_lit_with_flipped_normal, 0);
+    ts_add(s, "directional",
+           shading_modes_match_lighting_equation_under_directional_light, 0);
+    ts_add(s, "gouraud_vertex", gouraud_pixel_at_vertex_has_vertex_colour, 0);
+    ts_add(s, "phong_pixels", phong_evaluates_lighting_at_each_pixel, 0);
+    ts_add(s, "flat_centroid", flat_uses_centroid_and_face_normal, 0);
+    ts_add(s, "perspective", perspective_correct_differs_on_slanted_quad, 0);
+    ts_add(s, "depth_test", depth_test_keeps_nearer_quad, 0);
+    ts_add(s, "samples", supersampling_box_filters_edge_pixel, 0);
+    ts_add(s, "depth_aov", depth_aov_is_view_axis_distance, 0);
+    ts_add(s, "degenerate", degenerate_geometry_renders_safely, 0);
+    ts_add(s, "threads", bands_on_threads_give_identical_pixels, 0);
+    ts_add(s, "cancel", cancel_flag_stops_the_frame, 0);
+    return ts_run(s);
 }

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include "scene.h"
+#include "testsuite.h"
 
 #define TMP "build/tests/tmp/scene"
 #define TOL 1e-5f
@@ -81,6 +82,15 @@ static void assert_v3(vec3 v, float x, float y, float z)
                   v.x, v.y, v.z, x, y, z);
 }
 
+/* Checks a job's output pattern and frame range. */
+static void assert_job(const sl_job_info *job, const char *output, int first,
+                       int last)
+{
+    ck_assert_str_eq(job->output, output);
+    ck_assert_int_eq(job->first, first);
+    ck_assert_int_eq(job->last, last);
+}
+
 /* The first message of loading TMP/name, which must fail. */
 static void first_error(const char *name, const sl_load_options *opt,
                         char *buf, size_t size)
@@ -149,9 +159,7 @@ START_TEST(minimal_scene_has_spec_defaults)
         ck_assert_float_eq_tol(fabsf(o->mesh->pos[i].x), 1, TOL);
     ck_assert_uint_eq(scn_job_count(doc), 1);
     ck_assert_int_eq(scn_job(doc, 0, &job), 0);
-    ck_assert_str_eq(job.output, "minimal.png");
-    ck_assert_int_eq(job.first, 1);
-    ck_assert_int_eq(job.last, 1);
+    assert_job(&job, "minimal.png", 1, 1);
     ck_assert_int_eq(scn_job(doc, 1, &job), -1);
     scn_frame_free(&f);
     scn_free(doc);
@@ -550,9 +558,7 @@ START_TEST(jobs_override_per_job)
     scn_frame f;
     ck_assert_uint_eq(scn_job_count(doc), 3);
     scn_job(doc, 0, &job);
-    ck_assert_str_eq(job.output, "out/a-###.exr");
-    ck_assert_int_eq(job.first, 5);
-    ck_assert_int_eq(job.last, 7);
+    assert_job(&job, "out/a-###.exr", 5, 7);
     build(doc, 0, 5, &f);
     ck_assert_int_eq(f.render.width, 128);
     ck_assert_int_eq(f.render.height, 32);
@@ -562,9 +568,7 @@ START_TEST(jobs_override_per_job)
     assert_v3(f.lights[0].id, 3, 3, 3);
     scn_frame_free(&f);
     scn_job(doc, 1, &job);
-    ck_assert_str_eq(job.output, "out/b.png");
-    ck_assert_int_eq(job.first, 1);
-    ck_assert_int_eq(job.last, 1);
+    assert_job(&job, "out/b.png", 1, 1);
     build(doc, 1, 1, &f);
     ck_assert_int_eq(f.render.width, 64);
     ck_assert_float_eq_tol(f.camera.fov, 45, TOL);
@@ -573,9 +577,7 @@ START_TEST(jobs_override_per_job)
     scn_frame_free(&f);
     /* frames 1..3 without an output: the base name and a '#' run */
     scn_job(doc, 2, &job);
-    ck_assert_str_eq(job.output, "jobs-####.png");
-    ck_assert_int_eq(job.first, 1);
-    ck_assert_int_eq(job.last, 3);
+    assert_job(&job, "jobs-####.png", 1, 3);
     scn_free(doc);
 }
 END_TEST
@@ -608,9 +610,7 @@ START_TEST(job_list_jobs_name_scenes)
     assert_v3(m4_point(&f.objects[0].model, v3(0, 0, 0)), 0, 0, 0);
     scn_frame_free(&f);
     scn_job(doc, 1, &job);
-    ck_assert_str_eq(job.output, "box-####.png");
-    ck_assert_int_eq(job.first, 2);
-    ck_assert_int_eq(job.last, 3);
+    assert_job(&job, "box-####.png", 2, 3);
     build(doc, 1, 2, &f);
     ck_assert_int_eq(f.render.width, 64);
     assert_v3(m4_point(&f.objects[0].model, v3(0, 0, 0)), 1, 0, 0);
@@ -728,49 +728,41 @@ START_TEST(frames_build_on_threads_at_once)
 }
 END_TEST
 
-static void add(Suite *s, const char *name, const TTest *t)
-{
-    TCase *tc = tcase_create(name);
-    tcase_add_test(tc, t);
-    suite_add_tcase(s, tc);
-}
-
-static Suite *scene_suite(void)
-{
-    Suite *s = suite_create("scene");
-    add(s, "minimal_scene_has_spec_defaults", minimal_scene_has_spec_defaults);
-    add(s, "light_defaults", light_defaults);
-    add(s, "primitive_defaults", primitive_defaults);
-    add(s, "colour_shorthand", colour_shorthand);
-    add(s, "color_sets_diffuse_and_ambient", color_sets_diffuse_and_ambient);
-    add(s, "light_intensity_premultiplied", light_intensity_premultiplied);
-    add(s, "spot_angles_stored_as_cosines", spot_angles_stored_as_cosines);
-    add(s, "rotate_order_is_x_then_y_then_z", rotate_order_is_x_then_y_then_z);
-    add(s, "named_and_inline_meshes_and_materials",
-        named_and_inline_meshes_and_materials);
-    add(s, "mesh_file_relative_to_scene", mesh_file_relative_to_scene);
-    add(s, "comments_allowed", comments_allowed);
-    add(s, "overrides_apply", overrides_apply);
-    add(s, "bad_override_reported_as_override", bad_override_reported_as_override);
-    add(s, "shading_override", shading_override);
-    add(s, "includes_merge_in_order", includes_merge_in_order);
-    add(s, "include_cycle_refused", include_cycle_refused);
-    add(s, "include_error_at_its_own_position", include_error_at_its_own_position);
-    add(s, "jobs_override_per_job", jobs_override_per_job);
-    add(s, "job_list_jobs_name_scenes", job_list_jobs_name_scenes);
-    add(s, "animation_linear_and_smooth", animation_linear_and_smooth);
-    add(s, "animation_checked_at_every_frame", animation_checked_at_every_frame);
-    add(s, "texture_warns", texture_warns);
-    add(s, "frames_build_on_threads_at_once", frames_build_on_threads_at_once);
-    return s;
-}
-
 int main(void)
 {
-    SRunner *sr = srunner_create(scene_suite());
-    int failed;
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    Suite *s = suite_create("scene");
+    ts_add(s, "minimal_scene_has_spec_defaults",
+           minimal_scene_has_spec_defaults, 0);
+    ts_add(s, "light_defaults", light_defaults, 0);
+    ts_add(s, "primitive_defaults", primitive_defaults, 0);
+    ts_add(s, "colour_shorthand", colour_shorthand, 0);
+    ts_add(s, "color_sets_diffuse_and_ambient",
+           color_sets_diffuse_and_ambient, 0);
+    ts_add(s, "light_intensity_premultiplied",
+           light_intensity_premultiplied, 0);
+    ts_add(s, "spot_angles_stored_as_cosines",
+           spot_angles_stored_as_cosines, 0);
+    ts_add(s, "rotate_order_is_x_then_y_then_z",
+           rotate_order_is_x_then_y_then_z, 0);
+    ts_add(s, "named_and_inline_meshes_and_materials",
+           named_and_inline_meshes_and_materials, 0);
+    ts_add(s, "mesh_file_relative_to_scene", mesh_file_relative_to_scene, 0);
+    ts_add(s, "comments_allowed", comments_allowed, 0);
+    ts_add(s, "overrides_apply", overrides_apply, 0);
+    ts_add(s, "bad_override_reported_as_override",
+           bad_override_reported_as_override, 0);
+    ts_add(s, "shading_override", shading_override, 0);
+    ts_add(s, "includes_merge_in_order", includes_merge_in_order, 0);
+    ts_add(s, "include_cycle_refused", include_cycle_refused, 0);
+    ts_add(s, "include_error_at_its_own_position",
+           include_error_at_its_own_position, 0);
+    ts_add(s, "jobs_override_per_job", jobs_override_per_job, 0);
+    ts_add(s, "job_list_jobs_name_scenes", job_list_jobs_name_scenes, 0);
+    ts_add(s, "animation_linear_and_smooth", animation_linear_and_smooth, 0);
+    ts_add(s, "animation_checked_at_every_frame",
+           animation_checked_at_every_frame, 0);
+    ts_add(s, "texture_warns", texture_warns, 0);
+    ts_add(s, "frames_build_on_threads_at_once",
+           frames_build_on_threads_at_once, 0);
+    return ts_run(s);
 }
