@@ -61,6 +61,50 @@ float img_srgb_encode(float linear)
     return 1.055f * powf(linear, 1.0f / 2.4f) - 0.055f;
 }
 
+/* Encoded, clamped and rounded to 8 bits: the definition the table follows. */
+static unsigned srgb8_direct(float linear)
+{
+    float v = img_srgb_encode(linear);
+    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+    return (unsigned)(v * 255.0f + 0.5f);
+}
+
+/* Non-negative floats order like their bit patterns, so bisecting on the
+ * bits finds the exact float where the level first reaches level. */
+static float srgb8_first(unsigned level)
+{
+    uint32_t lo = 0, hi = 0x3f800000u; /* 0 and 1.0f: level 0 and 255 */
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        float v;
+        memcpy(&v, &mid, sizeof v);
+        if (srgb8_direct(v) >= level) hi = mid;
+        else lo = mid + 1;
+    }
+    {
+        float v;
+        memcpy(&v, &lo, sizeof v);
+        return v;
+    }
+}
+
+void img_srgb8_init(img_srgb8 *t)
+{
+    unsigned k;
+    for (k = 0; k < 255; k++) t->step[k] = srgb8_first(k + 1);
+}
+
+unsigned img_srgb8_level(const img_srgb8 *t, float linear)
+{
+    unsigned lo = 0, hi = 255;
+    while (lo < hi) {
+        unsigned mid = (lo + hi) / 2;
+        if (linear >= t->step[mid]) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo;
+}
+
 typedef enum { IMG_PNG, IMG_EXR } img_kind;
 
 /* The format named by the extension of path's last component: 0, or -1

@@ -33,6 +33,18 @@ void img_free(img *im);
 /* The sRGB transfer function (IEC 61966-2-1) for a linear value. */
 float img_srgb_encode(float linear);
 
+/* The 8-bit sRGB level of a linear value without a pow per sample: step[k]
+ * is the smallest linear value whose level is k + 1, found by bisection on
+ * img_srgb_encode itself, so the level (the number of steps <= the value)
+ * is exactly what encoding, clamping and rounding would give. */
+typedef struct img_srgb8 {
+    float step[255];
+} img_srgb8;
+
+void img_srgb8_init(img_srgb8 *t);
+/* 0..255; NaN and values below 0 give 0, values above 1 give 255. */
+unsigned img_srgb8_level(const img_srgb8 *t, float linear);
+
 /* Writes im to path as PNG or EXR, chosen by the extension (.png, .exr,
  * case-insensitive). Writes a temporary file in path's directory, creating
  * missing directories, and renames it into place; on failure nothing is

@@ -70,7 +70,7 @@ static unsigned png_quantise(float v, float max)
  * the transfer function first, then clamp and quantise; alpha is always
  * linear. 16-bit samples are big-endian, as PNG stores them. */
 static void png_fill_row(const float *src, int width, const img_format *fmt,
-                         png_bytep row)
+                         const img_srgb8 *srgb8, png_bytep row)
 {
     int nch = fmt->alpha ? 4 : 3, x, c;
     float max = fmt->png_bits == 16 ? 65535.0f : 255.0f;
@@ -78,6 +78,10 @@ static void png_fill_row(const float *src, int width, const img_format *fmt,
         for (c = 0; c < nch; c++) {
             float v = src[x * 4 + c];
             unsigned q;
+            if (c < 3 && srgb8) {
+                *row++ = (png_byte)img_srgb8_level(srgb8, v);
+                continue;
+            }
             if (c < 3 && fmt->srgb) v = img_srgb_encode(v);
             q = png_quantise(v, max);
             if (fmt->png_bits == 16) *row++ = (png_byte)(q >> 8);
@@ -86,11 +90,20 @@ static void png_fill_row(const float *src, int width, const img_format *fmt,
 }
 
 /* Header, colour space chunk (sRGB, or gAMA 1.0 so that viewers know the
- * samples are linear), rows and end. Runs under png_encode's setjmp. */
+ * samples are linear), rows and end. Runs under png_encode's setjmp.
+ * zlib level 3 with the Up filter writes a rendered frame in about half
+ * the time of libpng's defaults, for files some 15% larger: in batch work
+ * the time counts more. */
 static void png_emit(png_structp png, png_infop info, const img *im,
                      const img_format *fmt, png_bytep row)
 {
+    img_srgb8 table;
+    const img_srgb8 *srgb8 = NULL;
     int y;
+    if (fmt->srgb && fmt->png_bits == 8) {
+        img_srgb8_init(&table);
+        srgb8 = &table;
+    }
     png_set_IHDR(png, info, (png_uint_32)im->width, (png_uint_32)im->height,
                  fmt->png_bits,
                  fmt->alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
@@ -100,10 +113,12 @@ static void png_emit(png_structp png, png_infop info, const img *im,
         png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     else
         png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR);
+    png_set_compression_level(png, 3);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
     png_write_info(png, info);
     for (y = 0; y < im->height; y++) {
         png_fill_row(im->rgba + (size_t)y * (size_t)im->width * 4,
-                     im->width, fmt, row);
+                     im->width, fmt, srgb8, row);
         png_write_row(png, row);
     }
     png_write_end(png, info);

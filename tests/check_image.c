@@ -2,6 +2,7 @@
  * Every file written is read back with libpng or OpenEXRCore and checked
  * against values worked by hand. Files go under build/tests/tmp/. */
 #include <check.h>
+#include <math.h>
 #include <dirent.h>
 #include <errno.h>
 #include <signal.h>
@@ -310,6 +311,43 @@ START_TEST(srgb_transfer_function)
     ck_assert_float_eq_tol(img_srgb_encode(0.5f), 0.735357f, 1e-5f);
     ck_assert_float_eq_tol(img_srgb_encode(0.18f), 0.461356f, 1e-5f);
     ck_assert_float_eq_tol(img_srgb_encode(1.0f), 1.0f, 1e-6f);
+}
+END_TEST
+
+/* Encoding, clamping and rounding one value to 8 bits, as the spec says. */
+static unsigned srgb8_by_pow(float v)
+{
+    v = img_srgb_encode(v);
+    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+    return (unsigned)(v * 255.0f + 0.5f);
+}
+
+START_TEST(srgb8_table_gives_the_levels_of_the_transfer_function)
+{
+    /* Every 4096th float from 0 to 1.5, and both sides of every step: the
+     * table must give what pow gives, not nearly. Then the fixed points:
+     * 0.5 -> 0.735357 * 255 = 187.5 + 0.5 -> 188; 0.0031308 -> 10.31 -> 10;
+     * and what lies outside [0, 1]. */
+    img_srgb8 t;
+    uint32_t bits;
+    unsigned k;
+    float v, nan = NAN;
+    img_srgb8_init(&t);
+    for (bits = 0; bits <= 0x3fc00000u; bits += 4096) {
+        memcpy(&v, &bits, sizeof v);
+        ck_assert_uint_eq(img_srgb8_level(&t, v), srgb8_by_pow(v));
+    }
+    for (k = 0; k < 255; k++) {
+        ck_assert_uint_eq(img_srgb8_level(&t, t.step[k]), k + 1);
+        ck_assert_uint_eq(srgb8_by_pow(t.step[k]), k + 1);
+        ck_assert_uint_eq(srgb8_by_pow(nextafterf(t.step[k], 0.0f)), k);
+    }
+    ck_assert_uint_eq(img_srgb8_level(&t, 0.5f), 188);
+    ck_assert_uint_eq(img_srgb8_level(&t, 0.0031308f), 10);
+    ck_assert_uint_eq(img_srgb8_level(&t, -3.0f), 0);
+    ck_assert_uint_eq(img_srgb8_level(&t, nan), 0);
+    ck_assert_uint_eq(img_srgb8_level(&t, 7.0f), 255);
+    ck_assert_uint_eq(img_srgb8_level(&t, INFINITY), 255);
 }
 END_TEST
 
@@ -741,6 +779,7 @@ int main(void)
     Suite *s = suite_create("image");
     ts_add(s, "alloc_planes_follow_aovs", alloc_planes_follow_aovs, 0);
     ts_add(s, "srgb_transfer_function", srgb_transfer_function, 0);
+    ts_add(s, "srgb8_table", srgb8_table_gives_the_levels_of_the_transfer_function, 0);
     ts_add(s, "png_8bit_srgb_rgb", png_8bit_srgb_rgb, 0);
     ts_add(s, "png_8bit_linear_rgba", png_8bit_linear_rgba, 0);
     ts_add(s, "png_16bit_srgb_rgba", png_16bit_srgb_rgba, 0);
