@@ -88,13 +88,8 @@ static float srgb8_first(unsigned level)
     }
 }
 
-void img_srgb8_init(img_srgb8 *t)
-{
-    unsigned k;
-    for (k = 0; k < 255; k++) t->step[k] = srgb8_first(k + 1);
-}
-
-unsigned img_srgb8_level(const img_srgb8 *t, float linear)
+/* The number of steps <= linear, by bisection. */
+static unsigned srgb8_count(const img_srgb8 *t, float linear)
 {
     unsigned lo = 0, hi = 255;
     while (lo < hi) {
@@ -103,6 +98,27 @@ unsigned img_srgb8_level(const img_srgb8 *t, float linear)
         else hi = mid;
     }
     return lo;
+}
+
+void img_srgb8_init(img_srgb8 *t)
+{
+    unsigned k, i;
+    for (k = 0; k < 255; k++) t->step[k] = srgb8_first(k + 1);
+    for (i = 0; i < IMG_SRGB8_BUCKETS; i++)
+        t->start[i] = (unsigned char)srgb8_count(t, (float)i / IMG_SRGB8_BUCKETS);
+}
+
+/* A bucket holds at most a level or two (the curve's steepest slope is
+ * 12.92 * 255 / 4096 levels per bucket), so the count from its start is
+ * short; the level stays exact because only the steps decide it. */
+unsigned img_srgb8_level(const img_srgb8 *t, float linear)
+{
+    unsigned level;
+    if (!(linear > 0.0f)) return 0;
+    if (linear >= 1.0f) return 255;
+    level = t->start[(int)(linear * IMG_SRGB8_BUCKETS)];
+    while (level < 255 && linear >= t->step[level]) level++;
+    return level;
 }
 
 typedef enum { IMG_PNG, IMG_EXR } img_kind;

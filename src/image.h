@@ -36,9 +36,12 @@ float img_srgb_encode(float linear);
 /* The 8-bit sRGB level of a linear value without a pow per sample: step[k]
  * is the smallest linear value whose level is k + 1, found by bisection on
  * img_srgb_encode itself, so the level (the number of steps <= the value)
- * is exactly what encoding, clamping and rounding would give. */
+ * is exactly what encoding, clamping and rounding would give. start[i] is
+ * the level at i / IMG_SRGB8_BUCKETS, where counting the steps begins. */
+#define IMG_SRGB8_BUCKETS 4096
 typedef struct img_srgb8 {
     float step[255];
+    unsigned char start[IMG_SRGB8_BUCKETS];
 } img_srgb8;
 
 void img_srgb8_init(img_srgb8 *t);
