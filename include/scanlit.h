@@ -61,7 +61,9 @@ typedef struct sl_load_options {
 typedef struct sl_scene sl_scene;
 
 /* Reads, overrides and validates the scene file at path and loads its
- * meshes. Returns NULL when anything is wrong; every error found is added
+ * meshes. Load scenes one at a time: cJSON, the parser underneath, keeps
+ * its last error in a global. Everything after loading may run on many
+ * threads at once. Returns NULL when anything is wrong; every error found is added
  * to diag (warnings may be added on success too). One kind of error does
  * not stop the load: a mesh file that cannot be loaded fails only the
  * frames of the jobs that need it, so the scene is returned with that

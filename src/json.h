@@ -52,10 +52,12 @@ const char *js_suggest(const char *word, const char *const *candidates,
 
 /* Applies the override "PATH=VALUE" to root: VALUE is JSON, or a bare word
  * taken as a string. Path components are object keys, array indices, or
- * in an array of objects the value of an element's "name". The last key
- * may be new; anything else that is missing is an error naming the first
- * bad component. Returns 0, or -1 with err filled (file "--set") and root
- * unchanged. */
+ * in an array of objects the value of an element's "name". A missing key
+ * in an object is created (an empty object on the way, the value at the
+ * end), so the scene's validation judges it; an index equal to the size
+ * of an array appends at the end of the path. Anything else that is
+ * missing is an error naming the first bad component. Returns 0, or -1
+ * with err filled (file "--set") and root unchanged. */
 int js_set(cJSON *root, const char *assignment, sl_error *err);
 
 #endif
