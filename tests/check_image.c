@@ -76,6 +76,18 @@ static int entries(const char *dir, char *last, size_t size)
     return n;
 }
 
+/* The number of entries in dir whose name contains part. */
+static int entries_named(const char *dir, const char *part)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    ck_assert_ptr_nonnull(d);
+    while ((e = readdir(d)) != NULL) n += strstr(e->d_name, part) != NULL;
+    closedir(d);
+    return n;
+}
+
 /* dir holds exactly the one file name: the target, no temporary. */
 static void assert_only(const char *dir, const char *name)
 {
@@ -685,7 +697,11 @@ END_TEST
 
 START_TEST(unwritable_directory_fails_cleanly)
 {
+    /* A read-only directory of our own; as root, where permissions do not
+     * apply, sysfs, which refuses new files and directories to everyone
+     * (EACCES and EPERM). */
     char dir[512], ro[600], path[700];
+    const char *where = ro;
     img im;
     img_format fmt = format(true, 8, false, false);
     sl_error err;
@@ -693,23 +709,20 @@ START_TEST(unwritable_directory_fails_cleanly)
     snprintf(ro, sizeof ro, "%s/ro", dir);
     ck_assert_int_eq(mkdir(ro, 0555), 0);
     ck_assert_int_eq(chmod(ro, 0555), 0);
-    if (access(ro, W_OK) == 0) {
-        printf("unwritable_directory_fails_cleanly: skipped, permissions "
-               "do not apply (running as root)\n");
-        rm_rf(dir);
-        return;
-    }
+    if (access(ro, W_OK) == 0) where = "/sys";
     make_probe(&im);
-    snprintf(path, sizeof path, "%s/out.png", ro);
+    snprintf(path, sizeof path, "%s/out.png", where);
     ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
     ck_assert_str_eq(err.file, path);
     ck_assert_ptr_nonnull(strstr(err.message, strerror(EACCES)));
-    ck_assert_int_eq(entries(ro, NULL, 0), 0);
+    ck_assert_int_eq(entries_named(where, "out.png"), 0);
     /* a directory that cannot be created under it */
-    snprintf(path, sizeof path, "%s/sub/out.png", ro);
+    snprintf(path, sizeof path, "%s/sub/out.png", where);
     ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
     ck_assert_ptr_nonnull(strstr(err.message, "sub"));
-    ck_assert_int_eq(entries(ro, NULL, 0), 0);
+    ck_assert_int_eq(entries_named(where, "out.png"), 0);
+    snprintf(path, sizeof path, "%s/sub", where);
+    ck_assert_int_ne(access(path, F_OK), 0);
     img_free(&im);
     rm_rf(dir);
 }
