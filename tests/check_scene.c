@@ -619,6 +619,41 @@ START_TEST(job_list_jobs_name_scenes)
 }
 END_TEST
 
+START_TEST(job_list_reads_a_scene_and_its_meshes_once)
+{
+    /* Three jobs of one scene with a mesh file: the files read are the
+     * list, the scene and the mesh, once each, and every job's frame draws
+     * the very same mesh. */
+    char path[512];
+    scn_doc *doc;
+    scn_frame f;
+    const mesh *first;
+    size_t j;
+    write_file(path, sizeof path, "once/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    write_file(path, sizeof path, "once/scene.json",
+        "{\"meshes\": {\"t\": {\"file\": \"tri.obj\"}}, \"objects\": [{\"mesh\": \"t\"}]}");
+    doc = load_ok("once/list.json",
+        "{\"jobs\": [{\"scene\": \"scene.json\", \"output\": \"a.png\"},"
+        "  {\"scene\": \"scene.json\", \"output\": \"b.png\", \"render\": {\"width\": 8}},"
+        "  {\"scene\": \"./scene.json\", \"output\": \"c.png\"}]}", NULL);
+    ck_assert_uint_eq(scn_job_count(doc), 3);
+    ck_assert_ptr_nonnull(strstr(scn_dep(doc, 0), "once/list.json"));
+    ck_assert_ptr_nonnull(strstr(scn_dep(doc, 1), "once/scene.json"));
+    ck_assert_ptr_nonnull(strstr(scn_dep(doc, 2), "once/tri.obj"));
+    ck_assert_ptr_null(scn_dep(doc, 3));
+    build(doc, 0, 1, &f);
+    first = f.objects[0].mesh;
+    ck_assert_ptr_nonnull(first);
+    scn_frame_free(&f);
+    for (j = 1; j < 3; j++) {
+        build(doc, j, 1, &f);
+        ck_assert_ptr_eq(f.objects[0].mesh, first);
+        scn_frame_free(&f);
+    }
+    scn_free(doc);
+}
+END_TEST
+
 /* translate keys [1, 0] .. [11, 10] on x, linear and smooth:
  * frame 3: t = 0.2; linear 2; smooth 0.2^2 * (3 - 0.4) * 10 = 1.04.
  * frame 0 holds the first key (0), frame 20 the last (10).
@@ -758,6 +793,7 @@ int main(void)
            include_error_at_its_own_position, 0);
     ts_add(s, "jobs_override_per_job", jobs_override_per_job, 0);
     ts_add(s, "job_list_jobs_name_scenes", job_list_jobs_name_scenes, 0);
+    ts_add(s, "job_list_reads_once", job_list_reads_a_scene_and_its_meshes_once, 0);
     ts_add(s, "animation_linear_and_smooth", animation_linear_and_smooth, 0);
     ts_add(s, "animation_checked_at_every_frame",
            animation_checked_at_every_frame, 0);
