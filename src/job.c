@@ -9,8 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "error.h"
+#include "pool.h"
 
-#define JOB_MAX_THREADS 256
 
 typedef struct job_run {
     const sl_task *tasks;
@@ -31,7 +31,7 @@ static int cancelled(const job_run *r)
 static int job_default_threads(void)
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n < 1 ? 1 : n > JOB_MAX_THREADS ? JOB_MAX_THREADS : (int)n;
+    return n < 1 ? 1 : n > POOL_MAX_THREADS ? POOL_MAX_THREADS : (int)n;
 }
 
 static int output_exists(const char *path)
@@ -92,11 +92,10 @@ static void *job_worker(void *arg)
 
 long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
 {
-    pthread_t th[JOB_MAX_THREADS];
     int threads = opt->threads > 0 ? opt->threads : job_default_threads();
-    int frames, started = 0, k;
+    int frames;
     job_run r;
-    if (threads > JOB_MAX_THREADS) threads = JOB_MAX_THREADS;
+    if (threads > POOL_MAX_THREADS) threads = POOL_MAX_THREADS;
     frames = n < (size_t)threads ? (int)(n ? n : 1) : threads;
     memset(&r, 0, sizeof r);
     r.tasks = tasks;
@@ -105,12 +104,7 @@ long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
     r.render.threads = threads / frames;
     r.render.cancel = opt->cancel;
     if (pthread_mutex_init(&r.lock, NULL) != 0) return (long)n;
-    /* The calling thread is one of the workers; a thread that cannot be
-     * started only makes the run slower. */
-    for (k = 1; k < frames; k++)
-        if (pthread_create(&th[started], NULL, job_worker, &r) == 0) started++;
-    job_worker(&r);
-    for (k = 0; k < started; k++) pthread_join(th[k], NULL);
+    pool_run(frames, job_worker, &r);
     pthread_mutex_destroy(&r.lock);
     return cancelled(&r) ? -1 : r.failed;
 }

@@ -9,12 +9,13 @@
 #include "camera.h"
 #include "error.h"
 #include "geometry.h"
+#include "pool.h"
 #include "raster.h"
 #include "render.h"
 #include "shade.h"
 
 /* Sample rows per band, about: bands hold whole output rows. */
-enum { BAND_SAMPLES = 32, MAX_THREADS = 256 };
+enum { BAND_SAMPLES = 32 };
 
 /* Per-frame data that bands only read, so bands can run on threads. */
 typedef struct frame_ctx {
@@ -202,16 +203,10 @@ static void *band_worker(void *arg)
  * Returns 0, 1 (out of memory) or 2 (cancelled). */
 static int fill_bands(const frame_ctx *fc, int threads, band_pool *p)
 {
-    pthread_t th[MAX_THREADS];
-    int k, started = 0;
     if (threads > fc->table.nbands) threads = fc->table.nbands;
-    if (threads > MAX_THREADS) threads = MAX_THREADS;
     if (pthread_mutex_init(&p->lock, NULL)) return 1;
     p->fc = fc;
-    for (k = 1; k < threads; k++)
-        if (pthread_create(&th[started], NULL, band_worker, p) == 0) started++;
-    band_worker(p);
-    for (k = 0; k < started; k++) pthread_join(th[k], NULL);
+    pool_run(threads, band_worker, p);
     pthread_mutex_destroy(&p->lock);
     return p->failed;
 }

@@ -36,15 +36,6 @@ static int sh(const char *cmd)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-/* The contents of a small file into buf. */
-static void slurp(const char *path, char *buf, size_t size)
-{
-    FILE *f = fopen(path, "r");
-    size_t n = f ? fread(buf, 1, size - 1, f) : 0;
-    buf[n] = 0;
-    if (f) fclose(f);
-}
-
 static int count_lines(const char *s)
 {
     int n = 0;
@@ -56,12 +47,12 @@ START_TEST(list_prints_every_output_of_the_job)
 {
     char out[8192];
     ck_assert_int_eq(run_in(TMP "/list", "--list ../../../../../tests/scenes/spin.json"), 0);
-    slurp(TMP "/list/stdout.txt", out, sizeof out);
+    tp_slurp(TMP "/list/stdout.txt", out, sizeof out);
     ck_assert_int_eq(count_lines(out), 24);
     ck_assert(strncmp(out, "spin/f-001.png\nspin/f-002.png\n", 30) == 0);
     ck_assert_ptr_nonnull(strstr(out, "spin/f-024.png\n"));
     ck_assert_int_eq(run_in(TMP "/list", "--list -f 3-5 ../../../../../tests/scenes/spin.json"), 0);
-    slurp(TMP "/list/stdout.txt", out, sizeof out);
+    tp_slurp(TMP "/list/stdout.txt", out, sizeof out);
     ck_assert_str_eq(out, "spin/f-003.png\nspin/f-004.png\nspin/f-005.png\n");
 }
 END_TEST
@@ -71,12 +62,12 @@ START_TEST(shards_partition_the_frame_list)
     char all[8192], part[8192], joined[8192] = "";
     int k;
     ck_assert_int_eq(run_in(TMP "/shard", "--list ../../../../../tests/scenes/spin.json"), 0);
-    slurp(TMP "/shard/stdout.txt", all, sizeof all);
+    tp_slurp(TMP "/shard/stdout.txt", all, sizeof all);
     for (k = 1; k <= 5; k++) {
         char args[256];
         snprintf(args, sizeof args, "--list --shard %d/5 ../../../../../tests/scenes/spin.json", k);
         ck_assert_int_eq(run_in(TMP "/shard", args), 0);
-        slurp(TMP "/shard/stdout.txt", part, sizeof part);
+        tp_slurp(TMP "/shard/stdout.txt", part, sizeof part);
         /* 24 frames in 5 near-equal shares: 5 5 5 5 4 */
         ck_assert_int_eq(count_lines(part), k < 5 ? 5 : 4);
         strcat(joined, part);
@@ -122,12 +113,12 @@ START_TEST(threads_and_shards_write_identical_bytes)
         ck_assert_int_eq(run_in(TMP "/shards", args), 0);
     }
     ck_assert_int_eq(sh("cd " TMP "/shards && sha256sum spin/*.png > ../shards.sums"), 0);
-    slurp(TMP "/j1.sums", a, sizeof a);
+    tp_slurp(TMP "/j1.sums", a, sizeof a);
     ck_assert_int_eq(count_lines(a), 24);
     for (i = 0; i < 3; i++) {
         char path[256];
         snprintf(path, sizeof path, TMP "/%s.sums", runs[i]);
-        slurp(path, b, sizeof b);
+        tp_slurp(path, b, sizeof b);
         ck_assert_msg(strcmp(a, b) == 0, "%s differs from -j1", runs[i]);
     }
     /* and the frames differ from each other: it does turn */
@@ -141,7 +132,7 @@ START_TEST(resume_skips_frames_that_exist)
     FILE *f;
     ck_assert_int_eq(sh("mkdir -p " TMP "/resume/spin && echo marker > " TMP "/resume/spin/f-002.png"), 0);
     ck_assert_int_eq(run_in(TMP "/resume", "--resume -f 1-3 ../../../../../tests/scenes/spin.json"), 0);
-    slurp(TMP "/resume/spin/f-002.png", out, sizeof out);
+    tp_slurp(TMP "/resume/spin/f-002.png", out, sizeof out);
     ck_assert_str_eq(out, "marker\n");
     f = fopen(TMP "/resume/spin/f-003.png", "rb");
     ck_assert_ptr_nonnull(f);
@@ -248,8 +239,8 @@ START_TEST(xargs_runs_the_shards_in_parallel)
              "seq 1 4 | xargs -P 2 -I K %s -q -j1 --shard K/4 %s/tests/scenes/spin.json && "
              "sha256sum spin/*.png > ../xargs.sums", bin, root);
     ck_assert_int_eq(sh(cmd), 0);
-    slurp(TMP "/xargs.sums", sums, sizeof sums);
-    slurp(TMP "/xref.sums", ref, sizeof ref);
+    tp_slurp(TMP "/xargs.sums", sums, sizeof sums);
+    tp_slurp(TMP "/xref.sums", ref, sizeof ref);
     ck_assert_int_eq(count_lines(sums), 24);
     ck_assert_str_eq(sums, ref);
 }
@@ -287,7 +278,7 @@ START_TEST(make_rerenders_only_the_frames_whose_inputs_changed)
     snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -j2 SCANLIT=%s 2>&1 | grep scanlit > log.txt",
              bin);
     ck_assert_int_eq(sh(cmd), 0);
-    slurp(TMP "/make/log.txt", log, sizeof log);
+    tp_slurp(TMP "/make/log.txt", log, sizeof log);
     ck_assert_int_eq(count_lines(log), 3);
     ck_assert_ptr_nonnull(strstr(log, "-f 1 tetra.json"));
     ck_assert_ptr_nonnull(strstr(log, "-f 3 tetra.json"));

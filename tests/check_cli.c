@@ -36,19 +36,11 @@ static int file_exists(const char *path)
     return stat(path, &st) == 0;
 }
 
-static void read_stdout(char *buf, size_t size)
-{
-    FILE *f = fopen(TMP "/stdout.txt", "r");
-    size_t n = f ? fread(buf, 1, size - 1, f) : 0;
-    buf[n] = 0;
-    if (f) fclose(f);
-}
-
 START_TEST(version_prints_the_version_and_exits_0)
 {
     char out[256];
     ck_assert_int_eq(scanlit("--version"), 0);
-    read_stdout(out, sizeof out);
+    tp_slurp(TMP "/stdout.txt", out, sizeof out);
     ck_assert_str_eq(out, "scanlit 0.1.0\n");
 }
 END_TEST
@@ -57,7 +49,7 @@ START_TEST(help_lists_the_options_and_exits_0)
 {
     char out[4096];
     ck_assert_int_eq(scanlit("--help"), 0);
-    read_stdout(out, sizeof out);
+    tp_slurp(TMP "/stdout.txt", out, sizeof out);
     ck_assert_ptr_nonnull(strstr(out, "--output"));
     ck_assert_ptr_nonnull(strstr(out, "--set PATH=VALUE"));
     ck_assert_ptr_nonnull(strstr(out, "--check"));

@@ -66,19 +66,20 @@ int tp_write_rgb8(const char *path, int width, int height, const uint8_t *rgb)
     return png_image_write_to_file(&p, path, 0, rgb, 0, NULL) ? 0 : -1;
 }
 
+void tp_slurp(const char *path, char *buf, size_t size)
+{
+    FILE *f = fopen(path, "r");
+    size_t n = f ? fread(buf, 1, size - 1, f) : 0;
+    buf[n] = 0;
+    if (f) fclose(f);
+}
+
 int tp_run(const char *cmd, char *err, size_t size)
 {
     char full[8192];
-    FILE *f;
-    size_t n = 0;
     int st;
     snprintf(full, sizeof full, "(%s) 2>build/tests/tmp/stderr.txt", cmd);
     st = system(full);
-    err[0] = 0;
-    if ((f = fopen("build/tests/tmp/stderr.txt", "r"))) {
-        n = fread(err, 1, size - 1, f);
-        err[n] = 0;
-        fclose(f);
-    }
+    tp_slurp("build/tests/tmp/stderr.txt", err, size);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }

@@ -20,6 +20,10 @@ void tp_free(tp_image *im);
 /* Writes an 8-bit RGB PNG of width*height*3 bytes; returns 0 or -1. */
 int tp_write_rgb8(const char *path, int width, int height, const uint8_t *rgb);
 
+/* The contents of a small file into buf, NUL-terminated and truncated to
+ * size; "" when it cannot be read. */
+void tp_slurp(const char *path, char *buf, size_t size);
+
 /* Runs a shell command, returns its exit status (-1 when it did not exit),
  * with its standard error in err (NUL-terminated, truncated to size). */
 int tp_run(const char *cmd, char *err, size_t size);

@@ -1,0 +1,13 @@
+/* Running one worker function on several threads at once (pool_). */
+#ifndef SL_POOL_H
+#define SL_POOL_H
+
+#define POOL_MAX_THREADS 256
+
+/* Runs worker(arg) on up to threads threads (1..POOL_MAX_THREADS), the
+ * calling thread among them, and returns when all have returned. The
+ * workers share arg and take their work from it. A thread that cannot be
+ * started only makes the run slower: the caller always works. */
+void pool_run(int threads, void *(*worker)(void *), void *arg);
+
+#endif
