@@ -20,6 +20,11 @@ extern "C" {
 
 #define SL_VERSION "0.1.0"
 
+/* Limits of the scene format and of a run. */
+#define SL_MAX_IMAGE_SIZE 16384 /* render.width and render.height */
+#define SL_MAX_SAMPLES 8        /* render.samples */
+#define SL_MAX_THREADS 256      /* threads of a run or a frame */
+
 enum sl_severity { SL_ERROR = 0, SL_WARNING = 1 };
 
 /* One diagnostic. line and column are 1-based, 0 when unknown; path is the

@@ -2,7 +2,9 @@
 #ifndef SL_POOL_H
 #define SL_POOL_H
 
-#define POOL_MAX_THREADS 256
+#include "lim.h"
+
+#define POOL_MAX_THREADS LIM_THREADS_MAX
 
 /* Runs worker(arg) on up to threads threads (1..POOL_MAX_THREADS), the
  * calling thread among them, and returns when all have returned. The

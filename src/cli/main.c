@@ -128,9 +128,12 @@ static int set_shard(cli *c, const char *arg)
 
 static int set_threads(cli *c, const char *arg)
 {
+    char fmt[80];
     long n;
-    if (read_int(arg, NULL, 1, 256, &n)) {
-        cli_usage_error("-j takes a number of threads from 1 to 256, not '%s'", arg);
+    if (read_int(arg, NULL, 1, SL_MAX_THREADS, &n)) {
+        snprintf(fmt, sizeof fmt, "-j takes a number of threads from 1 to %d, not '%%s'",
+                 SL_MAX_THREADS);
+        cli_usage_error(fmt, arg);
         return -1;
     }
     c->threads = (int)n;
