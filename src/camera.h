@@ -4,7 +4,7 @@
 #define SL_CAMERA_H
 
 #include <stdbool.h>
-#include "scene.h"
+#include "frame.h"
 #include "vec.h"
 
 /* Everything later stages need from the camera, derived once per frame. */

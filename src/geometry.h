@@ -11,7 +11,7 @@
 #include "camera.h"
 #include "light.h"
 #include "raster.h"
-#include "scene.h"
+#include "frame.h"
 #include "shade.h"
 
 /* What the frame setup needs besides the frame itself. */

@@ -13,7 +13,7 @@
 #include <unistd.h>
 #include "error.h"
 #include "image_io.h"
-#include "scene.h"
+#include "frame.h"
 
 /* Allocates the colour plane and the AOV planes asked for, all zeroed.
  * A size that is not positive or whose pixel count overflows is refused

@@ -60,4 +60,21 @@ const char *js_suggest(const char *word, const char *const *candidates,
  * with err filled (file "--set") and root unchanged. */
 int js_set(cJSON *root, const char *assignment, sl_error *err);
 
+/* A copy-on-write view of root (json_view.c): a new root whose members
+ * refer to root's containers and copy its plain values. Change it only
+ * through paths made its own with js_own_path: root must stay unchanged
+ * and outlive the view. cJSON_Delete frees the view, never root. NULL
+ * when out of memory. */
+cJSON *js_view(const cJSON *root);
+
+/* Makes every container on path ("objects.2.rotate", array elements by
+ * index) that exists the view's own, so that changing anything at or
+ * below it leaves the viewed tree alone. Returns 0, or -1 when out of
+ * memory. */
+int js_own_path(cJSON *view, const char *path);
+
+/* Whether v, a member of a view, still stands for original unchanged
+ * (both NULL counts). */
+int js_is_shared(const cJSON *v, const cJSON *original);
+
 #endif

@@ -4,7 +4,7 @@
 #define SL_RENDER_H
 
 #include "image.h"
-#include "scene.h"
+#include "frame.h"
 
 /* Renders f into out, which it allocates at f->render.width x height with
  * the AOV planes f->render.aovs asks for, filling bands on opt->threads

@@ -1,14 +1,14 @@
 /* The scene loader (scn_): read the files, apply the overrides, read the
- * jobs, then validate by reading every job's tree the way a frame is
- * built, loading meshes on the way. Frames are later built by the same
- * readers from the same trees, with nothing to report. */
+ * jobs, compile every job's tree into the model (validating it and
+ * loading its assets on the way), check what animation could break, then
+ * free every tree: the model is all that remains. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "scene_int.h"
 
 /* opt->shading, checked like a shading key, into doc->shading. */
-static int read_shading(scn_doc *doc, const char *shading, sl_diag *diag)
+static int read_shading(scn_loader *doc, const char *shading, sl_diag *diag)
 {
     char text[512];
     scn_tree t;
@@ -27,100 +27,162 @@ static int read_shading(scn_doc *doc, const char *shading, sl_diag *diag)
         return scn_push_oom(diag, text);
     }
     r = scn_rd_enum(&c, v, "", "--shading", "shading", scn_shadings, 3, &mode);
-    doc->shading = mode;
+    doc->model->shading = mode;
     cJSON_Delete(v);
     scn_tree_free(&t);
     return r;
 }
 
-/* A reading of tree t of doc at frame; diag NULL reports nothing. */
-static void ctx_init(scn_ctx *c, const scn_doc *doc, const scn_tree *t,
-                     sl_diag *diag, int frame)
+/* A reading of tree t of doc; diag NULL reports nothing. */
+static void ctx_init(scn_ctx *c, scn_loader *doc, const scn_tree *t,
+                     sl_diag *diag)
 {
     memset(c, 0, sizeof *c);
-    c->doc = doc;
+    c->doc = c->loading = doc;
     c->tree = t;
     c->diag = diag;
-    c->frame = (float)frame;
 }
 
-/* Reads every job's tree at its first frame, loading meshes, and notes
- * which jobs animate values that constrain each other. Returns 0 (errors reported), or -1 when out of
- * memory. */
-static int validate_jobs(scn_doc *doc, sl_diag *diag)
+/* Compiles scene's tree into its view, once. Returns 0 (errors
+ * reported), or -1 when out of memory. */
+static int compile_scene(scn_loader *doc, scn_scene *scene, sl_diag *diag)
 {
-    size_t i, j;
-    for (i = 0; i < doc->njobs; i++) {
-        scn_jobdef *job = &doc->jobs[i];
-        scn_frame f;
+    scn_ctx c;
+    if (scene->compiled) return 0;
+    scene->compiled = true;
+    ctx_init(&c, doc, &scene->tree, diag);
+    return scn_compile_view(&c, NULL, &scene->view);
+}
+
+/* Compiles every job's view: its scene's, or for a job with overrides
+ * one that shares what they leave alone. Returns 0 (errors reported), or
+ * -1 when out of memory. */
+static int compile_jobs(scn_loader *doc, sl_diag *diag)
+{
+    size_t i;
+    for (i = 0; i < doc->model->njobs; i++) {
+        const scn_jobsrc *src = &doc->jobs[i];
+        scn_view *v = &doc->model->jobs[i].view;
         scn_ctx c;
-        sl_error e;
-        for (j = 0; j < i; j++)
-            if (doc->jobs[j].tree == job->tree && doc->jobs[j].first == job->first)
-                break;
-        if (j < i) {
-            job->animated = doc->jobs[j].animated;
-            continue;
-        }
-        ctx_init(&c, doc, job->tree, diag, job->first);
-        c.loading = doc;
-        if (scn_read_frame(&c, &f, &e)) {
-            err_push(diag, &e);
-            return -1;
-        }
-        scn_frame_free(&f);
-        ctx_init(&c, doc, job->tree, NULL, job->first);
-        scn_read_constrained(&c);
-        job->animated = c.animated > 0;
+        if (!src->scene) continue;  /* its scene could not be read: reported */
+        if (compile_scene(doc, src->scene, diag)) return -1;
+        *v = src->scene->view;
+        if (!src->owns_tree) continue;
+        ctx_init(&c, doc, src->tree, diag);
+        if (scn_compile_view(&c, src->scene, v)) return -1;
     }
     return 0;
 }
 
-/* Animated values stay in range between keys, but values that constrain
- * each other (the camera's up and view direction, a spot's inner and
- * cutoff) may not: read those at every other frame of an animated job
- * too, and report the first frame that fails. */
-static void check_frames(const scn_doc *doc, sl_diag *diag)
+static bool has_curve(const scn_value *v, size_t n)
 {
     size_t i;
+    for (i = 0; i < n; i++)
+        if (v[i].curve) return true;
+    return false;
+}
+
+/* Whether the camera or a light of v is animated: their values constrain
+ * each other, so every frame must be checked. */
+static bool constrained_animated(const scn_view *v)
+{
+    const scn_camera_def *cam = &v->camera;
+    const scn_value camv[] = {cam->position, cam->target, cam->up, cam->fov,
+                              cam->height, cam->near, cam->far};
+    int i;
+    if (has_curve(camv, sizeof camv / sizeof camv[0])) return true;
+    for (i = 0; i < v->nlights; i++) {
+        const scn_light_def *l = &v->lights[i];
+        const scn_value lv[] = {l->direction, l->attenuation, l->cutoff, l->inner};
+        if (has_curve(lv, sizeof lv / sizeof lv[0])) return true;
+    }
+    return false;
+}
+
+/* Whether job i is checked already: an earlier job with the same tree and
+ * frames. */
+static bool checked_before(const scn_loader *doc, size_t i)
+{
+    const scn_jobdef *jobs = doc->model->jobs;
+    size_t j;
+    for (j = 0; j < i; j++)
+        if (doc->jobs[j].tree == doc->jobs[i].tree && jobs[j].first == jobs[i].first &&
+            jobs[j].last == jobs[i].last)
+            return true;
+    return false;
+}
+
+/* Checks job i at every frame after its first, reporting the first frame
+ * that fails. */
+static void check_later_frames(scn_loader *doc, size_t i, sl_diag *diag)
+{
+    const scn_jobdef *job = &doc->model->jobs[i];
     int fr;
-    for (i = 0; i < doc->njobs; i++) {
-        const scn_jobdef *job = &doc->jobs[i];
-        for (fr = job->first + 1; job->animated && fr <= job->last; fr++) {
-            sl_diag tmp;
-            scn_ctx c;
-            sl_error e;
-            size_t k = 0;
-            sl_diag_init(&tmp);
-            ctx_init(&c, doc, job->tree, &tmp, fr);
-            scn_read_constrained(&c);
-            if (!sl_diag_errors(&tmp)) {
-                sl_diag_free(&tmp);
-                continue;
-            }
-            while (tmp.items[k].severity != SL_ERROR) k++;
-            e = tmp.items[k];
-            snprintf(e.message + strlen(e.message),
-                     sizeof e.message - strlen(e.message), " (at frame %d)", fr);
+    for (fr = job->first + 1; fr <= job->last; fr++) {
+        sl_diag tmp;
+        scn_ctx c;
+        sl_error e;
+        size_t k = 0;
+        sl_diag_init(&tmp);
+        ctx_init(&c, doc, doc->jobs[i].tree, &tmp);
+        if (!scn_check_view(&c, &job->view, (float)fr)) {
             sl_diag_free(&tmp);
-            scn_push_unique(diag, &e);
-            break;
+            continue;
         }
+        while (tmp.items[k].severity != SL_ERROR) k++;
+        e = tmp.items[k];
+        snprintf(e.message + strlen(e.message),
+                 sizeof e.message - strlen(e.message), " (at frame %d)", fr);
+        sl_diag_free(&tmp);
+        scn_push_unique(diag, &e);
+        return;
     }
 }
 
-/* Everything after the files are read: overrides, jobs, validation.
- * Returns 0, or -1 when anything was wrong (reported). */
-static int load_rest(scn_doc *doc, const char *path, const sl_load_options *opt,
+/* Animated values stay in range between keys, but values that constrain
+ * each other (the camera's up and view direction, a spot's inner and
+ * cutoff) may not: they are checked at a job's first frame, and when
+ * animated at every other frame too. */
+static void check_jobs(scn_loader *doc, sl_diag *diag)
+{
+    size_t i;
+    for (i = 0; i < doc->model->njobs; i++) {
+        const scn_jobdef *job = &doc->model->jobs[i];
+        scn_ctx c;
+        if (!doc->jobs[i].scene || checked_before(doc, i)) continue;
+        ctx_init(&c, doc, doc->jobs[i].tree, diag);
+        if (scn_check_view(&c, &job->view, (float)job->first) == 0 &&
+            constrained_animated(&job->view))
+            check_later_frames(doc, i, diag);
+    }
+}
+
+/* The names of the files read, kept by the model for make. Returns 0 or
+ * -1 (out of memory). */
+static int keep_files(scn_loader *doc)
+{
+    scn_doc *model = doc->model;
+    size_t i;
+    if (!(model->files = calloc(doc->nfiles ? doc->nfiles : 1, sizeof *model->files)))
+        return -1;
+    for (i = 0; i < doc->nfiles; i++, model->nfiles++)
+        if (!(model->files[i] = strdup(doc->files[i].file))) return -1;
+    return 0;
+}
+
+/* Everything after the files are read: overrides, jobs, compilation,
+ * checks. Returns 0, or -1 when anything was wrong (reported). */
+static int load_rest(scn_loader *doc, const char *path, const sl_load_options *opt,
                      sl_diag *diag, size_t errors_before)
 {
     /* A job list's overrides are for its scenes. */
-    if (!scn_is_job_list(doc->base.root) && scn_apply_sets(&doc->base, opt, diag))
+    if (!scn_is_job_list(doc->base.tree.root) &&
+        scn_apply_sets(&doc->base.tree, opt, diag))
         return -1;
     if (opt->shading && read_shading(doc, opt->shading, diag)) return -1;
-    if (scn_jobs_load(doc, path, opt, diag) || validate_jobs(doc, diag)) return -1;
-    scn_mesh_sort_refs(doc);
-    if (sl_diag_errors(diag) - doc->deferred == errors_before) check_frames(doc, diag);
+    if (scn_jobs_load(doc, path, opt, diag) || compile_jobs(doc, diag) || keep_files(doc))
+        return scn_push_oom(diag, path);
+    if (sl_diag_errors(diag) - doc->deferred == errors_before) check_jobs(doc, diag);
     return sl_diag_errors(diag) - doc->deferred > errors_before ? -1 : 0;
 }
 
@@ -150,76 +212,37 @@ static void sort_diag(sl_diag *d, size_t from)
         }
 }
 
+/* Frees what only loading needed: the trees and the files' text. */
+static void loader_free(scn_loader *doc)
+{
+    size_t i;
+    scn_jobs_free(doc);
+    scn_tree_free(&doc->base.tree);
+    for (i = 0; i < doc->nfiles; i++) js_free(&doc->files[i]);
+    free(doc->files);
+    free(doc->specs);
+}
+
 scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag)
 {
     static const sl_load_options none;
     size_t before = sl_diag_errors(diag), start = diag->count;
-    scn_doc *doc = calloc(1, sizeof *doc);
-    if (!doc) {
+    scn_loader doc;
+    int failed;
+    memset(&doc, 0, sizeof doc);
+    if (!(doc.model = calloc(1, sizeof *doc.model))) {
         scn_push_oom(diag, path);
         return NULL;
     }
-    doc->shading = -1;
-    if (scn_src_load(doc, path, &doc->base, diag) ||
-        load_rest(doc, path, opt ? opt : &none, diag, before)) {
-        scn_free(doc);
-        doc = NULL;
+    doc.model->shading = -1;
+    ast_init(&doc.model->assets, scn_free_asset);
+    failed = scn_src_load(&doc, path, &doc.base.tree, diag) ||
+             load_rest(&doc, path, opt ? opt : &none, diag, before);
+    loader_free(&doc);
+    if (failed) {
+        scn_free(doc.model);
+        doc.model = NULL;
     }
     sort_diag(diag, start);
-    return doc;
-}
-
-void scn_free(scn_doc *doc)
-{
-    size_t i;
-    if (!doc) return;
-    scn_jobs_free(doc);
-    scn_mesh_free_all(doc);
-    scn_tree_free(&doc->base);
-    for (i = 0; i < doc->nfiles; i++) js_free(&doc->files[i]);
-    free(doc->files);
-    free(doc);
-}
-
-size_t scn_job_count(const scn_doc *doc)
-{
-    return doc->njobs;
-}
-
-int scn_job(const scn_doc *doc, size_t i, sl_job_info *info)
-{
-    if (i >= doc->njobs) return -1;
-    info->output = doc->jobs[i].output;
-    info->first = doc->jobs[i].first;
-    info->last = doc->jobs[i].last;
-    return 0;
-}
-
-const char *scn_dep(const scn_doc *doc, size_t i)
-{
-    size_t k;
-    if (i < doc->nfiles) return doc->files[i].file;
-    i -= doc->nfiles;
-    for (k = 0; k < doc->nmeshes; k++)
-        if (doc->meshes[k].file && i-- == 0) return doc->meshes[k].file;
-    return NULL;
-}
-
-int scn_frame_build(const scn_doc *doc, size_t job, int frame, scn_frame *out,
-                    sl_error *err)
-{
-    scn_ctx c;
-    memset(out, 0, sizeof *out);
-    if (job >= doc->njobs)
-        return err_set(err, NULL, 0, 0, NULL, "no job %zu", job + 1);
-    ctx_init(&c, doc, doc->jobs[job].tree, NULL, frame);
-    return scn_read_frame(&c, out, err);
-}
-
-void scn_frame_free(scn_frame *f)
-{
-    free(f->materials);
-    free(f->lights);
-    free(f->objects);
-    memset(f, 0, sizeof *f);
+    return doc.model;
 }

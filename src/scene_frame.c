@@ -1,5 +1,6 @@
-/* A whole scene tree read into one frame: the top level, named materials,
- * lights, and objects with their meshes, materials and transforms. */
+/* A scene tree compiled into a view of the model: the top level, named
+ * materials, lights, and objects with their meshes, materials and
+ * transforms; a job's view shares what its overrides leave alone. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,20 +78,23 @@ static const cJSON *find_named(scn_ctx *c, const cJSON *map, const char *name,
     return NULL;
 }
 
-/* Every named mesh, loaded at load time whether objects use it or not. */
+/* Every named mesh, loaded whether objects use it or not. */
 static void load_named_meshes(scn_ctx *c, const cJSON *root)
 {
     char p[256];
     const cJSON *e;
+    const mesh *m;
+    const sl_error *failure;
     cJSON_ArrayForEach(e, scn_section(c, root, "meshes", true)) {
         scn_join(c, p, sizeof p, "meshes", e->string);
-        if (scn_need_object(c, e, p, e->string) == 0) scn_mesh_spec(c, e, p);
+        if (scn_need_object(c, e, p, e->string) == 0)
+            scn_mesh_spec(c, e, p, &m, &failure);
     }
 }
 
 /* The object's mesh: a name or an inline spec. */
 static int read_object_mesh(scn_ctx *c, const cJSON *root, const cJSON *v,
-                            const char *path, scn_object *out)
+                            const char *path, scn_object_def *out)
 {
     char p[256], sp[256];
     const cJSON *spec = scn_item(v, "mesh");
@@ -104,166 +108,185 @@ static int read_object_mesh(scn_ctx *c, const cJSON *root, const cJSON *v,
     } else if (!cJSON_IsObject(spec)) {
         return scn_err(c, p, 0, "'mesh' must be a mesh name or a mesh object");
     }
-    if (c->loading) return scn_mesh_spec(c, spec, specpath);
-    out->mesh = scn_mesh_find(c->doc, spec);
-    if (!out->mesh && !c->failure) c->failure = scn_mesh_failure(c->doc, spec);
-    return 0;
+    return scn_mesh_spec(c, spec, specpath, &out->mesh, &out->failure);
 }
+
+/* The materials being compiled: the slots, and where the inline ones go. */
+typedef struct mat_slots {
+    scn_material_def *defs;
+    int n, next_inline;
+} mat_slots;
 
 /* The object's material: a name (index into the named ones), inline (the
  * next inline slot) or absent (the default, last slot). */
 static int read_object_material(scn_ctx *c, const cJSON *root, const cJSON *v,
-                                const char *path, scn_frame *f, int *next_inline,
-                                scn_object *out)
+                                const char *path, mat_slots *ms,
+                                scn_object_def *out)
 {
     char p[256];
     const cJSON *m = scn_item(v, "material");
-    int i = f->nmaterials - 1;
+    int i = ms->n - 1;
     scn_join(c, p, sizeof p, path, "material");
     if (cJSON_IsString(m)) {
         if (!find_named(c, scn_item(root, "materials"), m->valuestring, p,
                         "material", &i))
             return -1;
     } else if (cJSON_IsObject(m)) {
-        i = (*next_inline)++;
-        if (scn_read_material(c, m, p, &f->materials[i])) return -1;
+        i = ms->next_inline++;
+        if (scn_read_material(c, m, p, &ms->defs[i])) return -1;
     } else if (m) {
         return scn_err(c, p, 0, "'material' must be a material name or a material object");
     }
-    out->mat = &f->materials[i];
+    out->material = i;
     return 0;
 }
 
-/* M = T * Rz * Ry * Rx * S. */
-static int read_transform(scn_ctx *c, const cJSON *v, const char *path,
-                          scn_object *out)
+/* A copy of s kept by the model; NULL when out of memory. */
+static const char *keep_string(scn_ctx *c, const char *s)
 {
-    vec3 t = v3(0, 0, 0), r = v3(0, 0, 0), s = v3(1, 1, 1);
-    int bad = 0;
-    bad |= scn_get_vec3(c, v, path, "translate", &SCN_VEC3, NULL, &t);
-    bad |= scn_get_vec3(c, v, path, "rotate", &SCN_VEC3, NULL, &r);
-    bad |= scn_get_vec3(c, v, path, "scale", &SCN_SCALE, NULL, &s);
-    out->model = m4_mul(m4_translate(t),
-                        m4_mul(m4_rotate(2, r.z),
-                               m4_mul(m4_rotate(1, r.y),
-                                      m4_mul(m4_rotate(0, r.x), m4_scale(s)))));
-    out->normal = m4_normal_matrix(&out->model);
-    return bad;
+    return scn_keep(c->loading->model, strdup(s));
 }
 
 /* One object: mesh, material, transform and shading into out. Returns 0
  * or -1 (reported; out keeps what was valid). */
 static int read_object(scn_ctx *c, const cJSON *root, const cJSON *v,
-                       const char *path, scn_frame *f, int *next_inline,
-                       scn_object *out)
+                       const char *path, mat_slots *ms, scn_object_def *out)
 {
-    int shading = (int)f->render.shading, bad = 0;
+    const char *name = NULL;
+    int bad = 0;
     memset(out, 0, sizeof *out);
-    out->mat = &f->materials[f->nmaterials - 1];
+    out->material = ms->n - 1;
+    out->shading = -1;
+    out->scale.v[0] = out->scale.v[1] = out->scale.v[2] = 1.0f;
     if (!cJSON_IsObject(v))
         return scn_err(c, path, 0, "an entry of 'objects' must be an object");
     scn_check_keys(c, v, path, "object", object_keys, COUNT(object_keys));
-    bad |= scn_get_string(c, v, path, "name", &out->name);
+    bad |= scn_get_string(c, v, path, "name", &name);
+    if (name && !(out->name = keep_string(c, name))) bad |= scn_err(c, path, 0, "out of memory");
     bad |= read_object_mesh(c, root, v, path, out);
-    bad |= read_object_material(c, root, v, path, f, next_inline, out);
-    bad |= read_transform(c, v, path, out);
-    bad |= scn_get_enum(c, v, path, "shading", "shading", scn_shadings, 3, &shading);
-    out->shading = (shade_mode)(c->doc->shading >= 0 ? c->doc->shading : shading);
+    bad |= read_object_material(c, root, v, path, ms, out);
+    bad |= scn_get_value(c, v, path, "translate", &SCN_VEC3, NULL, &out->translate);
+    bad |= scn_get_value(c, v, path, "rotate", &SCN_VEC3, NULL, &out->rotate);
+    bad |= scn_get_value(c, v, path, "scale", &SCN_SCALE, NULL, &out->scale);
+    bad |= scn_get_enum(c, v, path, "shading", "shading", scn_shadings, 3, &out->shading);
     return bad;
 }
 
-/* Allocates the material slots: the named ones, one per inline material,
- * and the default; reads the named ones. *nnamed is where the inline ones
- * start. Returns 0 or -1 (out of memory). */
-static int read_materials(scn_ctx *c, const cJSON *root, scn_frame *f,
-                          int *nnamed)
+/* An array of n entries of size bytes kept by the model (n may be 0). */
+static void *keep_array(scn_ctx *c, size_t n, size_t size)
+{
+    return scn_keep(c->loading->model, calloc(n ? n : 1, size));
+}
+
+/* The materials and objects of root into out: the material slots are the
+ * named ones, one per inline material, and the default. Returns 0 or -1
+ * (out of memory). */
+static int read_objects(scn_ctx *c, const cJSON *root, scn_view *out)
 {
     char p[256];
     const cJSON *mats = scn_section(c, root, "materials", true), *e;
     const cJSON *objs = scn_section(c, root, "objects", false);
-    int i = 0, n = mats ? cJSON_GetArraySize(mats) : 0;
-    *nnamed = n;
-    cJSON_ArrayForEach(e, objs) n += cJSON_IsObject(scn_item(e, "material"));
-    f->materials = calloc((size_t)n + 1, sizeof *f->materials);
-    if (!f->materials) return -1;
-    f->nmaterials = n + 1;
-    scn_default_material(&f->materials[n]);
+    mat_slots ms;
+    scn_object_def *od;
+    int i = 0, nobj = objs ? cJSON_GetArraySize(objs) : 0;
+    ms.n = mats ? cJSON_GetArraySize(mats) : 0;
+    ms.next_inline = ms.n;
+    cJSON_ArrayForEach(e, objs) ms.n += cJSON_IsObject(scn_item(e, "material"));
+    ms.n++;
+    if (!(ms.defs = keep_array(c, (size_t)ms.n, sizeof *ms.defs)) ||
+        !(od = keep_array(c, (size_t)nobj, sizeof *od)))
+        return -1;
     cJSON_ArrayForEach(e, mats) {
         scn_join(c, p, sizeof p, "materials", e->string);
-        scn_default_material(&f->materials[i]);
+        scn_default_material(&ms.defs[i]);
         if (scn_need_object(c, e, p, e->string) == 0)
-            scn_read_material(c, e, p, &f->materials[i]);
+            scn_read_material(c, e, p, &ms.defs[i]);
         i++;
     }
+    scn_default_material(&ms.defs[ms.n - 1]);
+    i = 0;
+    cJSON_ArrayForEach(e, objs) {
+        scn_joini(c, p, sizeof p, "objects", i);
+        read_object(c, root, e, p, &ms, &od[i++]);
+    }
+    out->materials = ms.defs;
+    out->nmaterials = ms.n;
+    out->objects = od;
+    out->nobjects = nobj;
     return 0;
 }
 
-/* Every light into f. Returns 0 or -1 (out of memory). */
-static int read_lights(scn_ctx *c, const cJSON *root, scn_frame *f)
+/* The lights of root into out. Returns 0 or -1 (out of memory). */
+static int read_lights(scn_ctx *c, const cJSON *root, scn_view *out)
 {
     char p[256];
     const cJSON *lights = scn_section(c, root, "lights", false), *e;
-    int n = lights ? cJSON_GetArraySize(lights) : 0;
-    if (n && !(f->lights = calloc((size_t)n, sizeof *f->lights))) return -1;
+    scn_light_def *ld;
+    int n = lights ? cJSON_GetArraySize(lights) : 0, i = 0;
+    if (!(ld = keep_array(c, (size_t)n, sizeof *ld))) return -1;
     cJSON_ArrayForEach(e, lights) {
-        scn_joini(c, p, sizeof p, "lights", f->nlights);
-        scn_read_light(c, e, p, &f->lights[f->nlights++]);
+        scn_joini(c, p, sizeof p, "lights", i);
+        scn_read_light(c, e, p, &ld[i++]);
     }
+    out->lights = ld;
+    out->nlights = n;
     return 0;
 }
 
-/* Every object into f; inline materials take the slots from next_inline
- * on. Returns 0 or -1 (out of memory). */
-static int read_objects(scn_ctx *c, const cJSON *root, scn_frame *f,
-                        int next_inline)
+/* Whether a job's view tree still shares the sections keys of its
+ * scene's tree. */
+static bool shares(const cJSON *root, const scn_scene *shared,
+                   const char *const *keys, size_t n)
 {
-    char p[256];
-    const cJSON *objs = scn_item(root, "objects"), *e;
-    int n = cJSON_IsArray(objs) ? cJSON_GetArraySize(objs) : 0;
-    if (!n) return 0;
-    if (!(f->objects = calloc((size_t)n, sizeof *f->objects))) return -1;
-    cJSON_ArrayForEach(e, objs) {
-        scn_joini(c, p, sizeof p, "objects", f->nobjects);
-        read_object(c, root, e, p, f, &next_inline, &f->objects[f->nobjects++]);
-    }
-    return 0;
+    size_t i;
+    if (!shared) return false;
+    for (i = 0; i < n; i++)
+        if (!js_is_shared(scn_item(root, keys[i]), scn_item(shared->tree.root, keys[i])))
+            return false;
+    return true;
 }
 
-void scn_read_constrained(scn_ctx *c)
+int scn_compile_view(scn_ctx *c, const scn_scene *shared, scn_view *out)
 {
-    char p[256];
-    const cJSON *root = c->tree->root, *e;
-    camera cam;
-    light l;
-    int i = 0;
-    scn_default_camera(&cam);
-    scn_read_camera(c, scn_item(root, "camera"), "camera", &cam);
-    cJSON_ArrayForEach(e, scn_section(c, root, "lights", false))
-        scn_read_light(c, e, scn_joini(c, p, sizeof p, "lights", i++), &l);
-}
-
-int scn_read_frame(scn_ctx *c, scn_frame *out, sl_error *err)
-{
+    static const char *const object_sections[] = {"materials", "objects", "meshes"};
+    static const char *const light_sections[] = {"lights"};
     const cJSON *root = c->tree->root;
-    int nnamed = 0;
     memset(out, 0, sizeof *out);
     scn_default_render(&out->render);
     scn_default_camera(&out->camera);
-    out->ambient = v3(0.1f, 0.1f, 0.1f);
+    out->ambient.v[0] = out->ambient.v[1] = out->ambient.v[2] = 0.1f;
     scn_check_top(c, root, false);
     scn_read_render(c, scn_item(root, "render"), "render", &out->render);
     scn_read_camera(c, scn_item(root, "camera"), "camera", &out->camera);
-    scn_get_vec3(c, root, "", "ambient", &SCN_COLOUR, NULL, &out->ambient);
-    if (c->loading) load_named_meshes(c, root);
-    if (read_materials(c, root, out, &nnamed) || read_lights(c, root, out) ||
-        read_objects(c, root, out, nnamed)) {
-        scn_frame_free(out);
-        return err_set(err, NULL, 0, 0, NULL, "out of memory");
+    scn_get_value(c, root, "", "ambient", &SCN_COLOUR, NULL, &out->ambient);
+    if (shares(root, shared, object_sections, COUNT(object_sections))) {
+        out->materials = shared->view.materials;
+        out->nmaterials = shared->view.nmaterials;
+        out->objects = shared->view.objects;
+        out->nobjects = shared->view.nobjects;
+    } else {
+        load_named_meshes(c, root);
+        if (read_objects(c, root, out)) return -1;
     }
-    if (c->failure) {
-        scn_frame_free(out);
-        *err = *c->failure;
+    if (shares(root, shared, light_sections, COUNT(light_sections))) {
+        out->lights = shared->view.lights;
+        out->nlights = shared->view.nlights;
+    } else if (read_lights(c, root, out)) {
         return -1;
     }
     return 0;
+}
+
+int scn_check_view(scn_ctx *c, const scn_view *v, float frame)
+{
+    char p[256];
+    const cJSON *root = c->tree->root, *e;
+    int i = 0, before = c->errors;
+    scn_check_camera(c, scn_item(root, "camera"), "camera", &v->camera, frame);
+    cJSON_ArrayForEach(e, scn_section(c, root, "lights", false)) {
+        if (i < v->nlights && cJSON_IsObject(e))
+            scn_check_light(c, e, scn_joini(c, p, sizeof p, "lights", i), &v->lights[i], frame);
+        i++;
+    }
+    return c->errors - before;
 }

@@ -1,6 +1,8 @@
 /* The scene loader's insides, shared by the src/scene*.c files (scn_):
- * where values came from (for messages), the typed readers used both to
- * validate at load time and to build frames, and the section readers. */
+ * where values came from (for messages), the typed readers that validate
+ * the JSON and compile it into the model (model.h), and the section
+ * readers. Only the loader includes this header: nothing after loading
+ * sees JSON. */
 #ifndef SL_SCENE_INT_H
 #define SL_SCENE_INT_H
 
@@ -10,6 +12,7 @@
 #include <cJSON.h>
 #include "error.h"
 #include "json.h"
+#include "model.h"
 #include "scene.h"
 
 /* Where a subtree of a tree came from. A value at tree path P is reported
@@ -39,65 +42,56 @@ typedef struct scn_tree {
     size_t norg, caporg;
 } scn_tree;
 
-/* A loaded mesh, with the spec it was made from so that an identical spec
- * (in another job's tree) shares it. m is NULL when loading failed. */
-typedef struct scn_mesh {
-    const cJSON *spec;
-    char *dir;
-    char *file;       /* the mesh file, resolved; NULL for other meshes */
-    mesh *m;
-    sl_error *failure; /* why the mesh file could not be loaded, or NULL */
-} scn_mesh;
+/* A mesh spec seen while loading and the mesh it made: specs are known
+ * by their content node (a job's view of a spec refers to the same one),
+ * so every job that does not change a mesh shares it. */
+typedef struct scn_spec {
+    const cJSON *content;
+    const mesh *m;             /* NULL when it failed */
+    const sl_error *failure;   /* a mesh file that could not be loaded */
+} scn_spec;
 
-/* Which mesh a spec node of some tree resolved to: sorted by spec for
- * lookup while building frames. */
-typedef struct scn_meshref {
-    const cJSON *spec;
-    size_t mesh;
-} scn_meshref;
-
-typedef struct scn_jobdef {
-    char *output;
-    int first, last;
-    scn_tree *tree;   /* its scene's tree, or one of its own */
-    bool owns_tree;
-    bool animated;    /* animates the camera or lights: checked at every frame */
-} scn_jobdef;
-
-/* A scene of a job list, loaded once however many jobs name it. */
+/* A scene read once however many jobs name it: the scene file itself, or
+ * one scene of a job list, and its compiled view. */
 typedef struct scn_scene {
-    char *real;       /* its realpath, to know it again */
+    char *real;       /* its realpath, to know it again (NULL: the file loaded) */
     scn_tree tree;
+    scn_view view;
+    bool compiled, usable;
 } scn_scene;
 
-struct scn_doc {
+/* Where a job comes from while loading: its scene, and a view tree of
+ * its own when it overrides anything. */
+typedef struct scn_jobsrc {
+    scn_scene *scene;
+    scn_tree *tree;   /* the scene's, or its own */
+    bool owns_tree;
+} scn_jobsrc;
+
+/* Everything loading needs and the model does not keep: the parsed
+ * files, the trees, the specs seen. Freed when loading returns. */
+typedef struct scn_loader {
+    scn_doc *model;
     js_doc *files;    /* [0] the file loaded, then every file it brings in */
     size_t nfiles, capfiles;
-    scn_tree base;    /* files[0] with includes merged and --set applied */
+    scn_scene base;   /* files[0] with includes merged and --set applied */
     scn_scene **scenes; /* a job list's scenes */
     size_t nscenes;
-    scn_jobdef *jobs;
-    size_t njobs;
-    scn_mesh *meshes;
-    size_t nmeshes, capmeshes;
-    scn_meshref *refs;
-    size_t nrefs, caprefs;
-    int shading;      /* a shade_mode forced on every object, or -1 */
+    scn_jobsrc *jobs; /* parallel to model->jobs */
+    scn_spec *specs;
+    size_t nspecs, capspecs;
     size_t deferred;  /* errors in diag that fail only the jobs needing them */
-};
+} scn_loader;
 
-/* One reading of a tree. diag NULL means the tree is known to be valid and
- * nothing is reported; loading non-NULL (at load time only) lets the
- * object reader load and register meshes. */
+/* One reading of a tree. diag NULL reports nothing; loading non-NULL
+ * lets the readers keep curves and meshes in the model. */
 typedef struct scn_ctx {
-    const scn_doc *doc;
+    const scn_loader *doc;
     const scn_tree *tree;
     sl_diag *diag;
-    scn_doc *loading;
-    float frame;
+    scn_loader *loading;
     const char *no_anim; /* why values here cannot be animated, or NULL */
     int errors;          /* errors reported by this reading */
-    const sl_error *failure; /* building a frame: a mesh it needs failed */
     int animated;        /* animated values seen */
 } scn_ctx;
 
@@ -135,7 +129,7 @@ int scn_origin_of(const scn_tree *t, const char *path, scn_origin *out,
 int scn_tree_add_origin_from(scn_tree *t, const char *tree_path,
                              const scn_tree *from, const char *from_path);
 /* Fills e's file, line and column from an origin. */
-void scn_locate_origin(const scn_doc *doc, const scn_origin *o, int want_key,
+void scn_locate_origin(const scn_loader *doc, const scn_origin *o, int want_key,
                        sl_error *e);
 
 /* Applies opt's --set overrides to t in order; the first bad one stops
@@ -147,7 +141,7 @@ int scn_apply_sets(scn_tree *t, const sl_load_options *opt, sl_diag *diag);
 /* Adds the file at path and every file it includes to doc->files and
  * builds their merged tree into t. Returns 0 (with any errors reported),
  * or -1 when reading must stop (a file that is not JSON, out of memory). */
-int scn_src_load(scn_doc *doc, const char *path, scn_tree *t, sl_diag *diag);
+int scn_src_load(scn_loader *doc, const char *path, scn_tree *t, sl_diag *diag);
 /* The directory part of path, with its trailing '/', or "" (malloc'd). */
 char *scn_dirname(const char *path);
 /* rel resolved against dir (as scn_dirname gives it), malloc'd. */
@@ -181,15 +175,17 @@ const char *scn_joini(const scn_ctx *c, char *buf, size_t size,
 
 /* The readers below look key up in obj; when it is absent they return 0
  * and leave *out alone. A bad value is reported and gives -1, *out left
- * alone. */
+ * alone. Values that may be animated come as a scn_value whose curve the
+ * model keeps (c->loading); scn_get_const is for the places that forbid
+ * animation (c->no_anim set). */
 int scn_get_value(scn_ctx *c, const cJSON *obj, const char *path,
                   const char *key, const scn_kind *k, const scn_range *r,
-                  float *out);
+                  scn_value *out);
 int scn_get_num(scn_ctx *c, const cJSON *obj, const char *path,
-                const char *key, const scn_range *r, float *out);
-int scn_get_vec3(scn_ctx *c, const cJSON *obj, const char *path,
-                 const char *key, const scn_kind *k, const scn_range *r,
-                 vec3 *out);
+                const char *key, const scn_range *r, scn_value *out);
+int scn_get_const(scn_ctx *c, const cJSON *obj, const char *path,
+                  const char *key, const scn_kind *k, const scn_range *r,
+                  float *out);
 int scn_get_int(scn_ctx *c, const cJSON *obj, const char *path,
                 const char *key, int lo, int hi, int *out);
 int scn_get_bool(scn_ctx *c, const cJSON *obj, const char *path,
@@ -203,7 +199,7 @@ int scn_get_enum(scn_ctx *c, const cJSON *obj, const char *path,
 /* The same readers for a value already in hand. */
 int scn_rd_value(scn_ctx *c, const cJSON *v, const char *path,
                  const char *name, const scn_kind *k, const scn_range *r,
-                 float *out);
+                 scn_value *out);
 int scn_rd_int(scn_ctx *c, const cJSON *v, const char *path, const char *name,
                int lo, int hi, int *out);
 int scn_rd_enum(scn_ctx *c, const cJSON *v, const char *path,
@@ -236,30 +232,37 @@ int scn_put(cJSON *obj, const char *key, cJSON *item);
  * material and light start from the defaults. Each returns 0 or -1
  * (reported). */
 void scn_default_render(render_settings *r);
-void scn_default_camera(camera *cam);
-void scn_default_material(material *m);
+void scn_default_camera(scn_camera_def *cam);
+void scn_default_material(scn_material_def *m);
 int scn_read_render(scn_ctx *c, const cJSON *v, const char *path,
                     render_settings *out);
 int scn_read_camera(scn_ctx *c, const cJSON *v, const char *path,
-                    camera *out);
+                    scn_camera_def *out);
 int scn_read_material(scn_ctx *c, const cJSON *v, const char *path,
-                      material *out);
-int scn_read_light(scn_ctx *c, const cJSON *v, const char *path, light *out);
+                      scn_material_def *out);
+int scn_read_light(scn_ctx *c, const cJSON *v, const char *path,
+                   scn_light_def *out);
+/* The checks between values that animation can break, on the camera v
+ * (NULL: the default one) and the light v read into d, at frame. Each
+ * returns 0 or -1 (reported). */
+int scn_check_camera(scn_ctx *c, const cJSON *v, const char *path,
+                     const scn_camera_def *d, float frame);
+int scn_check_light(scn_ctx *c, const cJSON *v, const char *path,
+                    const scn_light_def *d, float frame);
 
 /* ---- scene_mesh.c: meshes ---- */
 
-/* Checks a mesh spec (named or inline); at load time (c->loading) also
- * loads it, once, and registers it. Returns 0 or -1 (reported). */
-int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path);
-/* The mesh registered for spec, or NULL. */
-const mesh *scn_mesh_find(const scn_doc *doc, const cJSON *spec);
-/* Why the mesh of spec could not be loaded from its file, or NULL. */
-const sl_error *scn_mesh_failure(const scn_doc *doc, const cJSON *spec);
-/* Sorts the registrations for scn_mesh_find, once loading is done. */
-void scn_mesh_sort_refs(scn_doc *doc);
-void scn_mesh_free_all(scn_doc *doc);
+/* Checks a mesh spec (named or inline) and makes its mesh, once per spec
+ * content however many jobs see it: primitives and inline meshes into
+ * the model, mesh files through its asset registry. *m is the mesh, or
+ * NULL with *failure set when its file could not be loaded (reported once,
+ * failing only the jobs that need it). Returns 0 or -1 (reported). */
+int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path,
+                  const mesh **m, const sl_error **failure);
+/* Frees a mesh file's mesh: the model's registry calls it. */
+void scn_free_asset(ast_kind kind, void *data);
 
-/* ---- scene_frame.c: a whole tree into a frame ---- */
+/* ---- scene_frame.c: a tree into a view ---- */
 
 /* Checks the top-level keys and the version of root (an included file
  * when included). */
@@ -271,22 +274,24 @@ void scn_check_version(scn_ctx *c, const cJSON *root);
 const cJSON *scn_section(scn_ctx *c, const cJSON *root, const char *key,
                          bool named);
 
-/* Reads, at c->frame, only what holds values that constrain each other:
- * the camera and the lights (for checking animated frames). */
-void scn_read_constrained(scn_ctx *c);
-/* Reads the tree of c into out at c->frame. Returns 0, or -1 when out of
- * memory (validation errors are counted in c->errors). */
-int scn_read_frame(scn_ctx *c, scn_frame *out, sl_error *err);
+/* Compiles the tree of c into out. A job's view tree (shared non-NULL:
+ * the view of the scene it overrides) takes the materials, objects and
+ * lights of shared where its tree still shares their sections. Returns 0,
+ * or -1 when out of memory (validation errors are counted in c->errors). */
+int scn_compile_view(scn_ctx *c, const scn_scene *shared, scn_view *out);
+/* Checks the camera and lights of the tree of c, compiled into v, at
+ * frame. Returns the number of errors. */
+int scn_check_view(scn_ctx *c, const scn_view *v, float frame);
 
 /* ---- scene_job.c: jobs ---- */
 
-/* Reads the jobs of doc->base (or makes the default one); for a job list
- * also loads its scenes, with opt's overrides. Returns 0 with any errors
- * reported, or -1 when loading must stop. */
-int scn_jobs_load(scn_doc *doc, const char *path, const sl_load_options *opt,
+/* Reads the jobs of doc->base (or makes the default one) into the model;
+ * for a job list also loads its scenes, with opt's overrides. Returns 0
+ * with any errors reported, or -1 when loading must stop. */
+int scn_jobs_load(scn_loader *doc, const char *path, const sl_load_options *opt,
                   sl_diag *diag);
 /* Whether root is a job list: it has jobs and no objects. */
 bool scn_is_job_list(const cJSON *root);
-void scn_jobs_free(scn_doc *doc);
+void scn_jobs_free(scn_loader *doc);
 
 #endif

@@ -1,7 +1,8 @@
 /* The jobs of a scene file, or of a job list: output pattern, frame
  * range, and the render, camera, ambient and set overrides, which give a
- * job a tree of its own; a job list's jobs name their scenes, each loaded
- * once (their own jobs are not used: the list says what to render). */
+ * job a view tree of its own that shares everything they leave alone; a
+ * job list's jobs name their scenes, each loaded once (their own jobs are
+ * not used: the list says what to render). */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
 #include <stdio.h>
@@ -75,7 +76,7 @@ static int read_output(scn_ctx *c, const cJSON *v, const char *path,
     size_t n;
     if (scn_get_string(c, v, path, "output", &out)) return -1;
     if (!out) {
-        job->output = default_output(scene, job->first, job->last);
+        job->output = scn_keep(c->loading->model, default_output(scene, job->first, job->last));
         return job->output ? 0 : scn_err(c, path, 0, "out of memory");
     }
     scn_join(c, p, sizeof p, path, "output");
@@ -85,10 +86,8 @@ static int read_output(scn_ctx *c, const cJSON *v, const char *path,
     if (job->first != job->last && !strchr(out, '#'))
         return scn_err(c, p, 0, "'output' needs a run of '#' for the frame "
                        "number: the job has %d frames", job->last - job->first + 1);
-    job->output = malloc(n + 1);
-    if (!job->output) return scn_err(c, path, 0, "out of memory");
-    memcpy(job->output, out, n + 1);
-    return 0;
+    job->output = scn_keep(c->loading->model, strdup(out));
+    return job->output ? 0 : scn_err(c, path, 0, "out of memory");
 }
 
 /* Puts a copy of each member of the job's section over the tree's. */
@@ -100,6 +99,8 @@ static int merge_over(scn_ctx *c, scn_tree *t, const cJSON *v, const char *path,
     cJSON *dst = scn_item(t->root, key), *copy;
     scn_join(c, p, sizeof p, path, key);
     if (!src || scn_need_object(c, src, p, key)) return 0;
+    if (dst && js_own_path(t->root, key) == 0) dst = scn_item(t->root, key);
+    else if (dst) return -1;
     if (!dst && !(dst = cJSON_AddObjectToObject(t->root, key))) return -1;
     if (!cJSON_IsObject(dst)) return 0;  /* reported with the scene's own */
     cJSON_ArrayForEach(m, src) {
@@ -145,13 +146,15 @@ static int apply_job_sets(scn_ctx *c, scn_tree *t, const cJSON *v,
     return 0;
 }
 
-/* Gives job scene's tree, or a copy of its own when it overrides
- * anything. Returns 0 or -1 (out of memory). */
-static int job_tree(scn_ctx *c, scn_tree *scene, const cJSON *v,
-                    const char *path, scn_jobdef *job)
+/* Gives job its scene's tree, or when it overrides anything a view of
+ * that tree that owns only what the overrides change. Returns 0 or -1
+ * (out of memory). */
+static int job_tree(scn_ctx *c, scn_scene *scene, const cJSON *v,
+                    const char *path, scn_jobsrc *job)
 {
     scn_tree *t;
-    job->tree = scene;
+    job->scene = scene;
+    job->tree = &scene->tree;
     if (!scn_item(v, "render") && !scn_item(v, "camera") &&
         !scn_item(v, "ambient") && !scn_item(v, "set"))
         return 0;
@@ -159,9 +162,9 @@ static int job_tree(scn_ctx *c, scn_tree *scene, const cJSON *v,
     job->tree = t;
     job->owns_tree = true;
     t->owns_root = true;
-    t->base_file = scene->base_file;
-    if (!(t->root = cJSON_Duplicate(scene->root, true)) ||
-        scn_tree_copy_origins(t, scene) ||
+    t->base_file = scene->tree.base_file;
+    if (!(t->root = js_view(scene->tree.root)) ||
+        scn_tree_copy_origins(t, &scene->tree) ||
         merge_over(c, t, v, path, "render") || merge_over(c, t, v, path, "camera"))
         return -1;
     if (scn_item(v, "ambient")) {
@@ -179,9 +182,9 @@ static int job_tree(scn_ctx *c, scn_tree *scene, const cJSON *v,
  * time a job names it. Returns 0 with *out set, or NULL and 0 when it is
  * unusable (reported), or -1 when loading must stop. */
 static int list_scene(scn_ctx *c, const char *file, const char *path,
-                      const sl_load_options *opt, scn_tree **out)
+                      const sl_load_options *opt, scn_scene **out)
 {
-    scn_doc *doc = c->loading;
+    scn_loader *doc = c->loading;
     char *real = realpath(file, NULL);
     scn_scene *sc, **a;
     size_t i;
@@ -194,7 +197,7 @@ static int list_scene(scn_ctx *c, const char *file, const char *path,
         if (strcmp(doc->scenes[i]->real, real) == 0) break;
     if (i < doc->nscenes) {
         free(real);
-        *out = &doc->scenes[i]->tree;
+        *out = doc->scenes[i]->usable ? doc->scenes[i] : NULL;
         return 0;
     }
     a = realloc(doc->scenes, (doc->nscenes + 1) * sizeof *a);
@@ -212,19 +215,20 @@ static int list_scene(scn_ctx *c, const char *file, const char *path,
         return 0;
     }
     if (scn_apply_sets(&sc->tree, opt, c->diag)) return -1;
-    *out = &sc->tree;
+    sc->usable = true;
+    *out = sc;
     return 0;
 }
 
 /* A job list's job: its scene, frames, output and overrides. */
 static int read_list_job(scn_ctx *c, const cJSON *v, const char *path,
                          const char *list, const sl_load_options *opt,
-                         scn_jobdef *job)
+                         scn_jobdef *job, scn_jobsrc *src)
 {
     char p[256];
     const char *name = NULL;
     char *dir, *file;
-    scn_tree *scene = NULL;
+    scn_scene *scene = NULL;
     int r = 0;
     if (scn_get_string(c, v, path, "scene", &name) || !name) {
         if (!name) scn_err(c, path, 0, "a job in a job list needs 'scene'");
@@ -236,7 +240,7 @@ static int read_list_job(scn_ctx *c, const cJSON *v, const char *path,
     if (!file) return scn_err(c, path, 0, "out of memory");
     r = list_scene(c, file, scn_join(c, p, sizeof p, path, "scene"), opt, &scene);
     if (r == 0) read_output(c, v, path, file, job);
-    if (r == 0 && scene) r = job_tree(c, scene, v, path, job);
+    if (r == 0 && scene) r = job_tree(c, scene, v, path, src);
     free(file);
     return r;
 }
@@ -245,23 +249,24 @@ static int read_list_job(scn_ctx *c, const cJSON *v, const char *path,
  * scene, in a job list its scene too. */
 static int read_job(scn_ctx *c, const cJSON *v, const char *path,
                     const char *file, const sl_load_options *opt, bool list,
-                    scn_jobdef *job)
+                    scn_jobdef *job, scn_jobsrc *src)
 {
     char p[256];
     job->first = job->last = 1;
-    job->tree = &c->loading->base;
+    src->scene = list ? NULL : &c->loading->base;
+    src->tree = list ? NULL : &c->loading->base.tree;
     if (!cJSON_IsObject(v)) {
         scn_err(c, path, 0, "an entry of 'jobs' must be an object");
         return 0;
     }
     scn_check_keys(c, v, path, "job", job_keys, COUNT(job_keys));
     read_frames(c, v, path, job);
-    if (list) return read_list_job(c, v, path, file, opt, job);
+    if (list) return read_list_job(c, v, path, file, opt, job, src);
     if (scn_item(v, "scene"))
         scn_err(c, scn_join(c, p, sizeof p, path, "scene"), 1, "'scene' is for "
                 "job lists (files with 'jobs' and no 'objects'), not for a scene's jobs");
     read_output(c, v, path, file, job);
-    return job_tree(c, &c->loading->base, v, path, job);
+    return job_tree(c, &c->loading->base, v, path, src);
 }
 
 bool scn_is_job_list(const cJSON *root)
@@ -270,38 +275,42 @@ bool scn_is_job_list(const cJSON *root)
     return cJSON_IsArray(jobs) && jobs->child && !scn_item(root, "objects");
 }
 
-int scn_jobs_load(scn_doc *doc, const char *path, const sl_load_options *opt,
+int scn_jobs_load(scn_loader *doc, const char *path, const sl_load_options *opt,
                   sl_diag *diag)
 {
     static const char *const list_keys[] = {"scanlit", "jobs"};
+    scn_doc *model = doc->model;
     scn_ctx c;
     char p[256];
     const cJSON *jobs, *e;
-    bool list = scn_is_job_list(doc->base.root);
+    bool list = scn_is_job_list(doc->base.tree.root);
     size_t n;
     memset(&c, 0, sizeof c);
     c.doc = c.loading = doc;
-    c.tree = &doc->base;
+    c.tree = &doc->base.tree;
     c.diag = diag;
     c.no_anim = "jobs are not animated";
     if (list) {
-        scn_check_keys(&c, doc->base.root, "", "job list", list_keys, 2);
-        scn_check_version(&c, doc->base.root);
+        scn_check_keys(&c, doc->base.tree.root, "", "job list", list_keys, 2);
+        scn_check_version(&c, doc->base.tree.root);
     }
-    jobs = scn_section(&c, doc->base.root, "jobs", false);
+    jobs = scn_section(&c, doc->base.tree.root, "jobs", false);
     n = jobs ? (size_t)cJSON_GetArraySize(jobs) : 0;
-    if (!(doc->jobs = calloc(n ? n : 1, sizeof *doc->jobs))) goto oom;
+    if (!(model->jobs = calloc(n ? n : 1, sizeof *model->jobs)) ||
+        !(doc->jobs = calloc(n ? n : 1, sizeof *doc->jobs)))
+        goto oom;
     if (n == 0) {
-        doc->njobs = 1;
-        doc->jobs[0].first = doc->jobs[0].last = 1;
-        doc->jobs[0].tree = &doc->base;
-        doc->jobs[0].output = default_output(path, 1, 1);
-        return doc->jobs[0].output ? 0 : -1;
+        model->njobs = 1;
+        model->jobs[0].first = model->jobs[0].last = 1;
+        doc->jobs[0].scene = &doc->base;
+        doc->jobs[0].tree = &doc->base.tree;
+        model->jobs[0].output = scn_keep(model, default_output(path, 1, 1));
+        return model->jobs[0].output ? 0 : -1;
     }
     cJSON_ArrayForEach(e, jobs) {
-        scn_jobdef *job = &doc->jobs[doc->njobs++];
-        scn_joini(&c, p, sizeof p, "jobs", (int)doc->njobs - 1);
-        if (read_job(&c, e, p, path, opt, list, job)) return -1;
+        size_t i = model->njobs++;
+        scn_joini(&c, p, sizeof p, "jobs", (int)i);
+        if (read_job(&c, e, p, path, opt, list, &model->jobs[i], &doc->jobs[i])) return -1;
     }
     return 0;
 oom:
@@ -309,21 +318,21 @@ oom:
     return -1;
 }
 
-void scn_jobs_free(scn_doc *doc)
+void scn_jobs_free(scn_loader *doc)
 {
     size_t i;
-    for (i = 0; i < doc->njobs; i++) {
-        free(doc->jobs[i].output);
+    for (i = 0; doc->jobs && i < doc->model->njobs; i++)
         if (doc->jobs[i].owns_tree) {
             scn_tree_free(doc->jobs[i].tree);
             free(doc->jobs[i].tree);
         }
-    }
     free(doc->jobs);
+    doc->jobs = NULL;
     for (i = 0; i < doc->nscenes; i++) {
         scn_tree_free(&doc->scenes[i]->tree);
         free(doc->scenes[i]->real);
         free(doc->scenes[i]);
     }
     free(doc->scenes);
+    doc->scenes = NULL;
 }

@@ -30,6 +30,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "array.h"
 #include "scene_int.h"
 
 #define MAX_POLYGONS 4000000.0
@@ -130,16 +131,16 @@ static int read_primitive(scn_ctx *c, const cJSON *spec, const char *path,
     }
     snprintf(noun, sizeof noun, "%s mesh", prim_names[prim]);
     bad |= scn_check_keys(c, spec, path, noun, keys, n) ? -1 : 0;
-    bad |= scn_get_num(c, spec, path, "radius", &positive, &p->radius);
-    bad |= scn_get_num(c, spec, path, "height", &positive, &p->height);
-    bad |= scn_get_num(c, spec, path, "major", &positive, &p->major);
-    bad |= scn_get_num(c, spec, path, "minor", &positive, &p->minor);
+    bad |= scn_get_const(c, spec, path, "radius", &SCN_NUMBER, &positive, &p->radius);
+    bad |= scn_get_const(c, spec, path, "height", &SCN_NUMBER, &positive, &p->height);
+    bad |= scn_get_const(c, spec, path, "major", &SCN_NUMBER, &positive, &p->major);
+    bad |= scn_get_const(c, spec, path, "minor", &SCN_NUMBER, &positive, &p->minor);
     bad |= scn_get_int(c, spec, path, "segments", 3, MAX_COUNT, &p->segments);
     if (prim == P_TORUS) rmin = 3;
     bad |= scn_get_int(c, spec, path, "rings", rmin, MAX_COUNT, &p->rings);
     bad |= scn_get_int(c, spec, path, "subdivisions", 0, 10, &p->subdiv);
     bad |= scn_get_bool(c, spec, path, "caps", &p->caps);
-    bad |= scn_get_value(c, spec, path, "size",
+    bad |= scn_get_const(c, spec, path, "size",
                          prim == P_PLANE ? &pair_kind : &SCN_SCALE, &positive,
                          p->size);
     bad |= read_divisions(c, spec, path, p->div);
@@ -293,7 +294,7 @@ static int read_params(scn_ctx *c, const cJSON *spec, const char *path,
         return scn_err(c, path, 0, "a mesh has one of 'primitive', 'file' or "
                        "'positions', not several");
     c->no_anim = "mesh parameters are the same for every frame";
-    r = scn_get_num(c, spec, path, "smooth_angle", &angle, &smooth);
+    r = scn_get_const(c, spec, path, "smooth_angle", &SCN_NUMBER, &angle, &smooth);
     if (scn_item(spec, "primitive")) {
         r |= read_primitive(c, spec, path, p);
     } else if (scn_item(spec, "file")) {
@@ -336,116 +337,40 @@ static int build_inline(scn_ctx *c, const cJSON *spec, mesh_params *p, mesh *m)
     return walk_faces(c, scn_item(spec, "faces"), "", p, m);
 }
 
-/* Reads the mesh file of spec, resolved against dir. A file that cannot
- * be opened is placed at 'file' in the scene, one that cannot be read at
- * its own line; either fills fail and returns -1. */
-static int build_file(scn_ctx *c, const mesh_params *p, const char *dir,
-                      const char *path, mesh *m, sl_error *fail)
+/* The registry's loader of mesh files: the mesh of e->path with vertex
+ * normals, or NULL with e->failure filled (placed by the caller when the
+ * file cannot even be opened). */
+static void *load_mesh_file(ast_entry *e)
 {
-    char fp[256];
-    char *full = scn_path_join(dir, p->file);
-    FILE *f;
-    int r = -1;
-    if (!full) return scn_err(c, path, 0, "out of memory");
-    scn_join(c, fp, sizeof fp, path, "file");
-    f = fopen(full, "rb");
+    FILE *f = fopen(e->path, "rb");
+    mesh *m;
     if (!f) {
-        scn_place(c, fp, fail, "cannot read mesh file '%s': %s", full, strerror(errno));
-        goto done;
-    }
-    fclose(f);
-    if (mesh_load_file(m, full, fail)) {
-        snprintf(fail->path, sizeof fail->path, "%s", fp);
-        goto done;
-    }
-    r = 0;
-done:
-    free(full);
-    return r;
-}
-
-/* Frees a mesh made by build (NULL is fine). */
-static void free_mesh(mesh *m)
-{
-    if (m) mesh_free(m);
-    free(m);
-}
-
-/* Builds the mesh p describes, with vertex normals; NULL when that failed:
- * reported, or for a mesh file that could not be loaded, in fail. */
-static mesh *build(scn_ctx *c, const cJSON *spec, const char *path,
-                   mesh_params *p, const char *dir, sl_error *fail)
-{
-    mesh *m = calloc(1, sizeof *m);
-    int r;
-    if (!m) {
-        scn_err(c, path, 0, "out of memory");
+        err_set(&e->failure, NULL, 0, 0, NULL, "cannot read mesh file '%s': %s",
+                e->path, strerror(errno));
         return NULL;
     }
-    if (p->kind == MK_FILE) r = build_file(c, p, dir, path, m, fail);
-    else if ((r = p->kind == MK_PRIM ? build_primitive(p, m)
-                                     : build_inline(c, spec, p, m)))
-        scn_err(c, path, 0, "out of memory");
-    if (!r && !m->nrm && (r = mesh_compute_normals(m, p->smooth)))
-        scn_err(c, path, 0, "out of memory");
-    if (!r) return m;
-    free_mesh(m);
-    return NULL;
-}
-
-/* Registers that spec resolved to mesh i. Returns 0 or -1 (out of
- * memory). */
-static int add_ref(scn_doc *doc, const cJSON *spec, size_t i)
-{
-    if (doc->nrefs == doc->caprefs) {
-        size_t cap = doc->caprefs ? doc->caprefs * 2 : 16;
-        scn_meshref *a = realloc(doc->refs, cap * sizeof *a);
-        if (!a) return -1;
-        doc->refs = a;
-        doc->caprefs = cap;
+    fclose(f);
+    if (!(m = calloc(1, sizeof *m))) {
+        err_set(&e->failure, e->path, 0, 0, NULL, "out of memory");
+        return NULL;
     }
-    doc->refs[doc->nrefs].spec = spec;
-    doc->refs[doc->nrefs++].mesh = i;
-    return 0;
-}
-
-/* Adds a loaded mesh (m may be NULL: it failed) made from spec in dir,
- * taking m and dir over. Returns its index, or -1 when out of memory
- * (both freed). */
-static long add_mesh(scn_doc *doc, const cJSON *spec, char *dir, mesh *m)
-{
-    if (doc->nmeshes == doc->capmeshes) {
-        size_t cap = doc->capmeshes ? doc->capmeshes * 2 : 8;
-        scn_mesh *a = realloc(doc->meshes, cap * sizeof *a);
-        if (!a) {
-            free_mesh(m);
-            free(dir);
-            return -1;
-        }
-        doc->meshes = a;
-        doc->capmeshes = cap;
+    if (mesh_load_file(m, e->path, &e->failure)) {
+        free(m);
+        return NULL;
     }
-    doc->meshes[doc->nmeshes].spec = spec;
-    doc->meshes[doc->nmeshes].dir = dir;
-    doc->meshes[doc->nmeshes].file = NULL;
-    doc->meshes[doc->nmeshes].failure = NULL;
-    doc->meshes[doc->nmeshes].m = m;
-    return (long)doc->nmeshes++;
+    if (!m->nrm && mesh_compute_normals(m, e->opt.smooth_angle)) {
+        err_set(&e->failure, e->path, 0, 0, NULL, "out of memory");
+        scn_free_asset(AST_MESH, m);
+        return NULL;
+    }
+    return m;
 }
 
-/* The mesh already made from this very spec node, or from an equal spec
- * in the same directory (another job's copy of the tree); -1 if none. */
-static long find_loaded(const scn_doc *doc, const cJSON *spec, const char *dir)
+void scn_free_asset(ast_kind kind, void *data)
 {
-    size_t i;
-    for (i = 0; i < doc->nrefs; i++)
-        if (doc->refs[i].spec == spec) return (long)doc->refs[i].mesh;
-    if (!dir) return -1;
-    for (i = 0; i < doc->nmeshes; i++)
-        if (strcmp(doc->meshes[i].dir, dir) == 0 &&
-            cJSON_Compare(doc->meshes[i].spec, spec, true))
-            return (long)i;
-    return -1;
+    (void)kind;
+    mesh_free(data);
+    free(data);
 }
 
 /* The directory of the file that named the mesh file of the spec at
@@ -459,100 +384,88 @@ static char *file_dir(const scn_ctx *c, const char *path)
     return scn_dirname(c->doc->files[o.kind == ORG_SET ? 0 : o.file].file);
 }
 
-/* A mesh file that could not be loaded is not the scene's fault alone: it
- * is an error in diag, but only the jobs that need the mesh fail, so that
- * one missing file does not stop a whole job list. Returns 0, or -1 when
- * out of memory. */
-static int defer_failure(scn_ctx *c, scn_mesh *sm, const sl_error *fail)
+/* The mesh file of the spec at path through the registry. A file seen
+ * for the first time that cannot be loaded is reported here, once: at
+ * the 'file' key when it cannot be opened, at its own line otherwise.
+ * Only the jobs that need it fail (loading goes on), so its errors are
+ * counted as deferred. Returns 0, or -1 when out of memory. */
+static int file_mesh(scn_ctx *c, const mesh_params *p, const char *path,
+                     scn_spec *sp)
 {
+    char fp[256], *dir = file_dir(c, path), *full = dir ? scn_path_join(dir, p->file) : NULL;
+    ast_options opt;
+    ast_entry *e = NULL;
+    int added = 0;
     size_t before = sl_diag_errors(c->diag);
-    if (!(sm->failure = malloc(sizeof *sm->failure))) return -1;
-    *sm->failure = *fail;
-    scn_push_unique(c->diag, fail);
+    opt.smooth_angle = p->smooth;
+    if (full)
+        e = ast_get(&c->loading->model->assets, AST_MESH, full, &opt,
+                    load_mesh_file, &added);
+    free(dir);
+    free(full);
+    if (!e) return -1;
+    sp->m = e->data;
+    sp->failure = e->data ? NULL : &e->failure;
+    if (!added || e->data) return 0;
+    scn_join(c, fp, sizeof fp, path, "file");
+    if (!e->failure.file[0]) scn_place(c, fp, &e->failure, "%s", e->failure.message);
+    else snprintf(e->failure.path, sizeof e->failure.path, "%s", fp);
+    scn_push_unique(c->diag, &e->failure);
     c->loading->deferred += sl_diag_errors(c->diag) - before;
     return 0;
 }
 
-/* Loads the mesh of spec in dir into a new entry of doc. Returns its
- * index, or -1 when out of memory. */
-static long load_mesh(scn_ctx *c, const cJSON *spec, const char *path,
-                      mesh_params *p, char *dir)
+/* Builds the primitive or inline mesh p describes, with vertex normals,
+ * into the model. Returns 0, or -1 when out of memory. */
+static int own_mesh(scn_ctx *c, const cJSON *spec, mesh_params *p, scn_spec *sp)
 {
-    scn_doc *doc = c->loading;
-    sl_error fail;
-    mesh *m;
-    long i;
-    fail.message[0] = 0;
-    m = build(c, spec, path, p, dir, &fail);
-    if ((i = add_mesh(doc, spec, dir, m)) < 0 || p->kind != MK_FILE) return i;
-    if (!(doc->meshes[i].file = scn_path_join(doc->meshes[i].dir, p->file))) return -1;
-    if (!m && fail.message[0] && defer_failure(c, &doc->meshes[i], &fail)) return -1;
-    return i;
+    scn_doc *model = c->loading->model;
+    mesh *m = calloc(1, sizeof *m), **a;
+    int r = !m || (p->kind == MK_PRIM ? build_primitive(p, m) : build_inline(c, spec, p, m));
+    if (!r && !m->nrm) r = mesh_compute_normals(m, p->smooth);
+    a = r ? NULL : arr_grow(model->meshes, &model->capmeshes, model->nmeshes + 1, sizeof *a);
+    if (!a) {
+        if (m && !r) mesh_free(m);
+        free(m);
+        return -1;
+    }
+    model->meshes = a;
+    model->meshes[model->nmeshes++] = m;
+    sp->m = m;
+    return 0;
 }
 
-int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path)
-{
-    scn_doc *doc = c->loading;
-    mesh_params p;
-    char *dir;
-    long i;
-    if (doc && (i = find_loaded(doc, spec, NULL)) >= 0)
-        return doc->meshes[i].m || doc->meshes[i].failure ? 0 : -1;
-    if (read_params(c, spec, path, &p)) return -1;
-    if (!doc) return 0;
-    dir = p.kind == MK_FILE ? file_dir(c, path) : scn_path_join("", "");
-    if (!dir) return scn_err(c, path, 0, "out of memory");
-    if ((i = find_loaded(doc, spec, dir)) >= 0) free(dir);
-    else i = load_mesh(c, spec, path, &p, dir);
-    if (i < 0 || add_ref(doc, spec, (size_t)i))
-        return scn_err(c, path, 0, "out of memory");
-    return doc->meshes[i].m || doc->meshes[i].failure ? 0 : -1;
-}
-
-/* Orders registrations by spec address, for bsearch. */
-static int cmp_ref(const void *a, const void *b)
-{
-    uintptr_t x = (uintptr_t)((const scn_meshref *)a)->spec;
-    uintptr_t y = (uintptr_t)((const scn_meshref *)b)->spec;
-    return x < y ? -1 : x > y;
-}
-
-void scn_mesh_sort_refs(scn_doc *doc)
-{
-    if (doc->nrefs) qsort(doc->refs, doc->nrefs, sizeof *doc->refs, cmp_ref);
-}
-
-/* The entry spec resolved to at load time, or NULL. */
-static const scn_mesh *lookup(const scn_doc *doc, const cJSON *spec)
-{
-    scn_meshref key, *r;
-    key.spec = spec;
-    if (!doc->nrefs) return NULL;
-    r = bsearch(&key, doc->refs, doc->nrefs, sizeof key, cmp_ref);
-    return r ? &doc->meshes[r->mesh] : NULL;
-}
-
-const mesh *scn_mesh_find(const scn_doc *doc, const cJSON *spec)
-{
-    const scn_mesh *sm = lookup(doc, spec);
-    return sm ? sm->m : NULL;
-}
-
-const sl_error *scn_mesh_failure(const scn_doc *doc, const cJSON *spec)
-{
-    const scn_mesh *sm = lookup(doc, spec);
-    return sm ? sm->failure : NULL;
-}
-
-void scn_mesh_free_all(scn_doc *doc)
+/* The spec already seen with this content, or NULL. */
+static const scn_spec *find_spec(const scn_loader *ld, const cJSON *content)
 {
     size_t i;
-    for (i = 0; i < doc->nmeshes; i++) {
-        free_mesh(doc->meshes[i].m);
-        free(doc->meshes[i].dir);
-        free(doc->meshes[i].file);
-        free(doc->meshes[i].failure);
+    for (i = 0; i < ld->nspecs; i++)
+        if (ld->specs[i].content == content) return &ld->specs[i];
+    return NULL;
+}
+
+int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path,
+                  const mesh **m, const sl_error **failure)
+{
+    scn_loader *ld = c->loading;
+    const scn_spec *seen = find_spec(ld, spec->child);
+    scn_spec sp, *a;
+    mesh_params p;
+    int r;
+    if (!seen) {
+        memset(&sp, 0, sizeof sp);
+        sp.content = spec->child;
+        if (read_params(c, spec, path, &p) == 0 &&
+            (p.kind == MK_FILE ? file_mesh(c, &p, path, &sp) : own_mesh(c, spec, &p, &sp)))
+            return scn_err(c, path, 0, "out of memory");
+        if (!(a = arr_grow(ld->specs, &ld->capspecs, ld->nspecs + 1, sizeof *a)))
+            return scn_err(c, path, 0, "out of memory");
+        ld->specs = a;
+        ld->specs[ld->nspecs] = sp;
+        seen = &ld->specs[ld->nspecs++];
     }
-    free(doc->meshes);
-    free(doc->refs);
+    *m = seen->m;
+    *failure = seen->failure;
+    r = seen->m || seen->failure ? 0 : -1;
+    return r;
 }

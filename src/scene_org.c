@@ -124,7 +124,7 @@ int scn_tree_add_origin_from(scn_tree *t, const char *tree_path,
     return scn_tree_add_origin(t, tree_path, o.kind, o.file, o.src, o.member);
 }
 
-void scn_locate_origin(const scn_doc *doc, const scn_origin *o, int want_key,
+void scn_locate_origin(const scn_loader *doc, const scn_origin *o, int want_key,
                        sl_error *e)
 {
     const js_doc *d = &doc->files[o->file];
@@ -142,7 +142,7 @@ void scn_locate_origin(const scn_doc *doc, const scn_origin *o, int want_key,
 
 /* Fills e's file, line and column for the value at tree path; below a
  * job's set key, at that key's value. */
-static void locate(const scn_doc *doc, const scn_tree *t, const char *path,
+static void locate(const scn_loader *doc, const scn_tree *t, const char *path,
                    int want_key, sl_error *e)
 {
     char buf[512];
@@ -372,6 +372,9 @@ int scn_apply_set(scn_tree *t, const char *assignment, const scn_origin *org,
     if (strcmp(path, "include") == 0 || strncmp(path, "include.", 8) == 0)
         return err_set(err, NULL, 0, 0, "include", "'include' cannot be "
                        "overridden: files are included before overrides apply");
+    /* A job's view tree owns what the override changes first. */
+    if (js_own_path(t->root, path))
+        return err_set(err, NULL, 0, 0, NULL, "out of memory");
     if (js_set(t->root, assignment, err)) return -1;
     drop_origins(t, path);
     if (scn_tree_add_origin(t, path, org->kind, org->file, org->src, org->member))

@@ -1,8 +1,9 @@
 /* Typed values of a scene tree: numbers, colours, vectors (maybe
- * animated), integers, flags, strings, enums and key checks. The same
- * readers validate at load time (c->diag set) and read at frame time. */
+ * animated: read into curves), integers, flags, strings, enums and key
+ * checks. Each reader validates and compiles in one pass. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "scene_int.h"
 
@@ -134,12 +135,6 @@ static int rd_plain(scn_ctx *c, const cJSON *v, const char *path,
     return 0;
 }
 
-/* t eased: 0 linear, 1 smoothstep. */
-static float ease(int how, float t)
-{
-    return how == 1 ? t * t * (3.0f - 2.0f * t) : t;
-}
-
 /* One key [frame, value] of an animation into *frame and val. */
 static int rd_key(scn_ctx *c, const cJSON *key, const char *path,
                   const char *name, const scn_kind *k, const scn_range *r,
@@ -155,17 +150,61 @@ static int rd_key(scn_ctx *c, const cJSON *key, const char *path,
                     name, k, r, val);
 }
 
-/* {"keys": [[frame, value], ...], "ease": ...} evaluated at c->frame: held
- * before the first and after the last key, eased within each interval. */
+/* A curve of nkeys keys of n numbers in one block, kept by the model
+ * being loaded; NULL when out of memory. */
+static scn_curve *new_curve(scn_ctx *c, int n, size_t nkeys)
+{
+    size_t fb = nkeys * sizeof(double), vb = nkeys * (size_t)n * sizeof(float);
+    scn_curve *cv = scn_keep(c->loading->model, malloc(sizeof *cv + fb + vb));
+    if (!cv) return NULL;
+    cv->n = n;
+    cv->nkeys = 0;
+    cv->frames = (double *)(void *)(cv + 1);
+    cv->values = (float *)(void *)(cv->frames + nkeys);
+    return cv;
+}
+
+/* Reads the keys of an animation into cv (NULL: check only). */
+static int rd_keys(scn_ctx *c, const cJSON *keys, const char *kp,
+                   const char *name, const scn_kind *k, const scn_range *r,
+                   scn_curve *cv, float *first)
+{
+    char ip[256], fs[32], ps[32];
+    const cJSON *key;
+    float cur[4];
+    double kf = 0.0, pf = 0.0;
+    int i = 0, bad = 0, have = 0;
+    for (key = keys->child; key; key = key->next, i++) {
+        scn_joini(c, ip, sizeof ip, kp, i);
+        if (rd_key(c, key, ip, name, k, r, &kf, cur)) { bad = 1; continue; }
+        if (have && kf <= pf) {
+            bad |= scn_err(c, ip, 0, "animation keys must be in increasing "
+                           "frame order (frame %s after %s)",
+                           scn_fmt_num(fs, kf), scn_fmt_num(ps, pf));
+            continue;
+        }
+        if (!have) memcpy(first, cur, (size_t)k->n * sizeof *cur);
+        if (cv) {
+            cv->frames[cv->nkeys] = kf;
+            memcpy(cv->values + cv->nkeys++ * (size_t)k->n, cur,
+                   (size_t)k->n * sizeof *cur);
+        }
+        pf = kf;
+        have = 1;
+    }
+    return bad || !have ? -1 : 0;
+}
+
+/* {"keys": [[frame, value], ...], "ease": ...} into a curve. */
 static int rd_anim(scn_ctx *c, const cJSON *v, const char *path,
                    const char *name, const scn_kind *k, const scn_range *r,
-                   float *out)
+                   scn_value *out)
 {
-    char kp[256], ip[256], fs[32], ps[32];
-    const cJSON *keys = scn_item(v, "keys"), *key;
-    float prev[4], cur[4], res[4];
-    double kf = 0.0, pf = 0.0;
-    int how = 0, i = 0, j, bad = 0, have = 0, done = 0;
+    char kp[256];
+    const cJSON *keys = scn_item(v, "keys");
+    scn_curve *cv = NULL;
+    scn_value res;
+    int how = 0, bad = 0;
     if (c->no_anim)
         return scn_err(c, path, 0, "'%s' cannot be animated (%s)", name,
                        c->no_anim);
@@ -176,44 +215,32 @@ static int rd_anim(scn_ctx *c, const cJSON *v, const char *path,
     if (!keys) return scn_err(c, path, 0, "an animation needs 'keys'");
     if (!cJSON_IsArray(keys) || !keys->child)
         return scn_err(c, kp, 0, "'keys' must be a non-empty array of [frame, value]");
-    for (key = keys->child; key; key = key->next, i++) {
-        scn_joini(c, ip, sizeof ip, kp, i);
-        if (rd_key(c, key, ip, name, k, r, &kf, cur)) { bad = 1; continue; }
-        if (have && kf <= pf) {
-            bad |= scn_err(c, ip, 0, "animation keys must be in increasing "
-                           "frame order (frame %s after %s)",
-                           scn_fmt_num(fs, kf), scn_fmt_num(ps, pf));
-            continue;
-        }
-        if (!done) {
-            float t = 1.0f;
-            if (have && c->frame < kf)
-                t = ease(how, (float)((c->frame - pf) / (kf - pf)));
-            for (j = 0; j < k->n; j++)
-                res[j] = have ? prev[j] + (cur[j] - prev[j]) * t : cur[j];
-            done = c->frame <= kf;
-        }
-        memcpy(prev, cur, (size_t)k->n * sizeof *cur);
-        pf = kf;
-        have = 1;
-        if (done && !c->diag) break;
-    }
-    if (bad || !have) return -1;
-    memcpy(out, res, (size_t)k->n * sizeof *out);
+    if (c->loading &&
+        !(cv = new_curve(c, k->n, (size_t)cJSON_GetArraySize(keys))))
+        return scn_err(c, path, 0, "out of memory");
+    memset(&res, 0, sizeof res);
+    if (rd_keys(c, keys, kp, name, k, r, cv, res.v) || bad) return -1;
+    if (cv) cv->ease = how;
+    res.curve = cv;
+    *out = res;
     return 0;
 }
 
 int scn_rd_value(scn_ctx *c, const cJSON *v, const char *path,
                  const char *name, const scn_kind *k, const scn_range *r,
-                 float *out)
+                 scn_value *out)
 {
+    scn_value res;
     if (cJSON_IsObject(v)) return rd_anim(c, v, path, name, k, r, out);
-    return rd_plain(c, v, path, name, k, r, out);
+    memset(&res, 0, sizeof res);
+    if (rd_plain(c, v, path, name, k, r, res.v)) return -1;
+    *out = res;
+    return 0;
 }
 
 int scn_get_value(scn_ctx *c, const cJSON *obj, const char *path,
                   const char *key, const scn_kind *k, const scn_range *r,
-                  float *out)
+                  scn_value *out)
 {
     char p[256];
     const cJSON *v = scn_item(obj, key);
@@ -223,19 +250,19 @@ int scn_get_value(scn_ctx *c, const cJSON *obj, const char *path,
 }
 
 int scn_get_num(scn_ctx *c, const cJSON *obj, const char *path,
-                const char *key, const scn_range *r, float *out)
+                const char *key, const scn_range *r, scn_value *out)
 {
     return scn_get_value(c, obj, path, key, &SCN_NUMBER, r, out);
 }
 
-int scn_get_vec3(scn_ctx *c, const cJSON *obj, const char *path,
-                 const char *key, const scn_kind *k, const scn_range *r,
-                 vec3 *out)
+int scn_get_const(scn_ctx *c, const cJSON *obj, const char *path,
+                  const char *key, const scn_kind *k, const scn_range *r,
+                  float *out)
 {
-    float f[3];
+    scn_value v;
     if (!scn_item(obj, key)) return 0;
-    if (scn_get_value(c, obj, path, key, k, r, f)) return -1;
-    *out = v3(f[0], f[1], f[2]);
+    if (scn_get_value(c, obj, path, key, k, r, &v)) return -1;
+    memcpy(out, v.v, (size_t)k->n * sizeof *out);
     return 0;
 }
 

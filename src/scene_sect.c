@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include "lim.h"
 #include "scene_int.h"
 
 const char *const scn_shadings[3] = {"flat", "gouraud", "phong"};
@@ -68,7 +69,7 @@ static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
     if (!v) return 0;
     scn_join(c, p, sizeof p, path, "background");
     if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 4) {
-        if (scn_rd_value(c, v, p, "background", &rgba_kind, NULL, rgba)) return -1;
+        if (scn_get_const(c, obj, path, "background", &rgba_kind, NULL, rgba)) return -1;
         rgba[3] = 1.0f;
         return 0;
     }
@@ -135,11 +136,11 @@ int scn_read_render(scn_ctx *c, const cJSON *v, const char *path,
     if (scn_need_object(c, v, path, "render")) return -1;
     c->no_anim = "render settings are the same for every frame";
     scn_check_keys(c, v, path, "render", render_keys, COUNT(render_keys));
-    bad |= scn_get_int(c, v, path, "width", 1, 16384, &out->width);
-    bad |= scn_get_int(c, v, path, "height", 1, 16384, &out->height);
+    bad |= scn_get_int(c, v, path, "width", 1, LIM_IMAGE_MAX, &out->width);
+    bad |= scn_get_int(c, v, path, "height", 1, LIM_IMAGE_MAX, &out->height);
     GET_ENUM("shading", "shading", scn_shadings, out->shading);
     GET_ENUM("specular", "specular model", speculars, out->specular);
-    bad |= scn_get_int(c, v, path, "samples", 1, 8, &out->samples);
+    bad |= scn_get_int(c, v, path, "samples", 1, LIM_SAMPLES_MAX, &out->samples);
     bad |= scn_get_bool(c, v, path, "perspective_correct", &out->perspective_correct);
     bad |= read_background(c, v, path, out->background);
     GET_ENUM("cull", "cull mode", culls, out->cull);
@@ -154,61 +155,75 @@ int scn_read_render(scn_ctx *c, const cJSON *v, const char *path,
     return bad;
 }
 
-void scn_default_camera(camera *cam)
+/* A constant value of up to four numbers. */
+static scn_value constant(float x, float y, float z)
 {
-    memset(cam, 0, sizeof *cam);
-    cam->position = v3(0, 0, 5);
-    cam->up = v3(0, 1, 0);
-    cam->fov = 45;
-    cam->height = 2;
-    cam->near = 0.1f;
-    cam->far = 1000;
+    scn_value v;
+    memset(&v, 0, sizeof v);
+    v.v[0] = x;
+    v.v[1] = y;
+    v.v[2] = z;
+    return v;
 }
 
-/* near < far, a view direction, an up not along it. */
-static int check_camera(scn_ctx *c, const cJSON *v, const char *path,
-                        const camera *cam)
+void scn_default_camera(scn_camera_def *cam)
+{
+    memset(cam, 0, sizeof *cam);
+    cam->position = constant(0, 0, 5);
+    cam->target = constant(0, 0, 0);
+    cam->up = constant(0, 1, 0);
+    cam->fov = constant(45, 0, 0);
+    cam->height = constant(2, 0, 0);
+    cam->near = constant(0.1f, 0, 0);
+    cam->far = constant(1000, 0, 0);
+}
+
+int scn_check_camera(scn_ctx *c, const cJSON *v, const char *path,
+                     const scn_camera_def *d, float frame)
 {
     char p[256], a[32], b[32];
-    vec3 dir = v3_sub(cam->target, cam->position);
-    if (cam->near >= cam->far)
+    camera cam;
+    vec3 dir;
+    scn_camera_at(d, frame, &cam);
+    dir = v3_sub(cam.target, cam.position);
+    if (cam.near >= cam.far)
         return scn_err(c, key_or_obj(c, p, sizeof p, v, path, "far"), 0,
                        "'near' (%s) must be less than 'far' (%s)",
-                       scn_fmt_num(a, cam->near), scn_fmt_num(b, cam->far));
+                       scn_fmt_num(a, cam.near), scn_fmt_num(b, cam.far));
     if (v3_len(dir) == 0.0f)
         return scn_err(c, key_or_obj(c, p, sizeof p, v, path, "target"), 0,
                        "'position' and 'target' are the same point");
-    if (v3_len(v3_cross(cam->up, dir)) <= 1e-6f * v3_len(cam->up) * v3_len(dir))
+    if (v3_len(v3_cross(cam.up, dir)) <= 1e-6f * v3_len(cam.up) * v3_len(dir))
         return scn_err(c, key_or_obj(c, p, sizeof p, v, path, "up"), 0,
                        "'up' is parallel to the view direction (target - position)");
     return 0;
 }
 
-int scn_read_camera(scn_ctx *c, const cJSON *v, const char *path, camera *out)
+int scn_read_camera(scn_ctx *c, const cJSON *v, const char *path,
+                    scn_camera_def *out)
 {
     static const scn_range fov = {0.0, 180.0, 3};
     int bad = 0, type = out->ortho;
-    if (v) {
-        if (scn_need_object(c, v, path, "camera")) return -1;
-        scn_check_keys(c, v, path, "camera", camera_keys, COUNT(camera_keys));
-        bad |= scn_get_enum(c, v, path, "type", "camera type", camera_types, 2, &type);
-        bad |= scn_get_vec3(c, v, path, "position", &SCN_VEC3, NULL, &out->position);
-        bad |= scn_get_vec3(c, v, path, "target", &SCN_VEC3, NULL, &out->target);
-        bad |= scn_get_vec3(c, v, path, "up", &SCN_VEC3, NULL, &out->up);
-        bad |= scn_get_num(c, v, path, "fov", &fov, &out->fov);
-        bad |= scn_get_num(c, v, path, "height", &positive, &out->height);
-        bad |= scn_get_num(c, v, path, "near", &positive, &out->near);
-        bad |= scn_get_num(c, v, path, "far", &positive, &out->far);
-        out->ortho = type == 1;
-    }
-    return bad ? -1 : check_camera(c, v, path, out);
+    if (!v) return 0;
+    if (scn_need_object(c, v, path, "camera")) return -1;
+    scn_check_keys(c, v, path, "camera", camera_keys, COUNT(camera_keys));
+    bad |= scn_get_enum(c, v, path, "type", "camera type", camera_types, 2, &type);
+    bad |= scn_get_value(c, v, path, "position", &SCN_VEC3, NULL, &out->position);
+    bad |= scn_get_value(c, v, path, "target", &SCN_VEC3, NULL, &out->target);
+    bad |= scn_get_value(c, v, path, "up", &SCN_VEC3, NULL, &out->up);
+    bad |= scn_get_num(c, v, path, "fov", &fov, &out->fov);
+    bad |= scn_get_num(c, v, path, "height", &positive, &out->height);
+    bad |= scn_get_num(c, v, path, "near", &positive, &out->near);
+    bad |= scn_get_num(c, v, path, "far", &positive, &out->far);
+    out->ortho = type == 1;
+    return bad;
 }
 
-void scn_default_material(material *m)
+void scn_default_material(scn_material_def *m)
 {
     memset(m, 0, sizeof *m);
-    m->kd = m->ka = v3(0.8f, 0.8f, 0.8f);
-    m->shininess = 32;
+    m->kd = m->ka = constant(0.8f, 0.8f, 0.8f);
+    m->shininess = constant(32, 0, 0);
 }
 
 /* The texture keys are checked, then ignored with a warning. */
@@ -227,7 +242,7 @@ static int read_texture(scn_ctx *c, const cJSON *v, const char *path)
 }
 
 int scn_read_material(scn_ctx *c, const cJSON *v, const char *path,
-                      material *out)
+                      scn_material_def *out)
 {
     static const scn_range shininess = {0.0, 10000.0, 0};
     char p[256];
@@ -237,13 +252,13 @@ int scn_read_material(scn_ctx *c, const cJSON *v, const char *path,
     if (scn_item(v, "color") && scn_item(v, "diffuse"))
         bad |= scn_err(c, scn_join(c, p, sizeof p, path, "color"), 1,
                        "'color' is shorthand for 'diffuse'; give only one");
-    bad |= scn_get_vec3(c, v, path, "color", &SCN_COLOUR, NULL, &out->kd);
-    bad |= scn_get_vec3(c, v, path, "diffuse", &SCN_COLOUR, NULL, &out->kd);
+    bad |= scn_get_value(c, v, path, "color", &SCN_COLOUR, NULL, &out->kd);
+    bad |= scn_get_value(c, v, path, "diffuse", &SCN_COLOUR, NULL, &out->kd);
     out->ka = out->kd;
-    bad |= scn_get_vec3(c, v, path, "ambient", &SCN_COLOUR, NULL, &out->ka);
-    bad |= scn_get_vec3(c, v, path, "specular", &SCN_COLOUR, NULL, &out->ks);
+    bad |= scn_get_value(c, v, path, "ambient", &SCN_COLOUR, NULL, &out->ka);
+    bad |= scn_get_value(c, v, path, "specular", &SCN_COLOUR, NULL, &out->ks);
     bad |= scn_get_num(c, v, path, "shininess", &shininess, &out->shininess);
-    bad |= scn_get_vec3(c, v, path, "emission", &SCN_COLOUR, NULL, &out->emission);
+    bad |= scn_get_value(c, v, path, "emission", &SCN_COLOUR, NULL, &out->emission);
     bad |= scn_get_bool(c, v, path, "two_sided", &out->two_sided);
     bad |= read_texture(c, v, path);
     return bad;
@@ -284,69 +299,70 @@ static int check_light_keys(scn_ctx *c, const cJSON *v, const char *path,
     return bad;
 }
 
-/* attenuation [c, l, q], non-negative and not all zero. */
-static int read_attenuation(scn_ctx *c, const cJSON *v, const char *path,
-                            float *att)
-{
-    static const scn_kind kind = {3, false, "[c, l, q]"};
-    char p[256];
-    float a[3];
-    if (!scn_item(v, "attenuation")) return 0;
-    if (scn_get_value(c, v, path, "attenuation", &kind, &non_negative, a)) return -1;
-    if (a[0] == 0.0f && a[1] == 0.0f && a[2] == 0.0f)
-        return scn_err(c, scn_join(c, p, sizeof p, path, "attenuation"), 0,
-                       "'attenuation' must not be all zero");
-    memcpy(att, a, sizeof a);
-    return 0;
-}
-
-/* The spot light's cone: cutoff, exponent, inner. */
-static int read_spot(scn_ctx *c, const cJSON *v, const char *path, light *out)
+/* The spot light's cone: cutoff, exponent, inner (whose bound is the
+ * cutoff: scn_check_light). */
+static int read_spot(scn_ctx *c, const cJSON *v, const char *path,
+                     scn_light_def *out)
 {
     static const scn_range cutoff_r = {0.0, 90.0, 0}, exponent_r = {0.0, 128.0, 0};
-    float cutoff = 45.0f, inner = 0.0f;
-    scn_range inner_r = {0.0, 90.0, 0};
     int bad = 0;
-    bad |= scn_get_num(c, v, path, "cutoff", &cutoff_r, &cutoff);
+    out->cutoff = constant(45, 0, 0);
+    bad |= scn_get_num(c, v, path, "cutoff", &cutoff_r, &out->cutoff);
     bad |= scn_get_num(c, v, path, "exponent", &exponent_r, &out->exponent);
-    inner_r.hi = cutoff;
-    bad |= scn_get_num(c, v, path, "inner", &inner_r, &inner);
-    out->cos_cutoff = cosf(deg2rad(cutoff));
+    bad |= scn_get_num(c, v, path, "inner", &cutoff_r, &out->inner);
     out->has_inner = scn_item(v, "inner") != NULL;
-    out->cos_inner = cosf(deg2rad(inner));
     return bad;
 }
 
-int scn_read_light(scn_ctx *c, const cJSON *v, const char *path, light *out)
+int scn_read_light(scn_ctx *c, const cJSON *v, const char *path,
+                   scn_light_def *out)
 {
-    char p[256];
-    vec3 color = v3(1, 1, 1), amb = v3(0, 0, 0), diff, spec;
-    float intensity = 1.0f;
+    static const scn_kind att_kind = {3, false, "[c, l, q]"};
+    scn_value color = constant(1, 1, 1);
     int type = -1, bad = 0;
     memset(out, 0, sizeof *out);
-    out->att[0] = 1.0f;
+    out->intensity = constant(1, 0, 0);
+    out->attenuation = constant(1, 0, 0);
     if (scn_need_object(c, v, path, "light")) return -1;
     scn_check_keys(c, v, path, "light", light_keys, COUNT(light_keys));
     if (!scn_item(v, "type")) return scn_err(c, path, 0, "a light needs 'type'");
     if (scn_get_enum(c, v, path, "type", "light type", light_types, 3, &type)) return -1;
     out->type = (light_type)type;
     bad |= check_light_keys(c, v, path, out->type);
-    bad |= scn_get_vec3(c, v, path, "color", &SCN_COLOUR, NULL, &color);
-    bad |= scn_get_num(c, v, path, "intensity", NULL, &intensity);
-    bad |= scn_get_vec3(c, v, path, "ambient", &SCN_COLOUR, NULL, &amb);
-    diff = spec = color;
-    bad |= scn_get_vec3(c, v, path, "diffuse", &SCN_COLOUR, NULL, &diff);
-    bad |= scn_get_vec3(c, v, path, "specular", &SCN_COLOUR, NULL, &spec);
-    bad |= scn_get_vec3(c, v, path, "position", &SCN_VEC3, NULL, &out->position);
-    if (!scn_get_vec3(c, v, path, "direction", &SCN_VEC3, NULL, &out->direction) &&
-        scn_item(v, "direction") && v3_len(out->direction) == 0.0f)
+    bad |= scn_get_value(c, v, path, "color", &SCN_COLOUR, NULL, &color);
+    bad |= scn_get_num(c, v, path, "intensity", NULL, &out->intensity);
+    bad |= scn_get_value(c, v, path, "ambient", &SCN_COLOUR, NULL, &out->ambient);
+    out->diffuse = out->specular = color;
+    bad |= scn_get_value(c, v, path, "diffuse", &SCN_COLOUR, NULL, &out->diffuse);
+    bad |= scn_get_value(c, v, path, "specular", &SCN_COLOUR, NULL, &out->specular);
+    bad |= scn_get_value(c, v, path, "position", &SCN_VEC3, NULL, &out->position);
+    bad |= scn_get_value(c, v, path, "direction", &SCN_VEC3, NULL, &out->direction);
+    bad |= scn_get_value(c, v, path, "attenuation", &att_kind, &non_negative,
+                         &out->attenuation);
+    if (out->type == LIGHT_SPOT) bad |= read_spot(c, v, path, out);
+    return bad;
+}
+
+int scn_check_light(scn_ctx *c, const cJSON *v, const char *path,
+                    const scn_light_def *d, float frame)
+{
+    char p[256], rs[32], ns[32];
+    float dir[3], att[3], cutoff, inner;
+    int bad = 0;
+    scn_value_at(&d->direction, 3, frame, dir);
+    scn_value_at(&d->attenuation, 3, frame, att);
+    if (scn_item(v, "direction") && v3_len(v3(dir[0], dir[1], dir[2])) == 0.0f)
         bad |= scn_err(c, scn_join(c, p, sizeof p, path, "direction"), 0,
                        "'direction' must not be zero");
-    out->direction = v3_norm(out->direction);
-    bad |= read_attenuation(c, v, path, out->att);
-    if (out->type == LIGHT_SPOT) bad |= read_spot(c, v, path, out);
-    out->ia = v3_scale(amb, intensity);
-    out->id = v3_scale(diff, intensity);
-    out->is = v3_scale(spec, intensity);
+    if (scn_item(v, "attenuation") && att[0] == 0.0f && att[1] == 0.0f && att[2] == 0.0f)
+        bad |= scn_err(c, scn_join(c, p, sizeof p, path, "attenuation"), 0,
+                       "'attenuation' must not be all zero");
+    if (d->type != LIGHT_SPOT || !d->has_inner) return bad;
+    scn_value_at(&d->cutoff, 1, frame, &cutoff);
+    scn_value_at(&d->inner, 1, frame, &inner);
+    if (inner > cutoff)
+        bad |= scn_err(c, scn_join(c, p, sizeof p, path, "inner"), 0,
+                       "'inner' must be 0..%s, not %s", scn_fmt_num(rs, cutoff),
+                       scn_fmt_num(ns, inner));
     return bad;
 }

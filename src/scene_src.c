@@ -9,20 +9,21 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "array.h"
 #include "scene_int.h"
 
 static const char *const sections[] = {"materials", "meshes", "lights",
                                        "objects"};
 
 typedef struct src_state {
-    scn_doc *doc;
+    scn_loader *doc;
     sl_diag *diag;
     char **real;     /* realpath of each file, parallel to doc->files */
     size_t *order;   /* files in merge order: includes before includer */
     size_t norder;
     size_t *stack;   /* the chain of includes being read */
     size_t depth;
-    size_t cap;
+    size_t capreal, caporder, capstack;
     size_t first;    /* this load's files are files[first..] */
     size_t root;     /* the file loaded */
 } src_state;
@@ -49,7 +50,7 @@ char *scn_path_join(const char *dir, const char *rel)
 }
 
 /* A reading of files[k] alone, for messages about that file. */
-static void file_ctx(scn_doc *doc, size_t k, sl_diag *diag, scn_tree *t,
+static void file_ctx(scn_loader *doc, size_t k, sl_diag *diag, scn_tree *t,
                      scn_ctx *c)
 {
     memset(t, 0, sizeof *t);
@@ -117,34 +118,24 @@ static const char *type_name(const cJSON *v)
  * indexed like doc->files). Returns 0 or -1 (out of memory). */
 static int grow(src_state *st)
 {
-    scn_doc *doc = st->doc;
+    scn_loader *doc = st->doc;
     size_t need = doc->nfiles + 1;
-    if (need > doc->capfiles) {
-        size_t cap = doc->capfiles ? doc->capfiles * 2 : 4;
-        js_doc *f = realloc(doc->files, cap * sizeof *f);
-        if (!f) return -1;
-        doc->files = f;
-        doc->capfiles = cap;
-    }
-    if (need > st->cap) {
-        size_t cap = need * 2;
-        char **r = realloc(st->real, cap * sizeof *r);
-        size_t *o = r ? realloc(st->order, cap * sizeof *o) : NULL;
-        size_t *k = o ? realloc(st->stack, cap * sizeof *k) : NULL;
-        if (r) st->real = r;
-        if (o) st->order = o;
-        if (!k) return -1;
-        st->stack = k;
-        st->cap = cap;
-    }
-    return 0;
+    js_doc *f = arr_grow(doc->files, &doc->capfiles, need, sizeof *f);
+    char **r = f ? arr_grow(st->real, &st->capreal, need, sizeof *r) : NULL;
+    size_t *o = r ? arr_grow(st->order, &st->caporder, need, sizeof *o) : NULL;
+    size_t *k = o ? arr_grow(st->stack, &st->capstack, need, sizeof *k) : NULL;
+    if (f) doc->files = f;
+    if (r) st->real = r;
+    if (o) st->order = o;
+    if (k) st->stack = k;
+    return k ? 0 : -1;
 }
 
 /* Reads the file at path (real is its realpath, taken over) as
  * files[*k]. Returns 0, or -1 when loading must stop. */
 static int add_file(src_state *st, const char *path, char *real, size_t *k)
 {
-    scn_doc *doc = st->doc;
+    scn_loader *doc = st->doc;
     sl_error e;
     char buf[256] = "";
     js_doc *d;
@@ -256,7 +247,7 @@ static int visit(src_state *st, size_t k)
 
 /* Moves every entry of section s of files[k] into merged, recording in t
  * where each came from. Returns 0 or -1 (out of memory). */
-static int merge_section(scn_doc *doc, const src_state *st, size_t k, int s,
+static int merge_section(scn_loader *doc, const src_state *st, size_t k, int s,
                          cJSON *merged, scn_tree *t)
 {
     cJSON *sec = scn_item(doc->files[k].root, sections[s]), *e;
@@ -298,7 +289,7 @@ static int place_section(cJSON *root, int s, cJSON *merged)
 
 /* Merges the four sections of every file, in merge order, into the root
  * file's tree. */
-static int merge(scn_doc *doc, const src_state *st, scn_tree *t)
+static int merge(scn_loader *doc, const src_state *st, scn_tree *t)
 {
     size_t i;
     int s;
@@ -315,7 +306,7 @@ static int merge(scn_doc *doc, const src_state *st, scn_tree *t)
     return 0;
 }
 
-int scn_src_load(scn_doc *doc, const char *path, scn_tree *t, sl_diag *diag)
+int scn_src_load(scn_loader *doc, const char *path, scn_tree *t, sl_diag *diag)
 {
     src_state st;
     size_t i;

@@ -13,7 +13,7 @@
 #include <stdbool.h>
 #include "light.h"
 #include "raster.h"
-#include "scene.h"
+#include "frame.h"
 #include "vec.h"
 
 enum {

@@ -151,13 +151,38 @@ START_TEST(a_failed_frame_does_not_stop_the_others)
 }
 END_TEST
 
+/* The number of times needle occurs in hay. */
+static int count(const char *hay, const char *needle)
+{
+    int n = 0;
+    for (; (hay = strstr(hay, needle)); hay++) n++;
+    return n;
+}
+
+START_TEST(a_missing_mesh_is_reported_once_for_all_its_frames)
+{
+    /* 24 frames need the missing mesh: one message names it, at the key
+     * that named it, and one line counts the frames it cost. */
+    ck_assert_int_eq(sh("mkdir -p " TMP "/once24 && printf '%s' '{\"objects\": "
+                        "[{\"mesh\": {\"file\": \"gone.obj\"}}], \"jobs\": "
+                        "[{\"output\": \"f-##.png\", \"frames\": 24}]}' > "
+                        TMP "/once24/s.json"), 0);
+    ck_assert_int_eq(run_in(TMP "/once24", "-j2 s.json"), 1);
+    ck_assert_int_eq(count(err, "gone.obj"), 1);
+    ck_assert_ptr_nonnull(strstr(err, "s.json:1:32: error: cannot read mesh file 'gone.obj'"));
+    ck_assert_ptr_nonnull(strstr(err, "scanlit: 24 frames not rendered because of the error at s.json:1:32\n"));
+    ck_assert_int_eq(sh("test ! -e " TMP "/once24/f-01.png"), 0);
+}
+END_TEST
+
 START_TEST(an_unreadable_mesh_fails_only_the_jobs_that_need_it)
 {
     /* The job list's second job renders a scene whose mesh file is
-     * missing: its frame fails, the three others are written. */
+     * missing: its frame fails, the three others are written. The error
+     * is printed once, at load; the frame is counted against it. */
     ck_assert_int_eq(run_in(TMP "/list2", "-j2 ../../../../../tests/scenes/joblist.json"), 1);
-    ck_assert_ptr_nonnull(strstr(err, "joblist.json: error: job 2 frame 1: "));
-    ck_assert_ptr_nonnull(strstr(err, "cannot read mesh file"));
+    ck_assert_ptr_nonnull(strstr(err, "scanlit: 1 frame not rendered because of the error at "));
+    ck_assert_int_eq(count(err, "cannot read mesh file"), 1);
     ck_assert_ptr_null(strstr(err, "job 1 frame"));
     ck_assert_int_eq(sh("cd " TMP "/list2/list && test -s spin-1.png && test -s spin-2.png && "
                         "test -s big.png && test ! -e broken.png"), 0);
@@ -301,6 +326,8 @@ int main(void)
            threads_and_shards_write_identical_bytes, TIMEOUT);
     ts_add(s, "resume", resume_skips_frames_that_exist, TIMEOUT);
     ts_add(s, "failed_frame", a_failed_frame_does_not_stop_the_others, TIMEOUT);
+    ts_add(s, "missing_mesh_once", a_missing_mesh_is_reported_once_for_all_its_frames,
+           TIMEOUT);
     ts_add(s, "unreadable_mesh",
            an_unreadable_mesh_fails_only_the_jobs_that_need_it, TIMEOUT);
     ts_add(s, "sigint",

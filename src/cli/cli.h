@@ -26,7 +26,8 @@ typedef struct cli {
 void cli_usage_error(const char *fmt, const char *arg);
 
 /* Renders, lists or prints the make rules for every frame of the loaded
- * scenes as c asks. Returns the exit status. */
-int cli_run(const cli *c, sl_scene *const *scenes);
+ * scenes as c asks; loaded holds what loading each scene reported (and
+ * printed). Returns the exit status. */
+int cli_run(const cli *c, sl_scene *const *scenes, const sl_diag *loaded);
 
 #endif

@@ -230,9 +230,9 @@ static void print_diag(const sl_diag *d, int quiet)
     }
 }
 
-/* Loads every file, reporting every error; all or nothing. Returns 0, or
- * -1 when any file was invalid. */
-static int load_all(const cli *c, sl_scene **scenes)
+/* Loads every file, printing every error into diags[i]; all or nothing.
+ * Returns 0, or -1 when any file was invalid. */
+static int load_all(const cli *c, sl_scene **scenes, sl_diag *diags)
 {
     sl_load_options opt = {0};
     int i, bad = 0;
@@ -240,14 +240,11 @@ static int load_all(const cli *c, sl_scene **scenes)
     opt.nsets = c->nsets;
     opt.shading = c->shading;
     for (i = 0; i < c->nfiles; i++) {
-        sl_diag d;
-        sl_diag_init(&d);
-        scenes[i] = sl_scene_load(c->files[i], &opt, &d);
-        print_diag(&d, c->quiet);
+        scenes[i] = sl_scene_load(c->files[i], &opt, &diags[i]);
+        print_diag(&diags[i], c->quiet);
         /* A mesh file that cannot be read fails only its jobs' frames,
          * but --check is there to find it. */
-        bad |= scenes[i] == NULL || (c->check && sl_diag_errors(&d) > 0);
-        sl_diag_free(&d);
+        bad |= scenes[i] == NULL || (c->check && sl_diag_errors(&diags[i]) > 0);
     }
     return bad ? -1 : 0;
 }
@@ -256,6 +253,7 @@ int main(int argc, char **argv)
 {
     cli c;
     sl_scene **scenes = NULL;
+    sl_diag *diags = NULL;
     int i, status = EXIT_USAGE, r;
     memset(&c, 0, sizeof c);
     r = parse_args(&c, argc, argv);
@@ -264,15 +262,18 @@ int main(int argc, char **argv)
         goto done;
     }
     scenes = calloc((size_t)c.nfiles, sizeof *scenes);
-    if (!scenes) {
+    diags = calloc((size_t)c.nfiles, sizeof *diags);
+    if (!scenes || !diags) {
         cli_usage_error("%s", "out of memory");
         goto done;
     }
-    if (load_all(&c, scenes) != 0) goto done;
-    status = c.check ? 0 : cli_run(&c, scenes);
+    if (load_all(&c, scenes, diags) != 0) goto done;
+    status = c.check ? 0 : cli_run(&c, scenes, diags);
 done:
     for (i = 0; scenes && i < c.nfiles; i++) sl_scene_free(scenes[i]);
+    for (i = 0; diags && i < c.nfiles; i++) sl_diag_free(&diags[i]);
     free(scenes);
+    free(diags);
     for (i = 0; i < (int)c.nsets; i++) free(c.sets[i]);
     free(c.sets);
     return status;

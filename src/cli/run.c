@@ -16,12 +16,22 @@ typedef struct plan {
     size_t n, cap;
 } plan;
 
+/* An error already printed (at load or for a frame), where it is, and
+ * how many more frames failed with it. */
+typedef struct seen_error {
+    char *text;
+    char where[1100];
+    size_t repeats;
+} seen_error;
+
 typedef struct progress {
     const cli *c;
     const plan *p;
     size_t done, failed;
     int live;            /* a live line on a terminal */
     struct timespec start;
+    seen_error *seen;    /* printed once each, however many frames fail */
+    size_t nseen;
 } progress;
 
 static volatile sig_atomic_t stop_signal;
@@ -141,6 +151,74 @@ static void show_progress(progress *g, const sl_task *t)
     }
 }
 
+/* Whether e was printed before (counting one more repeat), else
+ * remembers it. Returns 1 when it was. */
+static int seen_before(progress *g, const sl_error *e)
+{
+    char text[4096];
+    seen_error *s;
+    size_t i;
+    sl_error_format(e, text, sizeof text);
+    for (i = 0; i < g->nseen; i++)
+        if (strcmp(g->seen[i].text, text) == 0) {
+            g->seen[i].repeats++;
+            return 1;
+        }
+    s = realloc(g->seen, (g->nseen + 1) * sizeof *s);
+    if (!s) return 0;
+    g->seen = s;
+    s += g->nseen;
+    if (!(s->text = strdup(text))) return 0;
+    s->repeats = 0;
+    if (e->line > 0) snprintf(s->where, sizeof s->where, "%s:%d:%d", e->file, e->line, e->column);
+    else snprintf(s->where, sizeof s->where, "%s", e->file[0] ? e->file : "above");
+    g->nseen++;
+    return 0;
+}
+
+/* A frame that failed: its error, unless an earlier frame or the load
+ * printed it already (a missing mesh fails every frame of its jobs). */
+static void report_failure(progress *g, const sl_task_result *r)
+{
+    const sl_task *t = &g->p->tasks[r->index];
+    char msg[4096];
+    g->failed++;
+    if (seen_before(g, &r->error)) return;
+    sl_error_format(&r->error, msg, sizeof msg);
+    if (g->live) fputc('\n', stderr);
+    fprintf(stderr, "%s: error: job %zu frame %d: %s\n", g->p->files[r->index],
+            t->job + 1, t->frame, msg);
+}
+
+/* One line for each error printed once that failed more frames. */
+static void report_repeats(const progress *g)
+{
+    size_t i;
+    for (i = 0; i < g->nseen; i++)
+        if (g->seen[i].repeats > 0)
+            fprintf(stderr, "scanlit: %zu frame%s not rendered because of the error at %s\n",
+                    g->seen[i].repeats, g->seen[i].repeats == 1 ? "" : "s",
+                    g->seen[i].where);
+}
+
+/* Remembers the errors printed at load, so frames failing with one of
+ * them are only counted. */
+static void seed_seen(progress *g, const sl_diag *loaded, int n)
+{
+    size_t i;
+    int k;
+    for (k = 0; k < n; k++)
+        for (i = 0; i < loaded[k].count; i++)
+            if (loaded[k].items[i].severity == SL_ERROR) seen_before(g, &loaded[k].items[i]);
+}
+
+static void seen_free(progress *g)
+{
+    size_t i;
+    for (i = 0; i < g->nseen; i++) free(g->seen[i].text);
+    free(g->seen);
+}
+
 /* Called by sl_run for each finished frame, one at a time. */
 static void on_done(void *ctx, const sl_task_result *r)
 {
@@ -148,12 +226,7 @@ static void on_done(void *ctx, const sl_task_result *r)
     const sl_task *t = &g->p->tasks[r->index];
     g->done++;
     if (r->failed) {
-        char msg[4096];
-        sl_error_format(&r->error, msg, sizeof msg);
-        if (g->live) fputc('\n', stderr);
-        fprintf(stderr, "%s: error: job %zu frame %d: %s\n", g->p->files[r->index],
-                t->job + 1, t->frame, msg);
-        g->failed++;
+        report_failure(g, r);
     } else if (g->c->stats && !r->skipped) {
         printf("%s: triangles %lld, polygons %lld, spans %lld, pixels %lld, %.1f ms\n",
                t->output, r->stats.triangles_in, r->stats.polygons_drawn,
@@ -174,7 +247,7 @@ static void catch_signals(void)
     sigaction(SIGTERM, &sa, NULL);
 }
 
-static int render_plan(const cli *c, const plan *p)
+static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
 {
     sl_run_options opt;
     progress g;
@@ -186,6 +259,7 @@ static int render_plan(const cli *c, const plan *p)
     g.p = p;
     g.live = pc.progress && isatty(STDERR_FILENO);
     clock_gettime(CLOCK_MONOTONIC, &g.start);
+    seed_seen(&g, loaded, c->nfiles);
     memset(&opt, 0, sizeof opt);
     opt.threads = c->threads;
     opt.resume = c->resume;
@@ -194,6 +268,8 @@ static int render_plan(const cli *c, const plan *p)
     opt.ctx = &g;
     catch_signals();
     failed = sl_run(p->tasks, p->n, &opt);
+    report_repeats(&g);
+    seen_free(&g);
     if (c->stats) {
         struct rusage ru;
         getrusage(RUSAGE_SELF, &ru);
@@ -243,7 +319,7 @@ static void print_deps(const plan *p, const cli *c, sl_scene *const *scenes)
     }
 }
 
-int cli_run(const cli *c, sl_scene *const *scenes)
+int cli_run(const cli *c, sl_scene *const *scenes, const sl_diag *loaded)
 {
     plan p;
     size_t i;
@@ -258,7 +334,7 @@ int cli_run(const cli *c, sl_scene *const *scenes)
     else if (c->list)
         for (i = 0; i < p.n; i++) printf("%s\n", p.tasks[i].output);
     else
-        status = render_plan(c, &p);
+        status = render_plan(c, &p, loaded);
     plan_free(&p);
     return status;
 }

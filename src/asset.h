@@ -1,0 +1,56 @@
+/* The asset registry (ast_): every external file a scene names — mesh
+ * files now, textures next — loaded once per model, keyed by its resolved
+ * path and its load options, whatever the number of objects, jobs and
+ * frames that use it. A file that fails keeps its error, so that it is
+ * reported once and fails only the jobs that need it. */
+#ifndef SL_ASSET_H
+#define SL_ASSET_H
+
+#include <stddef.h>
+#include "scanlit.h"
+
+typedef enum { AST_MESH } ast_kind;
+
+/* Options that change what loading a file makes: part of the key. */
+typedef struct ast_options {
+    float smooth_angle;   /* meshes without normals */
+} ast_options;
+
+/* One file. data is NULL when loading failed: failure says why. */
+typedef struct ast_entry {
+    ast_kind kind;
+    char *path;           /* as named, joined to its naming file's folder */
+    char *real;           /* the file's realpath, or path when it has none */
+    ast_options opt;
+    void *data;
+    sl_error failure;
+} ast_entry;
+
+/* Makes the object of entry e from e->path: returns it, or NULL with
+ * e->failure filled. */
+typedef void *(*ast_load_fn)(ast_entry *e);
+/* Frees what an ast_load_fn made. */
+typedef void (*ast_free_fn)(ast_kind kind, void *data);
+
+typedef struct ast_registry {
+    ast_entry **items;    /* stable: entries never move */
+    size_t n, cap;
+    ast_free_fn free_data;
+} ast_registry;
+
+void ast_init(ast_registry *r, ast_free_fn free_data);
+/* Frees every entry and its data. */
+void ast_free(ast_registry *r);
+
+/* The entry for path (resolved by the caller against the folder of the
+ * file that names it) with opt: found, or added and loaded with load.
+ * *added tells which; a new entry's failure may still be placed by the
+ * caller. Returns NULL only when out of memory. */
+ast_entry *ast_get(ast_registry *r, ast_kind kind, const char *path,
+                         const ast_options *opt, ast_load_fn load, int *added);
+
+/* The i-th distinct file (several entries of one file with different
+ * options count once), NULL past the end. */
+const char *ast_file(const ast_registry *r, size_t i);
+
+#endif

@@ -1,0 +1,220 @@
+/* The scene model at a frame: values off their curves, lights and
+ * materials as the lighting equation takes them, object transforms as
+ * matrices. Reads the model only. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "array.h"
+#include "error.h"
+#include "model.h"
+
+/* t eased: 0 linear, 1 smoothstep. */
+static float ease(int how, float t)
+{
+    return how == 1 ? t * t * (3.0f - 2.0f * t) : t;
+}
+
+/* The interval ending at the first key at or after frame (the last one
+ * past the end) is interpolated; before the first key the first value
+ * holds. */
+void scn_value_at(const scn_value *v, int n, float frame, float *out)
+{
+    const scn_curve *c = v->curve;
+    const float *cur, *prev;
+    size_t k = 0;
+    float t = 1.0f;
+    int j;
+    if (!c) {
+        memcpy(out, v->v, (size_t)n * sizeof *out);
+        return;
+    }
+    while (k + 1 < c->nkeys && frame > c->frames[k]) k++;
+    cur = c->values + k * (size_t)c->n;
+    if (k == 0) {
+        memcpy(out, cur, (size_t)n * sizeof *out);
+        return;
+    }
+    prev = cur - c->n;
+    if (frame < c->frames[k])
+        t = ease(c->ease, (float)((frame - c->frames[k - 1]) /
+                                  (c->frames[k] - c->frames[k - 1])));
+    for (j = 0; j < n; j++) out[j] = prev[j] + (cur[j] - prev[j]) * t;
+}
+
+static vec3 vec_at(const scn_value *v, float frame)
+{
+    float f[3];
+    scn_value_at(v, 3, frame, f);
+    return v3(f[0], f[1], f[2]);
+}
+
+static float num_at(const scn_value *v, float frame)
+{
+    float f;
+    scn_value_at(v, 1, frame, &f);
+    return f;
+}
+
+void scn_camera_at(const scn_camera_def *d, float frame, camera *out)
+{
+    out->ortho = d->ortho;
+    out->position = vec_at(&d->position, frame);
+    out->target = vec_at(&d->target, frame);
+    out->up = vec_at(&d->up, frame);
+    out->fov = num_at(&d->fov, frame);
+    out->height = num_at(&d->height, frame);
+    out->near = num_at(&d->near, frame);
+    out->far = num_at(&d->far, frame);
+}
+
+void scn_light_at(const scn_light_def *d, float frame, light *out)
+{
+    float intensity = num_at(&d->intensity, frame);
+    memset(out, 0, sizeof *out);
+    out->type = d->type;
+    out->position = vec_at(&d->position, frame);
+    out->direction = v3_norm(vec_at(&d->direction, frame));
+    scn_value_at(&d->attenuation, 3, frame, out->att);
+    if (d->type == LIGHT_SPOT) {
+        out->exponent = num_at(&d->exponent, frame);
+        out->cos_cutoff = cosf(deg2rad(num_at(&d->cutoff, frame)));
+        out->has_inner = d->has_inner;
+        out->cos_inner = cosf(deg2rad(num_at(&d->inner, frame)));
+    }
+    out->ia = v3_scale(vec_at(&d->ambient, frame), intensity);
+    out->id = v3_scale(vec_at(&d->diffuse, frame), intensity);
+    out->is = v3_scale(vec_at(&d->specular, frame), intensity);
+}
+
+static void material_at(const scn_material_def *d, float frame, material *out)
+{
+    out->ka = vec_at(&d->ka, frame);
+    out->kd = vec_at(&d->kd, frame);
+    out->ks = vec_at(&d->ks, frame);
+    out->emission = vec_at(&d->emission, frame);
+    out->shininess = num_at(&d->shininess, frame);
+    out->two_sided = d->two_sided;
+}
+
+static void object_at(const scn_doc *doc, const scn_view *v,
+                      const scn_object_def *d, float frame, scn_frame *f,
+                      scn_object *out)
+{
+    vec3 t = vec_at(&d->translate, frame), r = vec_at(&d->rotate, frame);
+    vec3 s = vec_at(&d->scale, frame);
+    out->mesh = d->mesh;
+    out->mat = &f->materials[d->material];
+    out->shading = (shade_mode)(doc->shading >= 0 ? doc->shading
+                                : d->shading >= 0 ? d->shading
+                                                  : (int)v->render.shading);
+    out->name = d->name;
+    out->model = m4_mul(m4_translate(t),
+                        m4_mul(m4_rotate(2, r.z),
+                               m4_mul(m4_rotate(1, r.y),
+                                      m4_mul(m4_rotate(0, r.x), m4_scale(s)))));
+    out->normal = m4_normal_matrix(&out->model);
+}
+
+/* The first object of v whose mesh could not be loaded, or NULL. */
+static const sl_error *view_failure(const scn_view *v)
+{
+    int i;
+    for (i = 0; i < v->nobjects; i++)
+        if (v->objects[i].failure) return v->objects[i].failure;
+    return NULL;
+}
+
+int scn_frame_build(const scn_doc *doc, size_t job, int frame, scn_frame *out,
+                    sl_error *err)
+{
+    const scn_view *v;
+    const sl_error *failed;
+    float fr = (float)frame;
+    int i;
+    memset(out, 0, sizeof *out);
+    if (job >= doc->njobs)
+        return err_set(err, NULL, 0, 0, NULL, "no job %zu", job + 1);
+    v = &doc->jobs[job].view;
+    if ((failed = view_failure(v))) {
+        *err = *failed;
+        return -1;
+    }
+    out->render = v->render;
+    scn_camera_at(&v->camera, fr, &out->camera);
+    out->ambient = vec_at(&v->ambient, fr);
+    out->materials = calloc((size_t)v->nmaterials, sizeof *out->materials);
+    out->lights = calloc(v->nlights ? (size_t)v->nlights : 1, sizeof *out->lights);
+    out->objects = calloc(v->nobjects ? (size_t)v->nobjects : 1, sizeof *out->objects);
+    if (!out->materials || !out->lights || !out->objects) {
+        scn_frame_free(out);
+        return err_set(err, NULL, 0, 0, NULL, "out of memory");
+    }
+    out->nmaterials = v->nmaterials;
+    out->nlights = v->nlights;
+    out->nobjects = v->nobjects;
+    for (i = 0; i < v->nmaterials; i++) material_at(&v->materials[i], fr, &out->materials[i]);
+    for (i = 0; i < v->nlights; i++) scn_light_at(&v->lights[i], fr, &out->lights[i]);
+    for (i = 0; i < v->nobjects; i++)
+        object_at(doc, v, &v->objects[i], fr, out, &out->objects[i]);
+    return 0;
+}
+
+void scn_frame_free(scn_frame *f)
+{
+    free(f->materials);
+    free(f->lights);
+    free(f->objects);
+    memset(f, 0, sizeof *f);
+}
+
+void *scn_keep(scn_doc *doc, void *p)
+{
+    void **kept;
+    if (!p) return NULL;
+    kept = arr_grow(doc->kept, &doc->capkept, doc->nkept + 1, sizeof *kept);
+    if (!kept) {
+        free(p);
+        return NULL;
+    }
+    doc->kept = kept;
+    doc->kept[doc->nkept++] = p;
+    return p;
+}
+
+void scn_free(scn_doc *doc)
+{
+    size_t i;
+    if (!doc) return;
+    for (i = 0; i < doc->nkept; i++) free(doc->kept[i]);
+    for (i = 0; i < doc->nmeshes; i++) {
+        mesh_free(doc->meshes[i]);
+        free(doc->meshes[i]);
+    }
+    for (i = 0; i < doc->nfiles; i++) free(doc->files[i]);
+    ast_free(&doc->assets);
+    free(doc->kept);
+    free(doc->meshes);
+    free(doc->files);
+    free(doc->jobs);
+    free(doc);
+}
+
+size_t scn_job_count(const scn_doc *doc)
+{
+    return doc->njobs;
+}
+
+int scn_job(const scn_doc *doc, size_t i, sl_job_info *info)
+{
+    if (i >= doc->njobs) return -1;
+    info->output = doc->jobs[i].output;
+    info->first = doc->jobs[i].first;
+    info->last = doc->jobs[i].last;
+    return 0;
+}
+
+const char *scn_dep(const scn_doc *doc, size_t i)
+{
+    if (i < doc->nfiles) return doc->files[i];
+    return ast_file(&doc->assets, i - doc->nfiles);
+}
