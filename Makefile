@@ -101,9 +101,16 @@ memcheck: deps
 $(BUILD)/bench_load: bench/bench_load.c $(LIB)
 	$(CC) $(ALL_CFLAGS) $< $(LIB) $(LIBS) -o $@
 
-# Figures on ../shared's workloads; see bench/run.sh.
+$(BUILD)/bench_gen_jobs: bench/gen_jobs.c
+	$(CC) $(ALL_CFLAGS) $< -lm -o $@
+
+$(BUILD)/bench_peak: bench/peak.c
+	$(CC) $(ALL_CFLAGS) $< -o $@
+
+# Figures on ../shared's workloads and on job scaling; see bench/run.sh
+# (BENCH=jobs or BENCH=shared runs one part).
 bench: deps
-	@$(MAKE) --no-print-directory all $(BUILD)/bench_load
+	@$(MAKE) --no-print-directory all $(BUILD)/bench_load $(BUILD)/bench_gen_jobs $(BUILD)/bench_peak
 	@BUILD=$(BUILD) sh bench/run.sh
 
 install: all
