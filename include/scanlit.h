@@ -93,6 +93,10 @@ int sl_scene_job(const sl_scene *s, size_t i, sl_job_info *info);
  * past the end. Owned by the scene. */
 const char *sl_scene_dep(const sl_scene *s, size_t i);
 
+/* The name of shading mode i (0 flat, 1 gouraud, 2 phong), as scene
+ * files and --shading write it; NULL past the last. */
+const char *sl_shading_name(int i);
+
 /* Expands the '#' run of pattern with frame, zero-padded to its length,
  * into buf. Returns 0, or -1 when buf is too small. */
 int sl_output_path(const char *pattern, int frame, char *buf, size_t size);
@@ -162,7 +166,8 @@ typedef struct sl_run_options {
 } sl_run_options;
 
 /* Renders and writes every task, frames in parallel and each frame in
- * bands, so that the cores stay busy whether there is one frame or many.
+ * bands, so that the cores stay busy whether there is one frame or many;
+ * opt may be NULL (every CPU, no resume, no cancelling, no callback).
  * A task that fails does not stop the others. Returns the number of tasks
  * that failed, or -1 when the run was cancelled (tasks not started then
  * are not reported). The bytes written do not depend on threads. */

@@ -1,21 +1,12 @@
-/* The public API (sl_): thin wrappers that join the scene, the renderer and
- * the image writers. */
+/* The public API (sl_): thin wrappers over the loader (scene.h), the
+ * model (model.h), the frame runner (job.h) and the image writers. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
 #include "image.h"
-#include "render.h"
+#include "job.h"
 #include "scene.h"
-
-struct sl_scene {
-    scn_doc *doc;
-};
-
-struct sl_image {
-    img im;
-    img_format fmt;
-};
 
 sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
                         sl_diag *diag)
@@ -58,6 +49,11 @@ const char *sl_scene_dep(const sl_scene *s, size_t i)
     return scn_dep(s->doc, i);
 }
 
+const char *sl_shading_name(int i)
+{
+    return i >= 0 && i < SHADE_COUNT ? scn_shadings[i] : NULL;
+}
+
 int sl_output_path(const char *pattern, int frame, char *buf, size_t size)
 {
     const char *run = strchr(pattern, '#');
@@ -74,36 +70,16 @@ int sl_output_path(const char *pattern, int frame, char *buf, size_t size)
     return w < 0 || (size_t)w >= size ? -1 : 0;
 }
 
-/* The encoding an image is written with is the job's render settings. */
-static img_format format_of(const render_settings *r)
-{
-    img_format f;
-    f.srgb = r->srgb;
-    f.png_bits = r->png_bits;
-    f.alpha = r->alpha;
-    f.exr_float = r->exr_float;
-    return f;
-}
-
 sl_image *sl_render(const sl_scene *s, size_t job, int frame,
                     const sl_render_options *opt, sl_stats *stats,
                     sl_error *err)
 {
-    scn_frame f;
     sl_image *out = calloc(1, sizeof *out);
     if (!out) {
         err_set(err, NULL, 0, 0, NULL, "out of memory");
         return NULL;
     }
-    if (scn_frame_build(s->doc, job, frame, &f, err) != 0) goto fail;
-    out->fmt = format_of(&f.render);
-    if (render_frame(&f, opt, &out->im, stats, err) != 0) {
-        scn_frame_free(&f);
-        goto fail;
-    }
-    scn_frame_free(&f);
-    return out;
-fail:
+    if (job_render(s->doc, job, frame, opt, out, stats, err) == 0) return out;
     free(out);
     return NULL;
 }

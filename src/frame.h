@@ -10,8 +10,7 @@
 #include "mesh.h"
 #include "vec.h"
 
-/* In the order of scn_shadings (scene_read.c), which the CLI reads through
- * sl_shading_name. */
+/* Named in this order by scn_shadings (model.h). */
 typedef enum { SHADE_FLAT, SHADE_GOURAUD, SHADE_PHONG, SHADE_COUNT } shade_mode;
 typedef enum { CULL_BACK, CULL_FRONT, CULL_NONE } cull_mode;
 enum { AOV_DEPTH = 1u, AOV_NORMAL = 2u };

@@ -1,4 +1,5 @@
-/* The batch runner (job_): a pool of threads that take tasks from a shared
+/* The batch runner (job_): a job's frame evaluated and rendered, and a
+ * pool of threads that take tasks from a shared
  * counter, render them and write them. Frames run in parallel; when there
  * are fewer frames than threads, the spare threads go to the bands of each
  * frame. Nothing here decides pixels, so the bytes written do not depend on
@@ -9,7 +10,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "error.h"
+#include "job.h"
 #include "pool.h"
+#include "render.h"
 
 
 typedef struct job_run {
@@ -40,26 +43,49 @@ static int output_exists(const char *path)
     return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
+/* The encoding an image is written with is the job's render settings. */
+static img_format format_of(const render_settings *r)
+{
+    img_format f;
+    f.srgb = r->srgb;
+    f.png_bits = r->png_bits;
+    f.alpha = r->alpha;
+    f.exr_float = r->exr_float;
+    return f;
+}
+
+int job_render(const scn_doc *doc, size_t job, int frame,
+               const sl_render_options *opt, struct sl_image *out,
+               sl_stats *stats, sl_error *err)
+{
+    scn_frame f;
+    int r;
+    if (scn_frame_build(doc, job, frame, &f, err) != 0) return -1;
+    out->fmt = format_of(&f.render);
+    r = render_frame(&f, opt, &out->im, stats, err);
+    scn_frame_free(&f);
+    return r;
+}
+
 /* Renders and writes task i into res. A run cancelled during the frame
  * writes nothing and is not reported as a failure. */
 static void job_task(const job_run *r, size_t i, sl_task_result *res)
 {
     const sl_task *t = &r->tasks[i];
-    sl_image *im;
+    struct sl_image im;
     memset(res, 0, sizeof *res);
     res->index = i;
     if (r->opt->resume && output_exists(t->output)) {
         res->skipped = 1;
         return;
     }
-    im = sl_render(t->scene, t->job, t->frame, &r->render, &res->stats,
-                   &res->error);
-    if (cancelled(r)) {
-        sl_image_free(im);
-        return;
-    }
-    res->failed = !im || sl_image_write(im, t->output, &res->error) != 0;
-    sl_image_free(im);
+    memset(&im, 0, sizeof im);
+    res->failed = job_render(t->scene->doc, t->job, t->frame, &r->render, &im,
+                             &res->stats, &res->error) != 0;
+    if (!res->failed && !cancelled(r))
+        res->failed = img_write(&im.im, t->output, &im.fmt, &res->error) != 0;
+    img_free(&im.im);
+    if (cancelled(r)) res->failed = 0;
 }
 
 /* Takes the next task index; returns 0, or -1 when none is left or the run
@@ -92,9 +118,11 @@ static void *job_worker(void *arg)
 
 long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
 {
-    int threads = opt->threads > 0 ? opt->threads : job_default_threads();
-    int frames;
+    static const sl_run_options defaults;
+    int threads, frames;
     job_run r;
+    if (!opt) opt = &defaults;
+    threads = opt->threads > 0 ? opt->threads : job_default_threads();
     if (threads > POOL_MAX_THREADS) threads = POOL_MAX_THREADS;
     frames = n < (size_t)threads ? (int)(n ? n : 1) : threads;
     memset(&r, 0, sizeof r);

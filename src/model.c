@@ -8,6 +8,8 @@
 #include "error.h"
 #include "model.h"
 
+const char *const scn_shadings[SHADE_COUNT] = {"flat", "gouraud", "phong"};
+
 /* t eased: 0 linear, 1 smoothstep. */
 static float ease(int how, float t)
 {

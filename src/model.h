@@ -132,6 +132,10 @@ void scn_value_at(const scn_value *v, int n, float frame, float *out);
 void scn_camera_at(const scn_camera_def *d, float frame, camera *out);
 void scn_light_at(const scn_light_def *d, float frame, light *out);
 
+/* The names of the shade_mode values, in order: the scene format's and
+ * the command line's (sl_shading_name). */
+extern const char *const scn_shadings[SHADE_COUNT];
+
 /* Takes p over: it is freed with doc. Returns p, or NULL (p freed) when
  * out of memory. */
 void *scn_keep(scn_doc *doc, void *p);

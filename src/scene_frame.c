@@ -168,7 +168,7 @@ static int read_object(scn_ctx *c, const cJSON *root, const cJSON *v,
     bad |= scn_get_value(c, v, path, "translate", &SCN_VEC3, NULL, &out->translate);
     bad |= scn_get_value(c, v, path, "rotate", &SCN_VEC3, NULL, &out->rotate);
     bad |= scn_get_value(c, v, path, "scale", &SCN_SCALE, NULL, &out->scale);
-    bad |= scn_get_enum(c, v, path, "shading", "shading", scn_shadings, 3, &out->shading);
+    bad |= scn_get_enum(c, v, path, "shading", "shading", scn_shadings, SHADE_COUNT, &out->shading);
     return bad;
 }
 

@@ -164,7 +164,6 @@ typedef struct scn_kind {
 } scn_kind;
 
 extern const scn_kind SCN_NUMBER, SCN_COLOUR, SCN_VEC3, SCN_SCALE;
-extern const char *const scn_shadings[3]; /* in shade_mode order */
 
 /* path joined with a key or an index into buf; "" when nothing will be
  * reported, so frame building does not pay for it. */

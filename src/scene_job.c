@@ -133,7 +133,7 @@ static int apply_job_sets(scn_ctx *c, scn_tree *t, const cJSON *v,
         if (!val) return -1;
         text = malloc(strlen(m->string) + strlen(val) + 2);
         if (text) sprintf(text, "%s=%s", m->string, val);
-        free(val);
+        cJSON_free(val);
         if (!text) return -1;
         org.member = k;
         if (scn_apply_set(t, text, &org, &e)) {

@@ -8,8 +8,6 @@
 #include "lim.h"
 #include "scene_int.h"
 
-const char *const scn_shadings[3] = {"flat", "gouraud", "phong"};
-
 static const char *const render_keys[] = {
     "width", "height", "shading", "specular", "samples", "perspective_correct",
     "background", "cull", "encoding", "png_bits", "alpha", "exr_pixel", "aovs"};

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <cJSON.h>
 #include "scene.h"
 #include "testsuite.h"
 
@@ -763,6 +764,59 @@ START_TEST(frames_build_on_threads_at_once)
 }
 END_TEST
 
+/* cJSON's allocations, counted through its hooks. */
+static long json_blocks;
+
+static void *counting_malloc(size_t n)
+{
+    json_blocks++;
+    return malloc(n);
+}
+
+static void counting_free(void *p)
+{
+    if (p) json_blocks--;
+    free(p);
+}
+
+/* Loading compiles the trees into the model and frees them: with an
+ * include, a job whose overrides give it a view tree, an animated value
+ * and an inline mesh, no cJSON block is alive once scn_load returns. */
+START_TEST(no_json_tree_outlives_loading)
+{
+    cJSON_Hooks hooks = {counting_malloc, counting_free};
+    char buf[512];
+    scn_doc *doc;
+    sl_diag d;
+    long before;
+    scn_frame f;
+    write_file(buf, sizeof buf, "alive/parts.json",
+               "{\"materials\": {\"red\": {\"diffuse\": [1, 0, 0]}}}");
+    write_file(buf, sizeof buf, "alive/scene.json",
+        "{\"include\": [\"parts.json\"],"
+        " \"meshes\": {\"tri\": {\"positions\": [0,0,0, 1,0,0, 0,1,0], \"faces\": [[0,1,2]]}},"
+        " \"lights\": [{\"type\": \"point\", \"position\": [0, 0, 4]}],"
+        " \"objects\": [{\"mesh\": \"tri\", \"material\": \"red\","
+        "   \"rotate\": {\"keys\": [[1, [0, 0, 0]], [4, [0, 90, 0]]]}}],"
+        " \"jobs\": [{\"frames\": 4, \"output\": \"a-#.png\","
+        "   \"set\": {\"render.samples\": 2, \"lights.0.intensity\": 2}}]}");
+    cJSON_InitHooks(&hooks);
+    before = json_blocks;
+    sl_diag_init(&d);
+    doc = load_with("alive/scene.json", NULL, &d);
+    ck_assert_ptr_nonnull(doc);
+    ck_assert_uint_eq(sl_diag_errors(&d), 0);
+    ck_assert_int_eq(json_blocks, before);
+    build(doc, 0, 4, &f);
+    ck_assert_int_eq(f.render.samples, 2);
+    scn_frame_free(&f);
+    scn_free(doc);
+    sl_diag_free(&d);
+    cJSON_InitHooks(NULL);
+    ck_assert_int_eq(json_blocks, before);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("scene");
@@ -800,5 +854,6 @@ int main(void)
     ts_add(s, "texture_warns", texture_warns, 0);
     ts_add(s, "frames_build_on_threads_at_once",
            frames_build_on_threads_at_once, 0);
+    ts_add(s, "no_json_tree_outlives_loading", no_json_tree_outlives_loading, 0);
     return ts_run(s);
 }

@@ -140,14 +140,25 @@ static int set_threads(cli *c, const char *arg)
     return 0;
 }
 
+/* --shading MODE: a name sl_shading_name gives; the message lists them. */
 static int set_shading(cli *c, const char *m)
 {
-    if (strcmp(m, "flat") && strcmp(m, "gouraud") && strcmp(m, "phong")) {
-        cli_usage_error("--shading takes flat, gouraud or phong, not '%s'", m);
-        return -1;
-    }
-    c->shading = m;
-    return 0;
+    char fmt[128];
+    size_t len = 0;
+    int i;
+    for (i = 0; sl_shading_name(i); i++)
+        if (strcmp(m, sl_shading_name(i)) == 0) {
+            c->shading = m;
+            return 0;
+        }
+    len += (size_t)snprintf(fmt, sizeof fmt, "--shading takes");
+    for (i = 0; sl_shading_name(i) && len < sizeof fmt; i++)
+        len += (size_t)snprintf(fmt + len, sizeof fmt - len, "%s %s",
+                                i == 0 ? "" : sl_shading_name(i + 1) ? "," : " or",
+                                sl_shading_name(i));
+    if (len < sizeof fmt) snprintf(fmt + len, sizeof fmt - len, ", not '%%s'");
+    cli_usage_error(fmt, m);
+    return -1;
 }
 
 static const struct option longs[] = {

@@ -1,0 +1,30 @@
+/* Rendering jobs' frames (job_): one frame of a job into an image, and
+ * the batch runner behind sl_run. The public API (api.c) is a thin layer
+ * over these; they call the internals directly. */
+#ifndef SL_JOB_H
+#define SL_JOB_H
+
+#include <stddef.h>
+#include "image.h"
+#include "model.h"
+#include "scanlit.h"
+
+/* What the public handles are. */
+struct sl_scene {
+    scn_doc *doc;
+};
+
+struct sl_image {
+    img im;
+    img_format fmt;
+};
+
+/* Evaluates frame of job of doc and renders it into out, whose encoding
+ * becomes the job's render settings. opt and stats may be NULL. Returns
+ * 0, or -1 with err filled (out of memory, cancelled, a mesh file the job
+ * needs could not be loaded) and out empty. */
+int job_render(const scn_doc *doc, size_t job, int frame,
+               const sl_render_options *opt, struct sl_image *out,
+               sl_stats *stats, sl_error *err);
+
+#endif
