@@ -25,7 +25,9 @@ extern "C" {
 #define SL_MAX_SAMPLES 8        /* render.samples */
 #define SL_MAX_THREADS 256      /* threads of a run or a frame */
 
-enum sl_severity { SL_ERROR = 0, SL_WARNING = 1 };
+/* A note belongs to the error or warning before it: where what it is
+ * about was named, for instance. */
+enum sl_severity { SL_ERROR = 0, SL_WARNING = 1, SL_NOTE = 2 };
 
 /* One diagnostic. line and column are 1-based, 0 when unknown; path is the
  * JSON path of the offending value ("materials.red.shininess"), "" when

@@ -60,7 +60,9 @@ size_t sl_diag_errors(const sl_diag *d)
 
 int sl_error_format(const sl_error *e, char *buf, size_t size)
 {
-    const char *kind = e->severity == SL_WARNING ? "warning" : "error";
+    const char *kind = e->severity == SL_WARNING ? "warning"
+                       : e->severity == SL_NOTE  ? "note"
+                                                 : "error";
     if (e->file[0] && e->line > 0 && e->column > 0)
         return snprintf(buf, size, "%s:%d:%d: %s: %s", e->file, e->line,
                         e->column, kind, e->message);

@@ -186,8 +186,8 @@ static int load_rest(scn_loader *doc, const char *path, const sl_load_options *o
     return sl_diag_errors(diag) - doc->deferred > errors_before ? -1 : 0;
 }
 
-/* Where entry i of d sorts: its file (ranked by first mention since
- * from), then line and column. */
+/* Where entry i of d sorts against entry j: its file (ranked by first
+ * mention since from), then line and column. */
 static int diag_before(const sl_diag *d, size_t from, size_t i, size_t j)
 {
     const sl_error *a = &d->items[i], *b = &d->items[j];
@@ -200,16 +200,29 @@ static int diag_before(const sl_diag *d, size_t from, size_t i, size_t j)
 }
 
 /* Lists the entries added since from the way a compiler does: by file,
- * then position (a stable insertion sort: lists are short). */
+ * then position, each with the notes that follow it (a stable insertion
+ * sort of the entries' starts: lists are short). */
 static void sort_diag(sl_diag *d, size_t from)
 {
-    size_t i, j;
-    for (i = from + 1; i < d->count; i++)
-        for (j = i; j > from && diag_before(d, from, j, j - 1); j--) {
-            sl_error t = d->items[j];
-            d->items[j] = d->items[j - 1];
-            d->items[j - 1] = t;
-        }
+    size_t n = d->count - from, *start = malloc((n + 1) * sizeof *start);
+    sl_error *sorted = malloc((n ? n : 1) * sizeof *sorted);
+    size_t i, j, k = 0, m = 0;
+    if (start && sorted) {
+        for (i = from; i < d->count; i++)
+            if (i == from || d->items[i].severity != SL_NOTE) start[k++] = i;
+        for (i = 1; i < k; i++)
+            for (j = i; j > 0 && diag_before(d, from, start[j], start[j - 1]); j--) {
+                size_t t = start[j];
+                start[j] = start[j - 1];
+                start[j - 1] = t;
+            }
+        for (i = 0; i < k; i++)
+            for (j = start[i]; j == start[i] || (j < d->count && d->items[j].severity == SL_NOTE); j++)
+                sorted[m++] = d->items[j];
+        memcpy(d->items + from, sorted, m * sizeof *sorted);
+    }
+    free(start);
+    free(sorted);
 }
 
 /* Frees what only loading needed: the trees and the files' text. */

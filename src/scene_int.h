@@ -109,6 +109,9 @@ void scn_place(scn_ctx *c, const char *path, sl_error *out, const char *fmt, ...
     SL_PRINTF(4, 5);
 void scn_warn(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
     SL_PRINTF(4, 5);
+/* A note on the entry reported last, at the value at path. */
+void scn_note(scn_ctx *c, const char *path, const char *fmt, ...)
+    SL_PRINTF(3, 4);
 /* Appends "FILE: out of memory" to d; returns -1. */
 int scn_push_oom(sl_diag *d, const char *file);
 /* Appends e to d unless the same message at the same place is there. */

@@ -408,9 +408,15 @@ static int file_mesh(scn_ctx *c, const mesh_params *p, const char *path,
     sp->failure = e->data ? NULL : &e->failure;
     if (!added || e->data) return 0;
     scn_join(c, fp, sizeof fp, path, "file");
-    if (!e->failure.file[0]) scn_place(c, fp, &e->failure, "%s", e->failure.message);
-    else snprintf(e->failure.path, sizeof e->failure.path, "%s", fp);
-    scn_push_unique(c->diag, &e->failure);
+    if (e->failure.file[0]) {
+        /* the error is in the mesh file: a note says which key named it */
+        snprintf(e->failure.path, sizeof e->failure.path, "%s", fp);
+        scn_push_unique(c->diag, &e->failure);
+        scn_note(c, fp, "mesh file '%s' named here", p->file);
+    } else {
+        scn_place(c, fp, &e->failure, "%s", e->failure.message);
+        scn_push_unique(c->diag, &e->failure);
+    }
     c->loading->deferred += sl_diag_errors(c->diag) - before;
     return 0;
 }

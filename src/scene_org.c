@@ -216,6 +216,15 @@ void scn_warn(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
     va_end(ap);
 }
 
+void scn_note(scn_ctx *c, const char *path, const char *fmt, ...)
+{
+    va_list ap;
+    if (!c->diag) return;
+    va_start(ap, fmt);
+    report(c, SL_NOTE, path, 0, fmt, ap);
+    va_end(ap);
+}
+
 /* ---- member positions: a small scan of text known to be valid JSON ---- */
 
 static size_t skip_ws(const char *s, size_t i, size_t n)

@@ -234,8 +234,11 @@ static void print_diag(const sl_diag *d, int quiet)
 {
     char line[4096];
     size_t i;
+    int shown = 1;
     for (i = 0; i < d->count; i++) {
-        if (quiet && d->items[i].severity == SL_WARNING) continue;
+        /* a note goes with the entry before it */
+        if (d->items[i].severity != SL_NOTE) shown = !quiet || d->items[i].severity != SL_WARNING;
+        if (!shown) continue;
         sl_error_format(&d->items[i], line, sizeof line);
         fprintf(stderr, "%s\n", line);
     }

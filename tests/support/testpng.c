@@ -1,7 +1,9 @@
+#include <errno.h>
 #include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include "testpng.h"
 
@@ -82,4 +84,22 @@ int tp_run(const char *cmd, char *err, size_t size)
     st = system(full);
     tp_slurp("build/tests/tmp/stderr.txt", err, size);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* Creates every directory on the way to path, then the file. */
+int tp_write(const char *path, const char *text)
+{
+    char buf[1024];
+    char *p;
+    FILE *f;
+    snprintf(buf, sizeof buf, "%s", path);
+    for (p = buf + 1; *p; p++) {
+        if (*p != '/') continue;
+        *p = '\0';
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+        *p = '/';
+    }
+    if (!(f = fopen(path, "w"))) return -1;
+    fputs(text, f);
+    return fclose(f) == 0 ? 0 : -1;
 }

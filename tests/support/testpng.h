@@ -24,6 +24,10 @@ int tp_write_rgb8(const char *path, int width, int height, const uint8_t *rgb);
  * size; "" when it cannot be read. */
 void tp_slurp(const char *path, char *buf, size_t size);
 
+/* Writes text to the file at path, creating its directories. Returns 0,
+ * or -1. */
+int tp_write(const char *path, const char *text);
+
 /* Runs a shell command, returns its exit status (-1 when it did not exit),
  * with its standard error in err (NUL-terminated, truncated to size). */
 int tp_run(const char *cmd, char *err, size_t size);
