@@ -76,7 +76,7 @@ typedef struct scn_loader {
     size_t nfiles, capfiles;
     scn_scene base;   /* files[0] with includes merged and --set applied */
     scn_scene **scenes; /* a job list's scenes */
-    size_t nscenes;
+    size_t nscenes, capscenes;
     scn_jobsrc *jobs; /* parallel to model->jobs */
     scn_spec *specs;
     size_t nspecs, capspecs;

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include "array.h"
 #include "scene_int.h"
 
 #define COUNT(a) (sizeof(a) / sizeof(a)[0])
@@ -200,7 +201,7 @@ static int list_scene(scn_ctx *c, const char *file, const char *path,
         *out = doc->scenes[i]->usable ? doc->scenes[i] : NULL;
         return 0;
     }
-    a = realloc(doc->scenes, (doc->nscenes + 1) * sizeof *a);
+    a = arr_grow(doc->scenes, &doc->capscenes, doc->nscenes + 1, sizeof *a);
     sc = a ? calloc(1, sizeof *sc) : NULL;
     if (a) doc->scenes = a;
     if (!sc) {

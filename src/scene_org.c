@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "array.h"
 #include "scene_int.h"
 
 /* A malloc'd copy of s, or NULL. */
@@ -29,14 +30,9 @@ static bool under(const char *pre, const char *path)
 int scn_tree_add_origin(scn_tree *t, const char *tree_path, scn_org_kind kind,
                         size_t file, const char *src, int member)
 {
-    scn_origin o;
-    if (t->norg == t->caporg) {
-        size_t cap = t->caporg ? t->caporg * 2 : 16;
-        scn_origin *a = realloc(t->org, cap * sizeof *a);
-        if (!a) return -1;
-        t->org = a;
-        t->caporg = cap;
-    }
+    scn_origin o, *a = arr_grow(t->org, &t->caporg, t->norg + 1, sizeof *a);
+    if (!a) return -1;
+    t->org = a;
     o.tree = dup_str(tree_path);
     o.src = dup_str(src);
     if (!o.tree || !o.src) goto fail;
