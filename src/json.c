@@ -233,24 +233,21 @@ static int key_equals(const char *t, size_t len, size_t i, const char *key,
     return k == n;
 }
 
-/* Finds the member (key of n bytes) or element (decimal index) comp of
- * the container at t[at]. Returns 1 with the offsets of its key (the value
- * itself in an array) and value, or 0 when there is none. */
-static int find_child(const char *t, size_t len, size_t at, const char *comp,
-                      size_t n, size_t *key, size_t *val)
+/* Finds a child of the container at t[at]: the member whose key is the n
+ * bytes of name, or when name is NULL child number want (a member of an
+ * object, an element of an array). Returns 1 with the offsets of its key
+ * (the value itself in an array) and value, or 0 when there is none. */
+static int nth_child(const char *t, size_t len, size_t at, const char *name,
+                     size_t n, size_t want, size_t *key, size_t *val)
 {
     int object = t[at] == '{';
-    size_t i, index = 0, want = 0;
-    if (!object && (t[at] != '[' || !js_parse_index(comp, n, &want))) return 0;
+    size_t i, index = 0;
     for (i = js_skip_ws(t, len, at + 1); i < len && t[i] != '}' && t[i] != ']';) {
         size_t k = i;
-        int match;
+        int match = name ? key_equals(t, len, i, name, n) : index++ == want;
         if (object) {
-            match = key_equals(t, len, i, comp, n);
             i = js_skip_ws(t, len, js_closing_quote(t, len, i) + 1); /* ':' */
             i = js_skip_ws(t, len, i + 1);
-        } else {
-            match = index++ == want;
         }
         if (match) {
             *key = k;
@@ -263,20 +260,56 @@ static int find_child(const char *t, size_t len, size_t at, const char *comp,
     return 0;
 }
 
-/* One forward pass: each step descends into the matching child and skips
- * its earlier siblings, so no byte is read twice. */
-void js_locate(const js_doc *d, const char *path, int want_key, int *line,
-               int *column)
+/* The child of the container at t[at] that path component comp (n bytes)
+ * names: a key in an object, a decimal index in an array (see
+ * nth_child). */
+static int find_child(const char *t, size_t len, size_t at, const char *comp,
+                      size_t n, size_t *key, size_t *val)
+{
+    size_t index;
+    if (t[at] == '{') return nth_child(t, len, at, comp, n, 0, key, val);
+    return t[at] == '[' && js_parse_index(comp, n, &index) &&
+           nth_child(t, len, at, NULL, 0, index, key, val);
+}
+
+/* One forward pass from the root, after the byte-order mark cJSON skipped:
+ * each step descends into the matching child and skips its earlier
+ * siblings, so no byte is read twice. Leaves in key and val the offsets of
+ * the last component found (the root's for ""); returns whether that was
+ * all of path. */
+static int walk(const js_doc *d, const char *path, size_t *key, size_t *val)
 {
     const char *t = d->text;
-    size_t len = d->len, val = js_skip_ws(t, len, js_bom_len(t, len)), key = val;
-    while (*path && val < len) {
+    size_t len = d->len;
+    *val = *key = js_skip_ws(t, len, js_bom_len(t, len));
+    while (*path && *val < len) {
         size_t n = strcspn(path, ".");
-        if (!find_child(t, len, val, path, n, &key, &val)) break;
+        if (!find_child(t, len, *val, path, n, key, val)) return 0;
         path += n;
         if (*path == '.') path++;
     }
+    return !*path;
+}
+
+/* The nearest ancestor stands in for a path not in the text. */
+void js_locate(const js_doc *d, const char *path, int want_key, int *line,
+               int *column)
+{
+    size_t key, val;
+    walk(d, path, &key, &val);
     js_line_col(d, want_key ? key : val, line, column);
+}
+
+/* Here no ancestor stands in: its members are not the ones meant. */
+int js_locate_member(const js_doc *d, const char *path, int member,
+                     int want_key, int *line, int *column)
+{
+    size_t key, val;
+    if (member < 0 || !walk(d, path, &key, &val) || d->text[val] != '{' ||
+        !nth_child(d->text, d->len, val, NULL, 0, (size_t)member, &key, &val))
+        return -1;
+    js_line_col(d, want_key ? key : val, line, column);
+    return 0;
 }
 
 /* ---- loading ---- */

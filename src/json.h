@@ -45,6 +45,13 @@ void js_line_col(const js_doc *d, size_t offset, int *line, int *column);
 void js_locate(const js_doc *d, const char *path, int want_key, int *line,
                int *column);
 
+/* The same for member number `member` (0-based, in text order, so also
+ * one of repeated keys) of the object at path: its key when want_key, else
+ * its value. Returns 0, or -1 when path is not an object in the text or
+ * has no such member. */
+int js_locate_member(const js_doc *d, const char *path, int member,
+                     int want_key, int *line, int *column);
+
 /* The candidate nearest to word by edit distance, when it is close enough
  * to be a likely misspelling; NULL otherwise. */
 const char *js_suggest(const char *word, const char *const *candidates,
@@ -59,5 +66,16 @@ const char *js_suggest(const char *word, const char *const *candidates,
  * missing is an error naming the first bad component. Returns 0, or -1
  * with err filled (file "--set") and root unchanged. */
 int js_set(cJSON *root, const char *assignment, sl_error *err);
+
+/* The path the override assignment ("PATH=VALUE") sets, as root holds it
+ * before js_set applies it: components found as js_set finds them, an
+ * array element named by its index ("objects.bunny.rotate" ->
+ * "objects.2.rotate", "lights.01" -> "lights.1"), cut after the first
+ * component root does not hold, since the override creates everything
+ * from there on; "" when there is no '=' (js_set refuses that). Writes it
+ * to out (size bytes). Returns 0, or -1 when it does not fit: out then ends
+ * before the first component that did not. */
+int js_resolve_path(const cJSON *root, const char *assignment, char *out,
+                    size_t size);
 
 #endif

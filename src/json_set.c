@@ -1,4 +1,5 @@
-/* Overrides (js_): PATH=VALUE applied to a cJSON tree, all or nothing. */
+/* Overrides (js_): PATH=VALUE applied to a cJSON tree, all or nothing, and
+ * the path in the tree that one sets. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,6 +42,22 @@ static const char *element_name(const cJSON *e)
     return cJSON_IsString(n) ? n->valuestring : NULL;
 }
 
+/* The element of array that comp names, with its index: a decimal index
+ * (below the size), or when comp is not one the first element whose
+ * "name" is comp. NULL when there is none. */
+static cJSON *find_element(const cJSON *array, const char *comp, size_t *index)
+{
+    cJSON *e;
+    if (js_parse_index(comp, strlen(comp), index))
+        return cJSON_GetArrayItem(array, (int)*index);
+    *index = 0;
+    cJSON_ArrayForEach(e, array) {
+        if (element_name(e) && strcmp(element_name(e), comp) == 0) break;
+        ++*index;
+    }
+    return e;
+}
+
 /* No element of array is named comp, the component of path that ends at
  * byte end and starts at byte at; suggests the nearest name. */
 static int name_fault(const cJSON *array, const char *path, size_t at,
@@ -74,17 +91,10 @@ static int array_step(cJSON *array, const char *path, size_t at,
 {
     size_t size = (size_t)cJSON_GetArraySize(array), n = strlen(comp), index;
     char where[256], whole[256];
-    if (!js_parse_index(comp, n, &index)) {
-        cJSON *e;
-        cJSON_ArrayForEach(e, array)
-            if (element_name(e) && strcmp(element_name(e), comp) == 0) break;
-        *child = e;
-        return e ? 0 : name_fault(array, path, at, at + n, comp, err);
-    }
-    if (index < size || (last && index == size)) {
-        *child = index < size ? cJSON_GetArrayItem(array, (int)index) : NULL;
-        return 0;
-    }
+    if ((*child = find_element(array, comp, &index)) != NULL) return 0;
+    if (!js_parse_index(comp, n, &index))
+        return name_fault(array, path, at, at + n, comp, err);
+    if (last && index == size) return 0;
     prefix_name(where, sizeof where, path, at ? at - 1 : 0);
     prefix_name(whole, sizeof whole, path, at + n);
     return err_set(err, "--set", 0, 0, whole, "%s: no such element (%s has %zu)",
@@ -123,6 +133,36 @@ static int find_target(cJSON *root, const char *path, char *comps,
         }
     }
     return 0;
+}
+
+/* Components are looked up as js_set's walk looks them up, each written
+ * into out before it is looked up (out holds it NUL-terminated), then
+ * replaced by the element's index when it named an element. */
+int js_resolve_path(const cJSON *root, const char *assignment, char *out,
+                    size_t size)
+{
+    const cJSON *node = root, *child;
+    const char *p = assignment, *end = strchr(assignment, '=');
+    size_t len = 0, n, index;
+    int fits = size > 0;
+    for (; fits && node && end && p < end; p += n + (p[n] == '.')) {
+        size_t at = len + (len > 0);
+        char *comp = out + at;
+        n = strcspn(p, ".=");
+        if (!(fits = at + n < size)) break;
+        memcpy(comp, p, n);
+        comp[n] = '\0';
+        if (!cJSON_IsArray(node))
+            child = cJSON_GetObjectItemCaseSensitive(node, comp);
+        else if ((child = find_element(node, comp, &index)) != NULL)
+            fits = (size_t)snprintf(comp, size - at, "%zu", index) < size - at;
+        if (!fits) break;
+        if (len) out[len] = '.';
+        len = at + strlen(comp);
+        node = child;
+    }
+    if (size) out[len] = '\0';
+    return fits ? 0 : -1;
 }
 
 /* Wraps value in new objects for the keys after the first of the chain:

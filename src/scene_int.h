@@ -119,10 +119,6 @@ void scn_warn(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
 int scn_push_oom(sl_diag *d, const char *file);
 /* Appends e to d unless the same message at the same place is there. */
 int scn_push_unique(sl_diag *d, const sl_error *e);
-/* Position of the key (or value) of member `member` of the object at
- * path in d. Returns 0, or -1 when it cannot be found. */
-int scn_member_pos(const js_doc *d, const char *path, int member, int want_key,
-                   int *line, int *column);
 /* Applies the override "PATH=VALUE" to t; what it sets came from org
  * (its tree field unused). Returns 0, or -1 with err filled. */
 int scn_apply_set(scn_tree *t, const char *assignment, const scn_origin *org,

@@ -135,7 +135,7 @@ void scn_locate_origin(const scn_doc *doc, const scn_origin *o, int want_key,
     }
     snprintf(e->file, sizeof e->file, "%s", d->file);
     if (o->kind == ORG_MEMBER &&
-        scn_member_pos(d, o->src, o->member, want_key, &e->line, &e->column) == 0)
+        js_locate_member(d, o->src, o->member, want_key, &e->line, &e->column) == 0)
         return;
     js_locate(d, o->src, o->kind == ORG_FILE && want_key, &e->line, &e->column);
 }
@@ -216,136 +216,7 @@ void scn_warn(scn_ctx *c, const char *path, int want_key, const char *fmt, ...)
     va_end(ap);
 }
 
-/* ---- member positions: a small scan of text known to be valid JSON ---- */
-
-static size_t skip_ws(const char *s, size_t i, size_t n)
-{
-    while (i < n && (s[i] == ' ' || s[i] == '\t' || s[i] == '\n' || s[i] == '\r'))
-        i++;
-    return i;
-}
-
-/* i at the opening quote; returns the offset after the closing one. */
-static size_t skip_string(const char *s, size_t i, size_t n)
-{
-    for (i++; i < n && s[i] != '"'; i++)
-        if (s[i] == '\\') i++;
-    return i + 1;
-}
-
-/* i at a value; returns the offset after it. */
-static size_t skip_value(const char *s, size_t i, size_t n)
-{
-    int depth = 0;
-    while (i < n) {
-        char ch = s[i];
-        if (ch == '"') {
-            i = skip_string(s, i, n);
-            if (depth == 0) return i;
-            continue;
-        }
-        if (ch == '{' || ch == '[') depth++;
-        else if (ch == '}' || ch == ']') {
-            if (depth-- == 0) return i;
-            if (depth == 0) return i + 1;
-        } else if (ch == ',' && depth == 0) return i;
-        i++;
-    }
-    return i;
-}
-
-/* The byte offset of 1-based line:column (columns count characters). */
-static size_t offset_at(const js_doc *d, int line, int column)
-{
-    size_t i = 0;
-    int l = 1, col = 1;
-    while (i < d->len && l < line)
-        if (d->text[i++] == '\n') l++;
-    while (i < d->len && col < column) {
-        i++;
-        while (i < d->len && ((unsigned char)d->text[i] & 0xC0) == 0x80) i++;
-        col++;
-    }
-    return i;
-}
-
-int scn_member_pos(const js_doc *d, const char *path, int member, int want_key,
-                   int *line, int *column)
-{
-    const char *s = d->text;
-    size_t key, i, n = d->len;
-    int k, l, col;
-    js_locate(d, path, 0, &l, &col);
-    i = offset_at(d, l, col);
-    if (i >= n || s[i] != '{') return -1;
-    for (k = 0, i++;; k++, i++) {
-        i = skip_ws(s, i, n);
-        if (i >= n || s[i] != '"') return -1;
-        key = i;
-        i = skip_ws(s, skip_string(s, i, n), n);
-        if (i >= n || s[i] != ':') return -1;
-        i = skip_ws(s, i + 1, n);
-        if (k == member) {
-            js_line_col(d, want_key ? key : i, line, column);
-            return 0;
-        }
-        i = skip_ws(s, skip_value(s, i, n), n);
-        if (i >= n || s[i] != ',') return -1;
-    }
-}
-
 /* ---- overrides ---- */
-
-static bool all_digits(const char *s)
-{
-    if (!*s) return false;
-    for (; *s; s++)
-        if (*s < '0' || *s > '9') return false;
-    return true;
-}
-
-/* The element of array a that comp names (an index or a "name"), or -1. */
-static int element_index(const cJSON *a, const char *comp)
-{
-    const cJSON *e;
-    int i = 0;
-    if (all_digits(comp) && strtol(comp, NULL, 10) < cJSON_GetArraySize(a))
-        return (int)strtol(comp, NULL, 10);
-    cJSON_ArrayForEach(e, a) {
-        const cJSON *name = scn_item(e, "name");
-        if (cJSON_IsString(name) && strcmp(name->valuestring, comp) == 0) return i;
-        i++;
-    }
-    return -1;
-}
-
-/* The override path of assignment with array elements named by index
- * ("objects.bunny.rotate" -> "objects.2.rotate"), as the tree is before
- * the override, cut after the first component the override will create:
- * everything from there on is the override's. */
-static void resolve_path(const cJSON *root, const char *assignment, char *out,
-                         size_t size)
-{
-    char comp[256];
-    const cJSON *node = root;
-    const char *p = assignment, *end = strchr(assignment, '=');
-    size_t len = 0;
-    out[0] = '\0';
-    if (!end) return;
-    while (p < end && len < size && node) {
-        size_t n = strcspn(p, ".=");
-        int idx;
-        snprintf(comp, sizeof comp, "%.*s", (int)n, p);
-        if (cJSON_IsArray(node) && (idx = element_index(node, comp)) >= 0) {
-            snprintf(comp, sizeof comp, "%d", idx);
-            node = cJSON_GetArrayItem(node, idx);
-        } else {
-            node = scn_item(node, comp);
-        }
-        len += (size_t)snprintf(out + len, size - len, "%s%s", len ? "." : "", comp);
-        p += n + (p[n] == '.');
-    }
-}
 
 /* Drops the origins at or below path: the override replaced them. */
 static void drop_origins(scn_tree *t, const char *path)
@@ -366,7 +237,7 @@ int scn_apply_set(scn_tree *t, const char *assignment, const scn_origin *org,
                   sl_error *err)
 {
     char path[256];
-    resolve_path(t->root, assignment, path, sizeof path);
+    js_resolve_path(t->root, assignment, path, sizeof path);
     /* Includes are merged before overrides apply: a new list would be
      * silently ignored. */
     if (strcmp(path, "include") == 0 || strncmp(path, "include.", 8) == 0)

@@ -83,8 +83,8 @@ static void check_dups(const js_doc *d, sl_diag *diag, const cJSON *node,
         if (cJSON_IsObject(node))
             for (o = node->child, j = 0; o != m; o = o->next, j++) {
                 if (strcmp(o->string, m->string) != 0) continue;
-                if (scn_member_pos(d, path, i, 1, &line, &col) ||
-                    scn_member_pos(d, path, j, 1, &fline, &fcol)) {
+                if (js_locate_member(d, path, i, 1, &line, &col) ||
+                    js_locate_member(d, path, j, 1, &fline, &fcol)) {
                     js_locate(d, path, 0, &line, &col);
                     fline = line;
                 }

@@ -343,6 +343,51 @@ START_TEST(locate_missing_path_gives_ancestor)
 }
 END_TEST
 
+/* Checks that js_locate_member(path, member, want_key) gives line:col. */
+static void expect_member(const js_doc *d, const char *path, int member,
+                          int want_key, int line, int col)
+{
+    int l = -1, c = -1;
+    ck_assert_msg(js_locate_member(d, path, member, want_key, &l, &c) == 0,
+                  "%s member %d not found", path, member);
+    ck_assert_msg(l == line && c == col, "%s member %d%s: got %d:%d, want %d:%d",
+                  path, member, want_key ? " (key)" : "", l, c, line, col);
+}
+
+START_TEST(locate_member_key_and_value)
+{
+    js_doc d;
+    parse_ok(&d, scene);
+    expect_member(&d, "", 0, 1, 2, 3);
+    expect_member(&d, "", 0, 0, 2, 13);
+    expect_member(&d, "render", 1, 1, 2, 28);
+    expect_member(&d, "render", 1, 0, 2, 38);
+    expect_member(&d, "lights.1", 0, 1, 5, 6);
+    expect_member(&d, "lights.1", 0, 0, 5, 15);
+    /* members are counted, not named: "a.b" is member 2 */
+    expect_member(&d, "", 2, 1, 7, 3);
+    expect_member(&d, "", 3, 0, 7, 26);
+    js_free(&d);
+}
+END_TEST
+
+/* No nearest ancestor stands in: its members are not the ones asked for. */
+START_TEST(locate_member_fails_when_not_in_text)
+{
+    js_doc d;
+    int l = -1, c = -1;
+    parse_ok(&d, scene);
+    ck_assert_int_eq(js_locate_member(&d, "", 4, 1, &l, &c), -1);
+    ck_assert_int_eq(js_locate_member(&d, "", -1, 1, &l, &c), -1);
+    ck_assert_int_eq(js_locate_member(&d, "render.depth", 0, 1, &l, &c), -1);
+    ck_assert_int_eq(js_locate_member(&d, "camera", 0, 1, &l, &c), -1);
+    ck_assert_int_eq(js_locate_member(&d, "lights", 0, 0, &l, &c), -1); /* an array */
+    ck_assert_int_eq(l, -1);
+    ck_assert_int_eq(c, -1);
+    js_free(&d);
+}
+END_TEST
+
 /* ---- did you mean ---- */
 
 static const char *const keys[] = {"width", "height", "shininess", "color", "samples"};
@@ -512,6 +557,70 @@ START_TEST(set_error_not_an_object)
 }
 END_TEST
 
+/* Checks that js_resolve_path(assignment) on base gives want and rc. */
+static void expect_resolved(const char *assignment, size_t size, int rc,
+                            const char *want)
+{
+    cJSON *root = cJSON_Parse(base);
+    char out[256];
+    ck_assert_uint_le(size, sizeof out);
+    ck_assert_int_eq(js_resolve_path(root, assignment, out, size), rc);
+    ck_assert_str_eq(out, want);
+    cJSON_Delete(root);
+}
+
+START_TEST(resolve_names_elements_by_index)
+{
+    expect_resolved("objects.teapot.scale=2", 256, 0, "objects.1.scale");
+    expect_resolved("objects.bunny={}", 256, 0, "objects.0");
+}
+END_TEST
+
+START_TEST(resolve_keeps_indices)
+{
+    expect_resolved("lights.1.color=[1, 0, 0]", 256, 0, "lights.1.color");
+    expect_resolved("lights.01.type=spot", 256, 0, "lights.1.type");
+    /* an append: the new element is the first component not there */
+    expect_resolved("lights.2={\"type\": \"directional\"}", 256, 0, "lights.2");
+}
+END_TEST
+
+/* Everything from the first new component on is the override's own. */
+START_TEST(resolve_cut_after_first_new_component)
+{
+    expect_resolved("camera.up.hint=null", 256, 0, "camera");
+    expect_resolved("render.samples.x=1", 256, 0, "render.samples");
+    expect_resolved("render.width.x.y=1", 256, 0, "render.width.x");
+    expect_resolved("objects.dragon.scale=2", 256, 0, "objects.dragon");
+}
+END_TEST
+
+/* Not an override: js_set refuses it, and nothing is resolved. */
+START_TEST(resolve_nothing_without_value)
+{
+    expect_resolved("objects.teapot", 256, 0, "");
+    expect_resolved("", 256, 0, "");
+}
+END_TEST
+
+/* out ends before the first component that does not fit, also when an
+ * index is longer than the name it replaces. */
+START_TEST(resolve_fails_when_out_too_small)
+{
+    cJSON *root = cJSON_Parse("{\"list\": [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, {\"name\": \"k\"}]}");
+    char out[16];
+    expect_resolved("objects.teapot.scale=2", 16, 0, "objects.1.scale");
+    expect_resolved("objects.teapot.scale=2", 15, -1, "objects.1");
+    expect_resolved("objects.teapot.scale=2", 9, -1, "objects");
+    expect_resolved("objects.teapot.scale=2", 1, -1, "");
+    ck_assert_int_eq(js_resolve_path(root, "list.k=1", out, 8), 0);
+    ck_assert_str_eq(out, "list.10");
+    ck_assert_int_eq(js_resolve_path(root, "list.k=1", out, 7), -1);
+    ck_assert_str_eq(out, "list");
+    cJSON_Delete(root);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("json");
@@ -546,6 +655,9 @@ int main(void)
     ts_add(s, "locate_escaped_keys", locate_escaped_keys, 0);
     ts_add(s, "locate_missing_path_gives_ancestor",
            locate_missing_path_gives_ancestor, 0);
+    ts_add(s, "locate_member_key_and_value", locate_member_key_and_value, 0);
+    ts_add(s, "locate_member_fails_when_not_in_text",
+           locate_member_fails_when_not_in_text, 0);
     ts_add(s, "suggest_near_words", suggest_near_words, 0);
     ts_add(s, "suggest_far_words", suggest_far_words, 0);
     ts_add(s, "suggest_ties_take_first", suggest_ties_take_first, 0);
@@ -560,5 +672,14 @@ int main(void)
     ts_add(s, "set_error_no_such_element", set_error_no_such_element, 0);
     ts_add(s, "set_error_no_named_object", set_error_no_named_object, 0);
     ts_add(s, "set_error_not_an_object", set_error_not_an_object, 0);
+    ts_add(s, "resolve_names_elements_by_index",
+           resolve_names_elements_by_index, 0);
+    ts_add(s, "resolve_keeps_indices", resolve_keeps_indices, 0);
+    ts_add(s, "resolve_cut_after_first_new_component",
+           resolve_cut_after_first_new_component, 0);
+    ts_add(s, "resolve_nothing_without_value",
+           resolve_nothing_without_value, 0);
+    ts_add(s, "resolve_fails_when_out_too_small",
+           resolve_fails_when_out_too_small, 0);
     return ts_run(s);
 }

@@ -541,6 +541,34 @@ START_TEST(include_error_at_its_own_position)
 }
 END_TEST
 
+/* cJSON skips a UTF-8 byte-order mark; a repeated key of the top-level
+ * object is still reported at itself, and the first one at its own line. */
+START_TEST(duplicate_key_after_byte_order_mark_at_its_key)
+{
+    char path[512], msg[2048];
+    write_file(path, sizeof path, "dup_bom.json",
+        "\xEF\xBB\xBF{\n  \"objects\": [],\n  \"objects\": []\n}\n");
+    first_error("dup_bom.json", NULL, msg, sizeof msg);
+    ck_assert_str_eq(msg, TMP "/dup_bom.json:3:3: error: duplicate key "
+                     "'objects' (first at line 2)");
+}
+END_TEST
+
+/* A multi-byte character in a comment before an object is one column, and
+ * a repeated key of that object is reported at the key, not at the brace
+ * (column 21). */
+START_TEST(duplicate_key_after_multibyte_comment_at_its_key)
+{
+    char path[512], msg[2048];
+    write_file(path, sizeof path, "dup_comment.json",
+        "{\n  \"render\": /* \xC3\xA9 */ {\"width\": 64, \"width\": 32},\n"
+        "  \"objects\": []\n}\n");
+    first_error("dup_comment.json", NULL, msg, sizeof msg);
+    ck_assert_str_eq(msg, TMP "/dup_comment.json:2:35: error: duplicate key "
+                     "'width' (first at line 2)");
+}
+END_TEST
+
 /* Jobs: output and frames as given; render, camera and ambient merged
  * over the scene's; set applied to that job only. */
 START_TEST(jobs_override_per_job)
@@ -791,6 +819,10 @@ int main(void)
     ts_add(s, "include_cycle_refused", include_cycle_refused, 0);
     ts_add(s, "include_error_at_its_own_position",
            include_error_at_its_own_position, 0);
+    ts_add(s, "duplicate_key_after_byte_order_mark_at_its_key",
+           duplicate_key_after_byte_order_mark_at_its_key, 0);
+    ts_add(s, "duplicate_key_after_multibyte_comment_at_its_key",
+           duplicate_key_after_multibyte_comment_at_its_key, 0);
     ts_add(s, "jobs_override_per_job", jobs_override_per_job, 0);
     ts_add(s, "job_list_jobs_name_scenes", job_list_jobs_name_scenes, 0);
     ts_add(s, "job_list_reads_once", job_list_reads_a_scene_and_its_meshes_once, 0);
