@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
+#include "file.h"
 #include "json.h"
 #include "json_text.h"
 
@@ -324,7 +325,8 @@ static int doc_fail(js_doc *d, size_t at, const char *msg, sl_error *err)
     return -1;
 }
 
-/* Parses text (len bytes and a NUL, taken over by d). Each kind of text
+/* Parses text (len bytes and a NUL, taken over by d, which says whether
+ * it is mapped). Each kind of text
  * that is not JSON is caught by the first check that can name it. */
 static int parse_owned(js_doc *d, const char *name, char *text, size_t len,
                        sl_error *err)
@@ -374,57 +376,26 @@ int js_parse(js_doc *d, const char *name, const char *text, size_t len,
     return parse_owned(d, name, copy, len, err);
 }
 
-/* Reads all of f into a new NUL-terminated buffer. Returns 0, or an errno
- * value with nothing allocated. */
-static int read_all(FILE *f, char **text, size_t *len)
-{
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap), *grown;
-    while (buf) {
-        n += fread(buf + n, 1, cap - n - 1, f);
-        if (ferror(f)) {
-            int e = errno ? errno : EIO;
-            free(buf);
-            return e;
-        }
-        if (feof(f)) break;
-        grown = cap > (size_t)-1 / 2 ? NULL : realloc(buf, cap * 2);
-        if (!grown) free(buf);
-        buf = grown;
-        cap *= 2;
-    }
-    if (!buf) return ENOMEM;
-    buf[n] = '\0';
-    *text = buf;
-    *len = n;
-    return 0;
-}
-
-/* Reads in binary mode: the bytes are checked, not translated. */
+/* Reads in binary mode: the bytes are checked, not translated. A mapped
+ * file is private, so blanking comments changes only this copy. */
 int js_load(js_doc *d, const char *path, sl_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    char *text = NULL, why[256];
-    size_t len = 0;
-    int e = f ? 0 : errno;
+    file_buf b;
     memset(d, 0, sizeof *d);
-    if (f) {
-        errno = 0;
-        e = read_all(f, &text, &len);
-        fclose(f);
-    }
-    if (e) {
-        if (strerror_r(e, why, sizeof why) != 0) snprintf(why, sizeof why, "error %d", e);
-        return err_set(err, path, 0, 0, "", "cannot read: %s", why);
-    }
-    return parse_owned(d, path, text, len, err);
+    if (file_read(path, &b, err)) return -1;
+    d->mapped = b.mapped;
+    return parse_owned(d, path, b.data, b.len, err);
 }
 
 /* Safe on a document that failed to load (all NULL). */
 void js_free(js_doc *d)
 {
+    file_buf b;
+    b.data = d->text;
+    b.len = d->len;
+    b.mapped = d->mapped;
     cJSON_Delete(d->root);
-    free(d->text);
+    file_free(&b);
     free(d->file);
     memset(d, 0, sizeof *d);
 }

@@ -16,6 +16,7 @@ typedef struct js_doc {
     char *file;
     char *text;
     size_t len;
+    int mapped;      /* text is a private mapping of the file (file.h) */
     cJSON *root;
 } js_doc;
 

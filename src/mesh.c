@@ -1,17 +1,10 @@
 /* Meshes: allocation, validation, face normals, vertex normals with creases,
  * and choosing an importer for a file. */
-/* For madvise and MAP_ANONYMOUS, which POSIX lacks (posix_madvise's
- * DONTNEED does nothing in glibc); only the file mapping below uses them. */
-#define _DEFAULT_SOURCE
-#include <errno.h>
-#include <fcntl.h>
 #include <float.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include "error.h"
+#include "file.h"
 #include "mesh.h"
 #include "mesh_io.h"
 
@@ -337,86 +330,6 @@ int mesh_compute_normals(mesh *m, float smooth_angle)
     return 0;
 }
 
-/* Maps the file with a NUL after it: a private read-only mapping over a
- * zero-filled anonymous one a byte longer, so that the sentinel is there
- * even when the file fills its last page. No copy, and no fresh memory to
- * fault in, which is most of the cost of reading a large file. Returns 0,
- * or -1 to read instead. */
-static int map_file(int fd, mesh_src *src)
-{
-    void *p;
-    if (src->len == 0) return -1;
-    p = mmap(NULL, src->len + 1, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED) return -1;
-    if (mmap(p, src->len, PROT_READ, MAP_PRIVATE | MAP_FIXED, fd, 0) == MAP_FAILED) {
-        munmap(p, src->len + 1);
-        return -1;
-    }
-    src->data = p;
-    src->mapped = 1;
-    return 0;
-}
-
-/* Reads the file into a new buffer with a NUL after it. */
-static int read_all(int fd, mesh_src *src)
-{
-    size_t got = 0;
-    char *buf = malloc(src->len + 1);
-    if (!buf) return -1;
-    src->data = buf;
-    while (got < src->len) {
-        ssize_t n = read(fd, buf + got, src->len - got);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return -1;
-        got += (size_t)n;
-    }
-    buf[src->len] = '\0';
-    return 0;
-}
-
-static void src_close(mesh_src *src)
-{
-    if (src->mapped) munmap((void *)src->data, src->len + 1);
-    else free((void *)src->data);
-    src->data = NULL;
-}
-
-/* Opens path into src. Returns 0, or -1 with err filled. */
-static int src_open(const char *path, mesh_src *src, sl_error *err)
-{
-    struct stat st;
-    int fd = open(path, O_RDONLY), rc = 0;
-    memset(src, 0, sizeof *src);
-    if (fd < 0) return err_set(err, path, 0, 0, NULL, "cannot open: %s", strerror(errno));
-    if (fstat(fd, &st) != 0)
-        rc = err_set(err, path, 0, 0, NULL, "cannot read: %s", strerror(errno));
-    else if (!S_ISREG(st.st_mode))
-        rc = err_set(err, path, 0, 0, NULL, "cannot read: not a regular file");
-    else if ((uintmax_t)st.st_size >= SIZE_MAX)
-        rc = err_set(err, path, 0, 0, NULL, "too large to read");
-    else
-        src->len = (size_t)st.st_size;
-    if (rc == 0 && map_file(fd, src) < 0 && read_all(fd, src) < 0) {
-        rc = err_set(err, path, 0, 0, NULL, "cannot read: %s",
-                     src->data ? strerror(errno) : "out of memory");
-        src_close(src);
-    }
-    close(fd);
-    return rc;
-}
-
-/* MADV_DONTNEED drops the pages of a private mapping: for file pages never
- * written that only unmaps them, so the peak holds a step of the file
- * rather than all of it, and a later pass faults them back in from the
- * page cache. On a heap buffer it would zero the memory, hence mapped. */
-const char *mesh_src_release(const mesh_src *src, const char *from, const char *to)
-{
-    size_t page = (size_t)sysconf(_SC_PAGESIZE);
-    const char *end = src->data + (size_t)(to - src->data) / page * page;
-    if (src->mapped && end > from) madvise((void *)from, (size_t)(end - from), MADV_DONTNEED);
-    return end > from ? end : from;
-}
-
 static int has_obj_extension(const char *path)
 {
     size_t n = strlen(path);
@@ -430,7 +343,7 @@ int mesh_load_file(mesh *m, const char *path, sl_error *err)
     const char *d;
     int rc;
     memset(m, 0, sizeof *m);
-    if (src_open(path, &src, err) < 0) return -1;
+    if (file_read(path, &src, err) < 0) return -1;
     d = src.data;
     if (src.len >= 4 && memcmp(d, "ply", 3) == 0 && (d[3] == '\n' || d[3] == '\r'))
         rc = mesh_load_ply(m, path, &src, err);
@@ -439,6 +352,6 @@ int mesh_load_file(mesh *m, const char *path, sl_error *err)
     else
         rc = err_set(err, path, 0, 0, NULL,
                      "unknown mesh format (expected a PLY file or a .obj file)");
-    src_close(&src);
+    file_free(&src);
     return rc;
 }

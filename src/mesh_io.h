@@ -8,17 +8,12 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
+#include "file.h"
 #include "mesh.h"
 
-/* A mesh file's bytes as the importers see them: data holds the len bytes
- * followed by a NUL, which the parsers use as a sentinel. mapped says data
- * is a private read-only mapping of the file, whose pages can be given
- * back while parsing and are read again from the page cache if touched. */
-typedef struct mesh_src {
-    const char *data;
-    size_t len;
-    int mapped;
-} mesh_src;
+/* A mesh file's bytes as the importers see them (file.h): a NUL after
+ * them as a sentinel, and pages that can be given back while parsing. */
+typedef file_buf mesh_src;
 
 /* Each returns 0 with m a valid mesh, or -1 with err filled and m empty. */
 int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, sl_error *err);
@@ -29,18 +24,12 @@ int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err)
  * step (cheap at this size next to faulting the step's pages in). */
 #define MESH_RELEASE_STEP ((size_t)256 << 10)
 
-/* Gives back the whole pages of a mapped source in [from, to), from being
- * data or a value this returned; should the system refuse, they are only
- * kept. Returns the end of that range (to rounded down to a page), also
- * for a heap buffer, which is always kept. */
-const char *mesh_src_release(const mesh_src *src, const char *from, const char *to);
-
 /* The call a parser makes as it goes: kept is where the pages it still
  * holds start (data at the start of a pass), at where it has parsed to.
  * Returns the new kept; the bytes before at stay readable either way. */
 static inline const char *mesh_src_done(const mesh_src *src, const char *kept, const char *at)
 {
-    return (size_t)(at - kept) < MESH_RELEASE_STEP ? kept : mesh_src_release(src, kept, at);
+    return (size_t)(at - kept) < MESH_RELEASE_STEP ? kept : file_release(src, kept, at);
 }
 
 /* Scans a decimal number at s: [+-] digits [. digits] [(e|E) [+-] digits],

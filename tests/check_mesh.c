@@ -793,7 +793,7 @@ START_TEST(load_file_picks_format_by_content)
     ck_assert_uint_eq(m.nfaces, 1);
     mesh_free(&m);
     load_fails("tests/data/unknown.txt", 0, "unknown mesh format");
-    load_fails("tests/data/no_such_file.obj", 0, "cannot open");
+    load_fails("tests/data/no_such_file.obj", 0, "cannot read: No such file");
 }
 END_TEST
 
