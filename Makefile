@@ -16,17 +16,37 @@ BUILD   ?= build
 SANFLAGS =
 endif
 
-PKGS     = libpng OpenEXR libcjson
+PKGS     = libpng libcjson
 CC      ?= cc
 OPT     ?= -O2 -g
 WARN     = -std=c99 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Werror
-CPPFLAGS = -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc
-PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+# The project's own flags. CPPFLAGS, CFLAGS, LDFLAGS and LDLIBS are the
+# user's: they come after these in every command, so they add to them (a
+# later -O or -D wins) without dropping them.
+SL_CPPFLAGS = -D_POSIX_C_SOURCE=200809L -Iinclude
+SL_CFLAGS   = $(WARN) $(OPT) $(SANFLAGS)
+# Each object's .d file lists the headers it includes (read at the end).
+DEPFLAGS    = -MMD -MP
+# OpenEXRCore, the C library, alone. OpenEXR 3.1 ships no OpenEXRCore.pc
+# and its OpenEXR.pc names the C++ libraries too (OpenEXR, Iex, IlmThread,
+# Imath): from it only the -L flags and -lOpenEXRCore are kept.
+# libOpenEXRCore links the one library it needs, zlib, itself.
+EXR_CORE   = $(shell pkg-config --exists OpenEXRCore 2>/dev/null && echo OpenEXRCore)
+EXR_CFLAGS = $(shell pkg-config --cflags $(or $(EXR_CORE),OpenEXR) 2>/dev/null)
+EXR_LIBS   = $(if $(EXR_CORE),$(shell pkg-config --libs OpenEXRCore),\
+                 $(filter -L% -lOpenEXRCore%,$(shell pkg-config --libs OpenEXR 2>/dev/null)))
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null) $(EXR_CFLAGS)
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null) $(EXR_LIBS)
 CHECK_CFLAGS = $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS   = $(shell pkg-config --libs check 2>/dev/null)
-ALL_CFLAGS = $(WARN) $(OPT) $(SANFLAGS) $(CPPFLAGS) $(PKG_CFLAGS) $(CFLAGS)
+# The library and what uses its internal headers (tests, bench_load).
+LIB_CPPFLAGS = $(SL_CPPFLAGS) -Isrc $(PKG_CFLAGS)
 LIBS     = $(PKG_LIBS) -lpthread -lm
+
+# $(call compile,PREPROCESSOR FLAGS): $< into $@, with its .d file.
+compile = $(CC) $(1) $(CPPFLAGS) $(SL_CFLAGS) $(CFLAGS) $(DEPFLAGS) -c $< -o $@
+# $(call link,OBJECTS AND LIBRARIES): into $@.
+link    = $(CC) $(SL_CFLAGS) $(CFLAGS) $(LDFLAGS) $(1) $(LDLIBS) -o $@
 
 LIB_SRC  = $(wildcard src/*.c)
 CLI_SRC  = $(wildcard src/cli/*.c)
@@ -35,34 +55,43 @@ LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB      = $(BUILD)/libscanlit.a
 BIN      = $(BUILD)/scanlit
 TEST_SRC = $(wildcard tests/check_*.c)
+TEST_OBJ = $(TEST_SRC:tests/%.c=$(BUILD)/obj/tests/%.o)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
-TEST_SUPPORT = $(wildcard tests/support/*.c)
+TEST_SUPPORT_OBJ = $(patsubst tests/%.c,$(BUILD)/obj/tests/%.o,$(wildcard tests/support/*.c))
+BENCH_OBJ = $(BUILD)/obj/bench/bench_load.o
 SCENES   = $(wildcard scenes/*.json)
 
 .PHONY: all demo check tests deps install uninstall clean bench golden memcheck
 
 all: $(BIN) $(LIB)
 
-$(BUILD)/obj/%.o: src/%.c $(wildcard src/*.h include/*.h)
+$(BUILD)/obj/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -c $< -o $@
+	$(call compile,$(LIB_CPPFLAGS))
 
 # The tool sees only the public header.
-$(BUILD)/obj/cli/%.o: src/cli/%.c src/cli/cli.h include/scanlit.h
+$(BUILD)/obj/cli/%.o: src/cli/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(WARN) $(OPT) $(SANFLAGS) -D_POSIX_C_SOURCE=200809L -Iinclude $(CFLAGS) -c $< -o $@
+	$(call compile,$(SL_CPPFLAGS))
+
+$(BUILD)/obj/tests/%.o: tests/%.c
+	@mkdir -p $(dir $@)
+	$(call compile,$(LIB_CPPFLAGS) -Itests/support $(CHECK_CFLAGS))
+
+$(BUILD)/obj/bench/%.o: bench/%.c
+	@mkdir -p $(dir $@)
+	$(call compile,$(LIB_CPPFLAGS))
 
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
 $(BIN): $(CLI_OBJ) $(LIB)
-	$(CC) $(ALL_CFLAGS) $^ $(LIBS) -o $@
+	$(call link,$^ $(LIBS))
 
-$(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT) $(LIB) $(wildcard tests/support/*.h)
+$(TEST_BIN): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) $(CHECK_CFLAGS) -Itests/support $< $(TEST_SUPPORT) $(LIB) \
-	    $(CHECK_LIBS) $(LIBS) -o $@
+	$(call link,$^ $(CHECK_LIBS) $(LIBS))
 
 tests: $(TEST_BIN) $(BIN)
 
@@ -98,8 +127,8 @@ memcheck: deps
 	        { cat $(BUILD)/tests/memcheck.log; exit 1; }; \
 	done
 
-$(BUILD)/bench_load: bench/bench_load.c $(LIB)
-	$(CC) $(ALL_CFLAGS) $< $(LIB) $(LIBS) -o $@
+$(BUILD)/bench_load: $(BENCH_OBJ) $(LIB)
+	$(call link,$^ $(LIBS))
 
 # Figures on ../shared's workloads; see bench/run.sh.
 bench: deps
@@ -122,3 +151,5 @@ uninstall:
 
 clean:
 	rm -rf build build-san out
+
+-include $(patsubst %.o,%.d,$(LIB_OBJ) $(CLI_OBJ) $(TEST_OBJ) $(TEST_SUPPORT_OBJ) $(BENCH_OBJ))
