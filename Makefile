@@ -122,7 +122,7 @@ memcheck: deps
 	@$(MAKE) --no-print-directory tests
 	@for t in $(TEST_BIN); do \
 	    echo "  memcheck $$t"; \
-	    CK_FORK=no valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect \
+	    BUILD=$(BUILD) CK_FORK=no valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect \
 	        --error-exitcode=9 $$t > $(BUILD)/tests/memcheck.log 2>&1 || \
 	        { cat $(BUILD)/tests/memcheck.log; exit 1; }; \
 	done

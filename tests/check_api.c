@@ -2,9 +2,9 @@
  * normal AOVs of an EXR read back through OpenEXRCore. */
 #include <check.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include "scanlit.h"
 #include "testexr.h"
 #include "testsuite.h"
@@ -55,14 +55,15 @@ START_TEST(depth_and_normal_aovs_hold_known_values)
     exr_context_t x;
     static float z[W * W], nx[W * W], ny[W * W], nz[W * W];
     int mid = 32 * W;
+    char tmp[512], path[600];
     sl_diag_init(&d);
     s = sl_scene_load("tests/scenes/aov.json", NULL, &d);
     ck_assert_ptr_nonnull(s);
     im = sl_render(s, 0, 1, NULL, NULL, &e);
     ck_assert_ptr_nonnull(im);
-    mkdir("build/tests/tmp", 0777);
-    ck_assert_int_eq(sl_image_write(im, "build/tests/tmp/aov.exr", &e), 0);
-    x = tx_open("build/tests/tmp/aov.exr");
+    snprintf(path, sizeof path, "%s/aov.exr", ts_dir("tmp", tmp, sizeof tmp));
+    ck_assert_int_eq(sl_image_write(im, path, &e), 0);
+    x = tx_open(path);
     tx_channel(x, "Z", EXR_PIXEL_FLOAT, z, 4);
     tx_channel(x, "N.X", EXR_PIXEL_FLOAT, nx, 4);
     tx_channel(x, "N.Y", EXR_PIXEL_FLOAT, ny, 4);

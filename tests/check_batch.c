@@ -1,9 +1,10 @@
-/* Batch work through build/scanlit: jobs and frames, threads and shards
+/* Batch work through $BUILD/scanlit: jobs and frames, threads and shards
  * giving the same bytes, --list, --resume, failures that do not stop the
  * others, signals, and the make and xargs recipes of the manual. */
 #include <check.h>
 #include <dirent.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,26 +15,56 @@
 #include "testpng.h"
 #include "testsuite.h"
 
-#define TMP "build/tests/tmp/batch"
-
 static char err[16384];
 static char root[1024];
 /* ROOT/$BUILD/scanlit: the tests run it from other directories. */
 static char bin[1536];
+/* ROOT/tests/scenes, which the runs name their scenes in. */
+static char scenes[1100];
+/* $BUILD/tests/tmp/batch: each run works in a folder of its own in it. */
+static char tmp[512];
 
-/* Runs "cd DIR && scanlit ARGS"; returns the exit status. */
-static int run_in(const char *dir, const char *args)
+/* Runs "cd tmp/DIR && scanlit ARGS", ARGS made of fmt and its values;
+ * returns the exit status. Its standard output goes to DIR/stdout.txt. */
+static int run_in(const char *dir, const char *fmt, ...)
 {
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "mkdir -p %s && cd %s && %s %s >stdout.txt",
-             dir, dir, bin, args);
+    char args[4096], cmd[8192];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(args, sizeof args, fmt, ap);
+    va_end(ap);
+    snprintf(cmd, sizeof cmd, "mkdir -p %s/%s && cd %s/%s && %s %s >stdout.txt",
+             tmp, dir, tmp, dir, bin, args);
     return tp_run(cmd, err, sizeof err);
 }
 
-static int sh(const char *cmd)
+/* Runs the shell command that fmt and its values make in tmp; returns
+ * its exit status. */
+static int sh(const char *fmt, ...)
 {
-    int st = system(cmd);
+    char cmd[8192];
+    int st, n;
+    va_list ap;
+    n = snprintf(cmd, sizeof cmd, "cd %s && ", tmp);
+    va_start(ap, fmt);
+    vsnprintf(cmd + n, sizeof cmd - (size_t)n, fmt, ap);
+    va_end(ap);
+    st = system(cmd);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* tmp/NAME, NAME made of fmt and its values, in a buffer that the next
+ * call overwrites. */
+static const char *at(const char *fmt, ...)
+{
+    static char path[1024];
+    char name[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(name, sizeof name, fmt, ap);
+    va_end(ap);
+    snprintf(path, sizeof path, "%s/%s", tmp, name);
+    return path;
 }
 
 static int count_lines(const char *s)
@@ -46,13 +77,13 @@ static int count_lines(const char *s)
 START_TEST(list_prints_every_output_of_the_job)
 {
     char out[8192];
-    ck_assert_int_eq(run_in(TMP "/list", "--list ../../../../../tests/scenes/spin.json"), 0);
-    tp_slurp(TMP "/list/stdout.txt", out, sizeof out);
+    ck_assert_int_eq(run_in("list", "--list %s/spin.json", scenes), 0);
+    tp_slurp(at("list/stdout.txt"), out, sizeof out);
     ck_assert_int_eq(count_lines(out), 24);
     ck_assert(strncmp(out, "spin/f-001.png\nspin/f-002.png\n", 30) == 0);
     ck_assert_ptr_nonnull(strstr(out, "spin/f-024.png\n"));
-    ck_assert_int_eq(run_in(TMP "/list", "--list -f 3-5 ../../../../../tests/scenes/spin.json"), 0);
-    tp_slurp(TMP "/list/stdout.txt", out, sizeof out);
+    ck_assert_int_eq(run_in("list", "--list -f 3-5 %s/spin.json", scenes), 0);
+    tp_slurp(at("list/stdout.txt"), out, sizeof out);
     ck_assert_str_eq(out, "spin/f-003.png\nspin/f-004.png\nspin/f-005.png\n");
 }
 END_TEST
@@ -61,64 +92,52 @@ START_TEST(shards_partition_the_frame_list)
 {
     char all[8192], part[8192], joined[8192] = "";
     int k;
-    ck_assert_int_eq(run_in(TMP "/shard", "--list ../../../../../tests/scenes/spin.json"), 0);
-    tp_slurp(TMP "/shard/stdout.txt", all, sizeof all);
+    ck_assert_int_eq(run_in("shard", "--list %s/spin.json", scenes), 0);
+    tp_slurp(at("shard/stdout.txt"), all, sizeof all);
     for (k = 1; k <= 5; k++) {
-        char args[256];
-        snprintf(args, sizeof args, "--list --shard %d/5 ../../../../../tests/scenes/spin.json", k);
-        ck_assert_int_eq(run_in(TMP "/shard", args), 0);
-        tp_slurp(TMP "/shard/stdout.txt", part, sizeof part);
+        ck_assert_int_eq(run_in("shard", "--list --shard %d/5 %s/spin.json", k, scenes), 0);
+        tp_slurp(at("shard/stdout.txt"), part, sizeof part);
         /* 24 frames in 5 near-equal shares: 5 5 5 5 4 */
         ck_assert_int_eq(count_lines(part), k < 5 ? 5 : 4);
         strcat(joined, part);
     }
     /* Every frame exactly once: sorted, the shares are the whole list. */
     {
-        FILE *f = fopen(TMP "/shard/joined.txt", "w");
+        FILE *f = fopen(at("shard/joined.txt"), "w");
         fputs(joined, f);
         fclose(f);
-        f = fopen(TMP "/shard/all.txt", "w");
+        f = fopen(at("shard/all.txt"), "w");
         fputs(all, f);
         fclose(f);
     }
-    ck_assert_int_eq(sh("sort " TMP "/shard/joined.txt > " TMP "/shard/a && sort " TMP
-                        "/shard/all.txt > " TMP "/shard/b && cmp -s " TMP "/shard/a " TMP "/shard/b"), 0);
+    ck_assert_int_eq(sh("sort shard/joined.txt > shard/a && sort shard/all.txt > shard/b && "
+                        "cmp -s shard/a shard/b"), 0);
 }
 END_TEST
 
-/* sha256 of every frame of a run into TMP/NAME.sums. */
-static void render_and_hash(const char *name, const char *args)
+/* Renders spin.json with options in tmp/NAME, and the sha256 of every
+ * frame into tmp/NAME.sums. */
+static void render_and_hash(const char *name, const char *options)
 {
-    char dir[512], cmd[1024];
-    snprintf(dir, sizeof dir, TMP "/%s", name);
-    ck_assert_int_eq(run_in(dir, args), 0);
-    snprintf(cmd, sizeof cmd, "cd %s && sha256sum spin/*.png > ../%s.sums", dir, name);
-    ck_assert_int_eq(sh(cmd), 0);
+    ck_assert_int_eq(run_in(name, "%s %s/spin.json", options, scenes), 0);
+    ck_assert_int_eq(sh("cd %s && sha256sum spin/*.png > ../%s.sums", name, name), 0);
 }
 
 START_TEST(threads_and_shards_write_identical_bytes)
 {
-    const char *scene = " ../../../../../tests/scenes/spin.json";
-    char args[512], a[8192], b[8192];
+    char a[8192], b[8192];
     const char *runs[] = {"j2", "j8", "shards"};
     int k, i;
-    snprintf(args, sizeof args, "-j1%s", scene);
-    render_and_hash("j1", args);
-    snprintf(args, sizeof args, "-j2%s", scene);
-    render_and_hash("j2", args);
-    snprintf(args, sizeof args, "-j8%s", scene);
-    render_and_hash("j8", args);
-    for (k = 1; k <= 3; k++) {
-        snprintf(args, sizeof args, "-j2 --shard %d/3%s", k, scene);
-        ck_assert_int_eq(run_in(TMP "/shards", args), 0);
-    }
-    ck_assert_int_eq(sh("cd " TMP "/shards && sha256sum spin/*.png > ../shards.sums"), 0);
-    tp_slurp(TMP "/j1.sums", a, sizeof a);
+    render_and_hash("j1", "-j1");
+    render_and_hash("j2", "-j2");
+    render_and_hash("j8", "-j8");
+    for (k = 1; k <= 3; k++)
+        ck_assert_int_eq(run_in("shards", "-j2 --shard %d/3 %s/spin.json", k, scenes), 0);
+    ck_assert_int_eq(sh("cd shards && sha256sum spin/*.png > ../shards.sums"), 0);
+    tp_slurp(at("j1.sums"), a, sizeof a);
     ck_assert_int_eq(count_lines(a), 24);
     for (i = 0; i < 3; i++) {
-        char path[256];
-        snprintf(path, sizeof path, TMP "/%s.sums", runs[i]);
-        tp_slurp(path, b, sizeof b);
+        tp_slurp(at("%s.sums", runs[i]), b, sizeof b);
         ck_assert_msg(strcmp(a, b) == 0, "%s differs from -j1", runs[i]);
     }
     /* and the frames differ from each other: it does turn */
@@ -130,11 +149,11 @@ START_TEST(resume_skips_frames_that_exist)
 {
     char out[64];
     FILE *f;
-    ck_assert_int_eq(sh("mkdir -p " TMP "/resume/spin && echo marker > " TMP "/resume/spin/f-002.png"), 0);
-    ck_assert_int_eq(run_in(TMP "/resume", "--resume -f 1-3 ../../../../../tests/scenes/spin.json"), 0);
-    tp_slurp(TMP "/resume/spin/f-002.png", out, sizeof out);
+    ck_assert_int_eq(sh("mkdir -p resume/spin && echo marker > resume/spin/f-002.png"), 0);
+    ck_assert_int_eq(run_in("resume", "--resume -f 1-3 %s/spin.json", scenes), 0);
+    tp_slurp(at("resume/spin/f-002.png"), out, sizeof out);
     ck_assert_str_eq(out, "marker\n");
-    f = fopen(TMP "/resume/spin/f-003.png", "rb");
+    f = fopen(at("resume/spin/f-003.png"), "rb");
     ck_assert_ptr_nonnull(f);
     fclose(f);
 }
@@ -144,10 +163,10 @@ START_TEST(a_failed_frame_does_not_stop_the_others)
 {
     /* Frame 2's output directory is a file: that frame fails, 1 and 3 are
      * written, the run exits 1 naming the job and frame. */
-    ck_assert_int_eq(sh("mkdir -p " TMP "/fail/spin && mkdir " TMP "/fail/spin/f-002.png"), 0);
-    ck_assert_int_eq(run_in(TMP "/fail", "-j1 -f 1-3 ../../../../../tests/scenes/spin.json"), 1);
+    ck_assert_int_eq(sh("mkdir -p fail/spin && mkdir fail/spin/f-002.png"), 0);
+    ck_assert_int_eq(run_in("fail", "-j1 -f 1-3 %s/spin.json", scenes), 1);
     ck_assert_ptr_nonnull(strstr(err, "spin.json: error: job 1 frame 2: "));
-    ck_assert_int_eq(sh("test -s " TMP "/fail/spin/f-001.png && test -s " TMP "/fail/spin/f-003.png"), 0);
+    ck_assert_int_eq(sh("test -s fail/spin/f-001.png && test -s fail/spin/f-003.png"), 0);
 }
 END_TEST
 
@@ -155,14 +174,14 @@ START_TEST(an_unreadable_mesh_fails_only_the_jobs_that_need_it)
 {
     /* The job list's second job renders a scene whose mesh file is
      * missing: its frame fails, the three others are written. */
-    ck_assert_int_eq(run_in(TMP "/list2", "-j2 ../../../../../tests/scenes/joblist.json"), 1);
+    ck_assert_int_eq(run_in("list2", "-j2 %s/joblist.json", scenes), 1);
     ck_assert_ptr_nonnull(strstr(err, "joblist.json: error: job 2 frame 1: "));
     ck_assert_ptr_nonnull(strstr(err, "cannot read mesh file"));
     ck_assert_ptr_null(strstr(err, "job 1 frame"));
-    ck_assert_int_eq(sh("cd " TMP "/list2/list && test -s spin-1.png && test -s spin-2.png && "
+    ck_assert_int_eq(sh("cd list2/list && test -s spin-1.png && test -s spin-2.png && "
                         "test -s big.png && test ! -e broken.png"), 0);
     /* --check finds it, and that is an invalid run */
-    ck_assert_int_eq(run_in(TMP "/list2", "--check ../../../../../tests/scenes/joblist.json"), 2);
+    ck_assert_int_eq(run_in("list2", "--check %s/joblist.json", scenes), 2);
     ck_assert_ptr_nonnull(strstr(err, "broken.json:3:31: error: cannot read mesh file"));
 }
 END_TEST
@@ -171,12 +190,12 @@ END_TEST
  * the exit status and that only complete images are left. */
 static void interrupt_with(int sig, int want)
 {
-    char dir[256], scene[1536];
+    char dir[600], scene[1200];
     pid_t pid;
     int st;
     struct timespec pause = {0, 600000000};
-    snprintf(dir, sizeof dir, TMP "/sig%d", sig);
-    snprintf(scene, sizeof scene, "%s/tests/scenes/slow.json", root);
+    snprintf(dir, sizeof dir, "%s/sig%d", tmp, sig);
+    snprintf(scene, sizeof scene, "%s/slow.json", scenes);
     mkdir(dir, 0777);
     pid = fork();
     ck_assert_int_ge(pid, 0);
@@ -192,18 +211,16 @@ static void interrupt_with(int sig, int want)
     ck_assert(WIFEXITED(st));
     ck_assert_int_eq(WEXITSTATUS(st), want);
     {
-        char cmd[512];
+        char slow[700];
         /* some frames were written, not all, and no temporary file is left */
-        snprintf(cmd, sizeof cmd, "n=$(ls %s/slow | wc -l); test $n -gt 0 && test $n -lt 400", dir);
-        ck_assert_int_eq(sh(cmd), 0);
-        snprintf(cmd, sizeof cmd, "test -z \"$(find %s -name '.*' -type f)\"", dir);
-        ck_assert_int_eq(sh(cmd), 0);
+        ck_assert_int_eq(sh("n=$(ls sig%d/slow | wc -l); test $n -gt 0 && test $n -lt 400", sig), 0);
+        ck_assert_int_eq(sh("test -z \"$(find sig%d -name '.*' -type f)\"", sig), 0);
         /* each image that is there is complete */
         {
             DIR *d;
             struct dirent *e;
-            snprintf(cmd, sizeof cmd, "%s/slow", dir);
-            d = opendir(cmd);
+            snprintf(slow, sizeof slow, "%s/slow", dir);
+            d = opendir(slow);
             ck_assert_ptr_nonnull(d);
             while ((e = readdir(d))) {
                 char path[1024];
@@ -233,14 +250,13 @@ END_TEST
 START_TEST(xargs_runs_the_shards_in_parallel)
 {
     /* The manual's recipe: one process per shard, two at a time. */
-    char cmd[4096], sums[8192], ref[8192];
-    render_and_hash("xref", "-j1 ../../../../../tests/scenes/spin.json");
-    snprintf(cmd, sizeof cmd, "mkdir -p " TMP "/xargs && cd " TMP "/xargs && "
-             "seq 1 4 | xargs -P 2 -I K %s -q -j1 --shard K/4 %s/tests/scenes/spin.json && "
-             "sha256sum spin/*.png > ../xargs.sums", bin, root);
-    ck_assert_int_eq(sh(cmd), 0);
-    tp_slurp(TMP "/xargs.sums", sums, sizeof sums);
-    tp_slurp(TMP "/xref.sums", ref, sizeof ref);
+    char sums[8192], ref[8192];
+    render_and_hash("xref", "-j1");
+    ck_assert_int_eq(sh("mkdir -p xargs && cd xargs && "
+                        "seq 1 4 | xargs -P 2 -I K %s -q -j1 --shard K/4 %s/spin.json && "
+                        "sha256sum spin/*.png > ../xargs.sums", bin, scenes), 0);
+    tp_slurp(at("xargs.sums"), sums, sizeof sums);
+    tp_slurp(at("xref.sums"), ref, sizeof ref);
     ck_assert_int_eq(count_lines(sums), 24);
     ck_assert_str_eq(sums, ref);
 }
@@ -259,26 +275,23 @@ static const char makefile[] =
 
 START_TEST(make_rerenders_only_the_frames_whose_inputs_changed)
 {
-    char cmd[4096], log[16384];
+    char log[16384];
     FILE *f;
-    ck_assert_int_eq(sh("mkdir -p " TMP "/make && cp tests/scenes/tetra.json tests/scenes/tetra.obj "
-                        "tests/scenes/spin.json " TMP "/make/"), 0);
-    f = fopen(TMP "/make/Makefile", "w");
+    ck_assert_int_eq(sh("mkdir -p make && cp %s/tetra.json %s/tetra.obj %s/spin.json make/",
+                        scenes, scenes, scenes), 0);
+    f = fopen(at("make/Makefile"), "w");
     ck_assert_ptr_nonnull(f);
     fputs(makefile, f);
     fclose(f);
-    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -s -j2 SCANLIT=%s > log.txt 2>&1",
-             bin);
-    ck_assert_int_eq(sh(cmd), 0);
-    ck_assert_int_eq(sh("ls " TMP "/make/tetra/*.png " TMP "/make/spin/*.png | wc -l | grep -qx 27"), 0);
+    ck_assert_int_eq(sh("cd make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -s -j2 SCANLIT=%s > log.txt 2>&1",
+                        bin), 0);
+    ck_assert_int_eq(sh("ls make/tetra/*.png make/spin/*.png | wc -l | grep -qx 27"), 0);
     /* Up to date now; then the mesh file changes: only tetra's frames. */
-    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -q SCANLIT=%s", bin);
-    ck_assert_int_eq(sh(cmd), 0);
-    ck_assert_int_eq(sh("sleep 0.05 && echo '# changed' >> " TMP "/make/tetra.obj"), 0);
-    snprintf(cmd, sizeof cmd, "cd " TMP "/make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -j2 SCANLIT=%s 2>&1 | grep scanlit > log.txt",
-             bin);
-    ck_assert_int_eq(sh(cmd), 0);
-    tp_slurp(TMP "/make/log.txt", log, sizeof log);
+    ck_assert_int_eq(sh("cd make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -q SCANLIT=%s", bin), 0);
+    ck_assert_int_eq(sh("sleep 0.05 && echo '# changed' >> make/tetra.obj"), 0);
+    ck_assert_int_eq(sh("cd make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -j2 SCANLIT=%s 2>&1 | grep scanlit > log.txt",
+                        bin), 0);
+    tp_slurp(at("make/log.txt"), log, sizeof log);
     ck_assert_int_eq(count_lines(log), 3);
     ck_assert_ptr_nonnull(strstr(log, "-f 1 tetra.json"));
     ck_assert_ptr_nonnull(strstr(log, "-f 3 tetra.json"));
@@ -286,15 +299,19 @@ START_TEST(make_rerenders_only_the_frames_whose_inputs_changed)
 }
 END_TEST
 
-/* Seconds a test may take: each test runs build/scanlit many times. */
+/* Seconds a test may take: each test runs $BUILD/scanlit many times. */
 #define TIMEOUT 120
 
 int main(void)
 {
     Suite *s = suite_create("batch");
+    char cmd[1200];
     if (!getcwd(root, sizeof root)) return 1;
-    snprintf(bin, sizeof bin, "%s/%s/scanlit", root, getenv("BUILD") ? getenv("BUILD") : "build");
-    if (sh("rm -rf " TMP " && mkdir -p " TMP) != 0) return 1;
+    snprintf(bin, sizeof bin, "%s/%s/scanlit", root, ts_build());
+    snprintf(scenes, sizeof scenes, "%s/tests/scenes", root);
+    ts_dir("tmp/batch", tmp, sizeof tmp);
+    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
+    if (system(cmd) != 0) return 1;
     ts_add(s, "list", list_prints_every_output_of_the_job, TIMEOUT);
     ts_add(s, "shards", shards_partition_the_frame_list, TIMEOUT);
     ts_add(s, "identical_bytes",

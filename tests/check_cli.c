@@ -1,6 +1,7 @@
 /* The command line: options, messages, outputs and exit statuses of
- * build/scanlit, run as a user would run it. */
+ * $BUILD/scanlit, run as a user would run it. */
 #include <check.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,25 +10,30 @@
 #include "testpng.h"
 #include "testsuite.h"
 
-#ifndef BUILD_DIR
-#define BUILD_DIR "build"
-#endif
-#define TMP "build/tests/tmp/cli"
-
 static char err[16384];
+/* $BUILD/tests/tmp/cli, where the tests' outputs go. */
+static char tmp[512];
 
-/* The directory make built scanlit in: $BUILD, else BUILD_DIR. */
-static const char *build_dir(void)
+/* Runs scanlit from the project root with the arguments that fmt and its
+ * values make, such as "-o %s/x.png scene.json", tmp; returns its exit
+ * status. Its standard output goes to tmp/stdout.txt. */
+static int scanlit(const char *fmt, ...)
 {
-    return getenv("BUILD") ? getenv("BUILD") : BUILD_DIR;
+    char args[2048], cmd[4096];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(args, sizeof args, fmt, ap);
+    va_end(ap);
+    snprintf(cmd, sizeof cmd, "%s/scanlit %s >%s/stdout.txt", ts_build(), args, tmp);
+    return tp_run(cmd, err, sizeof err);
 }
 
-/* Runs scanlit with args from the project root; returns its exit status. */
-static int scanlit(const char *args)
+/* tmp/name, in a buffer that the next call overwrites. */
+static const char *at(const char *name)
 {
-    char cmd[4096];
-    snprintf(cmd, sizeof cmd, "%s/scanlit %s >" TMP "/stdout.txt", build_dir(), args);
-    return tp_run(cmd, err, sizeof err);
+    static char path[1024];
+    snprintf(path, sizeof path, "%s/%s", tmp, name);
+    return path;
 }
 
 static int file_exists(const char *path)
@@ -40,7 +46,7 @@ START_TEST(version_prints_the_version_and_exits_0)
 {
     char out[256];
     ck_assert_int_eq(scanlit("--version"), 0);
-    tp_slurp(TMP "/stdout.txt", out, sizeof out);
+    tp_slurp(at("stdout.txt"), out, sizeof out);
     ck_assert_str_eq(out, "scanlit 0.1.0\n");
 }
 END_TEST
@@ -49,7 +55,7 @@ START_TEST(help_lists_the_options_and_exits_0)
 {
     char out[4096];
     ck_assert_int_eq(scanlit("--help"), 0);
-    tp_slurp(TMP "/stdout.txt", out, sizeof out);
+    tp_slurp(at("stdout.txt"), out, sizeof out);
     ck_assert_ptr_nonnull(strstr(out, "--output"));
     ck_assert_ptr_nonnull(strstr(out, "--set PATH=VALUE"));
     ck_assert_ptr_nonnull(strstr(out, "--check"));
@@ -73,10 +79,10 @@ END_TEST
 
 START_TEST(invalid_scene_exits_2_with_position_and_suggestion)
 {
-    ck_assert_int_eq(scanlit("-o " TMP "/typo.png tests/scenes/typo.json"), 2);
+    ck_assert_int_eq(scanlit("-o %s/typo.png tests/scenes/typo.json", tmp), 2);
     ck_assert_ptr_nonnull(strstr(err, "tests/scenes/typo.json:2:27: error: "));
     ck_assert_ptr_nonnull(strstr(err, "did you mean 'height'?"));
-    ck_assert(!file_exists(TMP "/typo.png"));
+    ck_assert(!file_exists(at("typo.png")));
 }
 END_TEST
 
@@ -89,8 +95,8 @@ END_TEST
 
 START_TEST(check_validates_and_renders_nothing)
 {
-    ck_assert_int_eq(scanlit("--check -o " TMP "/checked.png tests/scenes/small.json"), 0);
-    ck_assert(!file_exists(TMP "/checked.png"));
+    ck_assert_int_eq(scanlit("--check -o %s/checked.png tests/scenes/small.json", tmp), 0);
+    ck_assert(!file_exists(at("checked.png")));
     ck_assert_int_eq(scanlit("--check tests/scenes/small.json tests/scenes/typo.json"), 2);
 }
 END_TEST
@@ -98,8 +104,8 @@ END_TEST
 START_TEST(output_option_writes_a_png_of_the_scene_size)
 {
     tp_image im;
-    ck_assert_int_eq(scanlit("-o " TMP "/small.png tests/scenes/small.json"), 0);
-    ck_assert_int_eq(tp_read(TMP "/small.png", &im), 0);
+    ck_assert_int_eq(scanlit("-o %s/small.png tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(tp_read(at("small.png"), &im), 0);
     ck_assert_int_eq(im.width, 64);
     ck_assert_int_eq(im.height, 48);
     ck_assert_int_eq(im.channels, 3);
@@ -110,14 +116,14 @@ END_TEST
 START_TEST(size_and_set_override_the_scene)
 {
     tp_image im;
-    ck_assert_int_eq(scanlit("-s 40x30 -o " TMP "/sized.png tests/scenes/small.json"), 0);
-    ck_assert_int_eq(tp_read(TMP "/sized.png", &im), 0);
+    ck_assert_int_eq(scanlit("-s 40x30 -o %s/sized.png tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(tp_read(at("sized.png"), &im), 0);
     ck_assert_int_eq(im.width, 40);
     ck_assert_int_eq(im.height, 30);
     tp_free(&im);
     ck_assert_int_eq(scanlit("-D render.width=20 --set render.alpha=true -o "
-                             TMP "/set.png tests/scenes/small.json"), 0);
-    ck_assert_int_eq(tp_read(TMP "/set.png", &im), 0);
+                             "%s/set.png tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(tp_read(at("set.png"), &im), 0);
     ck_assert_int_eq(im.width, 20);
     ck_assert_int_eq(im.channels, 4);
     tp_free(&im);
@@ -137,11 +143,11 @@ START_TEST(shading_option_changes_the_picture)
     tp_image a, b;
     size_t i, n, differ = 0;
     ck_assert_int_eq(scanlit("--shading flat -D objects.box.mesh.primitive=sphere -o "
-                             TMP "/sflat.png tests/scenes/small.json"), 0);
+                             "%s/sflat.png tests/scenes/small.json", tmp), 0);
     ck_assert_int_eq(scanlit("--shading phong -D objects.box.mesh.primitive=sphere -o "
-                             TMP "/sphong.png tests/scenes/small.json"), 0);
-    ck_assert_int_eq(tp_read(TMP "/sflat.png", &a), 0);
-    ck_assert_int_eq(tp_read(TMP "/sphong.png", &b), 0);
+                             "%s/sphong.png tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(tp_read(at("sflat.png"), &a), 0);
+    ck_assert_int_eq(tp_read(at("sphong.png"), &b), 0);
     n = (size_t)a.width * a.height * a.channels;
     for (i = 0; i < n; i++) differ += a.data[i] != b.data[i];
     ck_assert_uint_gt(differ, 100);
@@ -154,10 +160,10 @@ START_TEST(default_output_is_the_scene_name_in_the_current_directory)
 {
     char cmd[8192], cwd[1024];
     ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
-    snprintf(cmd, sizeof cmd, "cd " TMP " && %s/%s/scanlit %s/tests/scenes/small.json",
-             cwd, build_dir(), cwd);
+    snprintf(cmd, sizeof cmd, "cd %s && %s/%s/scanlit %s/tests/scenes/small.json",
+             tmp, cwd, ts_build(), cwd);
     ck_assert_int_eq(tp_run(cmd, err, sizeof err), 0);
-    ck_assert(file_exists(TMP "/small.png"));
+    ck_assert(file_exists(at("small.png")));
 }
 END_TEST
 
@@ -165,8 +171,8 @@ START_TEST(exr_extension_writes_openexr)
 {
     FILE *f;
     unsigned char magic[4] = {0};
-    ck_assert_int_eq(scanlit("-o " TMP "/small.exr tests/scenes/small.json"), 0);
-    f = fopen(TMP "/small.exr", "rb");
+    ck_assert_int_eq(scanlit("-o %s/small.exr tests/scenes/small.json", tmp), 0);
+    f = fopen(at("small.exr"), "rb");
     ck_assert_ptr_nonnull(f);
     ck_assert_int_eq(fread(magic, 1, 4, f), 4);
     fclose(f);
@@ -177,28 +183,31 @@ END_TEST
 
 START_TEST(unwritable_output_exits_1_naming_job_and_frame)
 {
-    FILE *f = fopen(TMP "/afile", "w");
+    FILE *f = fopen(at("afile"), "w");
     ck_assert_ptr_nonnull(f);
     fclose(f);
-    ck_assert_int_eq(scanlit("-o " TMP "/afile/x.png tests/scenes/small.json"), 1);
+    ck_assert_int_eq(scanlit("-o %s/afile/x.png tests/scenes/small.json", tmp), 1);
     ck_assert_ptr_nonnull(strstr(err, "tests/scenes/small.json: error: job 1 frame 1:"));
 }
 END_TEST
 
 START_TEST(missing_output_directories_are_created)
 {
-    ck_assert_int_eq(scanlit("-o " TMP "/new/deeper/x.png tests/scenes/small.json"), 0);
-    ck_assert(file_exists(TMP "/new/deeper/x.png"));
+    ck_assert_int_eq(scanlit("-o %s/new/deeper/x.png tests/scenes/small.json", tmp), 0);
+    ck_assert(file_exists(at("new/deeper/x.png")));
 }
 END_TEST
 
-/* Seconds a test may take: each test runs build/scanlit. */
+/* Seconds a test may take: each test runs $BUILD/scanlit. */
 #define TIMEOUT 60
 
 int main(void)
 {
     Suite *s = suite_create("cli");
-    if (system("rm -rf " TMP " && mkdir -p " TMP) != 0) return 1;
+    char cmd[1200];
+    ts_dir("tmp/cli", tmp, sizeof tmp);
+    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
+    if (system(cmd) != 0) return 1;
     ts_add(s, "version", version_prints_the_version_and_exits_0, TIMEOUT);
     ts_add(s, "help", help_lists_the_options_and_exits_0, TIMEOUT);
     ts_add(s, "usage_errors", usage_errors_exit_2, TIMEOUT);

@@ -1,12 +1,11 @@
 /* Golden images: every scene in scenes/ renders as the image in
  * tests/golden/ that someone looked at, within a tolerance. On failure the
- * rendering and a diff heat map are left in build/tests/golden/. */
+ * rendering and a diff heat map are left in $BUILD/tests/golden/. */
 #include <check.h>
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include "scanlit.h"
 #include "testpng.h"
 #include "testsuite.h"
@@ -19,6 +18,8 @@
 
 static char scenes[MAX_SCENES][256];
 static int nscenes;
+/* $BUILD/tests/golden */
+static char outdir[512];
 
 static void find_scenes(void)
 {
@@ -81,15 +82,15 @@ static double compare(const tp_image *a, const tp_image *b, int *maxd,
 
 START_TEST(scene_matches_its_golden_image)
 {
-    char scene[512], got[512], want[512], diff[512];
+    char scene[512], got[1024], want[512], diff[1024];
     tp_image a, b;
     double over;
     int maxd;
     const char *name = scenes[_i];
     snprintf(scene, sizeof scene, "scenes/%s.json", name);
-    snprintf(got, sizeof got, "build/tests/golden/%s.png", name);
+    snprintf(got, sizeof got, "%s/%s.png", outdir, name);
     snprintf(want, sizeof want, "tests/golden/%s.png", name);
-    snprintf(diff, sizeof diff, "build/tests/golden/%s.diff.png", name);
+    snprintf(diff, sizeof diff, "%s/%s.diff.png", outdir, name);
     render_to(scene, got);
     ck_assert_msg(tp_read(want, &b) == 0,
                   "%s: no golden image %s; render it with 'make golden' and look at it",
@@ -110,10 +111,7 @@ END_TEST
 int main(void)
 {
     Suite *s = suite_create("golden");
-    mkdir("build", 0777);
-    mkdir("build/tests", 0777);
-    mkdir("build/tests/golden", 0777);
-    mkdir("build/tests/tmp", 0777);
+    ts_dir("golden", outdir, sizeof outdir);
     find_scenes();
     ts_add_loop(s, "scenes_match_golden_images",
                 scene_matches_its_golden_image, 120, nscenes);

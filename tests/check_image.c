@@ -1,6 +1,6 @@
 /* Tests of the image buffers and writers (src/image.c, png_io.c, exr_io.c).
  * Every file written is read back with libpng or OpenEXRCore and checked
- * against values worked by hand. Files go under build/tests/tmp/. */
+ * against values worked by hand. Files go under $BUILD/tests/tmp/. */
 #include <check.h>
 #include <math.h>
 #include <dirent.h>
@@ -18,8 +18,6 @@
 #include "testexr.h"
 #include "testpng.h"
 #include "testsuite.h"
-
-#define TMP_ROOT "build/tests/tmp"
 
 /* ---- scratch directories ---- */
 
@@ -48,14 +46,11 @@ static void rm_rf(const char *path)
     rmdir(path);
 }
 
-/* A fresh empty directory build/tests/tmp/image-PID-name in dir (the pid
- * keeps the plain and the sanitizer runs apart). */
+/* A fresh empty directory $BUILD/tests/tmp/image-name in dir. */
 static void scratch(const char *name, char *dir, size_t size)
 {
-    mkdir("build", 0777);
-    mkdir("build/tests", 0777);
-    mkdir(TMP_ROOT, 0777);
-    snprintf(dir, size, TMP_ROOT "/image-%ld-%s", (long)getpid(), name);
+    char tmp[512];
+    snprintf(dir, size, "%s/image-%s", ts_dir("tmp", tmp, sizeof tmp), name);
     rm_rf(dir);
     ck_assert_int_eq(mkdir(dir, 0777), 0);
 }

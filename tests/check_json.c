@@ -209,11 +209,13 @@ END_TEST
 
 START_TEST(load_reads_file)
 {
-    char path[] = "/tmp/check_json_XXXXXX";
+    char tmp[512], path[600];
     const char *text = "// scene\n{\"w\": 3}\n";
-    int fd = mkstemp(path);
+    int fd;
     js_doc d;
     sl_error err;
+    snprintf(path, sizeof path, "%s/check_json_XXXXXX", ts_dir("tmp", tmp, sizeof tmp));
+    fd = mkstemp(path);
     ck_assert_int_ge(fd, 0);
     ck_assert_int_eq(write(fd, text, strlen(text)), (int)strlen(text));
     close(fd);

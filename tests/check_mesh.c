@@ -1,6 +1,6 @@
 /* Unit tests of meshes (src/mesh.c, primitive.c, mesh_obj.c, mesh_ply.c).
  * Run from the project root: data files are read from tests/data, binary
- * PLY files are written to build/tests/tmp, models come from
+ * PLY files are written to $BUILD/tests/tmp, models come from
  * ../shared/models when it exists. Expected values are worked by hand in
  * the comments. */
 #include <check.h>
@@ -11,9 +11,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "mesh.h"
+#include "testsuite.h"
 
 #define TOL 1e-5f
-#define TMP "build/tests/tmp"
+
+/* $BUILD/tests/tmp, for the files the tests write. */
+static char tmp[512];
 
 /* ---- helpers ---- */
 
@@ -746,12 +749,14 @@ static long write_binary_ply(const char *path, int big, uint32_t bad, int cut)
 
 START_TEST(ply_binary_both_byte_orders)
 {
-    static const char *const paths[2] = {TMP "/le.ply", TMP "/be.ply"};
+    static const char *const names[2] = {"le.ply", "be.ply"};
+    char path[600];
     mesh m;
     int big;
     for (big = 0; big < 2; big++) {
-        write_binary_ply(paths[big], big, 3, 0);
-        load_ok(&m, paths[big]);
+        snprintf(path, sizeof path, "%s/%s", tmp, names[big]);
+        write_binary_ply(path, big, 3, 0);
+        load_ok(&m, path);
         ck_assert_uint_eq(m.nverts, 4);
         ck_assert_uint_eq(m.nfaces, 2);
         ck_assert_uint_eq(corners(&m, 0), 4);
@@ -768,7 +773,7 @@ END_TEST
 
 START_TEST(ply_errors_name_line_or_byte)
 {
-    char want[128];
+    char want[128], path[600];
     long h;
     load_fails("tests/data/bad_index.ply", 13, "index 3 out of range (mesh has 3 vertices)");
     load_fails("tests/data/bad_header.ply", 6, "unknown property type 'quad'");
@@ -776,12 +781,14 @@ START_TEST(ply_errors_name_line_or_byte)
     load_fails("tests/data/bad_count.ply", 0, "need more data than the file holds");
     /* data: 4 vertices of 35 bytes, the junk 18, the quad 17, then the
      * triangle's count and two indices: its third index at 140+18+17+9 */
-    h = write_binary_ply(TMP "/bad_index.ply", 0, 9, 0);
+    snprintf(path, sizeof path, "%s/bad_index.ply", tmp);
+    h = write_binary_ply(path, 0, 9, 0);
     snprintf(want, sizeof want, "at byte %ld: index 9 out of range (mesh has 4 vertices)", h + 184);
-    load_fails(TMP "/bad_index.ply", 0, want);
-    h = write_binary_ply(TMP "/short.ply", 1, 3, 2);
+    load_fails(path, 0, want);
+    snprintf(path, sizeof path, "%s/short.ply", tmp);
+    h = write_binary_ply(path, 1, 3, 2);
     snprintf(want, sizeof want, "at byte %ld: data ends early", h + 184);
-    load_fails(TMP "/short.ply", 0, want);
+    load_fails(path, 0, want);
 }
 END_TEST
 
@@ -803,15 +810,18 @@ START_TEST(load_file_of_a_whole_page)
      * last page: the NUL comes from a zero page mapped after it */
     long page = sysconf(_SC_PAGESIZE);
     const char *body = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-    FILE *fp = fopen(TMP "/page.obj", "wb");
+    char path[600];
+    FILE *fp;
     long i;
     mesh m;
+    snprintf(path, sizeof path, "%s/page.obj", tmp);
+    fp = fopen(path, "wb");
     ck_assert_ptr_nonnull(fp);
     fputs(body, fp);
     for (i = (long)strlen(body); i < page - 1; i++) fputc('#', fp);
     fputc('\n', fp);
     fclose(fp);
-    load_ok(&m, TMP "/page.obj");
+    load_ok(&m, path);
     ck_assert_uint_eq(m.nverts, 3);
     ck_assert_uint_eq(m.nfaces, 1);
     assert_vec(m.pos[2], 0, 1, 0, 0);
@@ -826,12 +836,15 @@ START_TEST(large_files_load_whole_as_pages_are_given_back)
      * (and the OBJ, read twice, reads them again); the OBJ's last face
      * -1 -2 -3 is the last three vertices backwards */
     enum { N = 30000 };
-    static const char *const paths[2] = {TMP "/large.obj", TMP "/large.ply"};
+    static const char *const names[2] = {"large.obj", "large.ply"};
+    char path[600];
     mesh m;
     uint32_t i, last;
     int ply;
     for (ply = 0; ply < 2; ply++) {
-        FILE *fp = fopen(paths[ply], "w");
+        FILE *fp;
+        snprintf(path, sizeof path, "%s/%s", tmp, names[ply]);
+        fp = fopen(path, "w");
         ck_assert_ptr_nonnull(fp);
         if (ply)
             fprintf(fp, "ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\n"
@@ -842,7 +855,7 @@ START_TEST(large_files_load_whole_as_pages_are_given_back)
             fprintf(fp, ply ? "3 %u %u %u\n" : "f %u %u %u\n", i, i + 1, i + 2);
         if (!ply) fputs("f -1 -2 -3\n", fp);
         fclose(fp);
-        load_ok(&m, paths[ply]);
+        load_ok(&m, path);
         ck_assert_uint_eq(m.nverts, N);
         ck_assert_uint_eq(m.nfaces, N - 2 + !ply);
         assert_vec(m.pos[0], 0, 0.5f, 0, 0);
@@ -853,7 +866,7 @@ START_TEST(large_files_load_whole_as_pages_are_given_back)
         ck_assert_uint_eq(corner(&m, last, 0), ply ? N - 3 : N - 1);
         ck_assert_uint_eq(corner(&m, last, 2), ply ? N - 1 : N - 3);
         mesh_free(&m);
-        remove(paths[ply]);
+        remove(path);
     }
 }
 END_TEST
@@ -917,9 +930,7 @@ int main(void)
     Suite *s = suite_create("mesh");
     SRunner *sr;
     int failed;
-    mkdir("build", 0777);
-    mkdir("build/tests", 0777);
-    mkdir(TMP, 0777);
+    ts_dir("tmp", tmp, sizeof tmp);
     add(s, "alloc_sets_counts", alloc_sets_counts);
     add(s, "validate_names_face_and_index", validate_names_face_and_index);
     add(s, "validate_rejects_short_faces", validate_rejects_short_faces);

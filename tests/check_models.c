@@ -1,7 +1,7 @@
 /* The real meshes of ../shared/models render: each is framed by its
  * bounding box and rendered at 320x240 through the public API, every face
  * submitted and a fair share of the image covered. The images stay in
- * build/tests/models/ to be looked at. Skips, saying so, when the folder
+ * $BUILD/tests/models/ to be looked at. Skips, saying so, when the folder
  * is absent (a fresh clone has none). */
 #include <check.h>
 #include <math.h>
@@ -9,12 +9,16 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include "mesh.h"
 #include "scanlit.h"
 #include "testsuite.h"
 
 #define MODELS "../shared/models"
-#define OUT "build/tests/models"
+
+/* The folders of the rendered images and of the scenes ($BUILD/tests/...),
+ * and the project root the scenes name the models from. */
+static char out[512], tmp[512], root[1024];
 
 static const char *const models[] = {
     "stanford-bunny.obj", "teapot.obj", "suzanne.obj", "spot.obj", "cow.obj",
@@ -41,7 +45,7 @@ static void write_scene(const char *scene, const char *path, vec3 c, float r)
 
 START_TEST(model_renders_every_face)
 {
-    char path[512], scene[512], png[512], rel[512];
+    char path[512], scene[1024], png[1024], file[1536];
     const char *name = models[_i];
     mesh m;
     sl_error e;
@@ -59,10 +63,10 @@ START_TEST(model_renders_every_face)
         lo = v3(fminf(lo.x, m.pos[i].x), fminf(lo.y, m.pos[i].y), fminf(lo.z, m.pos[i].z));
         hi = v3(fmaxf(hi.x, m.pos[i].x), fmaxf(hi.y, m.pos[i].y), fmaxf(hi.z, m.pos[i].z));
     }
-    /* the scene is in build/tests/tmp: meshes resolve against it */
-    snprintf(rel, sizeof rel, "../../../" MODELS "/%s", name);
-    snprintf(scene, sizeof scene, "build/tests/tmp/model-%s.json", name);
-    write_scene(scene, rel, v3_scale(v3_add(lo, hi), 0.5f), 0.5f * v3_len(v3_sub(hi, lo)));
+    /* named from the root: a relative name would resolve against tmp */
+    snprintf(file, sizeof file, "%s/" MODELS "/%s", root, name);
+    snprintf(scene, sizeof scene, "%s/model-%s.json", tmp, name);
+    write_scene(scene, file, v3_scale(v3_add(lo, hi), 0.5f), 0.5f * v3_len(v3_sub(hi, lo)));
     sl_diag_init(&d);
     s = sl_scene_load(scene, NULL, &d);
     ck_assert_msg(s != NULL, "%s: %s", name, d.count ? d.items[0].message : "?");
@@ -73,7 +77,7 @@ START_TEST(model_renders_every_face)
     for (i = 0; i < 320 * 240; i++) covered += px[4 * i + 3] > 0.5f;
     /* a model framed by its bounding sphere covers well over 5% */
     ck_assert_msg(covered > 320 * 240 / 20, "%s covers %ld pixels", name, covered);
-    snprintf(png, sizeof png, OUT "/%.*s.png", (int)(strrchr(name, '.') - name), name);
+    snprintf(png, sizeof png, "%s/%.*s.png", out, (int)(strrchr(name, '.') - name), name);
     ck_assert_int_eq(sl_image_write(im, png, &e), 0);
     sl_image_free(im);
     sl_scene_free(s);
@@ -92,10 +96,12 @@ int main(void)
 {
     Suite *s = suite_create("models");
     struct stat st;
-    mkdir("build/tests/tmp", 0777);
+    int n = (int)(sizeof models / sizeof *models);
+    if (!getcwd(root, sizeof root)) return 1;
+    ts_dir("models", out, sizeof out);
+    ts_dir("tmp", tmp, sizeof tmp);
     if (stat(MODELS, &st) == 0)
-        ts_add_loop(s, "models_render", model_renders_every_face, 60,
-                    (int)(sizeof models / sizeof *models));
+        ts_add_loop(s, "models_render", model_renders_every_face, 60, n);
     else
         ts_add(s, "models_render", models_folder_absent, 60);
     return ts_run(s);

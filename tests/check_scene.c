@@ -1,6 +1,6 @@
 /* Unit tests of the scene loader (src/scene*.c): defaults, shorthands,
  * derived values, overrides, includes, jobs and animation. Each test
- * writes the scene files it needs into build/tests/tmp/scene and loads
+ * writes the scene files it needs into $BUILD/tests/tmp/scene and loads
  * them from there; expected values are worked by hand in the comments.
  * Run from the project root. */
 #include <check.h>
@@ -13,8 +13,10 @@
 #include "scene.h"
 #include "testsuite.h"
 
-#define TMP "build/tests/tmp/scene"
 #define TOL 1e-5f
+
+/* $BUILD/tests/tmp/scene, where the scenes are written. */
+static char tmp[256];
 
 /* Creates every directory on the way to the file at path. */
 static void make_dirs(const char *path)
@@ -30,12 +32,12 @@ static void make_dirs(const char *path)
     }
 }
 
-/* Writes text to TMP/name and returns that path in buf. */
+/* Writes text to tmp/name and returns that path in buf. */
 static const char *write_file(char *buf, size_t size, const char *name,
                               const char *text)
 {
     FILE *f;
-    snprintf(buf, size, "%s/%s", TMP, name);
+    snprintf(buf, size, "%s/%s", tmp, name);
     make_dirs(buf);
     f = fopen(buf, "w");
     ck_assert_msg(f != NULL, "cannot write %s", buf);
@@ -44,12 +46,12 @@ static const char *write_file(char *buf, size_t size, const char *name,
     return buf;
 }
 
-/* Loads TMP/name with opt (NULL: none); d receives the messages. */
+/* Loads tmp/name with opt (NULL: none); d receives the messages. */
 static scn_doc *load_with(const char *name, const sl_load_options *opt,
                           sl_diag *d)
 {
     char path[512];
-    snprintf(path, sizeof path, "%s/%s", TMP, name);
+    snprintf(path, sizeof path, "%s/%s", tmp, name);
     return scn_load(path, opt, d);
 }
 
@@ -91,7 +93,7 @@ static void assert_job(const sl_job_info *job, const char *output, int first,
     ck_assert_int_eq(job->last, last);
 }
 
-/* The first message of loading TMP/name, which must fail. */
+/* The first message of loading tmp/name, which must fail. */
 static void first_error(const char *name, const sl_load_options *opt,
                         char *buf, size_t size)
 {
@@ -516,12 +518,13 @@ END_TEST
 
 START_TEST(include_cycle_refused)
 {
-    char path[512], msg[2048];
+    char path[512], msg[2048], want[2560];
     write_file(path, sizeof path, "cycle/a.json", "{\"include\": [\"b.json\"], \"objects\": []}");
     write_file(path, sizeof path, "cycle/b.json", "{\"include\": [\"a.json\"]}");
     first_error("cycle/a.json", NULL, msg, sizeof msg);
-    ck_assert_str_eq(msg, TMP "/cycle/b.json:1:14: error: include cycle: "
-                     TMP "/cycle/a.json -> " TMP "/cycle/b.json -> " TMP "/cycle/a.json");
+    snprintf(want, sizeof want, "%s/cycle/b.json:1:14: error: include cycle: "
+             "%s/cycle/a.json -> %s/cycle/b.json -> %s/cycle/a.json", tmp, tmp, tmp, tmp);
+    ck_assert_str_eq(msg, want);
 }
 END_TEST
 
@@ -529,15 +532,16 @@ END_TEST
  * also when the including file uses it. */
 START_TEST(include_error_at_its_own_position)
 {
-    char path[512], msg[2048];
+    char path[512], msg[2048], want[1024];
     write_file(path, sizeof path, "incerr/lib.json",
         "{\n  \"materials\": {\n    \"wood\": {\"diffuse\": [0.5, 0.3], \"specular\": 0}\n  }\n}\n");
     write_file(path, sizeof path, "incerr/main.json",
         "{\"include\": [\"lib.json\"],\n"
         " \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}, \"material\": \"wood\"}]}");
     first_error("incerr/main.json", NULL, msg, sizeof msg);
-    ck_assert_str_eq(msg, TMP "/incerr/lib.json:3:25: error: 'diffuse' must be "
-                     "a colour: a number or [r, g, b]");
+    snprintf(want, sizeof want, "%s/incerr/lib.json:3:25: error: 'diffuse' must be "
+             "a colour: a number or [r, g, b]", tmp);
+    ck_assert_str_eq(msg, want);
 }
 END_TEST
 
@@ -688,20 +692,21 @@ END_TEST
  * camera moving onto its up axis is caught at load, with the frame. */
 START_TEST(animation_checked_at_every_frame)
 {
-    char path[512], msg[2048];
+    char path[512], msg[2048], want[1024];
     write_file(path, sizeof path, "anim_bad.json",
         "{\"camera\": {\"position\": {\"keys\": [[1, [0, 0, 5]], [5, [0, 5, 0]]]}},\n"
         " \"objects\": [], \"jobs\": [{\"output\": \"a-#.png\", \"frames\": 9}]}");
     first_error("anim_bad.json", NULL, msg, sizeof msg);
-    ck_assert_str_eq(msg, TMP "/anim_bad.json:1:12: error: 'up' is parallel to the "
-                     "view direction (target - position) (at frame 5)");
+    snprintf(want, sizeof want, "%s/anim_bad.json:1:12: error: 'up' is parallel to the "
+             "view direction (target - position) (at frame 5)", tmp);
+    ck_assert_str_eq(msg, want);
 }
 END_TEST
 
 /* Textures are not drawn yet: the scene loads, with a warning. */
 START_TEST(texture_warns)
 {
-    char path[512], msg[2048];
+    char path[512], msg[2048], want[1024];
     sl_diag d;
     scn_doc *doc;
     write_file(path, sizeof path, "texture.json",
@@ -713,8 +718,9 @@ START_TEST(texture_warns)
     ck_assert_uint_eq(d.count, 1);
     ck_assert_int_eq(d.items[0].severity, SL_WARNING);
     sl_error_format(&d.items[0], msg, sizeof msg);
-    ck_assert_str_eq(msg, TMP "/texture.json:1:59: warning: texture mapping is "
-                     "not supported yet; ignored");
+    snprintf(want, sizeof want, "%s/texture.json:1:59: warning: texture mapping is "
+             "not supported yet; ignored", tmp);
+    ck_assert_str_eq(msg, want);
     sl_diag_free(&d);
     scn_free(doc);
 }
@@ -766,6 +772,7 @@ END_TEST
 int main(void)
 {
     Suite *s = suite_create("scene");
+    ts_dir("tmp/scene", tmp, sizeof tmp);
     ts_add(s, "minimal_scene_has_spec_defaults",
            minimal_scene_has_spec_defaults, 0);
     ts_add(s, "light_defaults", light_defaults, 0);

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <sys/wait.h>
 #include "testpng.h"
+#include "testsuite.h"
 
 int tp_read(const char *path, tp_image *im)
 {
@@ -76,10 +77,11 @@ void tp_slurp(const char *path, char *buf, size_t size)
 
 int tp_run(const char *cmd, char *err, size_t size)
 {
-    char full[8192];
+    char full[8192], dir[512], path[600];
     int st;
-    snprintf(full, sizeof full, "(%s) 2>build/tests/tmp/stderr.txt", cmd);
+    snprintf(path, sizeof path, "%s/stderr.txt", ts_dir("tmp", dir, sizeof dir));
+    snprintf(full, sizeof full, "(%s) 2>%s", cmd, path);
     st = system(full);
-    tp_slurp("build/tests/tmp/stderr.txt", err, size);
+    tp_slurp(path, err, size);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }

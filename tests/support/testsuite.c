@@ -1,5 +1,9 @@
 /* Building and running the Check suites of the tests. */
+#include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
 #include "testsuite.h"
 
 /* Creates the TCase name in s, with timeout seconds unless 0; returns it
@@ -23,6 +27,36 @@ void ts_add_loop(Suite *s, const char *name, const TTest *t, int timeout,
                  int n)
 {
     tcase_add_loop_test(new_case(s, name, timeout), t, 0, n);
+}
+
+const char *ts_build(void)
+{
+    const char *build = getenv("BUILD");
+    return build && *build ? build : "build";
+}
+
+/* mkdir -p: each component of the path in turn, cut at its '/'. */
+const char *ts_dir(const char *sub, char *buf, size_t size)
+{
+    int n = snprintf(buf, size, "%s/tests/%s", ts_build(), sub);
+    char *p = buf;
+    if (n < 0 || (size_t)n >= size) {
+        fprintf(stderr, "%s/tests/%s: path too long\n", ts_build(), sub);
+        exit(EXIT_FAILURE);
+    }
+    do {
+        char saved;
+        p += strspn(p, "/");
+        p += strcspn(p, "/");
+        saved = *p;
+        *p = '\0';
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+            fprintf(stderr, "cannot create %s: %s\n", buf, strerror(errno));
+            exit(EXIT_FAILURE);
+        }
+        *p = saved;
+    } while (*p);
+    return buf;
 }
 
 /* Runs s (the runner takes and frees it); returns main()'s exit status. */

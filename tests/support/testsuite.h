@@ -1,8 +1,10 @@
 /* Building and running the Check suites of the tests (ts_): one TCase per
- * test, named for the behaviour, and the runner that main() returns. */
+ * test, named for the behaviour, the runner that main() returns, and
+ * the folders the tests write in. */
 #ifndef TESTSUITE_H
 #define TESTSUITE_H
 
+#include <stddef.h>
 #include <check.h>
 
 /* Adds t to s in a TCase of its own called name. timeout is in seconds;
@@ -13,6 +15,16 @@ void ts_add(Suite *s, const char *name, const TTest *t, int timeout);
 /* As ts_add, but t runs n times, as _i = 0 .. n - 1. */
 void ts_add_loop(Suite *s, const char *name, const TTest *t, int timeout,
                  int n);
+
+/* The build directory of this run, as make passes it in $BUILD (build,
+ * or build-san for the sanitizer run); build when $BUILD is unset. */
+const char *ts_build(void);
+
+/* Makes the folder $BUILD/tests/SUB, parents included, and writes its path
+ * into buf of size bytes; returns buf. Every file the tests write is under
+ * such a folder, so that runs from two build directories, which may go at
+ * the same time, share none. Exits when the folder cannot be made. */
+const char *ts_dir(const char *sub, char *buf, size_t size);
 
 /* Runs every test of s with CK_NORMAL output and frees s; returns the
  * exit status for main(): EXIT_SUCCESS, or EXIT_FAILURE when any test
