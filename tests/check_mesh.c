@@ -889,15 +889,10 @@ START_TEST(models_load_with_their_counts)
                   {"cow.obj", 2903, 5804},              {"fandisk.obj", 6475, 12946},
                   {"beast.obj", 33963, 32364},          {"nefertiti.obj", 49971, 99938},
                   {"homer.obj", 6002, 12000},           {"igea.ply", 134345, 268686}};
-    struct stat st;
     char path[256];
     mesh m;
     size_t i;
     uint32_t f, v, sizes[7] = {0};
-    if (stat(MODELS, &st) != 0) {
-        printf("skipped: " MODELS " not found\n");
-        return;
-    }
     for (i = 0; i < sizeof models / sizeof *models; i++) {
         snprintf(path, sizeof path, MODELS "/%s", models[i].file);
         load_ok(&m, path);
@@ -929,6 +924,7 @@ int main(void)
 {
     Suite *s = suite_create("mesh");
     SRunner *sr;
+    struct stat st;
     int failed;
     ts_dir("tmp", tmp, sizeof tmp);
     add(s, "alloc_sets_counts", alloc_sets_counts);
@@ -964,7 +960,10 @@ int main(void)
     add(s, "load_file_of_a_whole_page", load_file_of_a_whole_page);
     add(s, "large_files_load_whole_as_pages_are_given_back",
         large_files_load_whole_as_pages_are_given_back);
-    add(s, "models_load_with_their_counts", models_load_with_their_counts);
+    if (stat(MODELS, &st) == 0)
+        add(s, "models_load_with_their_counts", models_load_with_their_counts);
+    else
+        ts_skip("models_load_with_their_counts", 1, MODELS " not found");
     sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
     failed = srunner_ntests_failed(sr);

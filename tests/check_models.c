@@ -1,8 +1,8 @@
 /* The real meshes of ../shared/models render: each is framed by its
  * bounding box and rendered at 320x240 through the public API, every face
  * submitted and a fair share of the image covered. The images stay in
- * $BUILD/tests/models/ to be looked at. Skips, saying so, when the folder
- * is absent (a fresh clone has none). */
+ * $BUILD/tests/models/ to be looked at. Skipped when the folder is absent
+ * (a fresh clone has none). */
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -86,12 +86,6 @@ START_TEST(model_renders_every_face)
 }
 END_TEST
 
-START_TEST(models_folder_absent)
-{
-    printf("skipped: " MODELS " not found; the models are not rendered\n");
-}
-END_TEST
-
 int main(void)
 {
     Suite *s = suite_create("models");
@@ -103,6 +97,6 @@ int main(void)
     if (stat(MODELS, &st) == 0)
         ts_add_loop(s, "models_render", model_renders_every_face, 60, n);
     else
-        ts_add(s, "models_render", models_folder_absent, 60);
+        ts_skip("models_render", n, MODELS " not found");
     return ts_run(s);
 }

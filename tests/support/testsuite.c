@@ -29,6 +29,14 @@ void ts_add_loop(Suite *s, const char *name, const TTest *t, int timeout,
     tcase_add_loop_test(new_case(s, name, timeout), t, 0, n);
 }
 
+/* Flushed at once: the tests' processes, forked later, would print what
+ * is still buffered again. */
+void ts_skip(const char *name, int n, const char *why)
+{
+    printf("skipped: %s, %d check%s: %s\n", name, n, n == 1 ? "" : "s", why);
+    fflush(stdout);
+}
+
 const char *ts_build(void)
 {
     const char *build = getenv("BUILD");

@@ -1,6 +1,6 @@
 /* Building and running the Check suites of the tests (ts_): one TCase per
- * test, named for the behaviour, the runner that main() returns, and
- * the folders the tests write in. */
+ * test, named for the behaviour, the runner that main() returns, tests
+ * skipped where they cannot run, and the folders the tests write in. */
 #ifndef TESTSUITE_H
 #define TESTSUITE_H
 
@@ -15,6 +15,12 @@ void ts_add(Suite *s, const char *name, const TTest *t, int timeout);
 /* As ts_add, but t runs n times, as _i = 0 .. n - 1. */
 void ts_add_loop(Suite *s, const char *name, const TTest *t, int timeout,
                  int n);
+
+/* Adds no test for name but reports its n checks as skipped, for why,
+ * on a line that tests/run.sh counts: "skipped: NAME, N checks: WHY". For
+ * tests that cannot run here, such as those of the shared models when
+ * ../shared is absent: they count neither as passed nor as failed. */
+void ts_skip(const char *name, int n, const char *why);
 
 /* The build directory of this run, as make passes it in $BUILD (build,
  * or build-san for the sanitizer run); build when $BUILD is unset. */
