@@ -157,6 +157,14 @@ static int img_sys_error(sl_error *err, const char *path, const char *fmt,
     return err_set(err, path, 0, 0, NULL, "%s: %s", what, why);
 }
 
+int (*img_create_hook)(const char *path);
+
+/* Whether the tests' img_create_hook refuses to let path be created. */
+static int img_refused(const char *path)
+{
+    return img_create_hook && img_create_hook(path) != 0;
+}
+
 /* Makes dir a directory unless it is one already. 0, or -1 with errno
  * from mkdir, or ENOTDIR when a file is in the way (mkdir's EEXIST would
  * be misleading there). */
@@ -164,7 +172,7 @@ static int img_mkdir1(const char *dir)
 {
     struct stat st;
     int e;
-    if (mkdir(dir, 0777) == 0) return 0;
+    if (!img_refused(dir) && mkdir(dir, 0777) == 0) return 0;
     e = errno;
     if (stat(dir, &st) == 0) {
         if (S_ISDIR(st.st_mode)) return 0;
@@ -211,7 +219,7 @@ static int img_open_temp(const char *path, char **tmp, sl_error *err)
     name[dirlen] = '\0';
     if (img_mkdirs(name, path, err) != 0) goto fail;
     snprintf(name + dirlen, size - dirlen, ".%s.XXXXXX", path + dirlen);
-    fd = mkstemp(name);
+    fd = img_refused(name) ? -1 : mkstemp(name);
     if (fd < 0) {
         img_sys_error(err, path, "cannot create a temporary file");
         goto fail;

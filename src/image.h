@@ -55,4 +55,10 @@ unsigned img_srgb8_level(const img_srgb8 *t, float linear);
 int img_write(const img *im, const char *path, const img_format *fmt,
               sl_error *err);
 
+/* A seam for the tests, NULL otherwise. When set, img_write calls it with
+ * each directory and temporary file it is about to create, and a non-zero
+ * return (errno set) makes that creation fail: the tests' directory that
+ * refuses new files, whoever runs them (permissions do not stop root). */
+extern int (*img_create_hook)(const char *path);
+
 #endif

@@ -32,7 +32,6 @@ static void rm_rf(const char *path)
         unlink(path);
         return;
     }
-    chmod(path, 0755);
     d = opendir(path);
     if (d) {
         while ((e = readdir(d)) != NULL) {
@@ -67,18 +66,6 @@ static int entries(const char *dir, char *last, size_t size)
         n++;
         if (last) snprintf(last, size, "%s", e->d_name);
     }
-    closedir(d);
-    return n;
-}
-
-/* The number of entries in dir whose name contains part. */
-static int entries_named(const char *dir, const char *part)
-{
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    int n = 0;
-    ck_assert_ptr_nonnull(d);
-    while ((e = readdir(d)) != NULL) n += strstr(e->d_name, part) != NULL;
     closedir(d);
     return n;
 }
@@ -690,34 +677,43 @@ START_TEST(directory_that_is_a_file_fails_cleanly)
 }
 END_TEST
 
+/* The directory that refuse_in_denied keeps unwritable. */
+static char denied[600];
+
+/* img_create_hook: nothing can be created in denied, as in a directory
+ * without write permission. */
+static int refuse_in_denied(const char *path)
+{
+    size_t n = strlen(denied);
+    if (strncmp(path, denied, n) != 0 || path[n] != '/') return 0;
+    errno = EACCES;
+    return -1;
+}
+
 START_TEST(unwritable_directory_fails_cleanly)
 {
-    /* A read-only directory of our own; as root, where permissions do not
-     * apply, sysfs, which refuses new files and directories to everyone
-     * (EACCES and EPERM). */
-    char dir[512], ro[600], path[700];
-    const char *where = ro;
+    char dir[512], path[700];
     img im;
     img_format fmt = format(true, 8, false, false);
     sl_error err;
     scratch("ro", dir, sizeof dir);
-    snprintf(ro, sizeof ro, "%s/ro", dir);
-    ck_assert_int_eq(mkdir(ro, 0555), 0);
-    ck_assert_int_eq(chmod(ro, 0555), 0);
-    if (access(ro, W_OK) == 0) where = "/sys";
+    snprintf(denied, sizeof denied, "%s/ro", dir);
+    ck_assert_int_eq(mkdir(denied, 0777), 0);
+    img_create_hook = refuse_in_denied;
     make_probe(&im);
-    snprintf(path, sizeof path, "%s/out.png", where);
+    snprintf(path, sizeof path, "%s/out.png", denied);
     ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
     ck_assert_str_eq(err.file, path);
     ck_assert_ptr_nonnull(strstr(err.message, strerror(EACCES)));
-    ck_assert_int_eq(entries_named(where, "out.png"), 0);
+    ck_assert_int_eq(entries(denied, NULL, 0), 0);
     /* a directory that cannot be created under it */
-    snprintf(path, sizeof path, "%s/sub/out.png", where);
+    snprintf(path, sizeof path, "%s/sub/out.png", denied);
     ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_str_eq(err.file, path);
     ck_assert_ptr_nonnull(strstr(err.message, "sub"));
-    ck_assert_int_eq(entries_named(where, "out.png"), 0);
-    snprintf(path, sizeof path, "%s/sub", where);
-    ck_assert_int_ne(access(path, F_OK), 0);
+    ck_assert_ptr_nonnull(strstr(err.message, strerror(EACCES)));
+    ck_assert_int_eq(entries(denied, NULL, 0), 0);
+    img_create_hook = NULL;
     img_free(&im);
     rm_rf(dir);
 }
