@@ -186,15 +186,30 @@ START_TEST(an_unreadable_mesh_fails_only_the_jobs_that_need_it)
 }
 END_TEST
 
-/* Starts scanlit on the slow scene, sends sig after a moment, and checks
- * the exit status and that only complete images are left. */
+/* The number of images in dir: its entries but the hidden ones, which
+ * the temporary files are. */
+static int images_in(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    if (!d) return 0;
+    while ((e = readdir(d))) n += e->d_name[0] != '.';
+    closedir(d);
+    return n;
+}
+
+/* Starts scanlit on the slow scene, sends sig once the first frame is
+ * written (however long that takes with this build on this machine), and
+ * checks the exit status and that only complete images are left. */
 static void interrupt_with(int sig, int want)
 {
-    char dir[600], scene[1200];
+    char dir[600], slow[700], scene[1200];
     pid_t pid;
     int st;
-    struct timespec pause = {0, 600000000};
+    struct timespec pause = {0, 10000000};
     snprintf(dir, sizeof dir, "%s/sig%d", tmp, sig);
+    snprintf(slow, sizeof slow, "%s/slow", dir);
     snprintf(scene, sizeof scene, "%s/slow.json", scenes);
     mkdir(dir, 0777);
     pid = fork();
@@ -205,13 +220,15 @@ static void interrupt_with(int sig, int want)
         execl(bin, bin, "-j2", scene, (char *)NULL);
         _exit(98);
     }
-    nanosleep(&pause, NULL);
+    while (images_in(slow) == 0) {
+        ck_assert_int_eq(waitpid(pid, &st, WNOHANG), 0);
+        nanosleep(&pause, NULL);
+    }
     kill(pid, sig);
     ck_assert_int_eq(waitpid(pid, &st, 0), pid);
     ck_assert(WIFEXITED(st));
     ck_assert_int_eq(WEXITSTATUS(st), want);
     {
-        char slow[700];
         /* some frames were written, not all, and no temporary file is left */
         ck_assert_int_eq(sh("n=$(ls sig%d/slow | wc -l); test $n -gt 0 && test $n -lt 400", sig), 0);
         ck_assert_int_eq(sh("test -z \"$(find sig%d -name '.*' -type f)\"", sig), 0);
@@ -219,7 +236,6 @@ static void interrupt_with(int sig, int want)
         {
             DIR *d;
             struct dirent *e;
-            snprintf(slow, sizeof slow, "%s/slow", dir);
             d = opendir(slow);
             ck_assert_ptr_nonnull(d);
             while ((e = readdir(d))) {
