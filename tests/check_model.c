@@ -9,16 +9,17 @@
 #include "testpng.h"
 #include "testsuite.h"
 
-#define TMP "build/tests/tmp/model"
 #define TOL 1e-6f
 
-/* Writes text as TMP/name and loads it, which must give no error. */
+static char tmp[512];
+
+/* Writes text as tmp/name and loads it, which must give no error. */
 static scn_doc *load_text(const char *name, const char *text)
 {
-    char path[512], msg[1024] = "";
+    char path[1024], msg[1024] = "";
     scn_doc *doc;
     sl_diag d;
-    snprintf(path, sizeof path, "%s/%s", TMP, name);
+    snprintf(path, sizeof path, "%s/%s", tmp, name);
     ck_assert_int_eq(tp_write(path, text), 0);
     sl_diag_init(&d);
     doc = scn_load(path, NULL, &d);
@@ -168,6 +169,7 @@ END_TEST
 int main(void)
 {
     Suite *s = suite_create("model");
+    ts_dir("tmp/model", tmp, sizeof tmp);
     ts_add(s, "curves_hold_and_interpolate", curves_hold_and_interpolate, 0);
     ts_add(s, "constant_values_ignore_the_frame", constant_values_ignore_the_frame, 0);
     ts_add(s, "jobs_share_what_they_do_not_override",
