@@ -6,14 +6,15 @@
 #ifndef SL_CLIP_H
 #define SL_CLIP_H
 
+#include "lim.h"
 #include "vec.h"
 
 enum { CLIP_MAX_ATTR = 9 };
 
 /* The guard band is |x|, |y| <= CLIP_GUARD * w: projected corners then
  * stay within 8.5 image sizes of the image's corner, inside the raster's
- * fixed-point range (RAS_LIMIT) for the largest images. */
-#define CLIP_GUARD 16.0f
+ * fixed-point range for the largest images (LIM_GUARD_REACH in lim.h). */
+#define CLIP_GUARD ((float)LIM_GUARD)
 
 /* Outcode bits: bits 0-5 are outside the view volume planes x >= -w,
  * x <= w, y >= -w, y <= w, z >= -w (near), z <= w (far); bits 6-9 outside

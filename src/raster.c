@@ -177,7 +177,7 @@ static double edge_x(const ras_edge *e)
     return ((double)e->ei + (double)e->ef / (double)e->dy) / RAS_SUB;
 }
 
-/* Exact x order (ef < dy <= 2^30, so the products fit). */
+/* Exact x order (ef < dy, so the products fit: see lim.h). */
 static int edge_less(const ras_edge *a, const ras_edge *b)
 {
     if (a->ei != b->ei) return a->ei < b->ei;

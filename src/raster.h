@@ -18,13 +18,14 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "lim.h"
 
-#define RAS_SUB_BITS 8
-#define RAS_SUB (1 << RAS_SUB_BITS)
-/* Snapped coordinates are clamped to +-RAS_LIMIT (2^29 grid steps, 16
- * times the largest image, 16384 x 8 samples), which keeps every edge
- * product below 2^61. */
-#define RAS_LIMIT (1 << 29)
+#define RAS_SUB_BITS LIM_SUB_BITS
+#define RAS_SUB LIM_SUB
+/* Snapped coordinates are clamped to +-RAS_LIMIT grid steps; lim.h shows
+ * that guard-band clipped corners fit and that no edge product overflows. */
+#define RAS_LIMIT LIM_COORD_MAX
+
 #define RAS_MAX_ATTR 8
 
 /* A projected vertex: snapped position and attributes. */

@@ -9,6 +9,7 @@
 #include "camera.h"
 #include "error.h"
 #include "geometry.h"
+#include "lim.h"
 #include "pool.h"
 #include "raster.h"
 #include "render.h"
@@ -142,7 +143,7 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
     ras_input in;
     fc->f = f;
     fc->out = out;
-    fc->n = r->samples < 1 ? 1 : r->samples > 8 ? 8 : r->samples;
+    fc->n = r->samples < 1 ? 1 : r->samples > LIM_SAMPLES_MAX ? LIM_SAMPLES_MAX : r->samples;
     fc->out_rows = BAND_SAMPLES / fc->n;
     cam_setup(&fc->cam, &f->camera, (float)r->width / (float)r->height);
     fc->env.lights = f->lights;
