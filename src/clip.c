@@ -54,7 +54,7 @@ static clip_vert intersect(const clip_vert *in, float din, const clip_vert *out,
     r.pos.z = in->pos.z + (out->pos.z - in->pos.z) * t;
     r.pos.w = in->pos.w + (out->pos.w - in->pos.w) * t;
     for (i = 0; i < na; i++) r.a[i] = in->a[i] + (out->a[i] - in->a[i]) * t;
-    for (; i < CLIP_MAX_ATTR; i++) r.a[i] = 0.0f;
+    for (; i < ATTR_CLIP_MAX; i++) r.a[i] = 0.0f;
     snap_to_plane(&r.pos, k);
     return r;
 }

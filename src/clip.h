@@ -6,10 +6,9 @@
 #ifndef SL_CLIP_H
 #define SL_CLIP_H
 
+#include "attr.h"
 #include "lim.h"
 #include "vec.h"
-
-enum { CLIP_MAX_ATTR = 9 };
 
 /* The guard band is |x|, |y| <= CLIP_GUARD * w: projected corners then
  * stay within 8.5 image sizes of the image's corner, inside the raster's
@@ -26,12 +25,12 @@ enum {
     CLIP_CUT = 0x30 | 0x3c0
 };
 
-/* A polygon corner in clip space with na attributes (na <= CLIP_MAX_ATTR)
+/* A polygon corner in clip space with na attributes (na <= ATTR_CLIP_MAX)
  * that are interpolated linearly in clip space at intersections, which is
  * perspective-correct in the object. */
 typedef struct clip_vert {
     vec4 pos;
-    float a[CLIP_MAX_ATTR];
+    float a[ATTR_CLIP_MAX];
 } clip_vert;
 
 /* Room clipping an n-gon may need: each of the 6 planes cut multiplies

@@ -2,12 +2,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include "array.h"
+#include "attr.h"
 #include "clip.h"
 #include "geometry.h"
-
-/* Attribute slots of a clip vertex: world position, world normal and
- * Gouraud colour, all interpolated at clip intersections. */
-enum { CA_P = 0, CA_N = 3, CA_C = 6, CA_COUNT = 9 };
 
 /* One mesh vertex of the object being set up. */
 typedef struct gvert {
@@ -27,7 +24,7 @@ typedef struct obj_ctx {
     const scn_object *o;
     const material *mat;
     shade_mode mode;
-    int na;
+    attr_layout lay;    /* what its polygons carry */
     int64_t surf[2];    /* smooth surface per facing, -1 until made */
     gvert *gv;
     size_t cap_gv;
@@ -91,31 +88,44 @@ static vec3 vertex_colour(const obj_ctx *oc, gvert *v, int variant)
     return v->C[variant];
 }
 
-/* Stores v * q into a[0..2]. */
-static void put3(float *a, vec3 v, float q)
+/* Stores v as the attribute at raster slot at into the carried floats a[]
+ * (a[k] is slot ATTR_CARRIED + k, attr.h), unless the layout does not
+ * carry it. */
+static void carry3(float *a, int at, vec3 v)
 {
-    a[0] = v.x * q;
-    a[1] = v.y * q;
-    a[2] = v.z * q;
+    if (at == ATTR_NONE) return;
+    a += at - ATTR_CARRIED;
+    a[0] = v.x;
+    a[1] = v.y;
+    a[2] = v.z;
+}
+
+/* The attributes the object's layout carries for v lit with N (variant 0)
+ * or -N (1), into a[]. */
+static void carry(const obj_ctx *oc, gvert *v, int variant, float *a)
+{
+    const attr_layout *l = &oc->lay;
+    if (l->colour != ATTR_NONE) carry3(a, l->colour, vertex_colour(oc, v, variant));
+    carry3(a, l->pos, v->P);
+    carry3(a, l->normal, variant ? v3_neg(v->N) : v->N);
 }
 
 /* Perspective divide and viewport mapping (pixel centres at +0.5, NDC
- * y = +1 on row 0), depth key, and the attributes the object's shading
- * needs, weighted for perspective-correct interpolation. */
-static ras_vert project(const obj_ctx *oc, vec4 c, vec3 P, vec3 N, vec3 C)
+ * y = +1 on row 0), depth key, and the carried attributes a[], weighted
+ * for perspective-correct interpolation. */
+static ras_vert project(const obj_ctx *oc, vec4 c, const float *a)
 {
     const geo_setup *s = oc->s;
     double iw = 1.0 / c.w;
     float q = s->perspective_correct ? (float)iw : 1.0f;
     ras_vert r;
+    int k;
     memset(&r, 0, sizeof r);
     r.x = ras_snap((c.x * iw + 1.0) * 0.5 * s->width);
     r.y = ras_snap((1.0 - c.y * iw) * 0.5 * s->height);
-    r.a[SHADE_Z] = cam_depth_key(s->cam, c);
-    r.a[SHADE_W] = q;
-    if (oc->mode == SHADE_GOURAUD) put3(r.a + SHADE_C, C, q);
-    if (oc->mode == SHADE_PHONG) put3(r.a + SHADE_P, P, q);
-    if (oc->na > SHADE_N) put3(r.a + SHADE_N, N, q);
+    r.a[ATTR_DEPTH] = cam_depth_key(s->cam, c);
+    r.a[ATTR_WEIGHT] = q;
+    for (k = ATTR_CARRIED; k < oc->lay.count; k++) r.a[k] = a[k - ATTR_CARRIED] * q;
     return r;
 }
 
@@ -143,10 +153,10 @@ static int64_t vertex_rv(geo_frame *g, obj_ctx *oc, uint32_t vi, int var)
 {
     gvert *v = &oc->gv[vi];
     if (v->rv[var] == NO_VERT) {
-        vec3 c = oc->mode == SHADE_GOURAUD ? vertex_colour(oc, v, var) : v3(0, 0, 0);
-        vec3 n = var ? v3_neg(v->N) : v->N;
-        int64_t r = push_vert(g, project(oc, v->clip, v->P, n, c));
-        if (r < 0) return -1;
+        float a[ATTR_CLIP_MAX];
+        int64_t r;
+        carry(oc, v, var, a);
+        if ((r = push_vert(g, project(oc, v->clip, a))) < 0) return -1;
         v->rv[var] = (uint32_t)r;
     }
     return v->rv[var];
@@ -212,12 +222,8 @@ static int emit_direct(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t 
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
-    return push_poly(g, first, n, tag, oc->na);
+    return push_poly(g, first, n, tag, oc->lay.count);
 }
-
-/* A vec3 to and from three clip attribute slots. */
-static void pack3(float *a, vec3 v) { a[0] = v.x; a[1] = v.y; a[2] = v.z; }
-static vec3 unpack3(const float *a) { return v3(a[0], a[1], a[2]); }
 
 /* A polygon crossing the near or far plane or the guard band: clipped in
  * homogeneous space, its corners (all of them, for simplicity) appended as
@@ -235,23 +241,18 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     for (i = 0; i < n; i++) {
         gvert *v = &oc->gv[idx[i]];
         in[i].pos = v->clip;
-        pack3(in[i].a + CA_P, v->P);
-        pack3(in[i].a + CA_N, var ? v3_neg(v->N) : v->N);
-        pack3(in[i].a + CA_C, oc->mode == SHADE_GOURAUD ? vertex_colour(oc, v, var)
-                                                       : v3(0, 0, 0));
+        carry(oc, v, var, in[i].a);
     }
-    m = clip_polygon(in, (int)n, CA_COUNT, out, out + cap);
+    m = clip_polygon(in, (int)n, attr_clip_count(&oc->lay), out, out + cap);
     if (m < 3) return 0;
     first = g->nindex;
     if (reserve_index(g, first + (size_t)m)) return -1;
     for (j = 0; j < m; j++) {
-        const float *a = out[j].a;
-        int64_t r = push_vert(g, project(oc, out[j].pos, unpack3(a + CA_P),
-                                         unpack3(a + CA_N), unpack3(a + CA_C)));
+        int64_t r = push_vert(g, project(oc, out[j].pos, out[j].a));
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
-    return push_poly(g, first, (size_t)m, tag, oc->na);
+    return push_poly(g, first, (size_t)m, tag, oc->lay.count);
 }
 
 /* Culls, rejects, clips and emits face f of the object. The facing test
@@ -296,7 +297,7 @@ static int emit_object(geo_frame *g, obj_ctx *oc, const scn_object *o)
     oc->o = o;
     oc->mat = o->mat;
     oc->mode = o->mesh->nrm ? o->shading : SHADE_FLAT;
-    oc->na = shade_attr_count(oc->mode, oc->s->want_normal);
+    oc->lay = shade_layout(oc->mode, oc->s->want_normal);
     oc->surf[0] = oc->surf[1] = -1;
     if (transform_object(oc)) return -1;
     for (f = 0; f < o->mesh->nfaces; f++)

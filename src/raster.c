@@ -12,7 +12,7 @@
 typedef struct ras_edge {
     int64_t ei, ef, qi, qf, dy;
     int32_t ys, ye; /* rows ys <= row < ye, within the band */
-    double a[RAS_MAX_ATTR], da[RAS_MAX_ATTR];
+    double a[ATTR_MAX], da[ATTR_MAX];
 } ras_edge;
 
 /* An active polygon: its edges are edges[e0 .. e0+ne-1]. */

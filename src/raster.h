@@ -18,6 +18,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "attr.h"
 #include "lim.h"
 
 #define RAS_SUB_BITS LIM_SUB_BITS
@@ -26,16 +27,15 @@
  * that guard-band clipped corners fit and that no edge product overflows. */
 #define RAS_LIMIT LIM_COORD_MAX
 
-#define RAS_MAX_ATTR 8
-
-/* A projected vertex: snapped position and attributes. */
+/* A projected vertex: snapped position and attributes (attr.h). */
 typedef struct ras_vert {
     int32_t x, y;
-    float a[RAS_MAX_ATTR];
+    float a[ATTR_MAX];
 } ras_vert;
 
 /* A polygon: corners index[first .. first+n-1] into the vertex array, na
- * attributes to interpolate, and a tag handed back with its spans. */
+ * (at most ATTR_MAX) attributes to interpolate, and a tag handed back with
+ * its spans. */
 typedef struct ras_poly {
     uint32_t first, n;
     uint32_t tag;
@@ -73,8 +73,8 @@ typedef struct ras_span {
     int y, x0, x1;
     uint32_t tag;
     int na;
-    double a[RAS_MAX_ATTR];
-    double da[RAS_MAX_ATTR];
+    double a[ATTR_MAX];
+    double da[ATTR_MAX];
 } ras_span;
 
 typedef void (*ras_span_fn)(void *ctx, const ras_span *s);

@@ -1,17 +1,22 @@
 /* Flat, Gouraud and Phong span shaders. */
 #include "shade.h"
 
-int shade_attr_count(shade_mode m, bool want_normal)
+/* Gouraud lights the vertices, so its normal is only for the AOV; being
+ * last in the layout it can be left off the end. */
+attr_layout shade_layout(shade_mode m, bool want_normal)
 {
-    if (m == SHADE_FLAT) return 1;
-    if (m == SHADE_GOURAUD && !want_normal) return SHADE_N;
-    return SHADE_N + 3;
+    attr_layout l = *attr_layout_of(m);
+    if (m == SHADE_GOURAUD && !want_normal) {
+        l.count = l.normal;
+        l.normal = ATTR_NONE;
+    }
+    return l;
 }
 
 /* Walks a span's attributes pixel by pixel: q[] at the current centre,
  * stepped by dq[] (in double, so long spans do not drift). */
 typedef struct cursor {
-    double q[RAS_MAX_ATTR], dq[RAS_MAX_ATTR];
+    double q[ATTR_MAX], dq[ATTR_MAX];
     int na;
 } cursor;
 
@@ -31,7 +36,7 @@ static void cur_step(cursor *c)
 /* The vec3 attribute at index k, divided by the perspective weight. */
 static vec3 cur_vec(const cursor *c, int k)
 {
-    double r = 1.0 / c->q[SHADE_W];
+    double r = 1.0 / c->q[ATTR_WEIGHT];
     return v3((float)(c->q[k] * r), (float)(c->q[k + 1] * r), (float)(c->q[k + 2] * r));
 }
 
@@ -62,7 +67,7 @@ static int depth_pass(shade_band *b, int x, int y, double z)
 /* One colour for the whole span; only depth is interpolated. */
 static void shade_flat(shade_band *b, const shade_surf *sf, const ras_span *s)
 {
-    double z = s->a[SHADE_Z], dz = s->da[SHADE_Z];
+    double z = s->a[ATTR_DEPTH], dz = s->da[ATTR_DEPTH];
     int x;
     for (x = s->x0; x < s->x1; x++, z += dz)
         if (depth_pass(b, x, s->y, z)) put(b, x, s->y, sf->colour, &sf->normal);
@@ -71,14 +76,15 @@ static void shade_flat(shade_band *b, const shade_surf *sf, const ras_span *s)
 /* Interpolated vertex colours (and normals for the AOV). */
 static void shade_gouraud(shade_band *b, const ras_span *s)
 {
+    const attr_layout *l = attr_layout_of(SHADE_GOURAUD);
     cursor c;
     int x;
     cur_init(&c, s);
     for (x = s->x0; x < s->x1; x++, cur_step(&c)) {
         vec3 n;
-        if (!depth_pass(b, x, s->y, c.q[SHADE_Z])) continue;
-        if (b->normal) n = v3_norm(cur_vec(&c, SHADE_N));
-        put(b, x, s->y, cur_vec(&c, SHADE_C), b->normal ? &n : NULL);
+        if (!depth_pass(b, x, s->y, c.q[ATTR_DEPTH])) continue;
+        if (b->normal) n = v3_norm(cur_vec(&c, l->normal));
+        put(b, x, s->y, cur_vec(&c, l->colour), b->normal ? &n : NULL);
     }
 }
 
@@ -86,15 +92,16 @@ static void shade_gouraud(shade_band *b, const ras_span *s)
  * normal at the interpolated world position. */
 static void shade_phong(shade_band *b, const shade_surf *sf, const ras_span *s)
 {
+    const attr_layout *l = attr_layout_of(SHADE_PHONG);
     cursor c;
     int x;
     cur_init(&c, s);
     for (x = s->x0; x < s->x1; x++, cur_step(&c)) {
         vec3 n;
-        if (!depth_pass(b, x, s->y, c.q[SHADE_Z])) continue;
-        n = v3_norm(cur_vec(&c, SHADE_N));
+        if (!depth_pass(b, x, s->y, c.q[ATTR_DEPTH])) continue;
+        n = v3_norm(cur_vec(&c, l->normal));
         if (sf->flip) n = v3_neg(n);
-        put(b, x, s->y, light_shade(b->env, sf->mat, cur_vec(&c, SHADE_P), n), &n);
+        put(b, x, s->y, light_shade(b->env, sf->mat, cur_vec(&c, l->pos), n), &n);
     }
 }
 

@@ -1,28 +1,15 @@
 /* Span shaders (shade_): fill one span of a band's colour, depth and
  * normal buffers with flat, Gouraud or Phong shading behind a depth test.
- *
- * Attribute layout of a span (and of the raster vertices feeding it):
- * a[SHADE_Z] is the depth key (cam_depth_key; smaller is nearer),
- * a[SHADE_W] the perspective weight q (1/w when interpolation is
- * perspective-correct, else 1) and the rest are attribute * q, so dividing
- * by the interpolated q per pixel gives perspective-correct values and
- * screen-linear ones alike. */
+ * A span's attributes are laid out as attr.h says for its mode. */
 #ifndef SL_SHADE_H
 #define SL_SHADE_H
 
 #include <stdbool.h>
+#include "attr.h"
 #include "light.h"
 #include "raster.h"
 #include "scene.h"
 #include "vec.h"
-
-enum {
-    SHADE_Z = 0,
-    SHADE_W = 1,
-    SHADE_C = 2, /* gouraud: the vertex colour */
-    SHADE_P = 2, /* phong: the world position */
-    SHADE_N = 5  /* gouraud (normal AOV only) and phong: the world normal */
-};
 
 /* How the polygons of one tag are shaded. Flat polygons each have their
  * own surface (colour and normal precomputed, flipped when lit as a
@@ -48,9 +35,10 @@ typedef struct shade_band {
     long long spans, pixels;
 } shade_band;
 
-/* How many span attributes a polygon of mode m carries; want_normal says
- * whether the normal AOV is being made. */
-int shade_attr_count(shade_mode m, bool want_normal);
+/* The attributes a polygon of mode m carries: its mode's layout, less the
+ * normal when only the normal AOV would read it and want_normal says the
+ * AOV is not being made. */
+attr_layout shade_layout(shade_mode m, bool want_normal);
 
 /* A ras_span_fn: shades span s into the shade_band ctx with its surface
  * s->tag. Each pixel passing the depth test (less) gets its colour, alpha

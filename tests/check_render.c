@@ -9,6 +9,7 @@
 #include <string.h>
 #include "mesh.h"
 #include "render.h"
+#include "shade.h"
 #include "testsuite.h"
 
 #define S 32
@@ -568,6 +569,75 @@ START_TEST(cancel_flag_stops_the_frame)
 }
 END_TEST
 
+/* Marks floats at .. at + width - 1 of a layout of count floats as used:
+ * they must be past depth and weight, within the count and not used yet. */
+static void claim(int *used, int count, int at, int width)
+{
+    int k;
+    if (at == ATTR_NONE) return;
+    ck_assert_int_ge(at, ATTR_CARRIED);
+    for (k = at; k < at + width; k++) {
+        ck_assert_int_lt(k, count);
+        ck_assert_int_eq(used[k]++, 0);
+    }
+}
+
+START_TEST(attribute_layouts_tile_their_floats)
+{
+    static const shade_mode modes[] = {SHADE_FLAT, SHADE_GOURAUD, SHADE_PHONG};
+    int i, want_normal, k;
+    for (i = 0; i < 3; i++)
+        for (want_normal = 0; want_normal < 2; want_normal++) {
+            attr_layout l = shade_layout(modes[i], want_normal);
+            int used[ATTR_MAX] = {0}, end = l.count > ATTR_CARRIED ? l.count : ATTR_CARRIED;
+            /* room for uv, and for the depth and weight it needs */
+            ck_assert_int_le(end + ATTR_UV_WIDTH, ATTR_MAX);
+            ck_assert_int_ge(l.count, 1);
+            used[ATTR_DEPTH] = 1;
+            if (l.count > ATTR_WEIGHT) used[ATTR_WEIGHT] = 1;
+            claim(used, l.count, l.colour, ATTR_COLOUR_WIDTH);
+            claim(used, l.count, l.pos, ATTR_POS_WIDTH);
+            claim(used, l.count, l.normal, ATTR_NORMAL_WIDTH);
+            claim(used, l.count, l.uv, ATTR_UV_WIDTH);
+            for (k = 0; k < l.count; k++) ck_assert_int_eq(used[k], 1); /* no gap */
+            ck_assert_int_le(attr_clip_count(&l), ATTR_CLIP_MAX);
+        }
+}
+END_TEST
+
+/* The shaders read spans at the offsets of their mode's table layout. */
+static void assert_at(int at, int table_at)
+{
+    if (at != ATTR_NONE) ck_assert_int_eq(at, table_at);
+}
+
+START_TEST(attribute_layouts_carry_what_each_shader_reads)
+{
+    attr_layout flat = shade_layout(SHADE_FLAT, true);
+    attr_layout gouraud = shade_layout(SHADE_GOURAUD, false);
+    attr_layout gouraud_aov = shade_layout(SHADE_GOURAUD, true);
+    attr_layout phong = shade_layout(SHADE_PHONG, false);
+    const attr_layout *t[3];
+    const attr_layout *l[3] = {&gouraud, &gouraud_aov, &phong};
+    int i;
+    ck_assert_int_eq(flat.count, 1); /* the depth: colour and normal are per polygon */
+    ck_assert_int_eq(attr_clip_count(&flat), 0);
+    ck_assert_int_ne(gouraud.colour, ATTR_NONE);
+    ck_assert_int_eq(gouraud.normal, ATTR_NONE);
+    ck_assert_int_ne(gouraud_aov.normal, ATTR_NONE);
+    ck_assert_int_ne(phong.pos, ATTR_NONE);
+    ck_assert_int_ne(phong.normal, ATTR_NONE);
+    t[0] = t[1] = attr_layout_of(SHADE_GOURAUD);
+    t[2] = attr_layout_of(SHADE_PHONG);
+    for (i = 0; i < 3; i++) {
+        assert_at(l[i]->colour, t[i]->colour);
+        assert_at(l[i]->pos, t[i]->pos);
+        assert_at(l[i]->normal, t[i]->normal);
+        assert_at(l[i]->uv, t[i]->uv);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("render");
@@ -587,5 +657,7 @@ int main(void)
     ts_add(s, "degenerate", degenerate_geometry_renders_safely, 0);
     ts_add(s, "threads", bands_on_threads_give_identical_pixels, 0);
     ts_add(s, "cancel", cancel_flag_stops_the_frame, 0);
+    ts_add(s, "layout_tiles", attribute_layouts_tile_their_floats, 0);
+    ts_add(s, "layout_reads", attribute_layouts_carry_what_each_shader_reads, 0);
     return ts_run(s);
 }
