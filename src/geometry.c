@@ -6,10 +6,11 @@
 #include "clip.h"
 #include "geometry.h"
 
-/* One mesh vertex of the object being set up. */
+/* One mesh vertex of the object being set up; its world position is
+ * obj_ctx.P, an array of its own for the face normals. */
 typedef struct gvert {
     vec4 clip;
-    vec3 P, N;          /* world space, N unit */
+    vec3 N;             /* world space, unit */
     vec3 C[2];          /* Gouraud colour lit with N / -N */
     uint32_t rv[2];     /* its raster vertex per variant, NO_VERT until made */
     unsigned short out; /* clip outcode */
@@ -26,6 +27,8 @@ typedef struct obj_ctx {
     shade_mode mode;
     attr_layout lay;    /* what its polygons carry */
     int64_t surf[2];    /* smooth surface per facing, -1 until made */
+    vec3 *P;            /* world position of each mesh vertex */
+    size_t cap_P;
     gvert *gv;
     size_t cap_gv;
     clip_vert *cbuf;
@@ -59,15 +62,18 @@ static int transform_object(obj_ctx *oc)
 {
     const mesh *m = oc->o->mesh;
     gvert *gv = arr_grow(oc->gv, &oc->cap_gv, (size_t)m->nverts + 1, sizeof *gv);
+    vec3 *P;
     uint32_t i;
     if (!gv) return -1;
     oc->gv = gv;
+    if (!(P = arr_grow(oc->P, &oc->cap_P, (size_t)m->nverts + 1, sizeof *P))) return -1;
+    oc->P = P;
     for (i = 0; i < m->nverts; i++) {
         gvert *v = &oc->gv[i];
         vec4 p;
-        v->P = m4_point(&oc->o->model, m->pos[i]);
+        P[i] = m4_point(&oc->o->model, m->pos[i]);
         v->N = m->nrm ? v3_norm(m3_apply(&oc->o->normal, m->nrm[i])) : v3(0, 0, 0);
-        p.x = v->P.x; p.y = v->P.y; p.z = v->P.z; p.w = 1.0f;
+        p.x = P[i].x; p.y = P[i].y; p.z = P[i].z; p.w = 1.0f;
         v->clip = m4_apply(&oc->s->cam->view_proj, p);
         v->out = (unsigned short)clip_outcode(v->clip);
         v->rv[0] = v->rv[1] = NO_VERT;
@@ -76,12 +82,13 @@ static int transform_object(obj_ctx *oc)
     return 0;
 }
 
-/* The Gouraud colour of v lit with N (variant 0) or -N (1), evaluated the
- * first time a drawn polygon needs it. */
-static vec3 vertex_colour(const obj_ctx *oc, gvert *v, int variant)
+/* The Gouraud colour of vertex vi lit with N (variant 0) or -N (1),
+ * evaluated the first time a drawn polygon needs it. */
+static vec3 vertex_colour(const obj_ctx *oc, uint32_t vi, int variant)
 {
+    gvert *v = &oc->gv[vi];
     if (!(v->lit & (1u << variant))) {
-        v->C[variant] = light_shade(oc->s->env, oc->mat, v->P,
+        v->C[variant] = light_shade(oc->s->env, oc->mat, oc->P[vi],
                                     variant ? v3_neg(v->N) : v->N);
         v->lit |= (unsigned char)(1u << variant);
     }
@@ -100,14 +107,15 @@ static void carry3(float *a, int at, vec3 v)
     a[2] = v.z;
 }
 
-/* The attributes the object's layout carries for v lit with N (variant 0)
- * or -N (1), into a[]. */
-static void carry(const obj_ctx *oc, gvert *v, int variant, float *a)
+/* The attributes the object's layout carries for vertex vi lit with N
+ * (variant 0) or -N (1), into a[]. */
+static void carry(const obj_ctx *oc, uint32_t vi, int variant, float *a)
 {
     const attr_layout *l = &oc->lay;
-    if (l->colour != ATTR_NONE) carry3(a, l->colour, vertex_colour(oc, v, variant));
-    carry3(a, l->pos, v->P);
-    carry3(a, l->normal, variant ? v3_neg(v->N) : v->N);
+    vec3 N = oc->gv[vi].N;
+    if (l->colour != ATTR_NONE) carry3(a, l->colour, vertex_colour(oc, vi, variant));
+    carry3(a, l->pos, oc->P[vi]);
+    carry3(a, l->normal, variant ? v3_neg(N) : N);
 }
 
 /* Perspective divide and viewport mapping (pixel centres at +0.5, NDC
@@ -155,7 +163,7 @@ static int64_t vertex_rv(geo_frame *g, obj_ctx *oc, uint32_t vi, int var)
     if (v->rv[var] == NO_VERT) {
         float a[ATTR_CLIP_MAX];
         int64_t r;
-        carry(oc, v, var, a);
+        carry(oc, vi, var, a);
         if ((r = push_vert(g, project(oc, v->clip, a))) < 0) return -1;
         v->rv[var] = (uint32_t)r;
     }
@@ -239,9 +247,8 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     oc->cbuf = in;
     out = in + cap;
     for (i = 0; i < n; i++) {
-        gvert *v = &oc->gv[idx[i]];
-        in[i].pos = v->clip;
-        carry(oc, v, var, in[i].a);
+        in[i].pos = oc->gv[idx[i]].clip;
+        carry(oc, idx[i], var, in[i].a);
     }
     m = clip_polygon(in, (int)n, attr_clip_count(&oc->lay), out, out + cap);
     if (m < 3) return 0;
@@ -257,27 +264,28 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
 
 /* Culls, rejects, clips and emits face f of the object. The facing test
  * is the sign of the world-space Newell normal against the direction to
- * the viewer, which stays right for faces crossing the near plane. */
+ * the viewer, which stays right for faces crossing the near plane. The
+ * normal is the mesh's (mesh_newell), summed in double from the first
+ * corner because a float sum of world coordinates cancels far from the
+ * origin: against such a float sum it decides differently only faces seen
+ * almost exactly edge-on, and changes a flat normal in its last bits. */
 static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
 {
     const mesh *m = oc->o->mesh;
     const uint32_t *idx = m->index + m->face_start[f];
     uint32_t n = m->face_start[f + 1] - m->face_start[f], i;
-    vec3 nrm = v3(0, 0, 0), cen = v3(0, 0, 0);
+    vec3 nrm, cen = v3(0, 0, 0);
     unsigned all = CLIP_VIEW, any = 0;
     int front, flip;
     int64_t tag;
     if (n < 3) return 0;
     for (i = 0; i < n; i++) {
-        const gvert *a = &oc->gv[idx[i]], *b = &oc->gv[idx[(i + 1) % n]];
-        nrm.x += (a->P.y - b->P.y) * (a->P.z + b->P.z);
-        nrm.y += (a->P.z - b->P.z) * (a->P.x + b->P.x);
-        nrm.z += (a->P.x - b->P.x) * (a->P.y + b->P.y);
-        cen = v3_add(cen, a->P);
-        all &= a->out;
-        any |= a->out;
+        cen = v3_add(cen, oc->P[idx[i]]);
+        all &= oc->gv[idx[i]].out;
+        any |= oc->gv[idx[i]].out;
     }
     if (all & CLIP_VIEW) return 0; /* wholly outside one side of the view */
+    nrm = mesh_newell(oc->P, idx, n);
     cen = v3_scale(cen, 1.0f / (float)n);
     front = v3_dot(nrm, cam_toward_viewer(oc->s->cam, cen)) > 0.0f;
     if ((oc->s->cull == CULL_BACK && !front) || (oc->s->cull == CULL_FRONT && front))
@@ -317,10 +325,12 @@ int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s)
         const scn_object *o = &f->objects[i];
         if (o->mesh && o->mat && emit_object(g, &oc, o)) goto fail;
     }
+    free(oc.P);
     free(oc.gv);
     free(oc.cbuf);
     return 0;
 fail:
+    free(oc.P);
     free(oc.gv);
     free(oc.cbuf);
     geo_free(g);

@@ -92,16 +92,15 @@ int mesh_validate(const mesh *m, const char *file, sl_error *err)
  * result without cancellation far from the origin. A normal too long for
  * a float (coordinates beyond about 1e19) is shortened to stay finite,
  * keeping its direction. */
-vec3 mesh_face_normal(const mesh *m, uint32_t f)
+vec3 mesh_newell(const vec3 *pos, const uint32_t *idx, uint32_t n)
 {
-    const uint32_t *idx = m->index + m->face_start[f];
-    uint32_t n = m->face_start[f + 1] - m->face_start[f], i;
     double s[3] = {0, 0, 0}, a[3] = {0, 0, 0}, big;
     vec3 o;
+    uint32_t i;
     if (n == 0) return v3(0, 0, 0);
-    o = m->pos[idx[0]];
+    o = pos[idx[0]];
     for (i = 1; i <= n; i++) {
-        vec3 p = m->pos[idx[i < n ? i : 0]];
+        vec3 p = pos[idx[i < n ? i : 0]];
         double b[3] = {(double)p.x - o.x, (double)p.y - o.y, (double)p.z - o.z};
         s[0] += (a[1] - b[1]) * (a[2] + b[2]);
         s[1] += (a[2] - b[2]) * (a[0] + b[0]);
@@ -114,6 +113,12 @@ vec3 mesh_face_normal(const mesh *m, uint32_t f)
         s[0] *= k, s[1] *= k, s[2] *= k;
     }
     return v3((float)s[0], (float)s[1], (float)s[2]);
+}
+
+vec3 mesh_face_normal(const mesh *m, uint32_t f)
+{
+    return mesh_newell(m->pos, m->index + m->face_start[f],
+                       m->face_start[f + 1] - m->face_start[f]);
 }
 
 /* Scratch for the crease computation. fn and flen are per face (Newell

@@ -38,8 +38,11 @@ int mesh_validate(const mesh *m, const char *file, sl_error *err);
  * smooth_angle degrees. Returns 0, or -1 (out of memory) leaving m as it was. */
 int mesh_compute_normals(mesh *m, float smooth_angle);
 
-/* Geometric (Newell) normal of face f, not normalised: its length is twice
- * the polygon's area. */
+/* The geometric (Newell) normal of the polygon pos[idx[0]] ..
+ * pos[idx[n-1]], not normalised: its length is twice the polygon's area. */
+vec3 mesh_newell(const vec3 *pos, const uint32_t *idx, uint32_t n);
+
+/* The Newell normal of face f. */
 vec3 mesh_face_normal(const mesh *m, uint32_t f);
 
 /* Primitives, with normals and uvs. Parameters are validated by the
