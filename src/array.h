@@ -1,5 +1,5 @@
-/* Growable arrays (arr_): the one growth policy the pipeline's per-frame
- * and per-band buffers share. */
+/* Growable arrays (arr_): the one growth policy the pipeline's buffers, the
+ * mesh readers and the diagnostic list share. */
 #ifndef SL_ARRAY_H
 #define SL_ARRAY_H
 
@@ -7,18 +7,21 @@
 #include <stdlib.h>
 
 /* Returns p with room for need items of size bytes: p itself when *cap is
- * enough, else p reallocated to the next doubling of *cap (at least 16)
- * with *cap updated. NULL when out of memory or the size would overflow,
- * p and *cap then being untouched (p is still owned by the caller). */
+ * enough, else p reallocated to twice *cap or to need, whichever is more
+ * (at least 16 items), with *cap updated. Doubling keeps appending one
+ * item at a time linear; taking need when it is more gives an array
+ * reserved for a known count exactly that, rather than up to twice it.
+ * An array not allocated yet (p NULL) is allocated even for need 0, so
+ * that NULL always means failure: out of memory or a size that would
+ * overflow, p and *cap then being untouched (p is still owned by the
+ * caller). */
 static inline void *arr_grow(void *p, size_t *cap, size_t need, size_t size)
 {
-    size_t n = *cap ? *cap : 16;
+    size_t n = *cap <= SIZE_MAX / 2 ? 2 * *cap : need;
     void *q;
-    if (need <= *cap) return p;
-    while (n < need) {
-        if (n > SIZE_MAX / 2) return NULL;
-        n *= 2;
-    }
+    if (p && need <= *cap) return p;
+    if (n < need) n = need;
+    if (n < 16) n = 16;
     if (n > SIZE_MAX / size) return NULL;
     q = realloc(p, n * size);
     if (q) *cap = n;

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "array.h"
 #include "error.h"
 
 static void copy_str(char *dst, size_t size, const char *src)
@@ -28,13 +29,9 @@ int err_set(sl_error *e, const char *file, int line, int column,
 
 int err_push(sl_diag *d, const sl_error *e)
 {
-    if (d->count == d->cap) {
-        size_t cap = d->cap ? d->cap * 2 : 8;
-        sl_error *items = realloc(d->items, cap * sizeof *items);
-        if (!items) return -1;
-        d->items = items;
-        d->cap = cap;
-    }
+    sl_error *items = arr_grow(d->items, &d->cap, d->count + 1, sizeof *items);
+    if (!items) return -1;
+    d->items = items;
     d->items[d->count++] = *e;
     return 0;
 }

@@ -21,6 +21,7 @@
  */
 #include <stdlib.h>
 #include <string.h>
+#include "array.h"
 #include "error.h"
 #include "mesh.h"
 #include "mesh_io.h"
@@ -46,7 +47,8 @@ typedef struct obj_reader {
     vec2 *raw_vt;
     uint32_t nv, nvt, nvn, tv, tvt, tvn; /* read so far, total in file */
     uint32_t nf, nc;
-    uint32_t *key, nkeys, cap_keys;
+    uint32_t *key, nkeys;
+    size_t cap_keys;                     /* keys key has room for */
     uint32_t *table, mask;
 } obj_reader;
 
@@ -245,18 +247,15 @@ static int rehash(obj_reader *r, uint32_t cap)
 static uint32_t vertex_of(obj_reader *r, const uint32_t t[3])
 {
     uint32_t h = hash3(t) & r->mask, id;
+    uint32_t *key;
     while ((id = r->table[h]) != 0) {
         const uint32_t *k = r->key + 3 * (size_t)(id - 1);
         if (k[0] == t[0] && k[1] == t[1] && k[2] == t[2]) return id - 1;
         h = (h + 1) & r->mask;
     }
-    if (r->nkeys == r->cap_keys) {
-        uint64_t cap = (uint64_t)r->cap_keys + r->cap_keys / 2 + 16;
-        uint32_t *key = cap < NONE ? realloc(r->key, (size_t)cap * 3 * sizeof *key) : NULL;
-        if (!key) return NONE;
-        r->key = key;
-        r->cap_keys = (uint32_t)cap;
-    }
+    key = arr_grow(r->key, &r->cap_keys, (size_t)r->nkeys + 1, 3 * sizeof *key);
+    if (!key) return NONE;
+    r->key = key;
     memcpy(r->key + 3 * (size_t)r->nkeys, t, 3 * sizeof *t);
     r->table[h] = ++r->nkeys;
     if ((uint64_t)r->nkeys * 2 > (uint64_t)r->mask + 1 &&
@@ -344,8 +343,7 @@ static int reader_alloc(obj_reader *r, const obj_counts *n)
     r->raw_v = malloc((n->v ? n->v : 1) * sizeof *r->raw_v);
     r->raw_vt = r->use_vt ? malloc((n->vt ? n->vt : 1) * sizeof *r->raw_vt) : NULL;
     r->raw_vn = r->use_vn ? malloc((n->vn ? n->vn : 1) * sizeof *r->raw_vn) : NULL;
-    r->cap_keys = guess;
-    r->key = malloc(((size_t)guess + 1) * 3 * sizeof *r->key);
+    r->key = arr_grow(NULL, &r->cap_keys, guess, 3 * sizeof *r->key);
     return r->raw_v && (r->raw_vt || !r->use_vt) && (r->raw_vn || !r->use_vn) && r->key
                    ? rehash(r, cap)
                    : -1;

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "array.h"
 #include "error.h"
 #include "mesh.h"
 #include "mesh_io.h"
@@ -61,7 +62,8 @@ typedef struct ply_reader {
 /* Faces as they are read, in arrays that grow; they become the mesh's. */
 typedef struct face_list {
     uint32_t *start, *index;
-    uint32_t nf, nc, cap_f, cap_c;
+    uint32_t nf, nc;
+    size_t cap_f, cap_c; /* entries start and index have room for */
 } face_list;
 
 static const struct {
@@ -371,26 +373,16 @@ static int read_vertices(ply_reader *r, const ply_element *e, mesh *m)
     return 0;
 }
 
-/* Makes room for nf more faces and nc more corners, growing by half again
- * so that appending stays linear. Returns 0, or -1. */
+/* Makes room for nf more faces and nc more corners. Returns 0, or -1. */
 static int fl_reserve(face_list *fl, uint64_t nf, uint64_t nc)
 {
     uint64_t want_f = (uint64_t)fl->nf + nf + 1, want_c = (uint64_t)fl->nc + nc;
+    uint32_t *s, *x;
     if (want_f >= UINT32_MAX || want_c >= UINT32_MAX) return -1;
-    if (want_f > fl->cap_f) {
-        uint64_t cap = want_f + fl->cap_f / 2;
-        uint32_t *s = realloc(fl->start, (size_t)(cap < UINT32_MAX ? cap : want_f) * sizeof *s);
-        if (!s) return -1;
-        fl->start = s;
-        fl->cap_f = (uint32_t)(cap < UINT32_MAX ? cap : want_f);
-    }
-    if (want_c > fl->cap_c) {
-        uint64_t cap = want_c + fl->cap_c / 2;
-        uint32_t *x = realloc(fl->index, (size_t)(cap < UINT32_MAX ? cap : want_c) * sizeof *x);
-        if (!x) return -1;
-        fl->index = x;
-        fl->cap_c = (uint32_t)(cap < UINT32_MAX ? cap : want_c);
-    }
+    if (!(s = arr_grow(fl->start, &fl->cap_f, (size_t)want_f, sizeof *s))) return -1;
+    fl->start = s;
+    if (!(x = arr_grow(fl->index, &fl->cap_c, (size_t)want_c, sizeof *x))) return -1;
+    fl->index = x;
     return 0;
 }
 
