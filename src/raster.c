@@ -12,7 +12,7 @@
 typedef struct ras_edge {
     int64_t ei, ef, qi, qf, dy;
     int32_t ys, ye; /* rows ys <= row < ye, within the band */
-    double a[RAS_MAX_ATTR], da[RAS_MAX_ATTR];
+    double a[ATTR_MAX], da[ATTR_MAX];
 } ras_edge;
 
 /* An active polygon: its edges are edges[e0 .. e0+ne-1]. */
@@ -177,7 +177,7 @@ static double edge_x(const ras_edge *e)
     return ((double)e->ei + (double)e->ef / (double)e->dy) / RAS_SUB;
 }
 
-/* Exact x order (ef < dy <= 2^30, so the products fit). */
+/* Exact x order (ef < dy, so the products fit: see lim.h). */
 static int edge_less(const ras_edge *a, const ras_edge *b)
 {
     if (a->ei != b->ei) return a->ei < b->ei;
