@@ -14,7 +14,7 @@
 #ifndef SL_ATTR_H
 #define SL_ATTR_H
 
-#include "scene.h"
+#include "frame.h"
 
 enum {
     ATTR_DEPTH = 0,
