@@ -40,25 +40,40 @@ int32_t ras_snap(double p)
     return (int32_t)s;
 }
 
-/* Rows [*y0, *y1) whose centres lie within p's vertical extent, clamped
- * to the image; empty for fewer than 3 corners. */
-static void poly_rows(const ras_input *in, const ras_poly *p, int *y0, int *y1)
+/* The centres c * RAS_SUB with lo <= c * RAS_SUB < hi, clamped to
+ * [0, n): the half-open fill rule, so [*c0, *c1) is empty when none is. */
+static void centres(int32_t lo, int32_t hi, int n, int *c0, int *c1)
 {
-    int32_t lo = RAS_LIMIT, hi = -RAS_LIMIT;
-    int64_t r0, r1;
+    int64_t r0 = ceil_div(lo, RAS_SUB), r1 = ceil_div(hi, RAS_SUB);
+    *c0 = (int)(r0 < 0 ? 0 : r0 > n ? n : r0);
+    *c1 = (int)(r1 < 0 ? 0 : r1 > n ? n : r1);
+}
+
+/* Rows [rows[0], rows[1]) whose centres lie within p's vertical extent,
+ * clamped to the image; empty for fewer than 3 corners, and when no
+ * column centre lies within its horizontal extent either: such a polygon
+ * covers no pixel centre, so it never enters the edge table (at small
+ * sizes most polygons of a fine mesh are like that). */
+static void poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows)
+{
+    int32_t xlo = RAS_LIMIT, xhi = -RAS_LIMIT, ylo = RAS_LIMIT, yhi = -RAS_LIMIT;
+    int x0, x1, y0, y1;
     uint32_t i;
-    *y0 = *y1 = 0;
+    rows[0] = rows[1] = 0;
     if (p->n < 3) return;
     for (i = 0; i < p->n; i++) {
-        int32_t y = in->verts[in->index[p->first + i]].y;
-        if (y < lo) lo = y;
-        if (y > hi) hi = y;
+        const ras_vert *v = &in->verts[in->index[p->first + i]];
+        if (v->x < xlo) xlo = v->x;
+        if (v->x > xhi) xhi = v->x;
+        if (v->y < ylo) ylo = v->y;
+        if (v->y > yhi) yhi = v->y;
     }
-    r0 = ceil_div(lo, RAS_SUB);
-    r1 = ceil_div(hi, RAS_SUB);
-    if (r0 < 0) r0 = 0;
-    if (r1 > in->height) r1 = in->height;
-    if (r0 < r1) { *y0 = (int)r0; *y1 = (int)r1; }
+    centres(xlo, xhi, in->width, &x0, &x1);
+    centres(ylo, yhi, in->height, &y0, &y1);
+    if (x0 < x1 && y0 < y1) {
+        rows[0] = y0;
+        rows[1] = y1;
+    }
 }
 
 /* Counts (pass 0) or files (pass 1) every polygon into its first row and
@@ -66,12 +81,10 @@ static void poly_rows(const ras_input *in, const ras_poly *p, int *y0, int *y1)
  * the inclusive prefix sums, so each bucket keeps submission order. */
 static void table_pass(ras_table *t, int pass)
 {
-    const ras_input *in = &t->in;
-    int R = in->band_rows;
+    int R = t->in.band_rows;
     size_t k;
-    for (k = in->npolys; k-- > 0;) {
-        int y0, y1, b;
-        poly_rows(in, &in->polys[k], &y0, &y1);
+    for (k = t->in.npolys; k-- > 0;) {
+        int y0 = t->rows[2 * k], y1 = t->rows[2 * k + 1], b;
         if (y0 >= y1) continue;
         if (pass == 0) t->row_start[y0]++;
         else t->row_polys[--t->row_start[y0]] = (uint32_t)k;
@@ -91,6 +104,7 @@ static void prefix_sum(size_t *a, size_t n)
 int ras_table_build(ras_table *t, const ras_input *in)
 {
     int h = in->height > 0 ? in->height : 0;
+    size_t k;
     memset(t, 0, sizeof *t);
     if (in->npolys > UINT32_MAX) return -1;
     t->in = *in;
@@ -98,7 +112,9 @@ int ras_table_build(ras_table *t, const ras_input *in)
     t->nbands = (h + t->in.band_rows - 1) / t->in.band_rows;
     t->row_start = calloc((size_t)h + 1, sizeof *t->row_start);
     t->carry_start = calloc((size_t)t->nbands + 1, sizeof *t->carry_start);
-    if (!t->row_start || !t->carry_start) goto fail;
+    t->rows = malloc((in->npolys ? in->npolys : 1) * 2 * sizeof *t->rows);
+    if (!t->row_start || !t->carry_start || !t->rows) goto fail;
+    for (k = 0; k < in->npolys; k++) poly_rows(in, &in->polys[k], &t->rows[2 * k]);
     table_pass(t, 0);
     prefix_sum(t->row_start, (size_t)h + 1);
     prefix_sum(t->carry_start, (size_t)t->nbands + 1);
@@ -118,6 +134,7 @@ void ras_table_free(ras_table *t)
     free(t->row_polys);
     free(t->carry_start);
     free(t->carry_polys);
+    free(t->rows);
     memset(t, 0, sizeof *t);
 }
 
@@ -211,8 +228,7 @@ static int activate(const ras_table *t, ras_work *w, uint32_t pi, int row, int r
     const ras_poly *p = &in->polys[pi];
     size_t e0 = w->nedges;
     uint32_t i;
-    int y0, y1;
-    poly_rows(in, p, &y0, &y1);
+    int y1 = t->rows[2 * (size_t)pi + 1];
     if (y1 > r1) y1 = r1;
     if (row >= y1) return 0; /* also every polygon of fewer than 3 corners */
     if (work_reserve(w, p->n)) return -1;

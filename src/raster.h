@@ -64,6 +64,7 @@ typedef struct ras_table {
     uint32_t *row_polys;
     size_t *carry_start;    /* nbands + 1 */
     uint32_t *carry_polys;
+    int32_t *rows;          /* [first, end) row of each polygon, 2 each */
 } ras_table;
 
 /* A run of covered pixels x0 <= x < x1 on row y of polygon tag: a[] are

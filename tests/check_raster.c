@@ -331,6 +331,36 @@ START_TEST(offscreen_polygons_cover_nothing)
 }
 END_TEST
 
+/* Polygons between pixel-centre columns (a sliver down column 3's gap,
+ * one whose right edge lies on a centre) or between rows cover no centre
+ * and are left out of the edge table; one that holds a centre is kept. */
+START_TEST(polygons_between_centres_never_enter_the_edge_table)
+{
+    static soup s;
+    ras_input in;
+    ras_table t;
+    memset(&s, 0, sizeof s);
+    add_tri(&s, add_vert(&s, 3.6, 0.0, 0.0f), add_vert(&s, 4.4, 0.0, 0.0f),
+            add_vert(&s, 4.0, 9.0, 0.0f));
+    add_tri(&s, add_vert(&s, 5.6, 1.0, 0.0f), add_vert(&s, 6.5, 1.0, 0.0f),
+            add_vert(&s, 6.5, 9.0, 0.0f));
+    add_tri(&s, add_vert(&s, 0.0, 2.6, 0.0f), add_vert(&s, 9.0, 2.6, 0.0f),
+            add_vert(&s, 4.0, 3.4, 0.0f));
+    add_tri(&s, add_vert(&s, 7.4, 4.0, 0.0f), add_vert(&s, 7.6, 4.0, 0.0f),
+            add_vert(&s, 7.5, 5.0, 0.0f));
+    in.verts = s.v;
+    in.index = s.idx;
+    in.polys = s.p;
+    in.npolys = (size_t)s.np;
+    in.width = in.height = 10;
+    in.band_rows = 4;
+    ck_assert_int_eq(ras_table_build(&t, &in), 0);
+    ck_assert_uint_eq(t.row_start[10], 1);
+    ck_assert_uint_eq(t.row_polys[0], 3);
+    ras_table_free(&t);
+}
+END_TEST
+
 START_TEST(huge_polygon_covers_image_once)
 {
     /* A triangle a million pixels across contains the image, and so does
@@ -390,6 +420,7 @@ int main(void)
     ts_add(s, "top_left_slanted", top_left_rule_on_slanted_edges, 0);
     ts_add(s, "degenerate", degenerate_polygon_covers_nothing, 0);
     ts_add(s, "offscreen", offscreen_polygons_cover_nothing, 0);
+    ts_add(s, "between_centres", polygons_between_centres_never_enter_the_edge_table, 0);
     ts_add(s, "huge", huge_polygon_covers_image_once, 0);
     ts_add(s, "prestep", attributes_are_prestepped_to_pixel_centres, 0);
     return ts_run(s);
