@@ -10,6 +10,7 @@
  * obj_ctx.P, an array of its own for the face normals. */
 typedef struct gvert {
     vec4 clip;
+    int32_t x, y;       /* snapped screen position, when out has no CLIP_CUT bit */
     vec3 N;             /* world space, unit */
     vec3 C[2];          /* Gouraud colour lit with N / -N */
     uint32_t rv[2];     /* its raster vertex per variant, NO_VERT until made */
@@ -56,8 +57,18 @@ static int reserve_frame(geo_frame *g, const scn_frame *f)
     return g->verts && g->index && g->polys && g->surfs ? 0 : -1;
 }
 
+/* Perspective divide and viewport mapping of c (pixel centres at +0.5,
+ * NDC y = +1 on row 0), snapped to the raster's grid. */
+static void screen_xy(const geo_setup *s, vec4 c, int32_t *x, int32_t *y)
+{
+    double iw = 1.0 / c.w;
+    *x = ras_snap((c.x * iw + 1.0) * 0.5 * s->width);
+    *y = ras_snap((1.0 - c.y * iw) * 0.5 * s->height);
+}
+
 /* Transforms every vertex of the object once: world position and unit
- * normal, clip position and outcode. */
+ * normal, clip position and outcode, and screen position when it needs
+ * no clipping. */
 static int transform_object(obj_ctx *oc)
 {
     const mesh *m = oc->o->mesh;
@@ -76,6 +87,7 @@ static int transform_object(obj_ctx *oc)
         p.x = P[i].x; p.y = P[i].y; p.z = P[i].z; p.w = 1.0f;
         v->clip = m4_apply(&oc->s->cam->view_proj, p);
         v->out = (unsigned short)clip_outcode(v->clip);
+        if (!(v->out & CLIP_CUT)) screen_xy(oc->s, v->clip, &v->x, &v->y);
         v->rv[0] = v->rv[1] = NO_VERT;
         v->lit = 0;
     }
@@ -118,19 +130,17 @@ static void carry(const obj_ctx *oc, uint32_t vi, int variant, float *a)
     carry3(a, l->normal, variant ? v3_neg(N) : N);
 }
 
-/* Perspective divide and viewport mapping (pixel centres at +0.5, NDC
- * y = +1 on row 0), depth key, and the carried attributes a[], weighted
- * for perspective-correct interpolation. */
+/* The raster vertex of clip position c: its screen position, depth key,
+ * and the carried attributes a[], weighted for perspective-correct
+ * interpolation. */
 static ras_vert project(const obj_ctx *oc, vec4 c, const float *a)
 {
     const geo_setup *s = oc->s;
-    double iw = 1.0 / c.w;
-    float q = s->perspective_correct ? (float)iw : 1.0f;
+    float q = s->perspective_correct ? (float)(1.0 / c.w) : 1.0f;
     ras_vert r;
     int k;
     memset(&r, 0, sizeof r);
-    r.x = ras_snap((c.x * iw + 1.0) * 0.5 * s->width);
-    r.y = ras_snap((1.0 - c.y * iw) * 0.5 * s->height);
+    screen_xy(s, c, &r.x, &r.y);
     r.a[ATTR_DEPTH] = cam_depth_key(s->cam, c);
     r.a[ATTR_WEIGHT] = q;
     for (k = ATTR_CARRIED; k < oc->lay.count; k++) r.a[k] = a[k - ATTR_CARRIED] * q;
@@ -262,6 +272,23 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     return push_poly(g, first, (size_t)m, tag, oc->lay.count);
 }
 
+/* Whether the screen box of a polygon needing no clipping holds a sample
+ * centre: at small sizes most faces of a fine mesh hold none, and cost
+ * nothing further once rejected here. */
+static int holds_centre(const obj_ctx *oc, const uint32_t *idx, uint32_t n)
+{
+    int32_t xlo = INT32_MAX, xhi = INT32_MIN, ylo = INT32_MAX, yhi = INT32_MIN;
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        const gvert *v = &oc->gv[idx[i]];
+        if (v->x < xlo) xlo = v->x;
+        if (v->x > xhi) xhi = v->x;
+        if (v->y < ylo) ylo = v->y;
+        if (v->y > yhi) yhi = v->y;
+    }
+    return ras_box_holds_centre(xlo, xhi, ylo, yhi, oc->s->width, oc->s->height);
+}
+
 /* Culls, rejects, clips and emits face f of the object. The facing test
  * is the sign of the world-space Newell normal against the direction to
  * the viewer, which stays right for faces crossing the near plane. The
@@ -285,6 +312,7 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
         any |= oc->gv[idx[i]].out;
     }
     if (all & CLIP_VIEW) return 0; /* wholly outside one side of the view */
+    if (!(any & CLIP_CUT) && !holds_centre(oc, idx, n)) return 0;
     nrm = mesh_newell(oc->P, idx, n);
     cen = v3_scale(cen, 1.0f / (float)n);
     front = v3_dot(nrm, cam_toward_viewer(oc->s->cam, cen)) > 0.0f;

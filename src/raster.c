@@ -49,6 +49,15 @@ static void centres(int32_t lo, int32_t hi, int n, int *c0, int *c1)
     *c1 = (int)(r1 < 0 ? 0 : r1 > n ? n : r1);
 }
 
+int ras_box_holds_centre(int32_t xlo, int32_t xhi, int32_t ylo, int32_t yhi,
+                         int width, int height)
+{
+    int x0, x1, y0, y1;
+    centres(xlo, xhi, width, &x0, &x1);
+    centres(ylo, yhi, height, &y0, &y1);
+    return x0 < x1 && y0 < y1;
+}
+
 /* Rows [rows[0], rows[1]) whose centres lie within p's vertical extent,
  * clamped to the image; empty for fewer than 3 corners, and when no
  * column centre lies within its horizontal extent either: such a polygon
@@ -57,7 +66,7 @@ static void centres(int32_t lo, int32_t hi, int n, int *c0, int *c1)
 static void poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows)
 {
     int32_t xlo = RAS_LIMIT, xhi = -RAS_LIMIT, ylo = RAS_LIMIT, yhi = -RAS_LIMIT;
-    int x0, x1, y0, y1;
+    int y0, y1;
     uint32_t i;
     rows[0] = rows[1] = 0;
     if (p->n < 3) return;
@@ -68,12 +77,10 @@ static void poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows)
         if (v->y < ylo) ylo = v->y;
         if (v->y > yhi) yhi = v->y;
     }
-    centres(xlo, xhi, in->width, &x0, &x1);
+    if (!ras_box_holds_centre(xlo, xhi, ylo, yhi, in->width, in->height)) return;
     centres(ylo, yhi, in->height, &y0, &y1);
-    if (x0 < x1 && y0 < y1) {
-        rows[0] = y0;
-        rows[1] = y1;
-    }
+    rows[0] = y0;
+    rows[1] = y1;
 }
 
 /* Counts (pass 0) or files (pass 1) every polygon into its first row and

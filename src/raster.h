@@ -95,6 +95,12 @@ typedef struct ras_work {
  * out-of-range values are clamped to +-RAS_LIMIT. */
 int32_t ras_snap(double p);
 
+/* Whether the box of snapped corners [xlo, xhi] x [ylo, yhi] holds a
+ * pixel centre of a width x height image under the fill rule (left and
+ * top inclusive): a polygon whose box holds none covers nothing. */
+int ras_box_holds_centre(int32_t xlo, int32_t xhi, int32_t ylo, int32_t yhi,
+                         int width, int height);
+
 /* Builds the edge table of in (at most UINT32_MAX polygons). Returns 0,
  * or -1 (out of memory, too many polygons) leaving t empty. */
 int ras_table_build(ras_table *t, const ras_input *in);
