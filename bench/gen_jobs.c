@@ -1,13 +1,15 @@
 /* gen_jobs: writes the job-scaling scene of make bench to standard output.
  *
- *   bench_gen_jobs NJOBS > scene.json
+ *   bench_gen_jobs NJOBS [MAXSAMPLES] > scene.json
  *
  * The scene holds one inline mesh, a GRID x GRID grid of quadrilaterals
  * ((GRID+1)^2 vertices, about 6 MB of JSON), one object that names it, a
  * material, a light and a camera looking down at the grid. Its NJOBS jobs
- * differ only in "set": {"render.samples": K}, so a scene of 40 jobs holds
- * the same geometry as a scene of one: whatever the loader costs per job
- * beyond the first shows as the difference between the two. Job i writes
+ * differ only in "set": {"render.samples": K}, K cycling through
+ * 1..MAXSAMPLES (default 1), so a scene of 40 jobs holds the same geometry
+ * as a scene of one: with K always 1 every job draws the same frame, and
+ * whatever a job costs beyond its frame shows as the difference between the
+ * two; larger K adds the cost of supersampling. Job i writes
  * out/jN-i.png (relative to the current directory, as outputs are), so
  * scenes of different job counts rendered in one directory do not collide. */
 #include <math.h>
@@ -16,7 +18,6 @@
 
 #define GRID 300        /* quads per side: 90,000 quads */
 #define EXTENT 3.0      /* the grid spans [-EXTENT, EXTENT] in x and z */
-#define MAX_SAMPLES 4   /* jobs cycle render.samples through 1..MAX_SAMPLES */
 
 /* Index of the vertex in column i (along x) and row j (along z). */
 static long vertex(int i, int j)
@@ -52,21 +53,22 @@ static void write_faces(FILE *fp)
                     i == GRID - 1 && j == GRID - 1 ? "" : ",");
 }
 
-static void write_jobs(FILE *fp, int njobs)
+static void write_jobs(FILE *fp, int njobs, int maxsamples)
 {
     int k;
     fputs("  \"jobs\": [\n", fp);
     for (k = 0; k < njobs; k++)
         fprintf(fp, "    {\"output\": \"out/j%d-%02d.png\", \"set\": {\"render.samples\": %d}}%s\n",
-                njobs, k + 1, k % MAX_SAMPLES + 1, k == njobs - 1 ? "" : ",");
+                njobs, k + 1, k % maxsamples + 1, k == njobs - 1 ? "" : ",");
     fputs("  ]\n", fp);
 }
 
 int main(int argc, char **argv)
 {
-    int njobs = argc == 2 ? atoi(argv[1]) : 0;
-    if (njobs < 1) {
-        fprintf(stderr, "usage: bench_gen_jobs NJOBS > scene.json\n");
+    int njobs = argc >= 2 && argc <= 3 ? atoi(argv[1]) : 0;
+    int maxsamples = argc == 3 ? atoi(argv[2]) : 1;
+    if (njobs < 1 || maxsamples < 1 || maxsamples > 8) {
+        fprintf(stderr, "usage: bench_gen_jobs NJOBS [MAXSAMPLES 1..8] > scene.json\n");
         return 2;
     }
     fputs("{\n"
@@ -91,7 +93,7 @@ int main(int argc, char **argv)
           "  },\n"
           "  \"objects\": [{\"mesh\": \"grid\", \"material\": \"ground\"}],\n",
           stdout);
-    write_jobs(stdout, njobs);
+    write_jobs(stdout, njobs, maxsamples);
     fputs("}\n", stdout);
     /* A full disk must not leave a truncated scene that looks complete. */
     if (fflush(stdout) != 0 || ferror(stdout)) {

@@ -4,7 +4,9 @@
 #           (../shared/bench W1-W3, ../shared/models); skipped with a
 #           message when ../shared/bench is missing.
 #   jobs:   job scaling: a scene of one inline 90,000-quad mesh (about 6 MB)
-#           with 1 job and with 40 jobs that each set only render.samples,
+#           with 1 job and with 40 jobs that each set only render.samples
+#           (to 1, as the one job, so each draws the same frame; and once
+#           more cycling 1..4, for the cost of supersampling),
 #           generated into $BUILD/bench/jobs; wall time and peak RSS of
 #           --check and of rendering, beside the targets the loader is to
 #           meet (printed as ok or over, never failing the bench).
@@ -89,6 +91,7 @@ measure() {
 # rendering; the 1-job --check peak within 15 times the file size.
 report_jobs() {
     awk -v size1="$(wc -c < jobs1.json)" -v size40="$(wc -c < jobs40.json)" \
+        -v size40s="$(wc -c < jobs40s.json)" \
         -v runs="$RUNS" -v threads="$JOBS" '
     function fig(name,   line, f) {
         getline line < (name ".fig")
@@ -105,16 +108,19 @@ report_jobs() {
                rt, mark(rt, 1.3), rm, mark(rm, 1.3)
     }
     BEGIN {
-        fig("check1"); fig("check40"); fig("render1"); fig("render40")
+        fig("check1"); fig("check40"); fig("render1"); fig("render40"); fig("render40s")
         printf "== job scaling (one inline mesh of 90,000 quads; median of %d runs; render -j %d)\n", runs, threads
         printf "%-20s %8s %8s %9s\n", "case", "file MB", "time s", "peak MB"
         row("--check, 1 job", "check1", size1)
         row("--check, 40 jobs", "check40", size40)
         row("render, 1 job", "render1", size1)
         row("render, 40 jobs", "render40", size40)
+        row("  samples 1..4", "render40s", size40s)
         printf "%-20s %8s  %-11s %8s  %s\n", "40 jobs / 1 job", "time", "target", "peak", "target"
         ratio("--check", "check1", "check40")
         ratio("render", "render1", "render40")
+        printf "  (samples 1..4: %.2f times the time of 1 job, no target: supersampling is work)\n",
+               t["render40s"] / t["render1"]
         r = mb["check1"] / (size1 / 1e6)
         printf "1-job --check peak / file size %.2f  <= 15 %s\n", r, mark(r, 15)
     }'
@@ -128,10 +134,12 @@ bench_jobs() (
     cd "$dir"
     "$GEN" 1 > jobs1.json
     "$GEN" 40 > jobs40.json
+    "$GEN" 40 4 > jobs40s.json
     measure check1 --check jobs1.json
     measure check40 --check jobs40.json
     measure render1 -q -j "$JOBS" jobs1.json
     measure render40 -q -j "$JOBS" jobs40.json
+    measure render40s -q -j "$JOBS" jobs40s.json
     report_jobs
 )
 
