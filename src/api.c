@@ -79,7 +79,7 @@ sl_image *sl_render(const sl_scene *s, size_t job, int frame,
         err_set(err, NULL, 0, 0, NULL, "out of memory");
         return NULL;
     }
-    if (job_render(s->doc, job, frame, opt, out, stats, err) == 0) return out;
+    if (job_render(s->doc, job, frame, opt, NULL, out, stats, err) == 0) return out;
     free(out);
     return NULL;
 }

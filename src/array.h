@@ -28,4 +28,10 @@ static inline void *arr_grow(void *p, size_t *cap, size_t need, size_t size)
     return q;
 }
 
+/* Grows the array p (capacity cap, both lvalues) to hold n items through
+ * arr_grow, tmp being a void * to hold the result. Evaluates to 0, or to
+ * -1 when out of memory, p and cap then unchanged. */
+#define ARR_RESERVE(p, cap, n, tmp) \
+    (((tmp) = arr_grow((p), &(cap), (n), sizeof *(p))) ? ((p) = (tmp), 0) : -1)
+
 #endif

@@ -8,7 +8,7 @@
 
 /* One mesh vertex of the object being set up; its world position is
  * obj_ctx.P, an array of its own for the face normals. */
-typedef struct gvert {
+struct gvert {
     vec4 clip;
     int32_t x, y;       /* snapped screen position, when out has no CLIP_CUT bit */
     vec3 N;             /* world space, unit */
@@ -16,11 +16,13 @@ typedef struct gvert {
     uint32_t rv[2];     /* its raster vertex per variant, NO_VERT until made */
     unsigned short out; /* clip outcode */
     unsigned char lit;  /* bit v: C[v] computed */
-} gvert;
+};
+typedef struct gvert gvert;
 
 #define NO_VERT UINT32_MAX
 
-/* The object being set up, and scratch memory reused across objects. */
+/* The object being set up; its scratch memory is the frame's (g->P, gv
+ * and cbuf), reused across objects and frames. */
 typedef struct obj_ctx {
     const geo_setup *s;
     const scn_object *o;
@@ -28,12 +30,9 @@ typedef struct obj_ctx {
     shade_mode mode;
     attr_layout lay;    /* what its polygons carry */
     int64_t surf[2];    /* smooth surface per facing, -1 until made */
-    vec3 *P;            /* world position of each mesh vertex */
-    size_t cap_P;
+    vec3 *P;            /* g->P and g->gv while the object is set up */
     gvert *gv;
-    size_t cap_gv;
-    clip_vert *cbuf;
-    size_t cap_cbuf;
+    geo_frame *g;
 } obj_ctx;
 
 /* Reserves the upper bounds a frame can reach without clipping: one
@@ -41,6 +40,7 @@ typedef struct obj_ctx {
 static int reserve_frame(geo_frame *g, const scn_frame *f)
 {
     size_t verts = 0, corners = 0, faces = 0;
+    void *tmp;
     int i;
     for (i = 0; i < f->nobjects; i++) {
         const mesh *m = f->objects[i].mesh;
@@ -50,11 +50,10 @@ static int reserve_frame(geo_frame *g, const scn_frame *f)
         faces += m->nfaces;
     }
     g->faces_in = (long long)faces;
-    g->verts = arr_grow(NULL, &g->cap_verts, verts + 1, sizeof *g->verts);
-    g->index = arr_grow(NULL, &g->cap_index, corners + 1, sizeof *g->index);
-    g->polys = arr_grow(NULL, &g->cap_polys, faces + 1, sizeof *g->polys);
-    g->surfs = arr_grow(NULL, &g->cap_surfs, 2 * (size_t)f->nobjects + 1, sizeof *g->surfs);
-    return g->verts && g->index && g->polys && g->surfs ? 0 : -1;
+    return ARR_RESERVE(g->verts, g->cap_verts, verts + 1, tmp) ||
+           ARR_RESERVE(g->index, g->cap_index, corners + 1, tmp) ||
+           ARR_RESERVE(g->polys, g->cap_polys, faces + 1, tmp) ||
+           ARR_RESERVE(g->surfs, g->cap_surfs, 2 * (size_t)f->nobjects + 1, tmp) ? -1 : 0;
 }
 
 /* Perspective divide and viewport mapping of c (pixel centres at +0.5,
@@ -72,13 +71,15 @@ static void screen_xy(const geo_setup *s, vec4 c, int32_t *x, int32_t *y)
 static int transform_object(obj_ctx *oc)
 {
     const mesh *m = oc->o->mesh;
-    gvert *gv = arr_grow(oc->gv, &oc->cap_gv, (size_t)m->nverts + 1, sizeof *gv);
+    geo_frame *g = oc->g;
     vec3 *P;
+    void *tmp;
     uint32_t i;
-    if (!gv) return -1;
-    oc->gv = gv;
-    if (!(P = arr_grow(oc->P, &oc->cap_P, (size_t)m->nverts + 1, sizeof *P))) return -1;
-    oc->P = P;
+    if (ARR_RESERVE(g->gv, g->cap_gv, (size_t)m->nverts + 1, tmp) ||
+        ARR_RESERVE(g->P, g->cap_P, (size_t)m->nverts + 1, tmp))
+        return -1;
+    oc->gv = g->gv;
+    oc->P = P = g->P;
     for (i = 0; i < m->nverts; i++) {
         gvert *v = &oc->gv[i];
         vec4 p;
@@ -250,11 +251,12 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
                         int flip, int64_t tag)
 {
     size_t cap = CLIP_CAP((size_t)n), first;
-    clip_vert *in = arr_grow(oc->cbuf, &oc->cap_cbuf, 3 * cap, sizeof *in), *out;
+    clip_vert *in, *out;
+    void *tmp;
     int var = variant(oc, flip), m, j;
     uint32_t i;
-    if (!in) return -1;
-    oc->cbuf = in;
+    if (ARR_RESERVE(g->cbuf, g->cap_cbuf, 3 * cap, tmp)) return -1;
+    in = g->cbuf;
     out = in + cap;
     for (i = 0; i < n; i++) {
         in[i].pos = oc->gv[idx[i]].clip;
@@ -307,12 +309,12 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
     int64_t tag;
     if (n < 3) return 0;
     for (i = 0; i < n; i++) {
-        cen = v3_add(cen, oc->P[idx[i]]);
         all &= oc->gv[idx[i]].out;
         any |= oc->gv[idx[i]].out;
     }
     if (all & CLIP_VIEW) return 0; /* wholly outside one side of the view */
     if (!(any & CLIP_CUT) && !holds_centre(oc, idx, n)) return 0;
+    for (i = 0; i < n; i++) cen = v3_add(cen, oc->P[idx[i]]);
     nrm = mesh_newell(oc->P, idx, n);
     cen = v3_scale(cen, 1.0f / (float)n);
     front = v3_dot(nrm, cam_toward_viewer(oc->s->cam, cen)) > 0.0f;
@@ -341,26 +343,29 @@ static int emit_object(geo_frame *g, obj_ctx *oc, const scn_object *o)
     return 0;
 }
 
-int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s)
+int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
 {
     obj_ctx oc;
     int i;
-    memset(g, 0, sizeof *g);
+    g->nverts = g->nindex = g->npolys = g->nsurfs = 0;
     memset(&oc, 0, sizeof oc);
     oc.s = s;
+    oc.g = g;
     if (reserve_frame(g, f)) goto fail;
     for (i = 0; i < f->nobjects; i++) {
         const scn_object *o = &f->objects[i];
         if (o->mesh && o->mat && emit_object(g, &oc, o)) goto fail;
     }
-    free(oc.P);
-    free(oc.gv);
-    free(oc.cbuf);
     return 0;
 fail:
-    free(oc.P);
-    free(oc.gv);
-    free(oc.cbuf);
+    g->nverts = g->nindex = g->npolys = g->nsurfs = 0;
+    return -1;
+}
+
+int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s)
+{
+    memset(g, 0, sizeof *g);
+    if (geo_rebuild(g, f, s) == 0) return 0;
     geo_free(g);
     return -1;
 }
@@ -371,6 +376,9 @@ void geo_free(geo_frame *g)
     free(g->index);
     free(g->polys);
     free(g->surfs);
+    free(g->P);
+    free(g->gv);
+    free(g->cbuf);
     memset(g, 0, sizeof *g);
 }
 

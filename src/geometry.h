@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "camera.h"
+#include "clip.h"
 #include "light.h"
 #include "raster.h"
 #include "frame.h"
@@ -38,6 +39,13 @@ typedef struct geo_frame {
     shade_surf *surfs;
     size_t nsurfs, cap_surfs;
     long long faces_in;        /* faces submitted */
+    /* scratch of the object being set up, kept for the next */
+    vec3 *P;                   /* world position of each mesh vertex */
+    size_t cap_P;
+    struct gvert *gv;          /* per mesh vertex: clip position, outcode... */
+    size_t cap_gv;
+    clip_vert *cbuf;           /* a polygon being clipped */
+    size_t cap_cbuf;
 } geo_frame;
 
 /* Builds g from every object of f (an object without a mesh or material,
@@ -45,6 +53,11 @@ typedef struct geo_frame {
  * (out of memory, or more than 2^32 - 1 vertices or corners) leaving g
  * empty. */
 int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s);
+/* The same into a geo_frame built before (or zeroed), whose memory it
+ * reuses and grows, so that frames rendered one after another allocate
+ * nothing once the largest has been seen. On failure g holds no polygons
+ * but keeps its memory (geo_free frees it). */
+int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s);
 void geo_free(geo_frame *g);
 
 /* The ras_input over g for a band height of band_rows sample rows. */

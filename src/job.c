@@ -55,21 +55,22 @@ static img_format format_of(const render_settings *r)
 }
 
 int job_render(const scn_doc *doc, size_t job, int frame,
-               const sl_render_options *opt, struct sl_image *out,
-               sl_stats *stats, sl_error *err)
+               const sl_render_options *opt, render_scratch *rs,
+               struct sl_image *out, sl_stats *stats, sl_error *err)
 {
     scn_frame f;
     int r;
     if (scn_frame_build(doc, job, frame, &f, err) != 0) return -1;
     out->fmt = format_of(&f.render);
-    r = render_frame(&f, opt, &out->im, stats, err);
+    r = rs ? render_frame_in(&f, opt, rs, &out->im, stats, err)
+           : render_frame(&f, opt, &out->im, stats, err);
     scn_frame_free(&f);
     return r;
 }
 
 /* Renders and writes task i into res. A run cancelled during the frame
  * writes nothing and is not reported as a failure. */
-static void job_task(const job_run *r, size_t i, sl_task_result *res)
+static void job_task(const job_run *r, size_t i, render_scratch *rs, sl_task_result *res)
 {
     const sl_task *t = &r->tasks[i];
     struct sl_image im;
@@ -80,7 +81,7 @@ static void job_task(const job_run *r, size_t i, sl_task_result *res)
         return;
     }
     memset(&im, 0, sizeof im);
-    res->failed = job_render(t->scene->doc, t->job, t->frame, &r->render, &im,
+    res->failed = job_render(t->scene->doc, t->job, t->frame, &r->render, rs, &im,
                              &res->stats, &res->error) != 0;
     if (!res->failed && !cancelled(r))
         res->failed = img_write(&im.im, t->output, &im.fmt, &res->error) != 0;
@@ -100,19 +101,23 @@ static int job_take(job_run *r, size_t *i)
     return ok ? 0 : -1;
 }
 
+/* Takes tasks until none is left, keeping its render memory from one
+ * frame to the next (without it, every frame renders in its own). */
 static void *job_worker(void *arg)
 {
     job_run *r = arg;
+    render_scratch *rs = render_scratch_new();
     size_t i;
     while (job_take(r, &i) == 0) {
         sl_task_result res;
-        job_task(r, i, &res);
+        job_task(r, i, rs, &res);
         if (cancelled(r)) break;
         pthread_mutex_lock(&r->lock);
         r->failed += res.failed;
         if (r->opt->done) r->opt->done(r->opt->ctx, &res);
         pthread_mutex_unlock(&r->lock);
     }
+    render_scratch_free(rs);
     return NULL;
 }
 

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include "image.h"
 #include "model.h"
+#include "render.h"
 #include "scanlit.h"
 
 /* What the public handles are. */
@@ -20,11 +21,12 @@ struct sl_image {
 };
 
 /* Evaluates frame of job of doc and renders it into out, whose encoding
- * becomes the job's render settings. opt and stats may be NULL. Returns
+ * becomes the job's render settings, in the memory of rs (render.h; NULL:
+ * memory of its own for this frame). opt and stats may be NULL. Returns
  * 0, or -1 with err filled (out of memory, cancelled, a mesh file the job
  * needs could not be loaded) and out empty. */
 int job_render(const scn_doc *doc, size_t job, int frame,
-               const sl_render_options *opt, struct sl_image *out,
-               sl_stats *stats, sl_error *err);
+               const sl_render_options *opt, render_scratch *rs,
+               struct sl_image *out, sl_stats *stats, sl_error *err);
 
 #endif

@@ -31,15 +31,6 @@ static int64_t floor_div(int64_t a, int64_t b)
 
 static int64_t ceil_div(int64_t a, int64_t b) { return -floor_div(-a, b); }
 
-/* Rounds to the nearest grid point (halves up), clamped. */
-int32_t ras_snap(double p)
-{
-    double s = floor((p - 0.5) * RAS_SUB + 0.5);
-    if (!(s > -RAS_LIMIT)) return -RAS_LIMIT; /* NaN too */
-    if (s > RAS_LIMIT) return RAS_LIMIT;
-    return (int32_t)s;
-}
-
 /* The centres c * RAS_SUB with lo <= c * RAS_SUB < hi, clamped to
  * [0, n): the half-open fill rule, so [*c0, *c1) is empty when none is. */
 static void centres(int32_t lo, int32_t hi, int n, int *c0, int *c1)
@@ -108,29 +99,40 @@ static void prefix_sum(size_t *a, size_t n)
     for (i = 1; i < n; i++) a[i] += a[i - 1];
 }
 
-int ras_table_build(ras_table *t, const ras_input *in)
+int ras_table_rebuild(ras_table *t, const ras_input *in)
 {
     int h = in->height > 0 ? in->height : 0;
     size_t k;
-    memset(t, 0, sizeof *t);
+    void *tmp;
     if (in->npolys > UINT32_MAX) return -1;
     t->in = *in;
     if (t->in.band_rows < 1) t->in.band_rows = 1;
     t->nbands = (h + t->in.band_rows - 1) / t->in.band_rows;
-    t->row_start = calloc((size_t)h + 1, sizeof *t->row_start);
-    t->carry_start = calloc((size_t)t->nbands + 1, sizeof *t->carry_start);
-    t->rows = malloc((in->npolys ? in->npolys : 1) * 2 * sizeof *t->rows);
-    if (!t->row_start || !t->carry_start || !t->rows) goto fail;
+    if (ARR_RESERVE(t->row_start, t->cap_row_start, (size_t)h + 1, tmp) ||
+        ARR_RESERVE(t->carry_start, t->cap_carry_start, (size_t)t->nbands + 1, tmp) ||
+        ARR_RESERVE(t->rows, t->cap_rows, 2 * in->npolys + 2, tmp))
+        goto fail;
+    memset(t->row_start, 0, ((size_t)h + 1) * sizeof *t->row_start);
+    memset(t->carry_start, 0, ((size_t)t->nbands + 1) * sizeof *t->carry_start);
     for (k = 0; k < in->npolys; k++) poly_rows(in, &in->polys[k], &t->rows[2 * k]);
     table_pass(t, 0);
     prefix_sum(t->row_start, (size_t)h + 1);
     prefix_sum(t->carry_start, (size_t)t->nbands + 1);
-    t->row_polys = malloc((t->row_start[h] + 1) * sizeof *t->row_polys);
-    t->carry_polys = malloc((t->carry_start[t->nbands] + 1) * sizeof *t->carry_polys);
-    if (!t->row_polys || !t->carry_polys) goto fail;
+    if (ARR_RESERVE(t->row_polys, t->cap_row_polys, t->row_start[h] + 1, tmp) ||
+        ARR_RESERVE(t->carry_polys, t->cap_carry_polys, t->carry_start[t->nbands] + 1, tmp))
+        goto fail;
     table_pass(t, 1);
     return 0;
 fail:
+    t->in.npolys = 0;
+    t->nbands = 0;
+    return -1;
+}
+
+int ras_table_build(ras_table *t, const ras_input *in)
+{
+    memset(t, 0, sizeof *t);
+    if (ras_table_rebuild(t, in) == 0) return 0;
     ras_table_free(t);
     return -1;
 }

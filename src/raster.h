@@ -16,6 +16,7 @@
 #ifndef SL_RASTER_H
 #define SL_RASTER_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "attr.h"
@@ -65,6 +66,7 @@ typedef struct ras_table {
     size_t *carry_start;    /* nbands + 1 */
     uint32_t *carry_polys;
     int32_t *rows;          /* [first, end) row of each polygon, 2 each */
+    size_t cap_row_start, cap_row_polys, cap_carry_start, cap_carry_polys, cap_rows;
 } ras_table;
 
 /* A run of covered pixels x0 <= x < x1 on row y of polygon tag: a[] are
@@ -91,9 +93,16 @@ typedef struct ras_work {
     size_t cap_order;
 } ras_work;
 
-/* Snaps pixel coordinate p (pixel centres at +0.5) to the grid; NaN and
- * out-of-range values are clamped to +-RAS_LIMIT. */
-int32_t ras_snap(double p);
+/* Snaps pixel coordinate p (pixel centres at +0.5) to the grid, halves
+ * rounded up; NaN and out-of-range values are clamped to +-RAS_LIMIT.
+ * Inline: every vertex of every frame goes through it. */
+static inline int32_t ras_snap(double p)
+{
+    double s = floor((p - 0.5) * RAS_SUB + 0.5);
+    if (!(s > -RAS_LIMIT)) return -RAS_LIMIT; /* NaN too */
+    if (s > RAS_LIMIT) return RAS_LIMIT;
+    return (int32_t)s;
+}
 
 /* Whether the box of snapped corners [xlo, xhi] x [ylo, yhi] holds a
  * pixel centre of a width x height image under the fill rule (left and
@@ -104,6 +113,11 @@ int ras_box_holds_centre(int32_t xlo, int32_t xhi, int32_t ylo, int32_t yhi,
 /* Builds the edge table of in (at most UINT32_MAX polygons). Returns 0,
  * or -1 (out of memory, too many polygons) leaving t empty. */
 int ras_table_build(ras_table *t, const ras_input *in);
+/* The same into a table built before (or zeroed), whose memory it reuses
+ * and grows: frames rendered one after another allocate nothing once the
+ * largest has been seen. On failure t holds no polygons but keeps its
+ * memory (ras_table_free frees it). */
+int ras_table_rebuild(ras_table *t, const ras_input *in);
 void ras_table_free(ras_table *t);
 
 void ras_work_init(ras_work *w);

@@ -8,6 +8,7 @@
 #include <time.h>
 #include "camera.h"
 #include "error.h"
+#include "array.h"
 #include "geometry.h"
 #include "lim.h"
 #include "pool.h"
@@ -18,26 +19,33 @@
 /* Sample rows per band, about: bands hold whole output rows. */
 enum { BAND_SAMPLES = 32 };
 
+/* One band filler's buffers; a thread would own one. */
+typedef struct band_buf {
+    float *rgba, *depth;
+    vec3 *normal;           /* NULL: the normal AOV is not made */
+    size_t cap_rgba, cap_depth, cap_normal;
+    ras_work work;
+    long long spans, pixels;
+} band_buf;
+
+struct render_scratch {
+    geo_frame geo;
+    ras_table table;
+    band_buf band;  /* the calling thread's, when it fills bands */
+};
+
 /* Per-frame data that bands only read, so bands can run on threads. */
 typedef struct frame_ctx {
     const scn_frame *f;
     cam_view cam;
     light_env env;
     geo_setup setup;
-    geo_frame geo;
-    ras_table table;
+    geo_frame *geo;
+    ras_table *table;
     int n;          /* samples per pixel along each axis */
     int out_rows;   /* output rows per band */
     img *out;       /* bands write only their own rows */
 } frame_ctx;
-
-/* One band filler's buffers; a thread would own one. */
-typedef struct band_buf {
-    float *rgba, *depth;
-    vec3 *normal;
-    ras_work work;
-    long long spans, pixels;
-} band_buf;
 
 /* Wall-clock milliseconds on the monotonic clock. */
 static double now_ms(void)
@@ -57,24 +65,18 @@ static void band_free(band_buf *bb)
     memset(bb, 0, sizeof *bb);
 }
 
-/* Allocates buffers for one band of fc's sample grid. Returns 0, or -1
- * (out of memory) leaving bb empty. */
-static int band_alloc(band_buf *bb, const frame_ctx *fc)
+/* Makes bb's buffers (empty, or kept from an earlier frame) hold one
+ * band of fc's sample grid, and zeroes its totals. Returns 0, or -1 (out
+ * of memory) with bb's memory kept. */
+static int band_reserve(band_buf *bb, const frame_ctx *fc)
 {
-    size_t count = (size_t)fc->setup.width * (size_t)fc->table.in.band_rows;
-    memset(bb, 0, sizeof *bb);
-    ras_work_init(&bb->work);
-    bb->rgba = malloc(count * 4 * sizeof *bb->rgba);
-    bb->depth = malloc(count * sizeof *bb->depth);
-    if (!bb->rgba || !bb->depth) goto fail;
-    if (fc->out->normal) {
-        bb->normal = malloc(count * sizeof *bb->normal);
-        if (!bb->normal) goto fail;
-    }
-    return 0;
-fail:
-    band_free(bb);
-    return -1;
+    size_t count = (size_t)fc->setup.width * (size_t)fc->table->in.band_rows;
+    void *tmp;
+    bb->spans = bb->pixels = 0;
+    if (ARR_RESERVE(bb->rgba, bb->cap_rgba, 4 * count, tmp) ||
+        ARR_RESERVE(bb->depth, bb->cap_depth, count, tmp))
+        return -1;
+    return fc->out->normal ? ARR_RESERVE(bb->normal, bb->cap_normal, count, tmp) : 0;
 }
 
 /* Clears the first count samples to the background at infinite depth. */
@@ -85,7 +87,7 @@ static void band_clear(const frame_ctx *fc, band_buf *bb, size_t count)
     for (i = 0; i < count; i++) {
         memcpy(bb->rgba + 4 * i, bg, 4 * sizeof *bg);
         bb->depth[i] = INFINITY;
-        if (bb->normal) bb->normal[i] = v3(0, 0, 0);
+        if (fc->out->normal) bb->normal[i] = v3(0, 0, 0);
     }
 }
 
@@ -119,15 +121,15 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     shade_band sb;
     if (y1 > fc->out->height) y1 = fc->out->height;
     band_clear(fc, bb, (size_t)(y1 - y0) * (size_t)fc->n * (size_t)fc->setup.width);
-    sb.surfs = fc->geo.surfs;
+    sb.surfs = fc->geo->surfs;
     sb.env = &fc->env;
     sb.width = fc->setup.width;
     sb.y0 = y0 * fc->n;
     sb.rgba = bb->rgba;
     sb.depth = bb->depth;
-    sb.normal = bb->normal;
+    sb.normal = fc->out->normal ? bb->normal : NULL;
     sb.spans = sb.pixels = 0;
-    if (ras_band(&fc->table, b, &bb->work, shade_span, &sb)) return -1;
+    if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return -1;
     for (y = y0; y < y1; y++)
         for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0);
     bb->spans += sb.spans;
@@ -158,14 +160,15 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
     fc->setup.cull = r->cull;
     fc->setup.perspective_correct = r->perspective_correct;
     fc->setup.want_normal = (r->aovs & AOV_NORMAL) != 0;
-    if (geo_build(&fc->geo, f, &fc->setup)) return -1;
-    in = geo_raster_input(&fc->geo, &fc->setup, fc->out_rows * fc->n);
-    return ras_table_build(&fc->table, &in);
+    if (geo_rebuild(fc->geo, f, &fc->setup)) return -1;
+    in = geo_raster_input(fc->geo, &fc->setup, fc->out_rows * fc->n);
+    return ras_table_rebuild(fc->table, &in);
 }
 
 /* Bands handed out to the threads of one frame. */
 typedef struct band_pool {
     const frame_ctx *fc;
+    band_buf *kept;         /* buffers kept across frames, for one worker */
     const volatile sig_atomic_t *cancel;
     pthread_mutex_t lock;   /* guards next, the totals and failed */
     int next;
@@ -179,24 +182,31 @@ static int pool_take(band_pool *p)
     int b = -1;
     pthread_mutex_lock(&p->lock);
     if (!p->failed && p->cancel && *p->cancel) p->failed = 2;
-    if (!p->failed && p->next < p->fc->table.nbands) b = p->next++;
+    if (!p->failed && p->next < p->fc->table->nbands) b = p->next++;
     pthread_mutex_unlock(&p->lock);
     return b;
 }
 
-/* A band filler: its own buffers, bands from the pool until none is left. */
+/* A band filler: the kept buffers when it is the first to ask, else its
+ * own; bands from the pool until none is left. */
 static void *band_worker(void *arg)
 {
     band_pool *p = arg;
-    band_buf bb;
-    int b, failed = band_alloc(&bb, p->fc);
-    while (!failed && (b = pool_take(p)) >= 0) failed = render_band(p->fc, b, &bb);
+    band_buf own, *bb;
+    int b, failed;
+    memset(&own, 0, sizeof own);
+    pthread_mutex_lock(&p->lock);
+    bb = p->kept ? p->kept : &own;
+    p->kept = NULL;
+    pthread_mutex_unlock(&p->lock);
+    failed = band_reserve(bb, p->fc);
+    while (!failed && (b = pool_take(p)) >= 0) failed = render_band(p->fc, b, bb);
     pthread_mutex_lock(&p->lock);
     if (failed) p->failed = 1;
-    p->spans += bb.spans;
-    p->pixels += bb.pixels;
+    p->spans += bb->spans;
+    p->pixels += bb->pixels;
     pthread_mutex_unlock(&p->lock);
-    band_free(&bb);
+    band_free(&own);
     return NULL;
 }
 
@@ -204,7 +214,7 @@ static void *band_worker(void *arg)
  * Returns 0, 1 (out of memory) or 2 (cancelled). */
 static int fill_bands(const frame_ctx *fc, int threads, band_pool *p)
 {
-    if (threads > fc->table.nbands) threads = fc->table.nbands;
+    if (threads > fc->table->nbands) threads = fc->table->nbands;
     if (pthread_mutex_init(&p->lock, NULL)) return 1;
     p->fc = fc;
     pool_run(threads, band_worker, p);
@@ -212,8 +222,22 @@ static int fill_bands(const frame_ctx *fc, int threads, band_pool *p)
     return p->failed;
 }
 
-int render_frame(const scn_frame *f, const sl_render_options *opt, img *out,
-                 sl_stats *stats, sl_error *err)
+render_scratch *render_scratch_new(void)
+{
+    return calloc(1, sizeof(render_scratch));
+}
+
+void render_scratch_free(render_scratch *rs)
+{
+    if (!rs) return;
+    geo_free(&rs->geo);
+    ras_table_free(&rs->table);
+    band_free(&rs->band);
+    free(rs);
+}
+
+int render_frame_in(const scn_frame *f, const sl_render_options *opt,
+                    render_scratch *rs, img *out, sl_stats *stats, sl_error *err)
 {
     double t0 = now_ms();
     frame_ctx fc;
@@ -221,26 +245,36 @@ int render_frame(const scn_frame *f, const sl_render_options *opt, img *out,
     int failed = 1;
     memset(&fc, 0, sizeof fc);
     memset(&pool, 0, sizeof pool);
+    fc.geo = &rs->geo;
+    fc.table = &rs->table;
+    pool.kept = &rs->band;
     pool.cancel = opt ? opt->cancel : NULL;
     if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
     if (frame_setup(&fc, f, out)) goto fail;
     if ((failed = fill_bands(&fc, opt && opt->threads > 1 ? opt->threads : 1, &pool)))
         goto fail;
     if (stats) {
-        stats->triangles_in = fc.geo.faces_in;
-        stats->polygons_drawn = (long long)fc.geo.npolys;
+        stats->triangles_in = fc.geo->faces_in;
+        stats->polygons_drawn = (long long)fc.geo->npolys;
         stats->spans = pool.spans;
         stats->pixels = pool.pixels;
+        stats->ms = now_ms() - t0;
     }
-    ras_table_free(&fc.table);
-    geo_free(&fc.geo);
-    if (stats) stats->ms = now_ms() - t0;
     return 0;
 fail:
-    ras_table_free(&fc.table);
-    geo_free(&fc.geo);
     img_free(out);
     if (failed == 2) return err_set(err, NULL, 0, 0, NULL, "cancelled");
     return err_set(err, NULL, 0, 0, NULL, "out of memory rendering a %dx%d frame",
                    f->render.width, f->render.height);
+}
+
+int render_frame(const scn_frame *f, const sl_render_options *opt, img *out,
+                 sl_stats *stats, sl_error *err)
+{
+    render_scratch *rs = render_scratch_new();
+    int r;
+    if (!rs) return err_set(err, NULL, 0, 0, NULL, "out of memory");
+    r = render_frame_in(f, opt, rs, out, stats, err);
+    render_scratch_free(rs);
+    return r;
 }

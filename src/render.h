@@ -14,4 +14,19 @@
 int render_frame(const scn_frame *f, const sl_render_options *opt, img *out,
                  sl_stats *stats, sl_error *err);
 
+/* What a thread that renders frames one after another keeps between
+ * them: the geometry, the edge table and one band filler's buffers, grown
+ * to the largest frame seen, so that a frame after the first allocates
+ * (and faults in) almost nothing. */
+typedef struct render_scratch render_scratch;
+
+/* A new, empty scratch; NULL when out of memory. */
+render_scratch *render_scratch_new(void);
+void render_scratch_free(render_scratch *rs);
+
+/* render_frame in the memory of rs, which it keeps and grows (render_frame
+ * makes one for its frame alone). The pixels are the same either way. */
+int render_frame_in(const scn_frame *f, const sl_render_options *opt,
+                    render_scratch *rs, img *out, sl_stats *stats, sl_error *err);
+
 #endif
