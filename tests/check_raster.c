@@ -67,15 +67,11 @@ static void count_span(void *ctx, const ras_span *sp)
     c->spans++;
 }
 
-/* Rasterises soup s over a width x height image in bands of band_rows
- * rows, handing every span to fn with ctx. */
-static void scan(const soup *s, int width, int height, int band_rows,
-                 ras_span_fn fn, void *ctx)
+/* The raster input of soup s over a width x height image in bands of
+ * band_rows rows. */
+static ras_input input_of(const soup *s, int width, int height, int band_rows)
 {
     ras_input in;
-    ras_table t;
-    ras_work w;
-    int b;
     in.verts = s->v;
     in.index = s->idx;
     in.polys = s->p;
@@ -83,6 +79,18 @@ static void scan(const soup *s, int width, int height, int band_rows,
     in.width = width;
     in.height = height;
     in.band_rows = band_rows;
+    return in;
+}
+
+/* Rasterises soup s over a width x height image in bands of band_rows
+ * rows, handing every span to fn with ctx. */
+static void scan(const soup *s, int width, int height, int band_rows,
+                 ras_span_fn fn, void *ctx)
+{
+    ras_input in = input_of(s, width, height, band_rows);
+    ras_table t;
+    ras_work w;
+    int b;
     ck_assert_int_eq(ras_table_build(&t, &in), 0);
     ras_work_init(&w);
     for (b = 0; b < t.nbands; b++)
@@ -348,12 +356,7 @@ START_TEST(polygons_between_centres_never_enter_the_edge_table)
             add_vert(&s, 4.0, 3.4, 0.0f));
     add_tri(&s, add_vert(&s, 7.4, 4.0, 0.0f), add_vert(&s, 7.6, 4.0, 0.0f),
             add_vert(&s, 7.5, 5.0, 0.0f));
-    in.verts = s.v;
-    in.index = s.idx;
-    in.polys = s.p;
-    in.npolys = (size_t)s.np;
-    in.width = in.height = 10;
-    in.band_rows = 4;
+    in = input_of(&s, 10, 10, 4);
     ck_assert_int_eq(ras_table_build(&t, &in), 0);
     ck_assert_uint_eq(t.row_start[10], 1);
     ck_assert_uint_eq(t.row_polys[0], 3);

@@ -528,17 +528,23 @@ START_TEST(include_error_at_its_own_position)
 }
 END_TEST
 
+/* Writes text as name; its first error must be PATH followed by want. */
+static void assert_first_error(const char *name, const char *text, const char *want)
+{
+    char path[512], msg[2048], full[1024];
+    write_file(path, sizeof path, name, text);
+    first_error(name, NULL, msg, sizeof msg);
+    snprintf(full, sizeof full, "%s%s", path, want);
+    ck_assert_str_eq(msg, full);
+}
+
 /* cJSON skips a UTF-8 byte-order mark; a repeated key of the top-level
  * object is still reported at itself, and the first one at its own line. */
 START_TEST(duplicate_key_after_byte_order_mark_at_its_key)
 {
-    char path[512], msg[2048], want[1024];
-    write_file(path, sizeof path, "dup_bom.json",
-        "\xEF\xBB\xBF{\n  \"objects\": [],\n  \"objects\": []\n}\n");
-    first_error("dup_bom.json", NULL, msg, sizeof msg);
-    snprintf(want, sizeof want, "%s:3:3: error: duplicate key 'objects' (first at line 2)",
-             path);
-    ck_assert_str_eq(msg, want);
+    assert_first_error("dup_bom.json",
+                       "\xEF\xBB\xBF{\n  \"objects\": [],\n  \"objects\": []\n}\n",
+                       ":3:3: error: duplicate key 'objects' (first at line 2)");
 }
 END_TEST
 
@@ -547,14 +553,10 @@ END_TEST
  * (column 21). */
 START_TEST(duplicate_key_after_multibyte_comment_at_its_key)
 {
-    char path[512], msg[2048], want[1024];
-    write_file(path, sizeof path, "dup_comment.json",
-        "{\n  \"render\": /* \xC3\xA9 */ {\"width\": 64, \"width\": 32},\n"
-        "  \"objects\": []\n}\n");
-    first_error("dup_comment.json", NULL, msg, sizeof msg);
-    snprintf(want, sizeof want, "%s:2:35: error: duplicate key 'width' (first at line 2)",
-             path);
-    ck_assert_str_eq(msg, want);
+    assert_first_error("dup_comment.json",
+                       "{\n  \"render\": /* \xC3\xA9 */ {\"width\": 64, \"width\": 32},\n"
+                       "  \"objects\": []\n}\n",
+                       ":2:35: error: duplicate key 'width' (first at line 2)");
 }
 END_TEST
 
