@@ -61,7 +61,7 @@ TEST_SUPPORT_OBJ = $(patsubst tests/%.c,$(BUILD)/obj/tests/%.o,$(wildcard tests/
 BENCH_OBJ = $(BUILD)/obj/bench/bench_load.o
 SCENES   = $(wildcard scenes/*.json)
 
-.PHONY: all demo check tests deps install uninstall clean bench golden memcheck
+.PHONY: all demo check tests deps install uninstall clean bench golden memcheck textures
 
 all: $(BIN) $(LIB)
 
@@ -130,11 +130,24 @@ memcheck: deps
 $(BUILD)/bench_load: $(BENCH_OBJ) $(LIB)
 	$(call link,$^ $(LIBS))
 
+# $(call tool,LIBRARIES): the one-file program $< into $@.
+tool = $(CC) $(SL_CPPFLAGS) $(CPPFLAGS) $(SL_CFLAGS) $(CFLAGS) $(LDFLAGS) $< $(1) $(LDLIBS) -o $@
+
 $(BUILD)/bench_gen_jobs: bench/gen_jobs.c
-	$(CC) $(ALL_CFLAGS) $< -lm -o $@
+	@mkdir -p $(dir $@)
+	$(call tool,-lm)
 
 $(BUILD)/bench_peak: bench/peak.c
-	$(CC) $(ALL_CFLAGS) $< -o $@
+	@mkdir -p $(dir $@)
+	$(call tool,)
+
+$(BUILD)/make_textures: scenes/textures/make_textures.c
+	@mkdir -p $(dir $@)
+	$(call tool,$(shell pkg-config --cflags --libs libpng 2>/dev/null))
+
+# Writes the example scenes' textures again (they are in git as made).
+textures: $(BUILD)/make_textures
+	$(BUILD)/make_textures scenes/textures
 
 # Figures on ../shared's workloads and on job scaling; see bench/run.sh
 # (BENCH=jobs or BENCH=shared runs one part).

@@ -114,10 +114,27 @@ typedef struct sl_stats {
 
 typedef struct sl_image sl_image;
 
-/* How to render one frame. Zero-initialised: one thread, no cancelling. */
+/* What a frame shows: the lit image, or a false-colour view of what the
+ * scanline algorithm and the lighting equation see (scanlit(1), VIEWS):
+ * world normals as n/2 + 1/2, depth (white nearest), uvs (fractional u
+ * red, v green), the texture's level of detail, overdraw (writes per
+ * pixel), and the spans' ends. Views are data: written without the sRGB
+ * transfer. */
+typedef enum sl_view {
+    SL_VIEW_LIT, SL_VIEW_NORMAL, SL_VIEW_DEPTH, SL_VIEW_UV, SL_VIEW_LOD,
+    SL_VIEW_OVERDRAW, SL_VIEW_EDGES, SL_VIEW_COUNT
+} sl_view;
+
+/* The name of view i as --view writes it ("lit", "normal", ...); NULL past
+ * the last. */
+const char *sl_view_name(int i);
+
+/* How to render one frame. Zero-initialised: one thread, no cancelling,
+ * the lit image. */
 typedef struct sl_render_options {
     int threads;                           /* bands rendered at once */
     const volatile sig_atomic_t *cancel;   /* stop soon once it is non-zero */
+    sl_view view;
 } sl_render_options;
 
 /* Renders frame of job. opt and stats may be NULL. Returns NULL and fills
@@ -162,6 +179,7 @@ typedef struct sl_run_options {
     int threads;        /* 0: the number of online CPUs */
     int resume;         /* skip tasks whose output file exists */
     const volatile sig_atomic_t *cancel; /* stop soon once it is non-zero */
+    sl_view view;       /* what every frame shows */
     /* Called once for each finished task, never two at a time. */
     void (*done)(void *ctx, const sl_task_result *r);
     void *ctx;

@@ -49,6 +49,13 @@ const char *sl_scene_dep(const sl_scene *s, size_t i)
     return scn_dep(s->doc, i);
 }
 
+const char *sl_view_name(int i)
+{
+    static const char *const names[SL_VIEW_COUNT] = {
+        "lit", "normal", "depth", "uv", "lod", "overdraw", "edges"};
+    return i >= 0 && i < SL_VIEW_COUNT ? names[i] : NULL;
+}
+
 const char *sl_shading_name(int i)
 {
     return i >= 0 && i < SHADE_COUNT ? scn_shadings[i] : NULL;

@@ -32,7 +32,7 @@ void ast_free(ast_registry *r)
 
 static int same_options(const ast_options *a, const ast_options *b)
 {
-    return a->smooth_angle == b->smooth_angle;
+    return a->smooth_angle == b->smooth_angle && a->srgb == b->srgb;
 }
 
 /* A new entry for path, not yet loaded; NULL when out of memory. */

@@ -9,11 +9,12 @@
 #include <stddef.h>
 #include "scanlit.h"
 
-typedef enum { AST_MESH } ast_kind;
+typedef enum { AST_MESH, AST_TEXTURE } ast_kind;
 
 /* Options that change what loading a file makes: part of the key. */
 typedef struct ast_options {
     float smooth_angle;   /* meshes without normals */
+    int srgb;             /* textures: PNG values decoded from sRGB */
 } ast_options;
 
 /* One file. data is NULL when loading failed: failure says why. */

@@ -25,10 +25,9 @@ enum {
     ATTR_POS_WIDTH = 3,
     ATTR_NORMAL_WIDTH = 3,
     ATTR_UV_WIDTH = 2,
-    /* The most floats a raster vertex carries: depth, weight, the colour
-     * or the position (never both, see attr_layout_of), the normal, and
-     * room for the uv that texture mapping will add. */
-    ATTR_MAX = ATTR_CARRIED + ATTR_POS_WIDTH + ATTR_NORMAL_WIDTH + ATTR_UV_WIDTH,
+    /* The most floats a raster vertex carries: a textured Gouraud polygon's
+     * depth, weight, the two parts of its colour, uv and normal. */
+    ATTR_MAX = ATTR_CARRIED + 2 * ATTR_COLOUR_WIDTH + ATTR_UV_WIDTH + ATTR_NORMAL_WIDTH,
     /* The most floats a clip vertex carries. */
     ATTR_CLIP_MAX = ATTR_MAX - ATTR_CARRIED,
     /* The offset of an attribute a layout does not carry. */
@@ -38,29 +37,34 @@ enum {
 /* Where a shading mode puts each attribute in a raster vertex, and how
  * many floats it carries in all (count, one past the last). */
 typedef struct attr_layout {
-    int colour;  /* the lit vertex colour */
+    int colour;  /* the lit vertex colour: with a texture, the part the
+                  * texture colour multiplies (ambient and diffuse) */
+    int rest;    /* with a texture, the rest (emission and specular) */
     int pos;     /* the world position */
     int normal;  /* the world normal */
-    int uv;      /* texture coordinates: no mode carries them yet */
+    int uv;      /* texture coordinates, when the polygon is textured */
     int count;
 } attr_layout;
 
-/* The layout of mode m. Gouraud's colour and Phong's position share
- * floats 2-4: a polygon is lit at its vertices or at its pixels, never
- * both. Flat polygons carry only their depth (their colour and normal are
- * their surface's). The normal comes last, so that a polygon may leave it
- * off by carrying only the floats before it. */
-static inline const attr_layout *attr_layout_of(shade_mode m)
+/* The layout of mode m, textured or not. Gouraud's colour and Phong's
+ * position share floats 2-4: a polygon is lit at its vertices or at its
+ * pixels, never both. Flat polygons carry only their depth (their colour
+ * and normal are their surface's), and with a texture the weight and uv.
+ * Gouraud's normal comes last, so that a polygon may leave it off by
+ * carrying only the floats before it. */
+static inline const attr_layout *attr_layout_of(shade_mode m, int textured)
 {
-    static const attr_layout layouts[] = {
-        /*                colour     pos        normal     uv         count */
-        [SHADE_FLAT]    = {ATTR_NONE, ATTR_NONE, ATTR_NONE, ATTR_NONE, 1},
-        [SHADE_GOURAUD] = {2,         ATTR_NONE, 5,         ATTR_NONE, 8},
-        [SHADE_PHONG]   = {ATTR_NONE, 2,         5,         ATTR_NONE, 8},
+    static const attr_layout layouts[][2] = {
+        /*                 colour     rest       pos        normal     uv         count */
+        [SHADE_FLAT]    = {{ATTR_NONE, ATTR_NONE, ATTR_NONE, ATTR_NONE, ATTR_NONE, 1},
+                           {ATTR_NONE, ATTR_NONE, ATTR_NONE, ATTR_NONE, 2,         4}},
+        [SHADE_GOURAUD] = {{2,         ATTR_NONE, ATTR_NONE, 5,         ATTR_NONE, 8},
+                           {2,         5,         ATTR_NONE, 10,        8,         13}},
+        [SHADE_PHONG]   = {{ATTR_NONE, ATTR_NONE, 2,         5,         ATTR_NONE, 8},
+                           {ATTR_NONE, ATTR_NONE, 2,         5,         8,         10}},
     };
-    return &layouts[m];
+    return &layouts[m][textured != 0];
 }
-
 /* The floats of l that clipping carries. */
 static inline int attr_clip_count(const attr_layout *l)
 {

@@ -12,7 +12,9 @@ struct gvert {
     vec4 clip;
     int32_t x, y;       /* snapped screen position, when out has no CLIP_CUT bit */
     vec3 N;             /* world space, unit */
-    vec3 C[2];          /* Gouraud colour lit with N / -N */
+    vec3 C[2];          /* Gouraud colour lit with N / -N; textured, the
+                         * part the texture multiplies, and R[] the rest */
+    vec3 R[2];
     uint32_t rv[2];     /* its raster vertex per variant, NO_VERT until made */
     unsigned short out; /* clip outcode */
     unsigned char lit;  /* bit v: C[v] computed */
@@ -28,6 +30,7 @@ typedef struct obj_ctx {
     const scn_object *o;
     const material *mat;
     shade_mode mode;
+    bool textured;      /* its material has a texture and its mesh uvs */
     attr_layout lay;    /* what its polygons carry */
     int64_t surf[2];    /* smooth surface per facing, -1 until made */
     vec3 *P;            /* g->P and g->gv while the object is set up */
@@ -101,8 +104,11 @@ static vec3 vertex_colour(const obj_ctx *oc, uint32_t vi, int variant)
 {
     gvert *v = &oc->gv[vi];
     if (!(v->lit & (1u << variant))) {
-        v->C[variant] = light_shade(oc->s->env, oc->mat, oc->P[vi],
-                                    variant ? v3_neg(v->N) : v->N);
+        vec3 N = variant ? v3_neg(v->N) : v->N;
+        if (oc->textured)
+            light_shade_split(oc->s->env, oc->mat, oc->P[vi], N, &v->C[variant], &v->R[variant]);
+        else
+            v->C[variant] = light_shade(oc->s->env, oc->mat, oc->P[vi], N);
         v->lit |= (unsigned char)(1u << variant);
     }
     return v->C[variant];
@@ -127,8 +133,14 @@ static void carry(const obj_ctx *oc, uint32_t vi, int variant, float *a)
     const attr_layout *l = &oc->lay;
     vec3 N = oc->gv[vi].N;
     if (l->colour != ATTR_NONE) carry3(a, l->colour, vertex_colour(oc, vi, variant));
+    if (l->rest != ATTR_NONE) carry3(a, l->rest, oc->gv[vi].R[variant]);
     carry3(a, l->pos, oc->P[vi]);
     carry3(a, l->normal, variant ? v3_neg(N) : N);
+    if (l->uv != ATTR_NONE) {
+        vec2 uv = oc->o->mesh->uv[vi];
+        a[l->uv - ATTR_CARRIED] = uv.u;
+        a[l->uv - ATTR_CARRIED + 1] = uv.v;
+    }
 }
 
 /* The raster vertex of clip position c: its screen position, depth key,
@@ -195,9 +207,13 @@ static int64_t face_surface(geo_frame *g, obj_ctx *oc, int flip, vec3 cen, vec3 
     sf.mat = oc->mat;
     sf.mode = oc->mode;
     sf.flip = flip != 0;
+    sf.textured = oc->textured;
     if (oc->mode == SHADE_FLAT) {
         sf.normal = flip ? v3_neg(n) : n;
-        sf.colour = light_shade(oc->s->env, oc->mat, cen, sf.normal);
+        if (oc->textured)
+            light_shade_split(oc->s->env, oc->mat, cen, sf.normal, &sf.colour, &sf.rest);
+        else
+            sf.colour = light_shade(oc->s->env, oc->mat, cen, sf.normal);
     }
     g->surfs[g->nsurfs] = sf;
     if (oc->mode != SHADE_FLAT) oc->surf[flip] = (int64_t)g->nsurfs;
@@ -335,7 +351,8 @@ static int emit_object(geo_frame *g, obj_ctx *oc, const scn_object *o)
     oc->o = o;
     oc->mat = o->mat;
     oc->mode = o->mesh->nrm ? o->shading : SHADE_FLAT;
-    oc->lay = shade_layout(oc->mode, oc->s->want_normal);
+    oc->textured = o->mat->texture && o->mesh->uv;
+    oc->lay = shade_layout(oc->mode, oc->s->want_normal, oc->textured);
     oc->surf[0] = oc->surf[1] = -1;
     if (transform_object(oc)) return -1;
     for (f = 0; f < o->mesh->nfaces; f++)

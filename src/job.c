@@ -62,6 +62,8 @@ int job_render(const scn_doc *doc, size_t job, int frame,
     int r;
     if (scn_frame_build(doc, job, frame, &f, err) != 0) return -1;
     out->fmt = format_of(&f.render);
+    /* a view is data, not light */
+    if (opt && opt->view != SL_VIEW_LIT) out->fmt.srgb = false;
     r = rs ? render_frame_in(&f, opt, rs, &out->im, stats, err)
            : render_frame(&f, opt, &out->im, stats, err);
     scn_frame_free(&f);
@@ -136,6 +138,7 @@ long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
     r.opt = opt;
     r.render.threads = threads / frames;
     r.render.cancel = opt->cancel;
+    r.render.view = opt->view;
     if (pthread_mutex_init(&r.lock, NULL) != 0) return (long)n;
     pool_run(frames, job_worker, &r);
     pthread_mutex_destroy(&r.lock);

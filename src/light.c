@@ -77,29 +77,53 @@ static vec3 light_dir(const light *l, vec3 P, float *d)
     return *d > 0.0f ? v3_scale(to, 1.0f / *d) : to;
 }
 
+/* Light l's ambient, diffuse and specular terms at P, before att * spot,
+ * which comes back as *f. Returns 0 when P is outside a spot's cone:
+ * nothing of l arrives, and the powf of the specular term is skipped. */
+static int light_terms(const light_env *env, const material *mat,
+                       const light *l, vec3 P, vec3 N, vec3 V, vec3 t[3],
+                       float *f)
+{
+    float d, ndl, s;
+    vec3 L = light_dir(l, P, &d);
+    *f = light_spot(l, L);
+    if (*f == 0.0f) return 0;
+    *f *= light_attenuation(l, d);
+    ndl = v3_dot(N, L);
+    ndl = ndl > 0.0f ? ndl : 0.0f;
+    s = light_specular(env->specular, N, L, V, mat->shininess);
+    t[0] = v3_mul(mat->ka, l->ia);
+    t[1] = v3_scale(v3_mul(mat->kd, l->id), ndl);
+    t[2] = v3_scale(v3_mul(mat->ks, l->is), s);
+    return 1;
+}
+
 /* The colour at P: emission and global ambient unlit, then each light's
  * ambient, diffuse and specular terms scaled by att * spot and summed. */
 vec3 light_shade(const light_env *env, const material *mat, vec3 P, vec3 N)
 {
-    vec3 V = v3_norm(v3_sub(env->eye, P));
+    vec3 V = v3_norm(v3_sub(env->eye, P)), t[3];
     vec3 c = v3_add(mat->emission, v3_mul(mat->ka, env->ambient));
+    float f;
     int i;
     for (i = 0; i < env->nlights; i++) {
-        const light *l = &env->lights[i];
-        float d, f, ndl, s;
-        vec3 L = light_dir(l, P, &d), term;
-        f = light_spot(l, L);
-        /* Outside a spot's cone nothing of this light arrives: skip the
-         * powf of the specular term. */
-        if (f == 0.0f) continue;
-        f *= light_attenuation(l, d);
-        ndl = v3_dot(N, L);
-        ndl = ndl > 0.0f ? ndl : 0.0f;
-        s = light_specular(env->specular, N, L, V, mat->shininess);
-        term = v3_add(v3_mul(mat->ka, l->ia),
-                      v3_add(v3_scale(v3_mul(mat->kd, l->id), ndl),
-                             v3_scale(v3_mul(mat->ks, l->is), s)));
-        c = v3_add(c, v3_scale(term, f));
+        if (light_terms(env, mat, &env->lights[i], P, N, V, t, &f))
+            c = v3_add(c, v3_scale(v3_add(t[0], v3_add(t[1], t[2])), f));
     }
     return c;
+}
+
+void light_shade_split(const light_env *env, const material *mat, vec3 P,
+                       vec3 N, vec3 *mul, vec3 *add)
+{
+    vec3 V = v3_norm(v3_sub(env->eye, P)), t[3];
+    float f;
+    int i;
+    *mul = v3_mul(mat->ka, env->ambient);
+    *add = mat->emission;
+    for (i = 0; i < env->nlights; i++) {
+        if (!light_terms(env, mat, &env->lights[i], P, N, V, t, &f)) continue;
+        *mul = v3_add(*mul, v3_scale(v3_add(t[0], t[1]), f));
+        *add = v3_add(*add, v3_scale(t[2], f));
+    }
 }

@@ -3,16 +3,20 @@
 #define SL_LIGHT_H
 
 #include <stdbool.h>
+#include "texture.h"
 #include "vec.h"
 
 typedef enum { SPEC_BLINN_PHONG, SPEC_PHONG } spec_model;
 typedef enum { LIGHT_POINT, LIGHT_DIRECTIONAL, LIGHT_SPOT } light_type;
 
-/* Material coefficients k_a, k_d, k_s, emission and the exponent p. */
+/* Material coefficients k_a, k_d, k_s, emission and the exponent p, and
+ * the texture whose colour multiplies k_a and k_d (NULL: none). */
 typedef struct material {
     vec3 ka, kd, ks, emission;
     float shininess;
     bool two_sided;
+    const tex *texture;
+    tex_sampler sampler;
 } material;
 
 /* A light as the equation needs it: intensities already multiplied by the
@@ -49,5 +53,11 @@ float light_spot(const light *l, vec3 L);
 float light_specular(spec_model m, vec3 N, vec3 L, vec3 V, float p);
 /* The colour at world point P with unit normal N. */
 vec3 light_shade(const light_env *env, const material *mat, vec3 P, vec3 N);
+
+/* The same in the two parts a texture colour T splits it into (colour =
+ * add + T * mul): mul the ambient and diffuse terms that T multiplies
+ * (through k_a and k_d), add the emission and the specular terms. */
+void light_shade_split(const light_env *env, const material *mat, vec3 P,
+                       vec3 N, vec3 *mul, vec3 *add);
 
 #endif

@@ -96,6 +96,8 @@ static void material_at(const scn_material_def *d, float frame, material *out)
     out->emission = vec_at(&d->emission, frame);
     out->shininess = num_at(&d->shininess, frame);
     out->two_sided = d->two_sided;
+    out->texture = d->texture;
+    out->sampler = d->sampler;
 }
 
 static void object_at(const scn_doc *doc, const scn_view *v,
@@ -117,12 +119,16 @@ static void object_at(const scn_doc *doc, const scn_view *v,
     out->normal = m4_normal_matrix(&out->model);
 }
 
-/* The first object of v whose mesh could not be loaded, or NULL. */
+/* Why the first object of v that needs a file which could not be loaded
+ * (its mesh file, then its texture) cannot be drawn, or NULL. */
 static const sl_error *view_failure(const scn_view *v)
 {
     int i;
-    for (i = 0; i < v->nobjects; i++)
-        if (v->objects[i].failure) return v->objects[i].failure;
+    for (i = 0; i < v->nobjects; i++) {
+        const scn_object_def *o = &v->objects[i];
+        if (o->failure) return o->failure;
+        if (v->materials[o->material].tex_failure) return v->materials[o->material].tex_failure;
+    }
     return NULL;
 }
 

@@ -15,6 +15,7 @@
 #include "light.h"
 #include "mesh.h"
 #include "scanlit.h"
+#include "texture.h"
 #include "vec.h"
 
 /* An animation: nkeys keys of n numbers each, held before the first and
@@ -34,10 +35,14 @@ typedef struct scn_value {
     const scn_curve *curve;
 } scn_value;
 
-/* A material as written: every coefficient a value. */
+/* A material as written: every coefficient a value; its texture by
+ * handle (NULL with tex_failure set when the file could not be loaded). */
 typedef struct scn_material_def {
     scn_value ka, kd, ks, emission, shininess;
     bool two_sided;
+    const tex *texture;
+    tex_sampler sampler;
+    const sl_error *tex_failure;
 } scn_material_def;
 
 /* A light as written, before intensities are multiplied in and angles

@@ -267,7 +267,7 @@ static void emit_span(const ras_input *in, const ras_poly *p, const ras_edge *l,
                       const ras_edge *r, int row, ras_span_fn fn, void *ctx)
 {
     int64_t c0 = edge_col(l), c1 = edge_col(r);
-    double xl, dx, inv, t;
+    double xl, dx, inv, t, lstep = ((double)l->qi + (double)l->qf / (double)l->dy) / RAS_SUB;
     ras_span s;
     int k;
     if (c0 < 0) c0 = 0;
@@ -288,6 +288,8 @@ static void emit_span(const ras_input *in, const ras_poly *p, const ras_edge *l,
         double d = r->a[k] - l->a[k];
         s.a[k] = l->a[k] + t * d;
         s.da[k] = d * inv;
+        /* down the left edge: the row's step less the x it moves by */
+        s.dady[k] = l->da[k] - s.da[k] * lstep;
     }
     fn(ctx, &s);
 }

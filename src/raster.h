@@ -70,14 +70,18 @@ typedef struct ras_table {
 } ras_table;
 
 /* A run of covered pixels x0 <= x < x1 on row y of polygon tag: a[] are
- * the attributes at the centre of pixel x0 and da[] their change per
- * pixel. */
+ * the attributes at the centre of pixel x0, da[] their change per pixel
+ * and dady[] per row (the polygon's gradient, found from its left edge's
+ * step: exact for attributes that are linear over the polygon, as every
+ * screen-linear one of a triangle is), for shaders that need both
+ * derivatives, such as a texture's level of detail. */
 typedef struct ras_span {
     int y, x0, x1;
     uint32_t tag;
     int na;
     double a[ATTR_MAX];
     double da[ATTR_MAX];
+    double dady[ATTR_MAX];
 } ras_span;
 
 typedef void (*ras_span_fn)(void *ctx, const ras_span *s);

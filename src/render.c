@@ -42,6 +42,7 @@ typedef struct frame_ctx {
     geo_setup setup;
     geo_frame *geo;
     ras_table *table;
+    sl_view view;
     int n;          /* samples per pixel along each axis */
     int out_rows;   /* output rows per band */
     img *out;       /* bands write only their own rows */
@@ -79,10 +80,12 @@ static int band_reserve(band_buf *bb, const frame_ctx *fc)
     return fc->out->normal ? ARR_RESERVE(bb->normal, bb->cap_normal, count, tmp) : 0;
 }
 
-/* Clears the first count samples to the background at infinite depth. */
+/* Clears the first count samples to the background (nothing, for a
+ * view) at infinite depth. */
 static void band_clear(const frame_ctx *fc, band_buf *bb, size_t count)
 {
-    const float *bg = fc->f->render.background;
+    static const float none[4] = {0, 0, 0, 0};
+    const float *bg = fc->view == SL_VIEW_LIT ? fc->f->render.background : none;
     size_t i;
     for (i = 0; i < count; i++) {
         memcpy(bb->rgba + 4 * i, bg, 4 * sizeof *bg);
@@ -123,6 +126,8 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     band_clear(fc, bb, (size_t)(y1 - y0) * (size_t)fc->n * (size_t)fc->setup.width);
     sb.surfs = fc->geo->surfs;
     sb.env = &fc->env;
+    sb.cam = &fc->cam;
+    sb.view = fc->view;
     sb.width = fc->setup.width;
     sb.y0 = y0 * fc->n;
     sb.rgba = bb->rgba;
@@ -159,7 +164,7 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
     fc->setup.height = r->height * fc->n;
     fc->setup.cull = r->cull;
     fc->setup.perspective_correct = r->perspective_correct;
-    fc->setup.want_normal = (r->aovs & AOV_NORMAL) != 0;
+    fc->setup.want_normal = (r->aovs & AOV_NORMAL) != 0 || fc->view == SL_VIEW_NORMAL;
     if (geo_rebuild(fc->geo, f, &fc->setup)) return -1;
     in = geo_raster_input(fc->geo, &fc->setup, fc->out_rows * fc->n);
     return ras_table_rebuild(fc->table, &in);
@@ -222,6 +227,45 @@ static int fill_bands(const frame_ctx *fc, int threads, band_pool *p)
     return p->failed;
 }
 
+/* The value of pixel i of a view whose samples hold one number each (the
+ * depth, the writes), its coverage taken out: the box filter averaged it
+ * with the empty samples' 0. */
+static float view_value(const img *out, size_t i)
+{
+    float a = out->rgba[4 * i + 3];
+    return a > 0.0f ? out->rgba[4 * i] / a : 0.0f;
+}
+
+/* Depth: white at the nearest distance drawn, a dim grey at the farthest
+ * (the background stays black); overdraw: the writes per pixel in the
+ * colours of the level-of-detail ramp, 1 blue .. 5 and more red. */
+static void finish_view(sl_view view, img *out)
+{
+    size_t i, n = (size_t)out->width * (size_t)out->height;
+    float lo = INFINITY, hi = -INFINITY;
+    if (view != SL_VIEW_DEPTH && view != SL_VIEW_OVERDRAW) return;
+    for (i = 0; i < n; i++) {
+        float v = view_value(out, i);
+        if (out->rgba[4 * i + 3] <= 0.0f) continue;
+        if (v < lo) lo = v;
+        if (v > hi) hi = v;
+    }
+    for (i = 0; i < n; i++) {
+        float a = out->rgba[4 * i + 3], v = view_value(out, i), g;
+        vec3 c;
+        if (a <= 0.0f) continue;
+        if (view == SL_VIEW_DEPTH) {
+            g = hi > lo ? 1.0f - 0.8f * (v - lo) / (hi - lo) : 1.0f;
+            c = v3(g, g, g);
+        } else {
+            c = shade_lod_colour(v - 1.0f);
+        }
+        out->rgba[4 * i] = c.x * a;
+        out->rgba[4 * i + 1] = c.y * a;
+        out->rgba[4 * i + 2] = c.z * a;
+    }
+}
+
 render_scratch *render_scratch_new(void)
 {
     return calloc(1, sizeof(render_scratch));
@@ -247,12 +291,14 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     memset(&pool, 0, sizeof pool);
     fc.geo = &rs->geo;
     fc.table = &rs->table;
+    fc.view = opt ? opt->view : SL_VIEW_LIT;
     pool.kept = &rs->band;
     pool.cancel = opt ? opt->cancel : NULL;
     if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
     if (frame_setup(&fc, f, out)) goto fail;
     if ((failed = fill_bands(&fc, opt && opt->threads > 1 ? opt->threads : 1, &pool)))
         goto fail;
+    finish_view(fc.view, out);
     if (stats) {
         stats->triangles_in = fc.geo->faces_in;
         stats->polygons_drawn = (long long)fc.geo->npolys;

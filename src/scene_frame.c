@@ -141,6 +141,16 @@ static int read_object_material(scn_ctx *c, const cJSON *root, const cJSON *v,
     return 0;
 }
 
+/* How a message names the mesh of object v: 'name', or the file. */
+static const char *mesh_name(const cJSON *v)
+{
+    static const char *const inline_mesh = "(inline)";
+    const cJSON *m = scn_item(v, "mesh");
+    if (cJSON_IsString(m)) return m->valuestring;
+    if (cJSON_IsString(scn_item(m, "file"))) return scn_item(m, "file")->valuestring;
+    return inline_mesh;
+}
+
 /* A copy of s kept by the model; NULL when out of memory. */
 static const char *keep_string(scn_ctx *c, const char *s)
 {
@@ -165,6 +175,10 @@ static int read_object(scn_ctx *c, const cJSON *root, const cJSON *v,
     if (name && !(out->name = keep_string(c, name))) bad |= scn_err(c, path, 0, "out of memory");
     bad |= read_object_mesh(c, root, v, path, out);
     bad |= read_object_material(c, root, v, path, ms, out);
+    if (!bad && out->mesh && !out->mesh->uv && ms->defs[out->material].texture)
+        bad |= scn_err(c, path, 0, "object '%s' has a textured material, but its mesh '%s' "
+                       "has no uvs (a mesh file needs vt or u v, an inline mesh 'uvs')",
+                       name ? name : path, mesh_name(v));
     bad |= scn_get_value(c, v, path, "translate", &SCN_VEC3, NULL, &out->translate);
     bad |= scn_get_value(c, v, path, "rotate", &SCN_VEC3, NULL, &out->rotate);
     bad |= scn_get_value(c, v, path, "scale", &SCN_SCALE, NULL, &out->scale);

@@ -257,8 +257,23 @@ int scn_check_light(scn_ctx *c, const cJSON *v, const char *path,
  * failing only the jobs that need it). Returns 0 or -1 (reported). */
 int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path,
                   const mesh **m, const sl_error **failure);
-/* Frees a mesh file's mesh: the model's registry calls it. */
+/* Frees what the model's registry holds: a mesh file's mesh, a texture. */
 void scn_free_asset(ast_kind kind, void *data);
+
+/* ---- scene_asset.c: external files ---- */
+
+/* The file rel, named by the key at keypath, resolved against the folder
+ * of the file holding that key and loaded once through the registry with
+ * opt and load. The first time it fails to load it is reported (what
+ * names it in the message), once, and counted as deferred: only the jobs
+ * that need it fail. Returns the entry (data NULL and failure set when it
+ * failed), or NULL when out of memory. */
+const ast_entry *scn_asset(scn_ctx *c, ast_kind kind, const char *keypath,
+                           const char *rel, const ast_options *opt,
+                           ast_load_fn load, const char *what);
+/* The texture rel named at keypath, PNG decoded from sRGB when srgb is
+ * non-zero, through scn_asset. */
+const ast_entry *scn_texture(scn_ctx *c, const char *keypath, const char *rel, int srgb);
 
 /* ---- scene_frame.c: a tree into a view ---- */
 

@@ -366,58 +366,22 @@ static void *load_mesh_file(ast_entry *e)
     return m;
 }
 
-void scn_free_asset(ast_kind kind, void *data)
-{
-    (void)kind;
-    mesh_free(data);
-    free(data);
-}
 
-/* The directory of the file that named the mesh file of the spec at
- * path: an include's own, or the scene's for an override. */
-static char *file_dir(const scn_ctx *c, const char *path)
-{
-    char p[256], buf[512];
-    scn_origin o;
-    snprintf(p, sizeof p, "%s.file", path);
-    scn_origin_of(c->tree, p, &o, buf, sizeof buf);
-    return scn_dirname(c->doc->files[o.kind == ORG_SET ? 0 : o.file].file);
-}
-
-/* The mesh file of the spec at path through the registry. A file seen
- * for the first time that cannot be loaded is reported here, once: at
- * the 'file' key when it cannot be opened, at its own line otherwise.
- * Only the jobs that need it fail (loading goes on), so its errors are
- * counted as deferred. Returns 0, or -1 when out of memory. */
+/* The mesh file of the spec at path, through the registry (scn_asset).
+ * Returns 0, or -1 when out of memory. */
 static int file_mesh(scn_ctx *c, const mesh_params *p, const char *path,
                      scn_spec *sp)
 {
-    char fp[256], *dir = file_dir(c, path), *full = dir ? scn_path_join(dir, p->file) : NULL;
+    char fp[256];
     ast_options opt;
-    ast_entry *e = NULL;
-    int added = 0;
-    size_t before = sl_diag_errors(c->diag);
+    const ast_entry *e;
+    memset(&opt, 0, sizeof opt);
     opt.smooth_angle = p->smooth;
-    if (full)
-        e = ast_get(&c->loading->model->assets, AST_MESH, full, &opt,
-                    load_mesh_file, &added);
-    free(dir);
-    free(full);
-    if (!e) return -1;
+    snprintf(fp, sizeof fp, "%s.file", path);
+    if (!(e = scn_asset(c, AST_MESH, fp, p->file, &opt, load_mesh_file, "mesh file")))
+        return -1;
     sp->m = e->data;
     sp->failure = e->data ? NULL : &e->failure;
-    if (!added || e->data) return 0;
-    scn_join(c, fp, sizeof fp, path, "file");
-    if (e->failure.file[0]) {
-        /* the error is in the mesh file: a note says which key named it */
-        snprintf(e->failure.path, sizeof e->failure.path, "%s", fp);
-        scn_push_unique(c->diag, &e->failure);
-        scn_note(c, fp, "mesh file '%s' named here", p->file);
-    } else {
-        scn_place(c, fp, &e->failure, "%s", e->failure.message);
-        scn_push_unique(c->diag, &e->failure);
-    }
-    c->loading->deferred += sl_diag_errors(c->diag) - before;
     return 0;
 }
 

@@ -23,9 +23,11 @@ static const char *const camera_types[] = {"perspective", "orthographic"};
 
 static const char *const material_keys[] = {
     "diffuse", "ambient", "specular", "shininess", "emission", "color",
-    "two_sided", "texture", "texture_wrap", "texture_filter"};
+    "two_sided", "texture", "texture_wrap", "texture_filter",
+    "texture_anisotropy", "texture_encoding"};
+/* In the order of tex_wrap and tex_filter (texture.h). */
 static const char *const wraps[] = {"repeat", "clamp"};
-static const char *const filters[] = {"nearest", "bilinear", "trilinear"};
+static const char *const filters[] = {"nearest", "bilinear", "trilinear", "anisotropic"};
 
 static const char *const light_keys[] = {
     "type", "color", "intensity", "ambient", "diffuse", "specular",
@@ -224,19 +226,31 @@ void scn_default_material(scn_material_def *m)
     m->shininess = constant(32, 0, 0);
 }
 
-/* The texture keys are checked, then ignored with a warning. */
-static int read_texture(scn_ctx *c, const cJSON *v, const char *path)
+/* The texture and how it is sampled; the texture file is loaded once
+ * through the registry. */
+static int read_texture(scn_ctx *c, const cJSON *v, const char *path,
+                        scn_material_def *out)
 {
     char p[256];
     const char *file = NULL;
-    int bad = 0, e = 0;
+    const ast_entry *e;
+    int bad = 0, wrap = TEX_REPEAT, filter = TEX_TRILINEAR, enc = 0;
+    out->sampler.max_probes = 8;
     bad |= scn_get_string(c, v, path, "texture", &file);
-    bad |= scn_get_enum(c, v, path, "texture_wrap", "texture_wrap", wraps, 2, &e);
-    bad |= scn_get_enum(c, v, path, "texture_filter", "texture_filter", filters, 3, &e);
-    if (file)
-        scn_warn(c, scn_join(c, p, sizeof p, path, "texture"), 1,
-                 "texture mapping is not supported yet; ignored");
-    return bad;
+    bad |= scn_get_enum(c, v, path, "texture_wrap", "texture_wrap", wraps, COUNT(wraps), &wrap);
+    bad |= scn_get_enum(c, v, path, "texture_filter", "texture_filter", filters,
+                        COUNT(filters), &filter);
+    bad |= scn_get_int(c, v, path, "texture_anisotropy", 1, 16, &out->sampler.max_probes);
+    bad |= scn_get_enum(c, v, path, "texture_encoding", "texture_encoding", encodings,
+                        COUNT(encodings), &enc);
+    out->sampler.wrap = (tex_wrap)wrap;
+    out->sampler.filter = (tex_filter)filter;
+    if (!file || bad || !c->loading) return bad;
+    scn_join(c, p, sizeof p, path, "texture");
+    if (!(e = scn_texture(c, p, file, enc == 0))) return scn_err(c, p, 0, "out of memory");
+    out->texture = e->data;
+    out->tex_failure = e->data ? NULL : &e->failure;
+    return 0;
 }
 
 int scn_read_material(scn_ctx *c, const cJSON *v, const char *path,
@@ -258,7 +272,7 @@ int scn_read_material(scn_ctx *c, const cJSON *v, const char *path,
     bad |= scn_get_num(c, v, path, "shininess", &shininess, &out->shininess);
     bad |= scn_get_value(c, v, path, "emission", &SCN_COLOUR, NULL, &out->emission);
     bad |= scn_get_bool(c, v, path, "two_sided", &out->two_sided);
-    bad |= read_texture(c, v, path);
+    bad |= read_texture(c, v, path, out);
     return bad;
 }
 

@@ -1,11 +1,13 @@
-/* Flat, Gouraud and Phong span shaders. */
+/* Flat, Gouraud and Phong span shaders, and the views (sl_view). */
+#include <math.h>
+#include <string.h>
 #include "shade.h"
 
 /* Gouraud lights the vertices, so its normal is only for the AOV; being
  * last in the layout it can be left off the end. */
-attr_layout shade_layout(shade_mode m, bool want_normal)
+attr_layout shade_layout(shade_mode m, bool want_normal, bool textured)
 {
-    attr_layout l = *attr_layout_of(m);
+    attr_layout l = *attr_layout_of(m, textured);
     if (m == SHADE_GOURAUD && !want_normal) {
         l.count = l.normal;
         l.normal = ATTR_NONE;
@@ -40,16 +42,63 @@ static vec3 cur_vec(const cursor *c, int k)
     return v3((float)(c->q[k] * r), (float)(c->q[k + 1] * r), (float)(c->q[k + 2] * r));
 }
 
-/* Stores one shaded sample at column x of row (absolute) y. */
-static void put(shade_band *b, int x, int y, vec3 colour, const vec3 *normal)
+/* What a shader found at one sample: the lit colour, and what the views
+ * show. */
+typedef struct frag {
+    vec3 colour;
+    const vec3 *normal;   /* world, unit; NULL: not made */
+    float u, v, lod;      /* when textured */
+    bool textured;
+    bool edge;            /* the first or last sample of its span */
+} frag;
+
+vec3 shade_lod_colour(float lod)
+{
+    static const float ramp[5][3] = {{0, 0, 1}, {0, 1, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}};
+    float t = lod > 0.0f ? lod : 0.0f;
+    int k = t >= 4.0f ? 3 : (int)t;
+    float f = t >= 4.0f ? 1.0f : t - (float)k;
+    return v3(ramp[k][0] + (ramp[k + 1][0] - ramp[k][0]) * f,
+              ramp[k][1] + (ramp[k + 1][1] - ramp[k][1]) * f,
+              ramp[k][2] + (ramp[k + 1][2] - ramp[k][2]) * f);
+}
+
+/* What view b->view shows of f (written where the lit colour would be);
+ * overdraw and depth are finished once the frame is done (render.c). */
+static vec3 view_colour(const shade_band *b, const frag *f, const float *p, double z)
+{
+    switch (b->view) {
+    case SL_VIEW_NORMAL:
+        return f->normal ? v3_add(v3_scale(*f->normal, 0.5f), v3(0.5f, 0.5f, 0.5f)) : v3(0, 0, 0);
+    case SL_VIEW_DEPTH: {
+        float d = cam_depth_from_key(b->cam, (float)z);
+        return v3(d, d, d);
+    }
+    case SL_VIEW_UV:
+        return f->textured ? v3(f->u - floorf(f->u), f->v - floorf(f->v), 0) : v3(0, 0, 0);
+    case SL_VIEW_LOD:
+        return f->textured ? shade_lod_colour(f->lod) : v3(0, 0, 0);
+    case SL_VIEW_OVERDRAW:
+        return v3(p[0] + 1.0f, p[0] + 1.0f, p[0] + 1.0f); /* p[0] counts the writes so far */
+    case SL_VIEW_EDGES:
+        return f->edge ? v3(1, 1, 1) : v3(0.12f, 0.12f, 0.12f);
+    default:
+        return f->colour;
+    }
+}
+
+/* Stores one shaded sample at column x of row (absolute) y, depth key z:
+ * its lit colour or the view's. */
+static void put(shade_band *b, int x, int y, const frag *f, double z)
 {
     size_t i = (size_t)(y - b->y0) * (size_t)b->width + (size_t)x;
     float *p = b->rgba + 4 * i;
-    p[0] = colour.x;
-    p[1] = colour.y;
-    p[2] = colour.z;
+    vec3 c = b->view == SL_VIEW_LIT ? f->colour : view_colour(b, f, p, z);
+    p[0] = c.x;
+    p[1] = c.y;
+    p[2] = c.z;
     p[3] = 1.0f;
-    if (b->normal && normal) b->normal[i] = *normal;
+    if (b->normal && f->normal) b->normal[i] = *f->normal;
     b->pixels++;
 }
 
@@ -64,44 +113,107 @@ static int depth_pass(shade_band *b, int x, int y, double z)
     return 1;
 }
 
-/* One colour for the whole span; only depth is interpolated. */
-static void shade_flat(shade_band *b, const shade_surf *sf, const ras_span *s)
+/* The texture colour T at the cursor's pixel: uv divided by the weight,
+ * and its derivatives across and down the sample grid from the span's
+ * gradients of the weighted uv and of the weight (exact: both are
+ * linear in screen space over the polygon). */
+static vec3 texel(const shade_surf *sf, const ras_span *s, const cursor *c, int uv, frag *f)
 {
-    double z = s->a[ATTR_DEPTH], dz = s->da[ATTR_DEPTH];
-    int x;
-    for (x = s->x0; x < s->x1; x++, z += dz)
-        if (depth_pass(b, x, s->y, z)) put(b, x, s->y, sf->colour, &sf->normal);
+    double q = c->q[ATTR_WEIGHT], r = 1.0 / q, u = c->q[uv] * r, v = c->q[uv + 1] * r;
+    double dqx = s->da[ATTR_WEIGHT], dqy = s->dady[ATTR_WEIGHT];
+    float d[4], rgb[3];
+    d[0] = (float)((s->da[uv] - u * dqx) * r);
+    d[1] = (float)((s->da[uv + 1] - v * dqx) * r);
+    d[2] = (float)((s->dady[uv] - u * dqy) * r);
+    d[3] = (float)((s->dady[uv + 1] - v * dqy) * r);
+    tex_sample(sf->mat->texture, &sf->mat->sampler, (float)u, (float)v, d[0], d[1], d[2], d[3], rgb);
+    f->textured = true;
+    f->u = (float)u;
+    f->v = (float)v;
+    f->lod = tex_lod(sf->mat->texture, d[0], d[1], d[2], d[3]);
+    return v3(rgb[0], rgb[1], rgb[2]);
 }
 
-/* Interpolated vertex colours (and normals for the AOV). */
-static void shade_gouraud(shade_band *b, const ras_span *s)
+/* rest + T * colour: a textured colour put together. */
+static vec3 textured(vec3 colour, vec3 rest, vec3 T)
 {
-    const attr_layout *l = attr_layout_of(SHADE_GOURAUD);
+    return v3_add(rest, v3_mul(T, colour));
+}
+
+/* A fragment at sample x of span s, edge marked, nothing else found yet. */
+static frag frag_at(const ras_span *s, int x)
+{
+    frag f;
+    memset(&f, 0, sizeof f);
+    f.edge = x == s->x0 || x == s->x1 - 1;
+    return f;
+}
+
+/* One colour for the whole span; only depth is interpolated, and with a
+ * texture the uv. */
+static void shade_flat(shade_band *b, const shade_surf *sf, const ras_span *s)
+{
+    const attr_layout *l = attr_layout_of(SHADE_FLAT, 1);
     cursor c;
     int x;
     cur_init(&c, s);
     for (x = s->x0; x < s->x1; x++, cur_step(&c)) {
+        frag f = frag_at(s, x);
+        if (!depth_pass(b, x, s->y, c.q[ATTR_DEPTH])) continue;
+        f.normal = &sf->normal;
+        f.colour = sf->textured ? textured(sf->colour, sf->rest, texel(sf, s, &c, l->uv, &f))
+                                : sf->colour;
+        put(b, x, s->y, &f, c.q[ATTR_DEPTH]);
+    }
+}
+
+/* Interpolated vertex colours (and normals for the AOV); with a texture
+ * the two parts of the colour, put together with T per pixel. */
+static void shade_gouraud(shade_band *b, const shade_surf *sf, const ras_span *s)
+{
+    const attr_layout *l = attr_layout_of(SHADE_GOURAUD, sf->textured);
+    cursor c;
+    int x;
+    cur_init(&c, s);
+    for (x = s->x0; x < s->x1; x++, cur_step(&c)) {
+        frag f = frag_at(s, x);
         vec3 n;
         if (!depth_pass(b, x, s->y, c.q[ATTR_DEPTH])) continue;
-        if (b->normal) n = v3_norm(cur_vec(&c, l->normal));
-        put(b, x, s->y, cur_vec(&c, l->colour), b->normal ? &n : NULL);
+        if (l->normal < s->na && l->normal != ATTR_NONE) {
+            n = v3_norm(cur_vec(&c, l->normal));
+            f.normal = &n;
+        }
+        f.colour = cur_vec(&c, l->colour);
+        if (sf->textured)
+            f.colour = textured(f.colour, cur_vec(&c, l->rest), texel(sf, s, &c, l->uv, &f));
+        put(b, x, s->y, &f, c.q[ATTR_DEPTH]);
     }
 }
 
 /* The lighting equation per pixel with the renormalised, interpolated
- * normal at the interpolated world position. */
+ * normal at the interpolated world position; with a texture split into
+ * the two parts T joins. */
 static void shade_phong(shade_band *b, const shade_surf *sf, const ras_span *s)
 {
-    const attr_layout *l = attr_layout_of(SHADE_PHONG);
+    const attr_layout *l = attr_layout_of(SHADE_PHONG, sf->textured);
     cursor c;
     int x;
     cur_init(&c, s);
     for (x = s->x0; x < s->x1; x++, cur_step(&c)) {
-        vec3 n;
+        frag f = frag_at(s, x);
+        vec3 n, P, rest;
         if (!depth_pass(b, x, s->y, c.q[ATTR_DEPTH])) continue;
         n = v3_norm(cur_vec(&c, l->normal));
         if (sf->flip) n = v3_neg(n);
-        put(b, x, s->y, light_shade(b->env, sf->mat, cur_vec(&c, l->pos), n), &n);
+        f.normal = &n;
+        P = cur_vec(&c, l->pos);
+        if (sf->textured) {
+            light_shade_split(b->env, sf->mat, P, n, &f.colour, &rest);
+            f.colour = textured(f.colour, rest, texel(sf, s, &c, l->uv, &f));
+        } else {
+            f.colour = light_shade(b->env, sf->mat, P, n);
+        }
+        put(b, x, s->y, &f, c.q[ATTR_DEPTH]);
     }
 }
 
@@ -111,6 +223,6 @@ void shade_span(void *ctx, const ras_span *s)
     const shade_surf *sf = &b->surfs[s->tag];
     b->spans++;
     if (sf->mode == SHADE_FLAT) shade_flat(b, sf, s);
-    else if (sf->mode == SHADE_GOURAUD) shade_gouraud(b, s);
+    else if (sf->mode == SHADE_GOURAUD) shade_gouraud(b, sf, s);
     else shade_phong(b, sf, s);
 }

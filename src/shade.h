@@ -6,6 +6,7 @@
 
 #include <stdbool.h>
 #include "attr.h"
+#include "camera.h"
 #include "light.h"
 #include "raster.h"
 #include "frame.h"
@@ -13,13 +14,17 @@
 
 /* How the polygons of one tag are shaded. Flat polygons each have their
  * own surface (colour and normal precomputed, flipped when lit as a
- * two-sided back face); smooth ones share one per object and facing. */
+ * two-sided back face); smooth ones share one per object and facing.
+ * With a texture (textured: the material's, and the polygons carry uv),
+ * colour is the part the texture colour multiplies and rest the rest. */
 typedef struct shade_surf {
-    const material *mat;  /* phong */
+    const material *mat;
     vec3 colour;          /* flat */
+    vec3 rest;            /* flat, textured */
     vec3 normal;          /* flat: the unit normal the colour was lit with */
     shade_mode mode;
     bool flip;            /* phong: light with -N (two-sided back face) */
+    bool textured;
 } shade_surf;
 
 /* The band being shaded: rows y0 .. y0 + rows - 1 of a width-wide sample
@@ -28,6 +33,8 @@ typedef struct shade_surf {
 typedef struct shade_band {
     const shade_surf *surfs;
     const light_env *env;
+    const cam_view *cam;  /* the depth view's distances */
+    sl_view view;         /* what the samples get (put) */
     int width, y0;
     float *rgba;
     float *depth;
@@ -35,10 +42,15 @@ typedef struct shade_band {
     long long spans, pixels;
 } shade_band;
 
-/* The attributes a polygon of mode m carries: its mode's layout, less the
- * normal when only the normal AOV would read it and want_normal says the
- * AOV is not being made. */
-attr_layout shade_layout(shade_mode m, bool want_normal);
+/* The attributes a polygon of mode m carries, textured or not: its mode's
+ * layout, less the normal when only the normal AOV would read it and
+ * want_normal says the AOV is not being made. */
+attr_layout shade_layout(shade_mode m, bool want_normal, bool textured);
+
+/* The false colour of level of detail lod: blue at level 0 through cyan,
+ * green, yellow to red at level 4 and beyond, blended between levels (the
+ * lod view, and overdraw's writes - 1). */
+vec3 shade_lod_colour(float lod);
 
 /* A ras_span_fn: shades span s into the shade_band ctx with its surface
  * s->tag. Each pixel passing the depth test (less) gets its colour, alpha

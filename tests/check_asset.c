@@ -40,7 +40,7 @@ static void free_copy(ast_kind kind, void *data)
     free(data);
 }
 
-static const ast_options smooth180 = {180.0f}, smooth30 = {30.0f};
+static const ast_options smooth180 = {180.0f, 0}, smooth30 = {30.0f, 0};
 
 START_TEST(a_file_is_loaded_once_however_it_is_spelt)
 {

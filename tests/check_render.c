@@ -525,7 +525,7 @@ START_TEST(bands_on_threads_give_identical_pixels)
     /* A Phong-lit sphere over several bands, on 1 and on 3 threads: the
      * bands are independent, so every float of the image is the same. */
     fixture x;
-    sl_render_options opt = {3, NULL};
+    sl_render_options opt = {3, NULL, SL_VIEW_LIT};
     sl_error e;
     img one;
     mesh *m;
@@ -558,7 +558,7 @@ START_TEST(cancel_flag_stops_the_frame)
 {
     fixture x;
     volatile sig_atomic_t stop = 1;
-    sl_render_options opt = {2, &stop};
+    sl_render_options opt = {2, &stop, SL_VIEW_LIT};
     sl_error e;
     fx_init(&x);
     fx_object(&x, fx_square(&x, 0, 0, 1, -2), 0, SHADE_FLAT);
@@ -585,23 +585,25 @@ static void claim(int *used, int count, int at, int width)
 START_TEST(attribute_layouts_tile_their_floats)
 {
     static const shade_mode modes[] = {SHADE_FLAT, SHADE_GOURAUD, SHADE_PHONG};
-    int i, want_normal, k;
+    int i, want_normal, textured, k;
     for (i = 0; i < 3; i++)
-        for (want_normal = 0; want_normal < 2; want_normal++) {
-            attr_layout l = shade_layout(modes[i], want_normal);
-            int used[ATTR_MAX] = {0}, end = l.count > ATTR_CARRIED ? l.count : ATTR_CARRIED;
-            /* room for uv, and for the depth and weight it needs */
-            ck_assert_int_le(end + ATTR_UV_WIDTH, ATTR_MAX);
-            ck_assert_int_ge(l.count, 1);
-            used[ATTR_DEPTH] = 1;
-            if (l.count > ATTR_WEIGHT) used[ATTR_WEIGHT] = 1;
-            claim(used, l.count, l.colour, ATTR_COLOUR_WIDTH);
-            claim(used, l.count, l.pos, ATTR_POS_WIDTH);
-            claim(used, l.count, l.normal, ATTR_NORMAL_WIDTH);
-            claim(used, l.count, l.uv, ATTR_UV_WIDTH);
-            for (k = 0; k < l.count; k++) ck_assert_int_eq(used[k], 1); /* no gap */
-            ck_assert_int_le(attr_clip_count(&l), ATTR_CLIP_MAX);
-        }
+        for (want_normal = 0; want_normal < 2; want_normal++)
+            for (textured = 0; textured < 2; textured++) {
+                attr_layout l = shade_layout(modes[i], want_normal, textured);
+                int used[ATTR_MAX] = {0};
+                ck_assert_int_ge(l.count, 1);
+                ck_assert_int_le(l.count, ATTR_MAX);
+                ck_assert_int_eq(l.uv != ATTR_NONE, textured);
+                used[ATTR_DEPTH] = 1;
+                if (l.count > ATTR_WEIGHT) used[ATTR_WEIGHT] = 1;
+                claim(used, l.count, l.colour, ATTR_COLOUR_WIDTH);
+                claim(used, l.count, l.rest, ATTR_COLOUR_WIDTH);
+                claim(used, l.count, l.pos, ATTR_POS_WIDTH);
+                claim(used, l.count, l.normal, ATTR_NORMAL_WIDTH);
+                claim(used, l.count, l.uv, ATTR_UV_WIDTH);
+                for (k = 0; k < l.count; k++) ck_assert_int_eq(used[k], 1); /* no gap */
+                ck_assert_int_le(attr_clip_count(&l), ATTR_CLIP_MAX);
+            }
 }
 END_TEST
 
@@ -613,10 +615,10 @@ static void assert_at(int at, int table_at)
 
 START_TEST(attribute_layouts_carry_what_each_shader_reads)
 {
-    attr_layout flat = shade_layout(SHADE_FLAT, true);
-    attr_layout gouraud = shade_layout(SHADE_GOURAUD, false);
-    attr_layout gouraud_aov = shade_layout(SHADE_GOURAUD, true);
-    attr_layout phong = shade_layout(SHADE_PHONG, false);
+    attr_layout flat = shade_layout(SHADE_FLAT, true, 0);
+    attr_layout gouraud = shade_layout(SHADE_GOURAUD, false, 0);
+    attr_layout gouraud_aov = shade_layout(SHADE_GOURAUD, true, 0);
+    attr_layout phong = shade_layout(SHADE_PHONG, false, 0);
     const attr_layout *t[3];
     const attr_layout *l[3] = {&gouraud, &gouraud_aov, &phong};
     int i;
@@ -627,8 +629,8 @@ START_TEST(attribute_layouts_carry_what_each_shader_reads)
     ck_assert_int_ne(gouraud_aov.normal, ATTR_NONE);
     ck_assert_int_ne(phong.pos, ATTR_NONE);
     ck_assert_int_ne(phong.normal, ATTR_NONE);
-    t[0] = t[1] = attr_layout_of(SHADE_GOURAUD);
-    t[2] = attr_layout_of(SHADE_PHONG);
+    t[0] = t[1] = attr_layout_of(SHADE_GOURAUD, 0);
+    t[2] = attr_layout_of(SHADE_PHONG, 0);
     for (i = 0; i < 3; i++) {
         assert_at(l[i]->colour, t[i]->colour);
         assert_at(l[i]->pos, t[i]->pos);

@@ -718,29 +718,6 @@ START_TEST(animation_checked_at_every_frame)
 }
 END_TEST
 
-/* Textures are not drawn yet: the scene loads, with a warning. */
-START_TEST(texture_warns)
-{
-    char path[512], msg[2048], want[1024];
-    sl_diag d;
-    scn_doc *doc;
-    write_file(path, sizeof path, "texture.json",
-        "{\"objects\": [{\"mesh\": {\"primitive\": \"cube\"},"
-        " \"material\": {\"texture\": \"wood.png\", \"texture_filter\": \"nearest\"}}]}");
-    sl_diag_init(&d);
-    doc = load_with("texture.json", NULL, &d);
-    ck_assert_ptr_nonnull(doc);
-    ck_assert_uint_eq(d.count, 1);
-    ck_assert_int_eq(d.items[0].severity, SL_WARNING);
-    sl_error_format(&d.items[0], msg, sizeof msg);
-    snprintf(want, sizeof want, "%s/texture.json:1:59: warning: texture mapping is "
-             "not supported yet; ignored", tmp);
-    ck_assert_str_eq(msg, want);
-    sl_diag_free(&d);
-    scn_free(doc);
-}
-END_TEST
-
 typedef struct {
     const scn_doc *doc;
     int frame;
@@ -876,7 +853,6 @@ int main(void)
     ts_add(s, "animation_linear_and_smooth", animation_linear_and_smooth, 0);
     ts_add(s, "animation_checked_at_every_frame",
            animation_checked_at_every_frame, 0);
-    ts_add(s, "texture_warns", texture_warns, 0);
     ts_add(s, "frames_build_on_threads_at_once",
            frames_build_on_threads_at_once, 0);
     ts_add(s, "no_json_tree_outlives_loading", no_json_tree_outlives_loading, 0);

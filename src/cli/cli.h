@@ -17,6 +17,7 @@ typedef struct cli {
     int has_frames, first, last; /* --frames */
     int shard_k, shard_n;
     int check, list, deps, stats, quiet, resume;
+    sl_view view;       /* --view */
     int progress;       /* 1 on, 0 off, -1 when standard error is a terminal */
     char **files;
     int nfiles;

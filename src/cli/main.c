@@ -7,7 +7,7 @@
 
 enum {
     OPT_SHADING = 256, OPT_SAMPLES, OPT_SHARD, OPT_LIST, OPT_CHECK, OPT_STATS,
-    OPT_PROGRESS, OPT_RESUME, OPT_VERSION
+    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_VIEW
 };
 
 static const char usage_text[] =
@@ -28,6 +28,8 @@ static const char usage_text[] =
     "      --check           validate every file, report every error, render nothing\n"
     "      --resume          skip frames whose output already exists\n"
     "      --stats           one line of figures per frame, peak memory at the end\n"
+    "      --view VIEW       a false-colour view instead of the lit image: normal,\n"
+    "                        depth, uv, lod, overdraw or edges (lit: the image)\n"
     "      --progress        progress on standard error (default on a terminal)\n"
     "  -q, --quiet           errors only\n"
     "  -h, --help            this help\n"
@@ -140,25 +142,41 @@ static int set_threads(cli *c, const char *arg)
     return 0;
 }
 
-/* --shading MODE: a name sl_shading_name gives; the message lists them. */
-static int set_shading(cli *c, const char *m)
+/* The index of arg among the names name(0), name(1)... into *out; when
+ * it is none of them, a message for option opt that lists them. */
+static int pick_name(const char *opt, const char *arg, const char *(*name)(int), int *out)
 {
-    char fmt[128];
+    char fmt[160];
     size_t len = 0;
     int i;
-    for (i = 0; sl_shading_name(i); i++)
-        if (strcmp(m, sl_shading_name(i)) == 0) {
-            c->shading = m;
+    for (i = 0; name(i); i++)
+        if (strcmp(arg, name(i)) == 0) {
+            *out = i;
             return 0;
         }
-    len += (size_t)snprintf(fmt, sizeof fmt, "--shading takes");
-    for (i = 0; sl_shading_name(i) && len < sizeof fmt; i++)
+    len += (size_t)snprintf(fmt, sizeof fmt, "%s takes", opt);
+    for (i = 0; name(i) && len < sizeof fmt; i++)
         len += (size_t)snprintf(fmt + len, sizeof fmt - len, "%s %s",
-                                i == 0 ? "" : sl_shading_name(i + 1) ? "," : " or",
-                                sl_shading_name(i));
+                                i == 0 ? "" : name(i + 1) ? "," : " or", name(i));
     if (len < sizeof fmt) snprintf(fmt + len, sizeof fmt - len, ", not '%%s'");
-    cli_usage_error(fmt, m);
+    cli_usage_error(fmt, arg);
     return -1;
+}
+
+static int set_shading(cli *c, const char *m)
+{
+    int i;
+    if (pick_name("--shading", m, sl_shading_name, &i)) return -1;
+    c->shading = m;
+    return 0;
+}
+
+static int set_view(cli *c, const char *v)
+{
+    int i;
+    if (pick_name("--view", v, sl_view_name, &i)) return -1;
+    c->view = (sl_view)i;
+    return 0;
 }
 
 static const struct option longs[] = {
@@ -175,6 +193,7 @@ static const struct option longs[] = {
     {"check", no_argument, NULL, OPT_CHECK},
     {"resume", no_argument, NULL, OPT_RESUME},
     {"stats", no_argument, NULL, OPT_STATS},
+    {"view", required_argument, NULL, OPT_VIEW},
     {"progress", no_argument, NULL, OPT_PROGRESS},
     {"quiet", no_argument, NULL, 'q'},
     {"help", no_argument, NULL, 'h'},
@@ -199,6 +218,7 @@ static int take_option(cli *c, int ch, char **argv)
     case OPT_CHECK: c->check = 1; return 0;
     case OPT_RESUME: c->resume = 1; return 0;
     case OPT_STATS: c->stats = 1; return 0;
+    case OPT_VIEW: return set_view(c, optarg);
     case OPT_PROGRESS: c->progress = 1; return 0;
     case 'q': c->quiet = 1; c->progress = 0; return 0;
     case 'h': fputs(usage_text, stdout); return 1;

@@ -263,6 +263,7 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     memset(&opt, 0, sizeof opt);
     opt.threads = c->threads;
     opt.resume = c->resume;
+    opt.view = c->view;
     opt.cancel = &stop_signal;
     opt.done = on_done;
     opt.ctx = &g;
