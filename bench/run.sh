@@ -45,6 +45,42 @@ median_ms() {
     done | median
 }
 
+# Builds ../shared's OpenGL reference renderer into $WORK/glref when its
+# libraries are there (Debian's libosmesa6-dev), and prints its path;
+# nothing when it cannot be built.
+build_glref() {
+    pkg-config --exists osmesa 2>/dev/null || return 0
+    mkdir -p "$WORK/glref"
+    cp -r "$SHARED/tools/glref/Makefile" "$SHARED/tools/glref/src" "$WORK/glref/"
+    make -s -C "$WORK/glref" glref >/dev/null 2>&1 && echo "$WORK/glref/glref"
+}
+
+# Prints the median wall-clock milliseconds of RUNS whole runs of glref
+# ARGS (llvmpipe, 2 threads), start to PNG written, as a user runs it.
+glref_ms() {
+    g=$1
+    shift
+    for _ in $(seq "$RUNS"); do
+        s=$(date +%s%N)
+        GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=2 "$g" -q "$@" >/dev/null 2>&1
+        e=$(date +%s%N)
+        echo $(( (e - s) / 1000000 ))
+    done | median
+}
+
+# W4, 25 textured cows on a textured floor, scanlit beside glref.
+bench_w4() {
+    g=$(build_glref)
+    s=$(median_ms -j "$JOBS" -o out/w4.png w4_textured.json)
+    if [ -z "$g" ]; then
+        printf '%-28s %10s   (glref: not built, needs libosmesa6-dev)\n' "W4 textured" "$s"
+        return 0
+    fi
+    r=$(glref_ms "$g" -o out/w4_gl.png w4_textured.json)
+    printf '%-28s %10s   glref %s ms, ratio %s\n' "W4 textured" "$s" "$r" \
+        "$(awk -v a="$s" -v b="$r" 'BEGIN {printf "%.2f", a / b}')"
+}
+
 # A subshell, so that its cd does not reach the job-scaling part.
 bench_shared() (
     if [ ! -d "$SHARED/bench" ]; then
@@ -68,6 +104,7 @@ bench_shared() (
     printf '%-28s %10s\n' "W2 terrain" "$(median_ms -j "$JOBS" -o out/w2.png w2_terrain.json)"
     t=$(median_ms -j "$JOBS" -f 1-24 -o 'out/w3/bunny-####.png' w3_bunny.json)
     printf '%-28s %10s\n' "W3 bunny turntable (24)" "$((t / 24))"
+    bench_w4
     echo "== one frame's figures"
     "$SCANLIT" -q -j "$JOBS" --stats -o out/w2.png w2_terrain.json
 )
