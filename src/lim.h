@@ -13,6 +13,7 @@
 #define LIM_SAMPLES_MAX SL_MAX_SAMPLES
 /* The most threads a run or a frame uses. */
 #define LIM_THREADS_MAX SL_MAX_THREADS
+#define LIM_TEXTURE_MAX 16384 /* the largest texture side, in texels */
 
 /* The raster snaps vertices to a grid of 2^LIM_SUB_BITS steps per sample. */
 #define LIM_SUB_BITS 8

@@ -1,4 +1,5 @@
-/* Reading OpenEXR files back through OpenEXRCore, for the tests. */
+/* Reading OpenEXR files back through OpenEXRCore, and writing small ones,
+ * for the tests. */
 #include <check.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -65,3 +66,85 @@ void tx_channel(exr_context_t ctxt, const char *name,
     free(junk);
 }
 
+
+/* Points each channel of the encoder at its plane, from the chunk's
+ * corner (x, y) on. */
+static void bind_planes(exr_encode_pipeline_t *enc, int width,
+                        const tx_plane *planes, int n, int x, int y)
+{
+    int c, i;
+    for (c = 0; c < enc->channel_count; c++) {
+        exr_coding_channel_info_t *ch = &enc->channels[c];
+        for (i = 0; i < n && strcmp(planes[i].name, ch->channel_name); i++)
+            continue;
+        ck_assert_int_lt(i, n);
+        ch->encode_from_ptr =
+            (const uint8_t *)(planes[i].data + (size_t)y * width + x);
+        ch->user_pixel_stride = sizeof(float);
+        ch->user_line_stride = (int32_t)sizeof(float) * width;
+        ch->user_data_type = EXR_PIXEL_FLOAT;
+        ch->user_bytes_per_element = sizeof(float);
+    }
+}
+
+/* Encodes the chunk ci, whose corner is (x, y), with enc; the first
+ * chunk initialises enc. */
+static void write_chunk(exr_context_t ctxt, exr_encode_pipeline_t *enc,
+                        exr_chunk_info_t *ci, int first, int width,
+                        const tx_plane *planes, int n, int x, int y)
+{
+    ck_assert_int_eq(first ? exr_encoding_initialize(ctxt, 0, ci, enc)
+                           : exr_encoding_update(ctxt, 0, ci, enc),
+                     EXR_ERR_SUCCESS);
+    bind_planes(enc, width, planes, n, x, y);
+    if (first)
+        ck_assert_int_eq(exr_encoding_choose_default_routines(ctxt, 0, enc),
+                         EXR_ERR_SUCCESS);
+    ck_assert_int_eq(exr_encoding_run(ctxt, 0, enc), EXR_ERR_SUCCESS);
+}
+
+void tx_write(const char *path, int width, int height, const tx_plane *planes,
+              int n, int tile)
+{
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
+    exr_context_t ctxt = NULL;
+    exr_chunk_info_t ci;
+    int part, i, x, y;
+    int32_t lines;
+    ck_assert_int_eq(exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &init),
+                     EXR_ERR_SUCCESS);
+    ck_assert_int_eq(exr_add_part(ctxt, NULL, tile ? EXR_STORAGE_TILED : EXR_STORAGE_SCANLINE,
+                                  &part),
+                     EXR_ERR_SUCCESS);
+    ck_assert_int_eq(exr_initialize_required_attr_simple(ctxt, part, width, height,
+                                                         EXR_COMPRESSION_ZIP),
+                     EXR_ERR_SUCCESS);
+    if (tile)
+        ck_assert_int_eq(exr_set_tile_descriptor(ctxt, part, (uint32_t)tile, (uint32_t)tile,
+                                                 EXR_TILE_ONE_LEVEL, EXR_TILE_ROUND_DOWN),
+                         EXR_ERR_SUCCESS);
+    for (i = 0; i < n; i++)
+        ck_assert_int_eq(exr_add_channel(ctxt, part, planes[i].name, planes[i].type,
+                                         EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1),
+                         EXR_ERR_SUCCESS);
+    ck_assert_int_eq(exr_write_header(ctxt), EXR_ERR_SUCCESS);
+    if (tile) {
+        for (y = 0; y < height; y += tile)
+            for (x = 0; x < width; x += tile) {
+                ck_assert_int_eq(exr_write_tile_chunk_info(ctxt, 0, x / tile, y / tile, 0, 0,
+                                                           &ci),
+                                 EXR_ERR_SUCCESS);
+                write_chunk(ctxt, &enc, &ci, x == 0 && y == 0, width, planes, n, x, y);
+            }
+    } else {
+        ck_assert_int_eq(exr_get_scanlines_per_chunk(ctxt, 0, &lines), EXR_ERR_SUCCESS);
+        for (y = 0; y < height; y += lines) {
+            ck_assert_int_eq(exr_write_scanline_chunk_info(ctxt, 0, y, &ci),
+                             EXR_ERR_SUCCESS);
+            write_chunk(ctxt, &enc, &ci, y == 0, width, planes, n, 0, y);
+        }
+    }
+    exr_encoding_destroy(ctxt, &enc);
+    ck_assert_int_eq(exr_finish(&ctxt), EXR_ERR_SUCCESS);
+}

@@ -1,4 +1,5 @@
-/* Reading OpenEXR files back through OpenEXRCore, for the tests (tx_). */
+/* Reading OpenEXR files back through OpenEXRCore, and writing small ones,
+ * for the tests (tx_). */
 #ifndef TESTEXR_H
 #define TESTEXR_H
 
@@ -12,5 +13,19 @@ exr_context_t tx_open(const char *path);
  * there is no such channel. */
 void tx_channel(exr_context_t ctxt, const char *name, exr_pixel_type_t type,
                 void *out, int elem);
+
+/* One channel to write: its name, its type in the file (HALF or FLOAT),
+ * and width * height values, rows top-down. */
+typedef struct tx_plane {
+    const char *name;
+    exr_pixel_type_t type;
+    const float *data;
+} tx_plane;
+
+/* Writes a ZIP-compressed OpenEXR of width x height with the n channels
+ * of planes, in scanlines, or in tile x tile tiles (one level) when tile
+ * is not 0. Fails the test when it cannot. */
+void tx_write(const char *path, int width, int height, const tx_plane *planes,
+              int n, int tile);
 
 #endif

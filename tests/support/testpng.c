@@ -69,6 +69,77 @@ int tp_write_rgb8(const char *path, int width, int height, const uint8_t *rgb)
     return png_image_write_to_file(&p, path, 0, rgb, 0, NULL) ? 0 : -1;
 }
 
+/* Header and palette, then rows when there are any. Runs under
+ * png_write_to's setjmp. */
+static void emit_png(png_structp wr, png_infop info, const tp_png *p,
+                     png_bytepp rows)
+{
+    png_set_IHDR(wr, info, (png_uint_32)p->width, (png_uint_32)p->height,
+                 p->bits, p->color_type, p->interlace,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    if (p->palette)
+        png_set_PLTE(wr, info, (png_const_colorp)p->palette, p->npalette);
+    png_write_info(wr, info);
+    if (!rows) return;
+    png_write_image(wr, rows);
+    png_write_end(wr, info);
+}
+
+/* The setjmp boundary: no locals change after it. */
+static int png_write_to(png_structp wr, png_infop info, const tp_png *p,
+                        png_bytepp rows)
+{
+    if (setjmp(png_jmpbuf(wr))) return -1;
+    emit_png(wr, info, p, rows);
+    return 0;
+}
+
+/* Writes p, all of it when rows is given, else only up to the header. */
+static int write_png(const char *path, const tp_png *p, png_bytepp rows)
+{
+    FILE *f = fopen(path, "wb");
+    png_structp wr;
+    png_infop info = NULL;
+    int rc = -1;
+    if (!f) return -1;
+    wr = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    if (wr) info = png_create_info_struct(wr);
+    if (info) {
+        png_init_io(wr, f);
+        rc = png_write_to(wr, info, p, rows);
+    }
+    png_destroy_write_struct(&wr, &info);
+    return fclose(f) == 0 ? rc : -1;
+}
+
+int tp_write_png(const char *path, const tp_png *p)
+{
+    int channels = p->color_type == PNG_COLOR_TYPE_RGB_ALPHA ? 4
+                   : p->color_type == PNG_COLOR_TYPE_RGB     ? 3
+                   : p->color_type == PNG_COLOR_TYPE_GA      ? 2
+                                                              : 1;
+    size_t rowbytes = ((size_t)p->width * channels * p->bits + 7) / 8;
+    png_bytepp rows = malloc((size_t)p->height * sizeof *rows);
+    int y, rc;
+    if (!rows) return -1;
+    for (y = 0; y < p->height; y++)
+        rows[y] = (png_bytep)p->data + (size_t)y * rowbytes;
+    rc = write_png(path, p, rows);
+    free(rows);
+    return rc;
+}
+
+int tp_write_png_header(const char *path, unsigned width, unsigned height)
+{
+    tp_png p;
+    memset(&p, 0, sizeof p);
+    p.width = (int)width;
+    p.height = (int)height;
+    p.color_type = PNG_COLOR_TYPE_RGB;
+    p.bits = 8;
+    return write_png(path, &p, NULL);
+}
+
 void tp_slurp(const char *path, char *buf, size_t size)
 {
     FILE *f = fopen(path, "r");

@@ -20,6 +20,24 @@ void tp_free(tp_image *im);
 /* Writes an 8-bit RGB PNG of width*height*3 bytes; returns 0 or -1. */
 int tp_write_rgb8(const char *path, int width, int height, const uint8_t *rgb);
 
+/* A PNG as libpng writes it: rows top-down, packed as the file holds them
+ * (samples under 8 bits several to a byte, 16-bit ones big-endian);
+ * palette is npalette RGB triples for PNG_COLOR_TYPE_PALETTE, else NULL;
+ * interlace is PNG_INTERLACE_NONE or PNG_INTERLACE_ADAM7. */
+typedef struct tp_png {
+    int width, height, color_type, bits, interlace;
+    const uint8_t *data;
+    const uint8_t *palette;
+    int npalette;
+} tp_png;
+
+/* Writes p to path through libpng's low-level API; returns 0 or -1. */
+int tp_write_png(const char *path, const tp_png *p);
+
+/* Writes the signature and the IHDR of an 8-bit RGB PNG of width x height
+ * and nothing after: a file cut short after its header. Returns 0 or -1. */
+int tp_write_png_header(const char *path, unsigned width, unsigned height);
+
 /* The contents of a small file into buf, NUL-terminated and truncated to
  * size; "" when it cannot be read. */
 void tp_slurp(const char *path, char *buf, size_t size);

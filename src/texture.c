@@ -1,0 +1,299 @@
+/* Textures: the mip chain, its box filter, the samplers, and tex_load's
+ * choice of decoder (texture_png.c, texture_exr.c). Coordinates are worked
+ * in double so that hand-worked values come out exact and a huge u cannot
+ * reach an integer conversion. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "error.h"
+#include "lim.h"
+#include "texture_io.h"
+
+/* A side of LIM_TEXTURE_MAX texels has at most TEX_LEVELS_MAX levels. */
+LIM_ASSERT(levels_fit, LIM_TEXTURE_MAX < (1L << TEX_LEVELS_MAX));
+
+/* ---- the chain ---- */
+
+int tex_check_size(const char *path, long long width, long long height,
+                   sl_error *err)
+{
+    if (width <= 0 || height <= 0)
+        return err_set(err, path, 0, 0, "", "texture has no texels (%lld x %lld)",
+                       width, height);
+    if (width > LIM_TEXTURE_MAX || height > LIM_TEXTURE_MAX)
+        return err_set(err, path, 0, 0, "",
+                       "texture is %lld x %lld texels; the limit is %d per side",
+                       width, height, LIM_TEXTURE_MAX);
+    return 0;
+}
+
+/* Level sizes halve, rounding down, to 1 x 1: one level more than there
+ * are halvings of the longer side. At the limit the chain holds 4/3 of
+ * level 0, far from overflowing size_t. */
+tex *tex_alloc(int width, int height)
+{
+    tex *t = calloc(1, sizeof *t);
+    size_t total = 0, at = 0;
+    float *block;
+    int k;
+    if (!t) return NULL;
+    for (t->levels = 1; width >> t->levels || height >> t->levels; t->levels++)
+        continue;
+    for (k = 0; k < t->levels; k++) {
+        t->level[k].width = width >> k > 1 ? width >> k : 1;
+        t->level[k].height = height >> k > 1 ? height >> k : 1;
+        total += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
+    }
+    if (!(block = calloc(total, sizeof *block))) {
+        free(t);
+        return NULL;
+    }
+    for (k = 0; k < t->levels; k++) {
+        t->level[k].rgb = block + at;
+        at += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
+    }
+    return t;
+}
+
+void tex_free(tex *t)
+{
+    if (!t) return;
+    free(t->level[0].rgb);
+    free(t);
+}
+
+/* The source texels that dest texel i of n covers along a side of w, and
+ * their weights. Scaled by n, dest i spans [i w, (i + 1) w) and source s
+ * spans [s n, (s + 1) n), so the overlaps are exact integers and weight
+ * overlap / w. As w is 2n, 2n + 1 or (w = n = 1) 1, a span is at most
+ * 2 + 1/n long and starts a multiple of 1/n into a texel, so it ends
+ * within the third texel it touches. Returns the count. */
+static int box_taps(int i, int w, int n, int *first, double weight[3])
+{
+    long lo = (long)i * w, hi = lo + w;
+    int s = (int)(lo / n), count = 0;
+    *first = s;
+    for (; (long)s * n < hi; s++) {
+        long a = (long)s * n > lo ? (long)s * n : lo;
+        long b = (long)(s + 1) * n < hi ? (long)(s + 1) * n : hi;
+        weight[count++] = (double)(b - a) / w;
+    }
+    return count;
+}
+
+/* Fills dst from src, one level down, texel by texel. */
+static void box_level(const tex_level *src, const tex_level *dst)
+{
+    int x, y, tx, ty, c, x0, y0, nx, ny;
+    double wx[3], wy[3];
+    for (y = 0; y < dst->height; y++) {
+        ny = box_taps(y, src->height, dst->height, &y0, wy);
+        for (x = 0; x < dst->width; x++) {
+            double sum[3] = {0, 0, 0};
+            float *out = dst->rgb + 3 * ((size_t)y * (size_t)dst->width + (size_t)x);
+            nx = box_taps(x, src->width, dst->width, &x0, wx);
+            for (ty = 0; ty < ny; ty++)
+                for (tx = 0; tx < nx; tx++) {
+                    const float *in = src->rgb + 3 * ((size_t)(y0 + ty) * (size_t)src->width +
+                                                      (size_t)(x0 + tx));
+                    for (c = 0; c < 3; c++) sum[c] += wy[ty] * wx[tx] * in[c];
+                }
+            for (c = 0; c < 3; c++) out[c] = (float)sum[c];
+        }
+    }
+}
+
+/* Rows are top-down, but splitting a side into n equal spans is the same
+ * from either end, so the filter needs no flip. */
+static void build_mips(tex *t)
+{
+    int k;
+    for (k = 1; k < t->levels; k++) box_level(&t->level[k - 1], &t->level[k]);
+}
+
+/* The PNG signature and the OpenEXR magic number 20000630, little-endian. */
+static const unsigned char png_magic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+static const unsigned char exr_magic[4] = {0x76, 0x2f, 0x31, 0x01};
+
+int tex_load(const char *path, int srgb, tex **out, sl_error *err)
+{
+    file_buf f;
+    int rc;
+    *out = NULL;
+    if (file_read(path, &f, err) != 0) return -1;
+    if (f.len >= sizeof png_magic && !memcmp(f.data, png_magic, sizeof png_magic))
+        rc = tex_png_decode(path, &f, srgb, out, err);
+    else if (f.len >= sizeof exr_magic && !memcmp(f.data, exr_magic, sizeof exr_magic))
+        rc = tex_exr_decode(path, &f, out, err);
+    else
+        rc = err_set(err, path, 0, 0, "", "not a PNG or OpenEXR image");
+    file_free(&f);
+    if (rc == 0) build_mips(*out);
+    return rc;
+}
+
+/* ---- sampling ---- */
+
+/* The samplers take double coordinates: a probe offset from a float u may
+ * leave float's range, and nothing here converts it back. */
+
+static const tex_level *level_of(const tex *t, int level)
+{
+    return &t->level[level < 0 ? 0 : level >= t->levels ? t->levels - 1 : level];
+}
+
+/* Texel (i, j) with j counted from the bottom row. */
+static const float *texel(const tex_level *l, int i, int j)
+{
+    return l->rgb + 3 * ((size_t)(l->height - 1 - j) * (size_t)l->width + (size_t)i);
+}
+
+/* u brought into [0, 1] (repeat: [0, 1), give or take a rounding to 1,
+ * which wrap_index folds back), so that every product with a side is
+ * small enough for an int. */
+static double unit_coord(double u, tex_wrap wrap)
+{
+    if (!isfinite(u)) u = 0.0;
+    if (wrap == TEX_CLAMP) return u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
+    return u - floor(u);
+}
+
+/* Index i of a side of n texels, tiled or held at the edges. */
+static int wrap_index(int i, int n, tex_wrap wrap)
+{
+    if (wrap == TEX_CLAMP) return i < 0 ? 0 : i >= n ? n - 1 : i;
+    i %= n;
+    return i < 0 ? i + n : i;
+}
+
+void tex_nearest(const tex *t, int level, float u, float v, tex_wrap wrap,
+                 float rgb[3])
+{
+    const tex_level *l = level_of(t, level);
+    int i = wrap_index((int)floor(unit_coord(u, wrap) * l->width), l->width, wrap);
+    int j = wrap_index((int)floor(unit_coord(v, wrap) * l->height), l->height, wrap);
+    memcpy(rgb, texel(l, i, j), 3 * sizeof *rgb);
+}
+
+/* The two texels around coordinate u along a side of n, and how far u is
+ * from the first one's centre towards the second's. */
+static double lerp_pair(double u, int n, tex_wrap wrap, int pair[2])
+{
+    double x = unit_coord(u, wrap) * n - 0.5, i = floor(x);
+    pair[0] = wrap_index((int)i, n, wrap);
+    pair[1] = wrap_index((int)i + 1, n, wrap);
+    return x - i;
+}
+
+static void bilinear_at(const tex_level *l, double u, double v, tex_wrap wrap,
+                        float rgb[3])
+{
+    int ix[2], jy[2], c;
+    double fx = lerp_pair(u, l->width, wrap, ix);
+    double fy = lerp_pair(v, l->height, wrap, jy);
+    const float *a = texel(l, ix[0], jy[0]), *b = texel(l, ix[1], jy[0]);
+    const float *d = texel(l, ix[0], jy[1]), *e = texel(l, ix[1], jy[1]);
+    for (c = 0; c < 3; c++) {
+        double lo = a[c] + fx * (b[c] - a[c]), hi = d[c] + fx * (e[c] - d[c]);
+        rgb[c] = (float)(lo + fy * (hi - lo));
+    }
+}
+
+void tex_bilinear(const tex *t, int level, float u, float v, tex_wrap wrap,
+                  float rgb[3])
+{
+    bilinear_at(level_of(t, level), u, v, wrap, rgb);
+}
+
+static void trilinear_at(const tex *t, float lambda, double u, double v,
+                         tex_wrap wrap, float rgb[3])
+{
+    int last = t->levels - 1, k, c;
+    float below[3], above[3];
+    double f;
+    if (!(lambda > 0.0f) || lambda >= (float)last) {
+        bilinear_at(&t->level[lambda > 0.0f ? last : 0], u, v, wrap, rgb);
+        return;
+    }
+    k = (int)floorf(lambda);
+    f = (double)lambda - k;
+    bilinear_at(&t->level[k], u, v, wrap, below);
+    bilinear_at(&t->level[k + 1], u, v, wrap, above);
+    for (c = 0; c < 3; c++) rgb[c] = (float)(below[c] + f * (above[c] - below[c]));
+}
+
+void tex_trilinear(const tex *t, float lambda, float u, float v,
+                   tex_wrap wrap, float rgb[3])
+{
+    trilinear_at(t, lambda, u, v, wrap, rgb);
+}
+
+/* The lengths in level-0 texels of the footprint's two sides. */
+static void footprint(const tex *t, float dudx, float dvdx, float dudy,
+                      float dvdy, double *along_x, double *along_y)
+{
+    double w = t->level[0].width, h = t->level[0].height;
+    *along_x = hypot(dudx * w, dvdx * h);
+    *along_y = hypot(dudy * w, dvdy * h);
+}
+
+float tex_lod(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
+{
+    double lx, ly;
+    footprint(t, dudx, dvdx, dudy, dvdy, &lx, &ly);
+    return (float)log2(fmax(lx, ly));
+}
+
+/* N = min(ceil(major / minor), max_probes): a footprint with no width
+ * takes all it may, one with no size (or a non-finite one) just one. */
+static int probe_count(double major, double minor, int max_probes)
+{
+    double ratio;
+    if (max_probes <= 1 || !(major > 0.0) || !isfinite(major)) return 1;
+    ratio = minor > 0.0 ? ceil(major / minor) : max_probes;
+    return ratio < max_probes ? (int)ratio : max_probes;
+}
+
+void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
+                     float dvdy, int max_probes, float u, float v,
+                     tex_wrap wrap, float rgb[3])
+{
+    double lx, ly, du, dv, sum[3] = {0, 0, 0};
+    float lambda, probe[3];
+    int n, k, c;
+    footprint(t, dudx, dvdx, dudy, dvdy, &lx, &ly);
+    n = probe_count(fmax(lx, ly), fmin(lx, ly), max_probes);
+    if (n == 1) {
+        trilinear_at(t, tex_lod(t, dudx, dvdx, dudy, dvdy), u, v, wrap, rgb);
+        return;
+    }
+    du = lx >= ly ? dudx : dudy;
+    dv = lx >= ly ? dvdx : dvdy;
+    lambda = (float)log2(fmax(lx, ly) / n);
+    for (k = 0; k < n; k++) {
+        double at = (k + 0.5) / n - 0.5;
+        trilinear_at(t, lambda, u + at * du, v + at * dv, wrap, probe);
+        for (c = 0; c < 3; c++) sum[c] += probe[c];
+    }
+    for (c = 0; c < 3; c++) rgb[c] = (float)(sum[c] / n);
+}
+
+void tex_sample(const tex *t, const tex_sampler *s, float u, float v,
+                float dudx, float dvdx, float dudy, float dvdy,
+                float rgb[3])
+{
+    switch (s->filter) {
+    case TEX_NEAREST:
+        tex_nearest(t, 0, u, v, s->wrap, rgb);
+        break;
+    case TEX_BILINEAR:
+        tex_bilinear(t, 0, u, v, s->wrap, rgb);
+        break;
+    case TEX_TRILINEAR:
+        tex_trilinear(t, tex_lod(t, dudx, dvdx, dudy, dvdy), u, v, s->wrap, rgb);
+        break;
+    case TEX_ANISOTROPIC:
+        tex_anisotropic(t, dudx, dvdx, dudy, dvdy, s->max_probes, u, v, s->wrap, rgb);
+        break;
+    }
+}

@@ -1,0 +1,176 @@
+/* The PNG texture decoder: libpng reading the file from memory. libpng
+ * reports errors by longjmp; the jump is confined to png_decode, and all
+ * that decoding allocates hangs off the png_job of tex_png_decode, which
+ * frees it on every path, so nothing can leak across the jump. */
+#include <math.h>
+#include <png.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "lim.h"
+#include "error.h"
+#include "texture_io.h"
+
+/* One decode: the file, where libpng has read to, the first error, and
+ * what has been allocated so far. */
+typedef struct png_job {
+    const unsigned char *data;
+    size_t len, pos;
+    int srgb;
+    char msg[256];
+    png_bytep pixels;  /* the decoded image, rows top-down */
+    png_bytepp rows;   /* into pixels */
+    float *value;      /* the linear value of each sample value */
+    tex *t;
+} png_job;
+
+/* libpng's error callback: keeps the reason and jumps back to png_decode
+ * (returning would make libpng abort). */
+static void png_fail(png_structp png, png_const_charp what)
+{
+    png_job *j = png_get_error_ptr(png);
+    snprintf(j->msg, sizeof j->msg, "%s", what);
+    png_longjmp(png, 1);
+}
+
+/* Warnings are not errors, and the library never prints. */
+static void png_quiet(png_structp png, png_const_charp what)
+{
+    (void)png;
+    (void)what;
+}
+
+/* libpng's read callback. A file that ends early is an error at once:
+ * libpng would otherwise decode whatever the buffer held. */
+static void png_take(png_structp png, png_bytep out, size_t n)
+{
+    png_job *j = png_get_io_ptr(png);
+    if (n > j->len - j->pos) png_error(png, "the file ends before the image does");
+    memcpy(out, j->data + j->pos, n);
+    j->pos += n;
+}
+
+static unsigned long be32(const unsigned char *p)
+{
+    return (unsigned long)p[0] << 24 | (unsigned long)p[1] << 16 |
+           (unsigned long)p[2] << 8 | p[3];
+}
+
+/* The size the header declares, checked before libpng allocates anything,
+ * so the message is ours and says what the size is. A file whose first
+ * chunk is not IHDR is left to libpng, which refuses it. */
+static int png_check_header(const char *path, const png_job *j, sl_error *err)
+{
+    if (j->len < 24 || memcmp(j->data + 12, "IHDR", 4) != 0) return 0;
+    return tex_check_size(path, (long long)be32(j->data + 16),
+                          (long long)be32(j->data + 20), err);
+}
+
+/* IEC 61966-2-1, in double: exact to well below a float's precision. */
+static double srgb_decode(double e)
+{
+    return e <= 0.04045 ? e / 12.92 : pow((e + 0.055) / 1.055, 2.4);
+}
+
+/* The linear value of each of the 2^bits sample values: a table, as a
+ * 16-bit image may hold far more samples than there are values. */
+static float *sample_values(int bits, int srgb)
+{
+    size_t n = (size_t)1 << bits, v;
+    float *value = malloc(n * sizeof *value);
+    if (!value) return NULL;
+    for (v = 0; v < n; v++) {
+        double e = (double)v / (double)(n - 1);
+        value[v] = (float)(srgb ? srgb_decode(e) : e);
+    }
+    return value;
+}
+
+/* Level 0 from the decoded rows: the first three samples of each pixel
+ * (RGB after the expansion; a fourth, alpha, is skipped), big-endian when
+ * 16 bits. */
+static void png_to_level(const png_job *j, int channels, int bytes)
+{
+    const tex_level *l = &j->t->level[0];
+    float *out = l->rgb;
+    int x, y, c;
+    for (y = 0; y < l->height; y++)
+        for (x = 0; x < l->width; x++)
+            for (c = 0; c < 3; c++) {
+                const png_byte *p = j->rows[y] + ((size_t)x * channels + c) * bytes;
+                *out++ = j->value[bytes == 2 ? p[0] << 8 | p[1] : p[0]];
+            }
+}
+
+/* Everything libpng does, under png_decode's setjmp: palette and grey
+ * below 8 bits expanded, tRNS to alpha, grey to RGB, 16 bits kept, the
+ * passes of an interlaced image combined. */
+static void png_read_all(png_structp png, png_infop info, png_job *j)
+{
+    png_uint_32 width, height, y;
+    size_t rowbytes;
+    int bits;
+    png_read_info(png, info);
+    png_set_expand(png);
+    png_set_gray_to_rgb(png);
+    png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    width = png_get_image_width(png, info);
+    height = png_get_image_height(png, info);
+    rowbytes = png_get_rowbytes(png, info);
+    bits = png_get_bit_depth(png, info);
+    j->pixels = malloc(rowbytes * height);
+    j->rows = malloc(height * sizeof *j->rows);
+    j->value = sample_values(bits, j->srgb);
+    j->t = tex_alloc((int)width, (int)height);
+    if (!j->pixels || !j->rows || !j->value || !j->t) png_error(png, "out of memory");
+    for (y = 0; y < height; y++) j->rows[y] = j->pixels + y * rowbytes;
+    png_read_image(png, j->rows);
+    png_to_level(j, png_get_channels(png, info), bits / 8);
+}
+
+/* The setjmp boundary. It has no locals that change after setjmp, so
+ * nothing here can be clobbered by the jump. */
+static int png_decode(png_structp png, png_infop info, png_job *j)
+{
+    if (setjmp(png_jmpbuf(png))) return -1;
+    png_read_all(png, info, j);
+    return 0;
+}
+
+/* Owns the libpng structures and the job's buffers; the texture goes to
+ * the caller on success and is freed otherwise. libpng's own limits are
+ * set to ours too, in case the header check did not see the IHDR. */
+int tex_png_decode(const char *path, const file_buf *f, int srgb, tex **out,
+                   sl_error *err)
+{
+    png_job j;
+    png_structp png;
+    png_infop info = NULL;
+    int rc = -1;
+    *out = NULL;
+    memset(&j, 0, sizeof j);
+    j.data = (const unsigned char *)f->data;
+    j.len = f->len;
+    j.srgb = srgb;
+    if (png_check_header(path, &j, err) != 0) return -1;
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &j, png_fail, png_quiet);
+    if (png) info = png_create_info_struct(png);
+    if (!png || !info) {
+        snprintf(j.msg, sizeof j.msg, "out of memory");
+    } else {
+        png_set_read_fn(png, &j, png_take);
+        png_set_user_limits(png, LIM_TEXTURE_MAX, LIM_TEXTURE_MAX);
+        rc = png_decode(png, info, &j);
+    }
+    png_destroy_read_struct(&png, &info, NULL);
+    free(j.pixels);
+    free(j.rows);
+    free(j.value);
+    if (rc == 0) {
+        *out = j.t;
+        return 0;
+    }
+    tex_free(j.t);
+    return err_set(err, path, 0, 0, "", "cannot decode PNG: %s", j.msg);
+}

@@ -1,0 +1,884 @@
+/* Tests of the texture module (src/texture.c, texture_png.c,
+ * texture_exr.c): every texture is a small PNG or OpenEXR written here
+ * with libpng or OpenEXRCore into $BUILD/tests/tmp/texture, loaded with
+ * tex_load and sampled against values worked by hand. */
+#include <check.h>
+#include <math.h>
+#include <png.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "testexr.h"
+#include "testpng.h"
+#include "testsuite.h"
+#include "texture.h"
+
+/* ---- files ---- */
+
+/* The path of name in the scratch folder, into buf. */
+static const char *scratch(const char *name, char *buf, size_t size)
+{
+    char dir[512];
+    snprintf(buf, size, "%s/%s", ts_dir("tmp/texture", dir, sizeof dir), name);
+    return buf;
+}
+
+/* Loads path, failing the test with the loader's message if it fails. */
+static tex *load(const char *path, int srgb)
+{
+    sl_error err;
+    tex *t = NULL;
+    int rc = tex_load(path, srgb, &t, &err);
+    ck_assert_msg(rc == 0, "%s: %s", path, rc ? err.message : "");
+    ck_assert_ptr_nonnull(t);
+    return t;
+}
+
+/* Loads path expecting failure: err names the file, the message holds
+ * want, and nothing is handed back. */
+static void expect_error(const char *path, const char *want)
+{
+    static tex dummy;
+    sl_error err;
+    tex *t = &dummy; /* anything but NULL, to see it cleared */
+    memset(&err, 0, sizeof err);
+    ck_assert_int_eq(tex_load(path, 1, &t, &err), -1);
+    ck_assert_ptr_null(t);
+    ck_assert_str_eq(err.file, path);
+    ck_assert_msg(strstr(err.message, want), "message \"%s\" lacks \"%s\"",
+                  err.message, want);
+}
+
+/* An OpenEXR of width x height whose R, G and B are the triples of rgb
+ * (rows top-down), stored as type; tile 0 for scanlines. */
+static void write_exr_rgb(const char *path, int width, int height,
+                          const float *rgb, exr_pixel_type_t type, int tile)
+{
+    size_t n = (size_t)width * height, i;
+    float *plane = malloc(3 * n * sizeof *plane);
+    tx_plane planes[3] = {{"R", type, NULL}, {"G", type, NULL}, {"B", type, NULL}};
+    int c;
+    ck_assert_ptr_nonnull(plane);
+    for (c = 0; c < 3; c++) {
+        for (i = 0; i < n; i++) plane[c * n + i] = rgb[3 * i + c];
+        planes[c].data = plane + c * n;
+    }
+    tx_write(path, width, height, planes, 3, tile);
+    free(plane);
+}
+
+/* A grey float OpenEXR (R = G = B = value) of width x height, rows
+ * top-down. */
+static tex *grey_exr(const char *name, int width, int height, const float *value)
+{
+    char path[600];
+    size_t n = (size_t)width * height, i;
+    float *rgb = malloc(3 * n * sizeof *rgb);
+    tex *t;
+    ck_assert_ptr_nonnull(rgb);
+    for (i = 0; i < 3 * n; i++) rgb[i] = value[i / 3];
+    write_exr_rgb(scratch(name, path, sizeof path), width, height, rgb,
+                  EXR_PIXEL_FLOAT, 0);
+    free(rgb);
+    t = load(path, 1);
+    return t;
+}
+
+/* The 2 x 2 texture of the sampling tests, as the image shows it: 1 at
+ * the bottom left, 2 bottom right, 4 top left, 8 top right (the file's
+ * first row is the top). G is 10 times R and B is -R, so a channel mixed
+ * up shows. */
+static tex *quad(void)
+{
+    static const float top_down[4] = {4, 8, 1, 2};
+    char path[600];
+    float rgb[12];
+    int i;
+    for (i = 0; i < 4; i++) {
+        rgb[3 * i] = top_down[i];
+        rgb[3 * i + 1] = 10 * top_down[i];
+        rgb[3 * i + 2] = -top_down[i];
+    }
+    write_exr_rgb(scratch("quad.exr", path, sizeof path), 2, 2, rgb, EXR_PIXEL_FLOAT, 0);
+    return load(path, 1);
+}
+
+/* rgb is (r, 10 r, -r), as quad's texels and their blends are. */
+static void expect_quad(const float rgb[3], double r)
+{
+    ck_assert_double_eq_tol(rgb[0], r, 1e-6);
+    ck_assert_double_eq_tol(rgb[1], 10 * r, 1e-5);
+    ck_assert_double_eq_tol(rgb[2], -r, 1e-6);
+}
+
+/* rgb is (r, g, b) give or take tol, which may be 0. */
+static void expect_rgb(const float rgb[3], double r, double g, double b, double tol)
+{
+    const double want[3] = {r, g, b};
+    int c;
+    for (c = 0; c < 3; c++)
+        ck_assert_msg(fabs(rgb[c] - want[c]) <= tol, "channel %d is %.9g, not %.9g", c,
+                      rgb[c], want[c]);
+}
+
+static void write_png(const char *path, int width, int height, int color_type,
+                      int bits, const uint8_t *data)
+{
+    tp_png p;
+    memset(&p, 0, sizeof p);
+    p.width = width;
+    p.height = height;
+    p.color_type = color_type;
+    p.bits = bits;
+    p.interlace = PNG_INTERLACE_NONE;
+    p.data = data;
+    ck_assert_int_eq(tp_write_png(path, &p), 0);
+}
+
+/* The first texel of level 0 of a one-texel PNG's texture. */
+static void one_texel_png(const char *name, int color_type, int bits,
+                          const uint8_t *data, int srgb, float rgb[3])
+{
+    char path[600];
+    tex *t;
+    write_png(scratch(name, path, sizeof path), 1, 1, color_type, bits, data);
+    t = load(path, srgb);
+    memcpy(rgb, t->level[0].rgb, 3 * sizeof *rgb);
+    tex_free(t);
+}
+
+/* ---- sampling ---- */
+
+START_TEST(nearest_picks_the_texel_whose_area_holds_uv)
+{
+    tex *t = quad();
+    float rgb[3];
+    tex_nearest(t, 0, 0.25f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1);
+    tex_nearest(t, 0, 0.75f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 2);
+    tex_nearest(t, 0, 0.25f, 0.75f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 4);
+    tex_nearest(t, 0, 0.99f, 0.51f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 8);
+    tex_nearest(t, 0, 0.49f, 0.49f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 1);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(nearest_repeat_tiles_and_clamp_holds_the_edge)
+{
+    tex *t = quad();
+    float rgb[3];
+    tex_nearest(t, 0, 1.0f, 0.25f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 1);
+    tex_nearest(t, 0, 1.0f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 2);
+    tex_nearest(t, 0, -0.25f, 0.25f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 2);
+    tex_nearest(t, 0, -0.25f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1);
+    tex_nearest(t, 0, 0.25f, 1.25f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 1);
+    tex_nearest(t, 0, 0.25f, 1.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 4);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(bilinear_weights_the_four_nearest_centres)
+{
+    tex *t = quad();
+    float rgb[3];
+    tex_bilinear(t, 0, 0.25f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1);
+    tex_bilinear(t, 0, 0.75f, 0.75f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 8);
+    tex_bilinear(t, 0, 0.5f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1.5);
+    tex_bilinear(t, 0, 0.25f, 0.5f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 2.5);
+    tex_bilinear(t, 0, 0.5f, 0.5f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 3.75);
+    /* a quarter of the way from the bottom-left centre to the right one */
+    tex_bilinear(t, 0, 0.375f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1.25);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(bilinear_clamp_stops_at_edge_centres_repeat_wraps)
+{
+    tex *t = quad();
+    float rgb[3];
+    tex_bilinear(t, 0, 0.0f, 0.0f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1);
+    tex_bilinear(t, 0, 1.0f, 1.0f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 8);
+    tex_bilinear(t, 0, 0.0f, 0.5f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 2.5);
+    tex_bilinear(t, 0, 0.0f, 0.0f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 3.75);
+    tex_bilinear(t, 0, 0.0f, 0.25f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 1.5);
+    tex_bilinear(t, 0, 1.0f, 0.25f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 1.5);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(non_finite_uv_reads_as_zero)
+{
+    tex *t = quad();
+    float rgb[3];
+    tex_nearest(t, 0, NAN, (float)INFINITY, TEX_REPEAT, rgb);
+    expect_quad(rgb, 1);
+    tex_bilinear(t, 0, (float)-INFINITY, 0.25f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 1.5);
+    tex_bilinear(t, 0, NAN, NAN, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1);
+    /* huge but finite: whole periods in repeat, the far edge in clamp */
+    tex_bilinear(t, 0, 1e30f, 0.25f, TEX_REPEAT, rgb);
+    expect_quad(rgb, 1.5);
+    tex_nearest(t, 0, 1e30f, -1e30f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 2);
+    tex_anisotropic(t, NAN, 1.0f, (float)INFINITY, 0.0f, 8, NAN, 0.25f, TEX_CLAMP, rgb);
+    ck_assert(isfinite(rgb[0]) && isfinite(rgb[1]) && isfinite(rgb[2]));
+    tex_anisotropic(t, 3e38f, 0.0f, 0.0f, 1e-3f, 16, 0.25f, 0.25f, TEX_REPEAT, rgb);
+    ck_assert(isfinite(rgb[0]) && isfinite(rgb[1]) && isfinite(rgb[2]));
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(v_zero_is_the_last_row_of_the_png)
+{
+    /* two rows: the file's first is white, its last black */
+    static const uint8_t rows[2 * 3] = {255, 255, 255, 0, 0, 0};
+    char path[600];
+    tex *t;
+    float rgb[3];
+    write_png(scratch("rows.png", path, sizeof path), 1, 2, PNG_COLOR_TYPE_RGB, 8, rows);
+    t = load(path, 1);
+    tex_nearest(t, 0, 0.5f, 0.25f, TEX_CLAMP, rgb);
+    expect_rgb(rgb, 0, 0, 0, 0);
+    tex_nearest(t, 0, 0.5f, 0.75f, TEX_CLAMP, rgb);
+    expect_rgb(rgb, 1, 1, 1, 1e-7);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(sample_dispatches_each_filter)
+{
+    tex *t = quad();
+    tex_sampler s;
+    float rgb[3];
+    s.wrap = TEX_CLAMP;
+    s.max_probes = 8;
+    s.filter = TEX_NEAREST;
+    tex_sample(t, &s, 0.375f, 0.25f, 1, 0, 0, 1, rgb);
+    expect_quad(rgb, 1);
+    s.filter = TEX_BILINEAR;
+    tex_sample(t, &s, 0.375f, 0.25f, 1, 0, 0, 1, rgb);
+    expect_quad(rgb, 1.25);
+    /* a footprint of 2 x 2 texels is level 1, the 1 x 1 mean */
+    s.filter = TEX_TRILINEAR;
+    tex_sample(t, &s, 0.375f, 0.25f, 1, 0, 0, 1, rgb);
+    expect_quad(rgb, 3.75);
+    tex_sample(t, &s, 0.375f, 0.25f, 0, 0, 0, 0, rgb);
+    expect_quad(rgb, 1.25);
+    s.filter = TEX_ANISOTROPIC;
+    tex_sample(t, &s, 0.375f, 0.25f, 1, 0, 0, 1, rgb);
+    expect_quad(rgb, 3.75);
+    tex_free(t);
+}
+END_TEST
+
+/* ---- the chain ---- */
+
+START_TEST(mip_sizes_halve_down_to_one)
+{
+    static const float zero[16 * 4];
+    static const int want[5][2] = {{16, 4}, {8, 2}, {4, 1}, {2, 1}, {1, 1}};
+    tex *t = grey_exr("five.exr", 5, 3, zero);
+    int k;
+    ck_assert_int_eq(t->levels, 3);
+    ck_assert_int_eq(t->level[0].width, 5);
+    ck_assert_int_eq(t->level[0].height, 3);
+    ck_assert_int_eq(t->level[1].width, 2);
+    ck_assert_int_eq(t->level[1].height, 1);
+    ck_assert_int_eq(t->level[2].width, 1);
+    ck_assert_int_eq(t->level[2].height, 1);
+    tex_free(t);
+    t = grey_exr("wide.exr", 16, 4, zero);
+    ck_assert_int_eq(t->levels, 5);
+    for (k = 0; k < 5; k++) {
+        ck_assert_int_eq(t->level[k].width, want[k][0]);
+        ck_assert_int_eq(t->level[k].height, want[k][1]);
+    }
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(box_filter_weighs_odd_sizes_by_overlap)
+{
+    /* 5 x 3: R is the column, G the row from the bottom, B 9 at the
+     * centre texel only. Level 1 is 2 x 1, each texel covering 2.5
+     * columns (weights 0.4, 0.4, 0.2) and all 3 rows (1/3 each). */
+    char path[600];
+    float rgb[5 * 3 * 3], out[3];
+    tex *t;
+    int x, y;
+    for (y = 0; y < 3; y++)
+        for (x = 0; x < 5; x++) {
+            float *p = rgb + 3 * (y * 5 + x);
+            p[0] = (float)x;
+            p[1] = (float)(2 - y);
+            p[2] = x == 2 && y == 1 ? 9.0f : 0.0f;
+        }
+    write_exr_rgb(scratch("odd.exr", path, sizeof path), 5, 3, rgb, EXR_PIXEL_FLOAT, 0);
+    t = load(path, 1);
+    tex_nearest(t, 1, 0.25f, 0.5f, TEX_CLAMP, out);
+    expect_rgb(out, 0.4 * 1 + 0.2 * 2, 1, 9 * 0.2 / 3, 1e-6);
+    tex_nearest(t, 1, 0.75f, 0.5f, TEX_CLAMP, out);
+    expect_rgb(out, 0.2 * 2 + 0.4 * 3 + 0.4 * 4, 1, 9 * 0.2 / 3, 1e-6);
+    tex_nearest(t, 2, 0.5f, 0.5f, TEX_CLAMP, out);
+    expect_rgb(out, 2, 1, 0.6, 1e-6);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(box_filter_of_seven_covers_seven_thirds)
+{
+    /* 7 wide to 3: spans [0, 7/3), [7/3, 14/3), [14/3, 7) */
+    static const float ramp[7] = {0, 1, 2, 3, 4, 5, 6};
+    tex *t = grey_exr("seven.exr", 7, 1, ramp);
+    const float *l1 = t->level[1].rgb;
+    ck_assert_int_eq(t->level[1].width, 3);
+    ck_assert_double_eq_tol(l1[0], (1 + 2.0 / 3) * 3 / 7, 1e-6);
+    ck_assert_double_eq_tol(l1[3], (2 * 2.0 / 3 + 3 + 4 * 2.0 / 3) * 3 / 7, 1e-6);
+    ck_assert_double_eq_tol(l1[6], (4.0 / 3 + 5 + 6) * 3 / 7, 1e-6);
+    ck_assert_double_eq_tol(t->level[2].rgb[0], 3, 1e-6);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(trilinear_blends_two_levels)
+{
+    /* at the bottom-left centre level 0 gives 1, level 1 the mean 3.75 */
+    tex *t = quad();
+    float rgb[3];
+    tex_trilinear(t, 0.5f, 0.25f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, (1 + 3.75) / 2);
+    tex_trilinear(t, 0.25f, 0.25f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1 + 0.25 * 2.75);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(trilinear_below_zero_is_bilinear_past_the_end_is_the_last)
+{
+    tex *t = quad();
+    float rgb[3];
+    tex_trilinear(t, 0.0f, 0.375f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1.25);
+    tex_trilinear(t, -3.0f, 0.375f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1.25);
+    tex_trilinear(t, NAN, 0.375f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1.25);
+    tex_trilinear(t, (float)-INFINITY, 0.375f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 1.25);
+    tex_trilinear(t, 1.0f, 0.375f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 3.75);
+    tex_trilinear(t, 7.5f, 0.375f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 3.75);
+    tex_trilinear(t, (float)INFINITY, 0.375f, 0.25f, TEX_CLAMP, rgb);
+    expect_quad(rgb, 3.75);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(lod_is_log2_of_the_longer_footprint_side)
+{
+    static const float zero[64 * 32];
+    tex *t = grey_exr("lod.exr", 64, 32, zero);
+    /* x: 16 texels across, y: 8 texels up */
+    ck_assert_double_eq_tol(tex_lod(t, 0.25f, 0, 0, 0.25f), 4, 1e-6);
+    /* x: (3, 4) texels, 5 long; y: 1 */
+    ck_assert_double_eq_tol(tex_lod(t, 3.0f / 64, 4.0f / 32, 0, 1.0f / 32), log2(5), 1e-6);
+    /* y: (1.2, -1.6) texels, 2 long; x: none */
+    ck_assert_double_eq_tol(tex_lod(t, 0, 0, 1.2f / 64, -1.6f / 32), 1, 1e-6);
+    ck_assert(isinf(tex_lod(t, 0, 0, 0, 0)) && tex_lod(t, 0, 0, 0, 0) < 0);
+    tex_free(t);
+}
+END_TEST
+
+/* 64 x 64, columns alternately black and white (white at odd x). */
+static tex *stripes(void)
+{
+    static float value[64 * 64];
+    int i;
+    for (i = 0; i < 64 * 64; i++) value[i] = (float)(i % 2);
+    return grey_exr("stripes.exr", 64, 64, value);
+}
+
+START_TEST(anisotropic_with_one_probe_is_trilinear)
+{
+    static const float d[][4] = {{0.01f, 0.002f, -0.003f, 0.05f},
+                                 {0.2f, 0.0f, 0.0f, 0.001f},
+                                 {0.0f, 0.0f, 0.0f, 0.0f},
+                                 {1e-4f, 3e-2f, 2e-2f, 0.0f}};
+    tex *t = stripes();
+    float a[3], b[3];
+    size_t i;
+    for (i = 0; i < sizeof d / sizeof d[0]; i++) {
+        tex_anisotropic(t, d[i][0], d[i][1], d[i][2], d[i][3], 1, 0.3f, 0.6f, TEX_REPEAT, a);
+        tex_trilinear(t, tex_lod(t, d[i][0], d[i][1], d[i][2], d[i][3]), 0.3f, 0.6f,
+                      TEX_REPEAT, b);
+        ck_assert(memcmp(a, b, sizeof a) == 0);
+    }
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(anisotropic_keeps_stripes_trilinear_blurs)
+{
+    /* A footprint 1 texel across the stripes and 8 along them. Trilinear
+     * takes level 3, where every texel averages 8 columns: grey. Eight
+     * probes down the column take level log2(8 / 8) = 0: the column. */
+    const float white = 1.5f / 64, black = 0.5f / 64, dx = 1.0f / 64, dy = 8.0f / 64;
+    tex *t = stripes();
+    float rgb[3];
+    tex_trilinear(t, tex_lod(t, dx, 0, 0, dy), white, 0.5f, TEX_REPEAT, rgb);
+    expect_rgb(rgb, 0.5, 0.5, 0.5, 1e-6);
+    tex_trilinear(t, tex_lod(t, dx, 0, 0, dy), black, 0.5f, TEX_REPEAT, rgb);
+    expect_rgb(rgb, 0.5, 0.5, 0.5, 1e-6);
+    tex_anisotropic(t, dx, 0, 0, dy, 8, white, 0.5f, TEX_REPEAT, rgb);
+    expect_rgb(rgb, 1, 1, 1, 1e-6);
+    tex_anisotropic(t, dx, 0, 0, dy, 8, black, 0.5f, TEX_REPEAT, rgb);
+    expect_rgb(rgb, 0, 0, 0, 1e-6);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(anisotropic_clamped_probes_raise_the_level)
+{
+    /* 4 probes for a ratio of 8: level log2(8 / 4) = 1, pairs averaged */
+    const float dx = 1.0f / 64, dy = 8.0f / 64;
+    tex *t = stripes();
+    float rgb[3];
+    tex_anisotropic(t, dx, 0, 0, dy, 4, 1.5f / 64, 0.5f, TEX_REPEAT, rgb);
+    expect_rgb(rgb, 0.5, 0.5, 0.5, 1e-6);
+    /* the longer vector being the x derivative changes nothing */
+    tex_anisotropic(t, 0, dy, dx, 0, 8, 1.5f / 64, 0.5f, TEX_REPEAT, rgb);
+    expect_rgb(rgb, 1, 1, 1, 1e-6);
+    tex_free(t);
+}
+END_TEST
+
+/* ---- PNG ---- */
+
+START_TEST(srgb_png_decodes_exactly)
+{
+    static const uint8_t px[3] = {128, 10, 255};
+    float rgb[3];
+    one_texel_png("srgb.png", PNG_COLOR_TYPE_RGB, 8, px, 1, rgb);
+    ck_assert_double_eq_tol(rgb[0], 0.215861, 1e-6);
+    ck_assert_double_eq_tol(rgb[1], 10.0 / 255 / 12.92, 1e-9);
+    ck_assert_double_eq_tol(rgb[2], 1, 1e-7);
+}
+END_TEST
+
+START_TEST(linear_png_divides_by_the_largest_value)
+{
+    static const uint8_t px[3] = {128, 0, 51};
+    float rgb[3];
+    one_texel_png("linear.png", PNG_COLOR_TYPE_RGB, 8, px, 0, rgb);
+    expect_rgb(rgb, 128.0 / 255, 0, 0.2, 1e-7);
+}
+END_TEST
+
+START_TEST(png_16bit_keeps_its_precision)
+{
+    /* 32768 is 0.500008; cut to 8 bits it would be 128 / 255 = 0.501961 */
+    static const uint8_t px[6] = {0x80, 0x00, 0x00, 0x01, 0xff, 0xff};
+    float rgb[3];
+    one_texel_png("deep.png", PNG_COLOR_TYPE_RGB, 16, px, 0, rgb);
+    expect_rgb(rgb, 32768.0 / 65535, 1.0 / 65535, 1, 1e-8);
+    one_texel_png("deep-srgb.png", PNG_COLOR_TYPE_RGB, 16, px, 1, rgb);
+    ck_assert_double_eq_tol(rgb[0], pow((32768.0 / 65535 + 0.055) / 1.055, 2.4), 1e-7);
+    ck_assert_double_eq_tol(rgb[1], 1.0 / 65535 / 12.92, 1e-12);
+}
+END_TEST
+
+START_TEST(palette_png_gives_its_colours)
+{
+    static const uint8_t palette[3 * 3] = {255, 0, 0, 0, 51, 0, 0, 0, 102};
+    static const uint8_t index[3] = {2, 0, 1};
+    char path[600];
+    tp_png p;
+    tex *t;
+    float rgb[3];
+    memset(&p, 0, sizeof p);
+    p.width = 3;
+    p.height = 1;
+    p.color_type = PNG_COLOR_TYPE_PALETTE;
+    p.bits = 8;
+    p.data = index;
+    p.palette = palette;
+    p.npalette = 3;
+    ck_assert_int_eq(tp_write_png(scratch("palette.png", path, sizeof path), &p), 0);
+    t = load(path, 0);
+    tex_nearest(t, 0, 0.1f, 0.5f, TEX_CLAMP, rgb);
+    expect_rgb(rgb, 0, 0, 0.4, 1e-7);
+    tex_nearest(t, 0, 0.5f, 0.5f, TEX_CLAMP, rgb);
+    expect_rgb(rgb, 1, 0, 0, 1e-7);
+    tex_nearest(t, 0, 0.9f, 0.5f, TEX_CLAMP, rgb);
+    expect_rgb(rgb, 0, 0.2, 0, 1e-7);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(grey_alpha_png_gives_grey_rgb)
+{
+    static const uint8_t px[2] = {128, 7};
+    float rgb[3];
+    one_texel_png("ga.png", PNG_COLOR_TYPE_GA, 8, px, 1, rgb);
+    expect_rgb(rgb, 0.215861, 0.215861, 0.215861, 1e-6);
+}
+END_TEST
+
+START_TEST(rgba_png_ignores_alpha)
+{
+    static const uint8_t px[4] = {0, 51, 255, 0};
+    float rgb[3];
+    one_texel_png("rgba.png", PNG_COLOR_TYPE_RGB_ALPHA, 8, px, 0, rgb);
+    expect_rgb(rgb, 0, 0.2, 1, 1e-7);
+}
+END_TEST
+
+START_TEST(grey_under_8_bits_expands)
+{
+    /* 2-bit grey 0 1 2 3 is 0, 85, 170, 255 once expanded */
+    static const uint8_t px[1] = {0x1b};
+    char path[600];
+    tex *t;
+    int i;
+    write_png(scratch("grey2.png", path, sizeof path), 4, 1, PNG_COLOR_TYPE_GRAY, 2, px);
+    t = load(path, 0);
+    for (i = 0; i < 4; i++) {
+        const float *p = t->level[0].rgb + 3 * i;
+        expect_rgb(p, i / 3.0, i / 3.0, i / 3.0, 1e-7);
+    }
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(interlaced_png_reads_like_a_plain_one)
+{
+    uint8_t px[9 * 7 * 3];
+    char plain[600], adam7[600];
+    tp_png p;
+    tex *a, *b;
+    size_t i;
+    for (i = 0; i < sizeof px; i++) px[i] = (uint8_t)(i * 37 % 251);
+    memset(&p, 0, sizeof p);
+    p.width = 9;
+    p.height = 7;
+    p.color_type = PNG_COLOR_TYPE_RGB;
+    p.bits = 8;
+    p.data = px;
+    ck_assert_int_eq(tp_write_png(scratch("plain.png", plain, sizeof plain), &p), 0);
+    p.interlace = PNG_INTERLACE_ADAM7;
+    ck_assert_int_eq(tp_write_png(scratch("adam7.png", adam7, sizeof adam7), &p), 0);
+    a = load(plain, 1);
+    b = load(adam7, 1);
+    ck_assert(memcmp(a->level[0].rgb, b->level[0].rgb, sizeof(float) * 9 * 7 * 3) == 0);
+    ck_assert_double_eq_tol(a->level[0].rgb[3], pow((px[3] / 255.0 + 0.055) / 1.055, 2.4),
+                            1e-6);
+    tex_free(a);
+    tex_free(b);
+}
+END_TEST
+
+/* ---- OpenEXR ---- */
+
+START_TEST(exr_y_alone_is_grey)
+{
+    static const float y[2] = {0.25f, 3.0f};
+    tx_plane plane = {"Y", EXR_PIXEL_HALF, y};
+    char path[600];
+    tex *t;
+    tx_write(scratch("grey.exr", path, sizeof path), 2, 1, &plane, 1, 0);
+    t = load(path, 1);
+    expect_rgb(t->level[0].rgb, 0.25, 0.25, 0.25, 0);
+    expect_rgb(t->level[0].rgb + 3, 3, 3, 3, 0);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(exr_half_and_float_channels_and_a_missing_one)
+{
+    /* R half (values a half holds exactly), G float (0.1f is not a half),
+     * no B, which reads as 0 */
+    static const float r[2] = {0.125f, -2.5f}, g[2] = {0.1f, 1e-7f};
+    tx_plane planes[2] = {{"R", EXR_PIXEL_HALF, r}, {"G", EXR_PIXEL_FLOAT, g}};
+    char path[600];
+    tex *t;
+    tx_write(scratch("mixed.exr", path, sizeof path), 2, 1, planes, 2, 0);
+    t = load(path, 0);
+    expect_rgb(t->level[0].rgb, 0.125, 0.1f, 0, 0);
+    expect_rgb(t->level[0].rgb + 3, -2.5, 1e-7f, 0, 0);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(exr_other_channels_are_skipped)
+{
+    /* RGBA half and a float Z beside them; 20 rows: two ZIP chunks */
+    float r[3 * 20], g[3 * 20], b[3 * 20], a[3 * 20], z[3 * 20];
+    tx_plane planes[5] = {{"A", EXR_PIXEL_HALF, a}, {"B", EXR_PIXEL_HALF, b},
+                          {"G", EXR_PIXEL_HALF, g}, {"R", EXR_PIXEL_HALF, r},
+                          {"Z", EXR_PIXEL_FLOAT, z}};
+    char path[600];
+    tex *t;
+    int i;
+    for (i = 0; i < 60; i++) {
+        r[i] = (float)i;
+        g[i] = (float)(2 * i);
+        b[i] = 0.5f;
+        a[i] = 0.0f;
+        z[i] = 1e9f;
+    }
+    tx_write(scratch("rgbaz.exr", path, sizeof path), 3, 20, planes, 5, 0);
+    t = load(path, 0);
+    for (i = 0; i < 60; i++) expect_rgb(t->level[0].rgb + 3 * i, i, 2 * i, 0.5, 0);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(exr_tiles_read_like_scanlines)
+{
+    float rgb[5 * 7 * 3];
+    char path[600];
+    tex *t;
+    int i;
+    for (i = 0; i < 5 * 7 * 3; i++) rgb[i] = (float)i / 4;
+    write_exr_rgb(scratch("tiled.exr", path, sizeof path), 5, 7, rgb, EXR_PIXEL_HALF, 2);
+    t = load(path, 1);
+    ck_assert_int_eq(t->level[0].width, 5);
+    ck_assert_int_eq(t->level[0].height, 7);
+    for (i = 0; i < 5 * 7 * 3; i++) ck_assert_float_eq(t->level[0].rgb[i], rgb[i]);
+    tex_free(t);
+}
+END_TEST
+
+START_TEST(format_follows_the_content_not_the_name)
+{
+    static const uint8_t px[3] = {0, 51, 255};
+    static const float one[1] = {2.0f};
+    char png_named_exr[600], exr_named_png[600];
+    tx_plane plane = {"Y", EXR_PIXEL_FLOAT, one};
+    tex *t;
+    write_png(scratch("image.exr", png_named_exr, sizeof png_named_exr), 1, 1,
+              PNG_COLOR_TYPE_RGB, 8, px);
+    tx_write(scratch("image.png", exr_named_png, sizeof exr_named_png), 1, 1, &plane, 1, 0);
+    t = load(png_named_exr, 0);
+    expect_rgb(t->level[0].rgb, 0, 0.2, 1, 1e-7);
+    tex_free(t);
+    t = load(exr_named_png, 1);
+    expect_rgb(t->level[0].rgb, 2, 2, 2, 0);
+    tex_free(t);
+}
+END_TEST
+
+/* ---- errors ---- */
+
+/* Cuts the file at path to len bytes. */
+static void cut(const char *path, off_t len)
+{
+    ck_assert_int_eq(truncate(path, len), 0);
+}
+
+static long file_size(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    long n;
+    ck_assert_ptr_nonnull(f);
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fclose(f);
+    return n;
+}
+
+START_TEST(truncated_png_is_an_error)
+{
+    uint8_t px[32 * 32 * 3];
+    char path[600];
+    size_t i;
+    for (i = 0; i < sizeof px; i++) px[i] = (uint8_t)(i * 7919 % 256);
+    write_png(scratch("cut.png", path, sizeof path), 32, 32, PNG_COLOR_TYPE_RGB, 8, px);
+    cut(path, file_size(path) / 2);
+    expect_error(path, "cannot decode PNG: ");
+}
+END_TEST
+
+/* Flips the bits of byte at of the file at path. */
+static void flip(const char *path, long at)
+{
+    FILE *f = fopen(path, "r+b");
+    int c;
+    ck_assert_ptr_nonnull(f);
+    ck_assert_int_eq(fseek(f, at, SEEK_SET), 0);
+    c = fgetc(f);
+    ck_assert_int_ne(c, EOF);
+    ck_assert_int_eq(fseek(f, at, SEEK_SET), 0);
+    ck_assert_int_ne(fputc(c ^ 0xff, f), EOF);
+    ck_assert_int_eq(fclose(f), 0);
+}
+
+START_TEST(corrupt_png_is_an_error)
+{
+    /* IHDR's CRC (bytes 29 to 32), then the start of the compressed data
+     * (IDAT follows IHDR: its data begins at byte 41) */
+    uint8_t px[8 * 8 * 3];
+    char path[600];
+    memset(px, 200, sizeof px);
+    write_png(scratch("crc.png", path, sizeof path), 8, 8, PNG_COLOR_TYPE_RGB, 8, px);
+    flip(path, 30);
+    expect_error(path, "cannot decode PNG: IHDR: CRC error");
+    write_png(path, 8, 8, PNG_COLOR_TYPE_RGB, 8, px);
+    flip(path, 41);
+    expect_error(path, "cannot decode PNG: ");
+}
+END_TEST
+
+START_TEST(png_over_the_limit_is_refused)
+{
+    char path[600];
+    sl_error err;
+    tex *t;
+    ck_assert_int_eq(tp_write_png_header(scratch("huge.png", path, sizeof path), 20000, 10), 0);
+    expect_error(path, "texture is 20000 x 10 texels; the limit is 16384 per side");
+    ck_assert_int_eq(tp_write_png_header(path, 10, 16385), 0);
+    expect_error(path, "texture is 10 x 16385 texels; the limit is 16384 per side");
+    /* the header alone, within the limit, is a PNG that ends early */
+    ck_assert_int_eq(tp_write_png_header(path, 10, 10), 0);
+    ck_assert_int_eq(tex_load(path, 1, &t, &err), -1);
+    ck_assert_msg(strstr(err.message, "cannot decode PNG: "), "%s", err.message);
+}
+END_TEST
+
+START_TEST(exr_over_the_limit_is_refused)
+{
+    static float row[16385];
+    tx_plane plane = {"R", EXR_PIXEL_HALF, row};
+    char path[600];
+    tx_write(scratch("huge.exr", path, sizeof path), 16385, 1, &plane, 1, 0);
+    expect_error(path, "texture is 16385 x 1 texels; the limit is 16384 per side");
+}
+END_TEST
+
+START_TEST(text_file_is_not_an_image)
+{
+    char path[600];
+    ck_assert_int_eq(tp_write(scratch("notes.png", path, sizeof path), "just some text\n"), 0);
+    expect_error(path, "not a PNG or OpenEXR image");
+    ck_assert_int_eq(tp_write(path, ""), 0);
+    expect_error(path, "not a PNG or OpenEXR image");
+}
+END_TEST
+
+START_TEST(missing_file_is_an_error)
+{
+    char path[600];
+    scratch("no-such-texture.png", path, sizeof path);
+    unlink(path);
+    expect_error(path, "cannot read: ");
+}
+END_TEST
+
+START_TEST(exr_without_colour_channels_is_an_error)
+{
+    static const float z[4] = {1, 2, 3, 4};
+    tx_plane plane = {"Z", EXR_PIXEL_FLOAT, z};
+    char path[600];
+    tx_write(scratch("depth.exr", path, sizeof path), 2, 2, &plane, 1, 0);
+    expect_error(path, "no R, G, B or Y channel");
+}
+END_TEST
+
+START_TEST(truncated_exr_is_an_error)
+{
+    float rgb[40 * 40 * 3];
+    char path[600];
+    size_t i;
+    for (i = 0; i < sizeof rgb / sizeof rgb[0]; i++) rgb[i] = (float)(i * 7919 % 1000) / 7;
+    write_exr_rgb(scratch("cut.exr", path, sizeof path), 40, 40, rgb, EXR_PIXEL_FLOAT, 0);
+    cut(path, file_size(path) * 2 / 3);
+    expect_error(path, "cannot decode OpenEXR: ");
+    cut(path, 40);
+    expect_error(path, "cannot decode OpenEXR: ");
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("texture");
+    ts_add(s, "nearest_picks_the_texel_whose_area_holds_uv",
+           nearest_picks_the_texel_whose_area_holds_uv, 0);
+    ts_add(s, "nearest_repeat_tiles_and_clamp_holds_the_edge",
+           nearest_repeat_tiles_and_clamp_holds_the_edge, 0);
+    ts_add(s, "bilinear_weights_the_four_nearest_centres",
+           bilinear_weights_the_four_nearest_centres, 0);
+    ts_add(s, "bilinear_clamp_stops_at_edge_centres_repeat_wraps",
+           bilinear_clamp_stops_at_edge_centres_repeat_wraps, 0);
+    ts_add(s, "non_finite_uv_reads_as_zero", non_finite_uv_reads_as_zero, 0);
+    ts_add(s, "v_zero_is_the_last_row_of_the_png", v_zero_is_the_last_row_of_the_png, 0);
+    ts_add(s, "sample_dispatches_each_filter", sample_dispatches_each_filter, 0);
+    ts_add(s, "mip_sizes_halve_down_to_one", mip_sizes_halve_down_to_one, 0);
+    ts_add(s, "box_filter_weighs_odd_sizes_by_overlap",
+           box_filter_weighs_odd_sizes_by_overlap, 0);
+    ts_add(s, "box_filter_of_seven_covers_seven_thirds",
+           box_filter_of_seven_covers_seven_thirds, 0);
+    ts_add(s, "trilinear_blends_two_levels", trilinear_blends_two_levels, 0);
+    ts_add(s, "trilinear_below_zero_is_bilinear_past_the_end_is_the_last",
+           trilinear_below_zero_is_bilinear_past_the_end_is_the_last, 0);
+    ts_add(s, "lod_is_log2_of_the_longer_footprint_side",
+           lod_is_log2_of_the_longer_footprint_side, 0);
+    ts_add(s, "anisotropic_with_one_probe_is_trilinear",
+           anisotropic_with_one_probe_is_trilinear, 0);
+    ts_add(s, "anisotropic_keeps_stripes_trilinear_blurs",
+           anisotropic_keeps_stripes_trilinear_blurs, 0);
+    ts_add(s, "anisotropic_clamped_probes_raise_the_level",
+           anisotropic_clamped_probes_raise_the_level, 0);
+    ts_add(s, "srgb_png_decodes_exactly", srgb_png_decodes_exactly, 0);
+    ts_add(s, "linear_png_divides_by_the_largest_value",
+           linear_png_divides_by_the_largest_value, 0);
+    ts_add(s, "png_16bit_keeps_its_precision", png_16bit_keeps_its_precision, 0);
+    ts_add(s, "palette_png_gives_its_colours", palette_png_gives_its_colours, 0);
+    ts_add(s, "grey_alpha_png_gives_grey_rgb", grey_alpha_png_gives_grey_rgb, 0);
+    ts_add(s, "rgba_png_ignores_alpha", rgba_png_ignores_alpha, 0);
+    ts_add(s, "grey_under_8_bits_expands", grey_under_8_bits_expands, 0);
+    ts_add(s, "interlaced_png_reads_like_a_plain_one",
+           interlaced_png_reads_like_a_plain_one, 0);
+    ts_add(s, "exr_y_alone_is_grey", exr_y_alone_is_grey, 0);
+    ts_add(s, "exr_half_and_float_channels_and_a_missing_one",
+           exr_half_and_float_channels_and_a_missing_one, 0);
+    ts_add(s, "exr_other_channels_are_skipped", exr_other_channels_are_skipped, 0);
+    ts_add(s, "exr_tiles_read_like_scanlines", exr_tiles_read_like_scanlines, 0);
+    ts_add(s, "format_follows_the_content_not_the_name",
+           format_follows_the_content_not_the_name, 0);
+    ts_add(s, "truncated_png_is_an_error", truncated_png_is_an_error, 0);
+    ts_add(s, "corrupt_png_is_an_error", corrupt_png_is_an_error, 0);
+    ts_add(s, "png_over_the_limit_is_refused", png_over_the_limit_is_refused, 0);
+    ts_add(s, "exr_over_the_limit_is_refused", exr_over_the_limit_is_refused, 0);
+    ts_add(s, "text_file_is_not_an_image", text_file_is_not_an_image, 0);
+    ts_add(s, "missing_file_is_an_error", missing_file_is_an_error, 0);
+    ts_add(s, "exr_without_colour_channels_is_an_error",
+           exr_without_colour_channels_is_an_error, 0);
+    ts_add(s, "truncated_exr_is_an_error", truncated_exr_is_an_error, 0);
+    return ts_run(s);
+}
