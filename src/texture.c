@@ -27,8 +27,9 @@ int tex_check_size(const char *path, long long width, long long height,
     return 0;
 }
 
-/* Level sizes halve, rounding down, to 1 x 1; at the limit the whole
- * chain holds 4/3 of level 0, far from overflowing size_t. */
+/* Level sizes halve, rounding down, to 1 x 1: one level more than there
+ * are halvings of the longer side. At the limit the chain holds 4/3 of
+ * level 0, far from overflowing size_t. */
 tex *tex_alloc(int width, int height)
 {
     tex *t = calloc(1, sizeof *t);
@@ -36,12 +37,13 @@ tex *tex_alloc(int width, int height)
     float *block;
     int k;
     if (!t) return NULL;
-    for (k = 0; k == 0 || t->level[k - 1].width > 1 || t->level[k - 1].height > 1; k++) {
+    for (t->levels = 1; width >> t->levels || height >> t->levels; t->levels++)
+        continue;
+    for (k = 0; k < t->levels; k++) {
         t->level[k].width = width >> k > 1 ? width >> k : 1;
         t->level[k].height = height >> k > 1 ? height >> k : 1;
         total += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
-    t->levels = k;
     if (!(block = calloc(total, sizeof *block))) {
         free(t);
         return NULL;
@@ -132,8 +134,8 @@ int tex_load(const char *path, int srgb, tex **out, sl_error *err)
 
 /* ---- sampling ---- */
 
-/* The samplers work on double coordinates: a probe offset from a float u
- * may leave float's range, and nothing here converts it back. */
+/* The samplers take double coordinates: a probe offset from a float u may
+ * leave float's range, and nothing here converts it back. */
 
 static const tex_level *level_of(const tex *t, int level)
 {

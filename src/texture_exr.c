@@ -157,6 +157,7 @@ static exr_result_t exr_chunk(exr_const_context_t ctxt, exr_decode_pipeline_t *d
     return rv == EXR_ERR_SUCCESS ? exr_decoding_run(ctxt, 0, dec) : rv;
 }
 
+/* The chunks of scanlines, from the data window's top row (top) down. */
 static exr_result_t exr_scanlines(exr_const_context_t ctxt, exr_decode_pipeline_t *dec,
                                   const exr_plan *p, int top, int32_t lines)
 {
@@ -170,6 +171,7 @@ static exr_result_t exr_scanlines(exr_const_context_t ctxt, exr_decode_pipeline_
     return rv;
 }
 
+/* The tiles of level 0, tw x th texels each, row by row of tiles. */
 static exr_result_t exr_tiles(exr_const_context_t ctxt, exr_decode_pipeline_t *dec,
                               const exr_plan *p, uint32_t tw, uint32_t th)
 {
@@ -188,26 +190,25 @@ static exr_result_t exr_tiles(exr_const_context_t ctxt, exr_decode_pipeline_t *d
     return rv;
 }
 
-/* The largest chunk, width x height texels: how the part is stored, as
- * long as those sides are, and no bigger than the image. */
+/* The largest chunk, w x h texels, as the part is stored (0 for a size
+ * that makes no sense). */
 static exr_result_t exr_chunk_size(exr_const_context_t ctxt, exr_storage_t storage,
                                    const tex_level *l, uint32_t *w, uint32_t *h)
 {
     exr_tile_level_mode_t levels;
     exr_tile_round_mode_t round;
-    exr_result_t rv;
     int32_t lines = 0;
-    if (storage == EXR_STORAGE_TILED) {
-        rv = exr_get_tile_descriptor(ctxt, 0, w, h, &levels, &round);
-    } else {
-        rv = exr_get_scanlines_per_chunk(ctxt, 0, &lines);
-        *w = (uint32_t)l->width;
-        *h = lines > 0 ? (uint32_t)lines : 1;
-    }
+    exr_result_t rv;
+    if (storage == EXR_STORAGE_TILED)
+        return exr_get_tile_descriptor(ctxt, 0, w, h, &levels, &round);
+    rv = exr_get_scanlines_per_chunk(ctxt, 0, &lines);
+    *w = (uint32_t)l->width;
+    *h = lines > 0 ? (uint32_t)lines : 0;
     return rv;
 }
 
-/* Decodes every chunk of level 0 of part 0 into p->l. */
+/* Decodes every chunk of level 0 of part 0 into p->l, the scratch buffer
+ * (when some channel is unused) no bigger than the image. */
 static exr_result_t exr_decode_all(exr_const_context_t ctxt, exr_storage_t storage,
                                    exr_plan *p, int top, int unused)
 {
@@ -218,9 +219,9 @@ static exr_result_t exr_decode_all(exr_const_context_t ctxt, exr_storage_t stora
     if (rv != EXR_ERR_SUCCESS) return rv;
     if (w == 0 || h == 0) return EXR_ERR_INVALID_ATTR;
     if (unused) {
-        size_t cw = w < (uint32_t)p->l->width ? w : (size_t)p->l->width;
-        size_t chh = h < (uint32_t)p->l->height ? h : (size_t)p->l->height;
-        if (!(p->scratch = malloc(cw * chh * sizeof(float)))) return EXR_ERR_OUT_OF_MEMORY;
+        size_t cols = w < (uint32_t)p->l->width ? w : (size_t)p->l->width;
+        size_t rows = h < (uint32_t)p->l->height ? h : (size_t)p->l->height;
+        if (!(p->scratch = malloc(cols * rows * sizeof(float)))) return EXR_ERR_OUT_OF_MEMORY;
     }
     rv = storage == EXR_STORAGE_TILED ? exr_tiles(ctxt, &dec, p, w, h)
                                       : exr_scanlines(ctxt, &dec, p, top, (int32_t)h);
