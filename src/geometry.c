@@ -231,7 +231,7 @@ static int reserve_index(geo_frame *g, size_t need)
 
 /* Appends the polygon of corners index[first .. first+n-1]; -1 when out
  * of memory or past the 32-bit corner offsets. */
-static int push_poly(geo_frame *g, size_t first, size_t n, int64_t tag, int na)
+static int push_poly(geo_frame *g, size_t first, size_t n, int64_t tag, int na, int dady)
 {
     ras_poly *p = arr_grow(g->polys, &g->cap_polys, g->npolys + 1, sizeof *p);
     if (!p || first + n > UINT32_MAX) return -1;
@@ -240,7 +240,8 @@ static int push_poly(geo_frame *g, size_t first, size_t n, int64_t tag, int na)
     p->first = (uint32_t)first;
     p->n = (uint32_t)n;
     p->tag = (uint32_t)tag;
-    p->na = (uint32_t)na;
+    p->na = (uint16_t)na;
+    p->dady = (uint16_t)(dady != 0);
     return 0;
 }
 
@@ -257,7 +258,7 @@ static int emit_direct(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t 
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
-    return push_poly(g, first, n, tag, oc->lay.count);
+    return push_poly(g, first, n, tag, oc->lay.count, oc->textured);
 }
 
 /* A polygon crossing the near or far plane or the guard band: clipped in
@@ -287,7 +288,7 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
-    return push_poly(g, first, (size_t)m, tag, oc->lay.count);
+    return push_poly(g, first, (size_t)m, tag, oc->lay.count, oc->textured);
 }
 
 /* Whether the screen box of a polygon needing no clipping holds a sample

@@ -31,24 +31,6 @@ static int64_t floor_div(int64_t a, int64_t b)
 
 static int64_t ceil_div(int64_t a, int64_t b) { return -floor_div(-a, b); }
 
-/* The centres c * RAS_SUB with lo <= c * RAS_SUB < hi, clamped to
- * [0, n): the half-open fill rule, so [*c0, *c1) is empty when none is. */
-static void centres(int32_t lo, int32_t hi, int n, int *c0, int *c1)
-{
-    int64_t r0 = ceil_div(lo, RAS_SUB), r1 = ceil_div(hi, RAS_SUB);
-    *c0 = (int)(r0 < 0 ? 0 : r0 > n ? n : r0);
-    *c1 = (int)(r1 < 0 ? 0 : r1 > n ? n : r1);
-}
-
-int ras_box_holds_centre(int32_t xlo, int32_t xhi, int32_t ylo, int32_t yhi,
-                         int width, int height)
-{
-    int x0, x1, y0, y1;
-    centres(xlo, xhi, width, &x0, &x1);
-    centres(ylo, yhi, height, &y0, &y1);
-    return x0 < x1 && y0 < y1;
-}
-
 /* Rows [rows[0], rows[1]) whose centres lie within p's vertical extent,
  * clamped to the image; empty for fewer than 3 corners, and when no
  * column centre lies within its horizontal extent either: such a polygon
@@ -69,7 +51,7 @@ static void poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows)
         if (v->y > yhi) yhi = v->y;
     }
     if (!ras_box_holds_centre(xlo, xhi, ylo, yhi, in->width, in->height)) return;
-    centres(ylo, yhi, in->height, &y0, &y1);
+    ras_centres(ylo, yhi, in->height, &y0, &y1);
     rows[0] = y0;
     rows[1] = y1;
 }
@@ -267,7 +249,7 @@ static void emit_span(const ras_input *in, const ras_poly *p, const ras_edge *l,
                       const ras_edge *r, int row, ras_span_fn fn, void *ctx)
 {
     int64_t c0 = edge_col(l), c1 = edge_col(r);
-    double xl, dx, inv, t, lstep = ((double)l->qi + (double)l->qf / (double)l->dy) / RAS_SUB;
+    double xl, dx, inv, t, lstep;
     ras_span s;
     int k;
     if (c0 < 0) c0 = 0;
@@ -288,9 +270,10 @@ static void emit_span(const ras_input *in, const ras_poly *p, const ras_edge *l,
         double d = r->a[k] - l->a[k];
         s.a[k] = l->a[k] + t * d;
         s.da[k] = d * inv;
-        /* down the left edge: the row's step less the x it moves by */
-        s.dady[k] = l->da[k] - s.da[k] * lstep;
     }
+    /* down the left edge: the row's step less the x it moves by */
+    lstep = p->dady ? ((double)l->qi + (double)l->qf / (double)l->dy) / RAS_SUB : 0.0;
+    for (k = 0; p->dady && k < s.na; k++) s.dady[k] = l->da[k] - s.da[k] * lstep;
     fn(ctx, &s);
 }
 

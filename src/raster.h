@@ -40,7 +40,8 @@ typedef struct ras_vert {
 typedef struct ras_poly {
     uint32_t first, n;
     uint32_t tag;
-    uint32_t na;
+    uint16_t na;
+    uint16_t dady;  /* non-zero: its spans carry dady[] (a textured polygon) */
 } ras_poly;
 
 /* One frame's worth of polygons over a width x height grid of pixels
@@ -71,10 +72,11 @@ typedef struct ras_table {
 
 /* A run of covered pixels x0 <= x < x1 on row y of polygon tag: a[] are
  * the attributes at the centre of pixel x0, da[] their change per pixel
- * and dady[] per row (the polygon's gradient, found from its left edge's
- * step: exact for attributes that are linear over the polygon, as every
- * screen-linear one of a triangle is), for shaders that need both
- * derivatives, such as a texture's level of detail. */
+ * and, when the polygon asks (dady), dady[] per row (the polygon's
+ * gradient, found from its left edge's step: exact for attributes that
+ * are linear over the polygon, as every screen-linear one of a triangle
+ * is), for shaders that need both derivatives, such as a texture's level
+ * of detail. */
 typedef struct ras_span {
     int y, x0, x1;
     uint32_t tag;
@@ -108,11 +110,35 @@ static inline int32_t ras_snap(double p)
     return (int32_t)s;
 }
 
+/* The first pixel centre at or after grid coordinate a: ceil(a / RAS_SUB)
+ * for |a| <= RAS_LIMIT (C division truncates towards zero, which is the
+ * ceiling for negative a; the divisor is a constant power of two, so this
+ * costs shifts). Inline: every face of every frame goes through it. */
+static inline int32_t ras_ceil_centre(int32_t a)
+{
+    return a >= 0 ? (a + RAS_SUB - 1) / RAS_SUB : -(-a / RAS_SUB);
+}
+
+/* The centres c * RAS_SUB with lo <= c * RAS_SUB < hi, clamped to
+ * [0, n): the half-open fill rule, so [*c0, *c1) is empty when none is. */
+static inline void ras_centres(int32_t lo, int32_t hi, int n, int *c0, int *c1)
+{
+    int32_t r0 = ras_ceil_centre(lo), r1 = ras_ceil_centre(hi);
+    *c0 = r0 < 0 ? 0 : r0 > n ? n : (int)r0;
+    *c1 = r1 < 0 ? 0 : r1 > n ? n : (int)r1;
+}
+
 /* Whether the box of snapped corners [xlo, xhi] x [ylo, yhi] holds a
  * pixel centre of a width x height image under the fill rule (left and
  * top inclusive): a polygon whose box holds none covers nothing. */
-int ras_box_holds_centre(int32_t xlo, int32_t xhi, int32_t ylo, int32_t yhi,
-                         int width, int height);
+static inline int ras_box_holds_centre(int32_t xlo, int32_t xhi, int32_t ylo, int32_t yhi,
+                                       int width, int height)
+{
+    int x0, x1, y0, y1;
+    ras_centres(xlo, xhi, width, &x0, &x1);
+    ras_centres(ylo, yhi, height, &y0, &y1);
+    return x0 < x1 && y0 < y1;
+}
 
 /* Builds the edge table of in (at most UINT32_MAX polygons). Returns 0,
  * or -1 (out of memory, too many polygons) leaving t empty. */
