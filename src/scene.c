@@ -207,7 +207,9 @@ static void sort_diag(sl_diag *d, size_t from)
     size_t n = d->count - from, *start = malloc((n + 1) * sizeof *start);
     sl_error *sorted = malloc((n ? n : 1) * sizeof *sorted);
     size_t i, j, k = 0, m = 0;
-    if (start && sorted) {
+    /* nothing added is nothing to sort, and items may still be NULL,
+     * which even a memcpy of 0 bytes must not be given */
+    if (n && start && sorted) {
         for (i = from; i < d->count; i++)
             if (i == from || d->items[i].severity != SL_NOTE) start[k++] = i;
         for (i = 1; i < k; i++)
