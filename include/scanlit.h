@@ -99,6 +99,10 @@ const char *sl_scene_dep(const sl_scene *s, size_t i);
  * files and --shading write it; NULL past the last. */
 const char *sl_shading_name(int i);
 
+/* The name of light type i (0 point, 1 directional, 2 spot), as scene
+ * files write it; NULL past the last. */
+const char *sl_light_name(int i);
+
 /* Expands the '#' run of pattern with frame, zero-padded to its length,
  * into buf. Returns 0, or -1 when buf is too small. */
 int sl_output_path(const char *pattern, int frame, char *buf, size_t size);
@@ -129,16 +133,94 @@ typedef enum sl_view {
  * the last. */
 const char *sl_view_name(int i);
 
+/* The most lights a probe reports one by one. */
+#define SL_PROBE_LIGHTS 16
+
+/* One light's part of a probed colour (scanlit(1), PROBE): its ambient,
+ * diffuse and specular terms, each already times att * spot (and the
+ * ambient and diffuse terms times the texture colour), so that the three
+ * add up to all that the light gives there. */
+typedef struct sl_probe_light {
+    int type;             /* 0 point, 1 directional, 2 spot (sl_light_name) */
+    float ambient[3];     /* att spot T k_a I_pa */
+    float diffuse[3];     /* att spot T k_d I_pd max(N.L, 0) */
+    float specular[3];    /* att spot k_s I_ps s */
+    float att;            /* 1 / (c + l d + q d^2); 1 for directional */
+    float spot;           /* the spot factor; 1 for point and directional */
+} sl_probe_light;
+
+/* What one pixel of a rendered frame is made of: the caller sets x and y,
+ * the render fills the rest. With render.samples n > 1 the pixel is the
+ * mean of n x n samples; the probe explains sample (x n + n/2, y n + n/2),
+ * the one nearest the centre, and gives the pixel's value beside it. What
+ * is explained is the last write to that sample that passed the depth
+ * test: what the image holds. */
+typedef struct sl_probe {
+    /* asked */
+    int x, y;             /* the pixel, from the top-left, as viewers count */
+    /* found */
+    int width, height;    /* the image */
+    int samples;          /* n */
+    int sample_x, sample_y; /* the sample explained, in the n-times grid */
+    int hit;              /* 1 when a polygon was drawn at the sample; 0
+                           * the background: of what follows, only pixel
+                           * and the stored values are filled */
+    int object;           /* index in the scene's objects */
+    const char *object_name; /* its name, owned by the scene; NULL: none */
+    long face;            /* index of the polygon's face in the mesh */
+    int shading;          /* 0 flat, 1 gouraud, 2 phong (sl_shading_name) */
+    int back;             /* 1: a two-sided back face, lit with -N */
+    float normal[3];      /* unit, world, the one lit with: flat the face
+                           * normal; gouraud and phong the interpolated
+                           * normal renormalised */
+    float position[3];    /* world: flat the face's centroid; phong the
+                           * interpolated position; gouraud the point of
+                           * the polygon the sample sees, from its depth */
+    int textured;
+    float uv[2];          /* textured: the uv at the sample */
+    float lod;            /* textured: the level of detail */
+    float texel[3];       /* textured: T, the texture colour (linear) */
+    /* The lighting equation at normal and position: */
+    float emission[3];    /* k_e, unlit */
+    float ambient[3];     /* T k_a times the scene's ambient */
+    int nlights;          /* the frame's lights, all of them */
+    sl_probe_light lights[SL_PROBE_LIGHTS]; /* the first nlights of them,
+                           * SL_PROBE_LIGHTS at most */
+    float sum[3];         /* emission + ambient + every light's terms,
+                           * listed or not */
+    /* What was written, linear: sample the colour the shader wrote into
+     * the sample (flat, phong: sum, to float rounding; gouraud: the
+     * colour interpolated from the vertices', which the equation at the
+     * pixel only approximates); pixel the image's RGBA there (the mean of
+     * the n x n samples; with a view, the view's colour). */
+    float sample[3];
+    float pixel[4];
+    /* pixel's R, G and B as the files store them. PNG: levels of
+     * png_bits bits (8 or 16) through the sRGB transfer when png_srgb,
+     * else linear (the job's render.png_bits and render.encoding; views
+     * are linear). OpenEXR: the value of the half nearest, or the float
+     * itself when exr_float (render.exr_pixel). */
+    unsigned png[3];
+    int png_bits, png_srgb;
+    float exr[3];
+    int exr_float;
+    int output_exr;       /* sl_run: 1 when the task's output is OpenEXR */
+} sl_probe;
+
 /* How to render one frame. Zero-initialised: one thread, no cancelling,
- * the lit image. */
+ * the lit image, no probe. */
 typedef struct sl_render_options {
     int threads;                           /* bands rendered at once */
     const volatile sig_atomic_t *cancel;   /* stop soon once it is non-zero */
     sl_view view;
+    /* Non-NULL: explain pixel (probe->x, probe->y) by filling *probe. The
+     * pixels rendered are the same either way. */
+    sl_probe *probe;
 } sl_render_options;
 
 /* Renders frame of job. opt and stats may be NULL. Returns NULL and fills
- * err on failure (out of memory, cancelled); the scene is never modified,
+ * err on failure (out of memory, cancelled, a probe pixel outside the
+ * image: nothing is rendered then); the scene is never modified,
  * so several frames may be rendered at once from one scene. The pixels do
  * not depend on the number of threads. */
 sl_image *sl_render(const sl_scene *s, size_t job, int frame,
@@ -173,6 +255,9 @@ typedef struct sl_task_result {
     int skipped;        /* 1 when resume found the output already there */
     sl_error error;
     sl_stats stats;
+    /* With sl_run_options.probe, the probe of this task's frame (NULL when
+     * it failed or was skipped); valid until the done callback returns. */
+    const sl_probe *probe;
 } sl_task_result;
 
 typedef struct sl_run_options {
@@ -183,6 +268,10 @@ typedef struct sl_run_options {
     /* Called once for each finished task, never two at a time. */
     void (*done)(void *ctx, const sl_task_result *r);
     void *ctx;
+    /* Non-zero: probe pixel (probe_x, probe_y) of every frame, reported
+     * to done in sl_task_result.probe; a frame the pixel is outside of
+     * fails with an error that names the image's size. */
+    int probe, probe_x, probe_y;
 } sl_run_options;
 
 /* Renders and writes every task, frames in parallel and each frame in

@@ -61,6 +61,11 @@ const char *sl_shading_name(int i)
     return i >= 0 && i < SHADE_COUNT ? scn_shadings[i] : NULL;
 }
 
+const char *sl_light_name(int i)
+{
+    return i >= 0 && i < LIGHT_TYPE_COUNT ? scn_light_types[i] : NULL;
+}
+
 int sl_output_path(const char *pattern, int frame, char *buf, size_t size)
 {
     const char *run = strchr(pattern, '#');

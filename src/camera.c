@@ -71,3 +71,22 @@ float cam_depth_from_key(const cam_view *v, float k)
         return (k * (v->far - v->near) + (v->far + v->near)) * 0.5f;
     return -1.0f / k;
 }
+
+/* Eye space from the projection's diagonal (both projections are centred,
+ * so nothing else of x and y is in it: x_ndc = P00 x / w, w = d for a
+ * perspective camera and 1 for an orthographic one), then back to world
+ * space through the look-at rows, which are orthonormal: the inverse of
+ * the rotation is its transpose. */
+vec3 cam_unproject(const cam_view *v, float x, float y, float k)
+{
+    float d = cam_depth_from_key(v, k), w = v->ortho ? 1.0f : d;
+    float e[3];
+    vec3 p = v->eye;
+    int r;
+    e[0] = x * w / v->proj.m[0][0];
+    e[1] = y * w / v->proj.m[1][1];
+    e[2] = -d;
+    for (r = 0; r < 3; r++)
+        p = v3_add(p, v3_scale(v3(v->view.m[r][0], v->view.m[r][1], v->view.m[r][2]), e[r]));
+    return p;
+}

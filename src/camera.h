@@ -38,4 +38,9 @@ float cam_depth_key(const cam_view *v, vec4 p);
 /* The view-axis distance (eye-space -z) that depth key k stands for. */
 float cam_depth_from_key(const cam_view *v, float k);
 
+/* The world point at normalised device coordinates (x, y) (-1 .. 1, y up)
+ * whose depth key is k: the inverse of the projection for one point on
+ * the screen, with the depth the raster interpolated there. */
+vec3 cam_unproject(const cam_view *v, float x, float y, float k);
+
 #endif

@@ -28,6 +28,7 @@ typedef struct gvert gvert;
 typedef struct obj_ctx {
     const geo_setup *s;
     const scn_object *o;
+    geo_origin origin;  /* of the face being emitted */
     const material *mat;
     shade_mode mode;
     bool textured;      /* its material has a texture and its mesh uvs */
@@ -210,6 +211,7 @@ static int64_t face_surface(geo_frame *g, obj_ctx *oc, int flip, vec3 cen, vec3 
     sf.textured = oc->textured;
     if (oc->mode == SHADE_FLAT) {
         sf.normal = flip ? v3_neg(n) : n;
+        sf.centroid = cen;
         if (oc->textured)
             light_shade_split(oc->s->env, oc->mat, cen, sf.normal, &sf.colour, &sf.rest);
         else
@@ -229,18 +231,24 @@ static int reserve_index(geo_frame *g, size_t need)
     return 0;
 }
 
-/* Appends the polygon of corners index[first .. first+n-1]; -1 when out
- * of memory or past the 32-bit corner offsets. */
-static int push_poly(geo_frame *g, size_t first, size_t n, int64_t tag, int na)
+/* Appends the polygon of corners index[first .. first+n-1] of the face
+ * being emitted, and its origin when asked; -1 when out of memory or past
+ * the 32-bit corner offsets. */
+static int push_poly(geo_frame *g, const obj_ctx *oc, size_t first, size_t n, int64_t tag)
 {
     ras_poly *p = arr_grow(g->polys, &g->cap_polys, g->npolys + 1, sizeof *p);
+    void *tmp;
     if (!p || first + n > UINT32_MAX) return -1;
     g->polys = p;
+    if (oc->s->want_origin) {
+        if (ARR_RESERVE(g->origin, g->cap_origin, g->npolys + 1, tmp)) return -1;
+        g->origin[g->npolys] = oc->origin;
+    }
     p = &g->polys[g->npolys++];
     p->first = (uint32_t)first;
     p->n = (uint32_t)n;
     p->tag = (uint32_t)tag;
-    p->na = (uint32_t)na;
+    p->na = (uint32_t)oc->lay.count;
     return 0;
 }
 
@@ -257,7 +265,7 @@ static int emit_direct(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t 
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
-    return push_poly(g, first, n, tag, oc->lay.count);
+    return push_poly(g, oc, first, n, tag);
 }
 
 /* A polygon crossing the near or far plane or the guard band: clipped in
@@ -287,7 +295,7 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
-    return push_poly(g, first, (size_t)m, tag, oc->lay.count);
+    return push_poly(g, oc, first, (size_t)m, tag);
 }
 
 /* Whether the screen box of a polygon needing no clipping holds a sample
@@ -324,6 +332,7 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
     int front, flip;
     int64_t tag;
     if (n < 3) return 0;
+    oc->origin.face = f;
     for (i = 0; i < n; i++) {
         all &= oc->gv[idx[i]].out;
         any |= oc->gv[idx[i]].out;
@@ -371,6 +380,7 @@ int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
     if (reserve_frame(g, f)) goto fail;
     for (i = 0; i < f->nobjects; i++) {
         const scn_object *o = &f->objects[i];
+        oc.origin.object = (uint32_t)i;
         if (o->mesh && o->mat && emit_object(g, &oc, o)) goto fail;
     }
     return 0;
@@ -393,6 +403,7 @@ void geo_free(geo_frame *g)
     free(g->index);
     free(g->polys);
     free(g->surfs);
+    free(g->origin);
     free(g->P);
     free(g->gv);
     free(g->cbuf);

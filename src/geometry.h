@@ -22,8 +22,16 @@ typedef struct geo_setup {
     int width, height;         /* the sample grid */
     cull_mode cull;
     bool perspective_correct;
-    bool want_normal;          /* the normal AOV is being made */
+    bool want_normal;          /* the normal AOV is being made (or the probe
+                                * shows Gouraud's interpolated normal) */
+    bool want_origin;          /* fill geo_frame.origin (the probe) */
 } geo_setup;
+
+/* Where a polygon came from: the index of its object in the frame and of
+ * its face in the object's mesh. */
+typedef struct geo_origin {
+    uint32_t object, face;
+} geo_origin;
 
 /* The frame's projected geometry: vertices once per mesh vertex that a
  * drawn polygon uses (once per facing for two-sided Gouraud), plus the
@@ -38,6 +46,8 @@ typedef struct geo_frame {
     size_t npolys, cap_polys;
     shade_surf *surfs;
     size_t nsurfs, cap_surfs;
+    geo_origin *origin;        /* per polygon when want_origin, else unused */
+    size_t cap_origin;
     long long faces_in;        /* faces submitted */
     /* scratch of the object being set up, kept for the next */
     vec3 *P;                   /* world position of each mesh vertex */

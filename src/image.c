@@ -108,6 +108,13 @@ void img_srgb8_init(img_srgb8 *t)
         t->start[i] = (unsigned char)srgb8_count(t, (float)i / IMG_SRGB8_BUCKETS);
 }
 
+const img_srgb8 *img_srgb8_for(const img_format *fmt, img_srgb8 *t)
+{
+    if (!fmt->srgb || fmt->png_bits != 8) return NULL;
+    img_srgb8_init(t);
+    return t;
+}
+
 /* A bucket holds at most a level or two (the curve's steepest slope is
  * 12.92 * 255 / 4096 levels per bucket), so the count from its start is
  * short; the level stays exact because only the steps decide it. */
@@ -121,11 +128,24 @@ unsigned img_srgb8_level(const img_srgb8 *t, float linear)
     return level;
 }
 
-typedef enum { IMG_PNG, IMG_EXR } img_kind;
+/* The half's precision is 11 significant bits: a value in
+ * [2^(e-1), 2^e) is a multiple of 2^(e-11), and below the smallest normal
+ * half (2^-14) every value is a multiple of 2^-24. Dividing by a power of
+ * two is exact, and nearbyintf rounds ties to even in the default
+ * rounding mode, which nothing in the library changes. */
+float img_half_value(float v)
+{
+    float q;
+    int e;
+    if (!isfinite(v) || v == 0.0f) return v;
+    frexpf(v, &e);
+    if (e < -13) e = -13;
+    q = ldexpf(1.0f, e - 11);
+    v = nearbyintf(v / q) * q;
+    return fabsf(v) > 65504.0f ? copysignf(INFINITY, v) : v;
+}
 
-/* The format named by the extension of path's last component: 0, or -1
- * with err saying which extensions are supported. */
-static int img_kind_of(const char *path, img_kind *kind, sl_error *err)
+int img_kind_of(const char *path, img_kind *kind, sl_error *err)
 {
     const char *base = strrchr(path, '/');
     const char *dot = strrchr(base ? base + 1 : path, '.');

@@ -48,6 +48,43 @@ void img_srgb8_init(img_srgb8 *t);
 /* 0..255; NaN and values below 0 give 0, values above 1 give 255. */
 unsigned img_srgb8_level(const img_srgb8 *t, float linear);
 
+/* The table that fmt's PNG colour levels need, initialised in t: t when
+ * fmt is 8-bit sRGB, else NULL (img_png_level). */
+const img_srgb8 *img_srgb8_for(const img_format *fmt, img_srgb8 *t);
+
+/* Clamps v to [0,1] (NaN to 0) and rounds it to the nearest of max+1
+ * levels. */
+static inline unsigned img_quantise(float v, float max)
+{
+    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+    return (unsigned)(v * max + 0.5f);
+}
+
+/* The PNG level of the linear colour value v (R, G or B; alpha is stored
+ * linear, img_quantise alone) in format fmt: through the transfer function
+ * first, then clamped and quantised. srgb8 is the table when fmt is 8-bit
+ * sRGB, which it then decides alone, else NULL. Inline: the PNG writer
+ * calls it for every sample. */
+static inline unsigned img_png_level(float v, const img_format *fmt, const img_srgb8 *srgb8)
+{
+    if (srgb8) return img_srgb8_level(srgb8, v);
+    if (fmt->srgb) v = img_srgb_encode(v);
+    return img_quantise(v, fmt->png_bits == 16 ? 65535.0f : 255.0f);
+}
+
+/* The value an OpenEXR half channel holds for v: the nearest half,
+ * ties to even, beyond 65504 infinite, NaN and infinities kept, as
+ * OpenEXRCore converts when it writes a float into a half channel
+ * (exr_io.c). */
+float img_half_value(float v);
+
+typedef enum { IMG_PNG, IMG_EXR } img_kind;
+
+/* The format named by the extension of path's last component (.png or
+ * .exr, case-insensitive): 0, or -1 with err saying which extensions are
+ * supported. */
+int img_kind_of(const char *path, img_kind *kind, sl_error *err);
+
 /* Writes im to path as PNG or EXR, chosen by the extension (.png, .exr,
  * case-insensitive). Writes a temporary file in path's directory, creating
  * missing directories, and renames it into place; on failure nothing is

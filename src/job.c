@@ -12,6 +12,7 @@
 #include "error.h"
 #include "job.h"
 #include "pool.h"
+#include "probe.h"
 #include "render.h"
 
 
@@ -66,15 +67,40 @@ int job_render(const scn_doc *doc, size_t job, int frame,
     if (opt && opt->view != SL_VIEW_LIT) out->fmt.srgb = false;
     r = rs ? render_frame_in(&f, opt, rs, &out->im, stats, err)
            : render_frame(&f, opt, &out->im, stats, err);
+    if (r == 0 && opt && opt->probe) probe_encode(opt->probe, &out->fmt);
     scn_frame_free(&f);
     return r;
 }
 
-/* Renders and writes task i into res. A run cancelled during the frame
- * writes nothing and is not reported as a failure. */
-static void job_task(const job_run *r, size_t i, render_scratch *rs, sl_task_result *res)
+/* The run's render options for one task: with the run's probe aimed
+ * into p when it asks for one. */
+static sl_render_options task_options(const job_run *r, sl_probe *p)
+{
+    sl_render_options o = r->render;
+    if (!r->opt->probe) return o;
+    p->x = r->opt->probe_x;
+    p->y = r->opt->probe_y;
+    o.probe = p;
+    return o;
+}
+
+/* Hands the probe of task t, written, to its result, with the format the
+ * writer chose for it (the extension, valid since it was written). */
+static void task_probed(const sl_task *t, sl_probe *p, sl_task_result *res)
+{
+    img_kind kind;
+    p->output_exr = img_kind_of(t->output, &kind, &res->error) == 0 && kind == IMG_EXR;
+    res->probe = p;
+}
+
+/* Renders and writes task i into res, probing its frame into probe when
+ * the run asks. A run cancelled during the frame writes nothing and is
+ * not reported as a failure. */
+static void job_task(const job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
+                     sl_task_result *res)
 {
     const sl_task *t = &r->tasks[i];
+    sl_render_options o = task_options(r, probe);
     struct sl_image im;
     memset(res, 0, sizeof *res);
     res->index = i;
@@ -83,12 +109,13 @@ static void job_task(const job_run *r, size_t i, render_scratch *rs, sl_task_res
         return;
     }
     memset(&im, 0, sizeof im);
-    res->failed = job_render(t->scene->doc, t->job, t->frame, &r->render, rs, &im,
+    res->failed = job_render(t->scene->doc, t->job, t->frame, &o, rs, &im,
                              &res->stats, &res->error) != 0;
     if (!res->failed && !cancelled(r))
         res->failed = img_write(&im.im, t->output, &im.fmt, &res->error) != 0;
     img_free(&im.im);
     if (cancelled(r)) res->failed = 0;
+    else if (!res->failed && o.probe) task_probed(t, o.probe, res);
 }
 
 /* Takes the next task index; returns 0, or -1 when none is left or the run
@@ -109,10 +136,11 @@ static void *job_worker(void *arg)
 {
     job_run *r = arg;
     render_scratch *rs = render_scratch_new();
+    sl_probe probe;
     size_t i;
     while (job_take(r, &i) == 0) {
         sl_task_result res;
-        job_task(r, i, rs, &res);
+        job_task(r, i, rs, &probe, &res);
         if (cancelled(r)) break;
         pthread_mutex_lock(&r->lock);
         r->failed += res.failed;

@@ -1,6 +1,7 @@
 /* The lighting equation of the scene format ("The lighting equation" in
  * scene-format.md): pure functions of their arguments, float maths, no
  * allocation, so light_shade can run once per pixel on many threads. */
+#include <string.h>
 #include "light.h"
 
 /* base^p with a negative base taken as 0. C99 Annex F defines pow(x, 0) as
@@ -78,17 +79,19 @@ static vec3 light_dir(const light *l, vec3 P, float *d)
 }
 
 /* Light l's ambient, diffuse and specular terms at P, before att * spot,
- * which comes back as *f. Returns 0 when P is outside a spot's cone:
- * nothing of l arrives, and the powf of the specular term is skipped. */
+ * which come back as *att and *spot (att even outside the cone, for the
+ * probe; the product is the same either way). Returns 0 when P is outside
+ * a spot's cone: nothing of l arrives, and the powf of the specular term
+ * is skipped. */
 static int light_terms(const light_env *env, const material *mat,
                        const light *l, vec3 P, vec3 N, vec3 V, vec3 t[3],
-                       float *f)
+                       float *att, float *spot)
 {
     float d, ndl, s;
     vec3 L = light_dir(l, P, &d);
-    *f = light_spot(l, L);
-    if (*f == 0.0f) return 0;
-    *f *= light_attenuation(l, d);
+    *spot = light_spot(l, L);
+    *att = light_attenuation(l, d);
+    if (*spot == 0.0f) return 0;
     ndl = v3_dot(N, L);
     ndl = ndl > 0.0f ? ndl : 0.0f;
     s = light_specular(env->specular, N, L, V, mat->shininess);
@@ -104,11 +107,11 @@ vec3 light_shade(const light_env *env, const material *mat, vec3 P, vec3 N)
 {
     vec3 V = v3_norm(v3_sub(env->eye, P)), t[3];
     vec3 c = v3_add(mat->emission, v3_mul(mat->ka, env->ambient));
-    float f;
+    float att, spot;
     int i;
     for (i = 0; i < env->nlights; i++) {
-        if (light_terms(env, mat, &env->lights[i], P, N, V, t, &f))
-            c = v3_add(c, v3_scale(v3_add(t[0], v3_add(t[1], t[2])), f));
+        if (light_terms(env, mat, &env->lights[i], P, N, V, t, &att, &spot))
+            c = v3_add(c, v3_scale(v3_add(t[0], v3_add(t[1], t[2])), spot * att));
     }
     return c;
 }
@@ -117,13 +120,41 @@ void light_shade_split(const light_env *env, const material *mat, vec3 P,
                        vec3 N, vec3 *mul, vec3 *add)
 {
     vec3 V = v3_norm(v3_sub(env->eye, P)), t[3];
-    float f;
+    float att, spot, f;
     int i;
     *mul = v3_mul(mat->ka, env->ambient);
     *add = mat->emission;
     for (i = 0; i < env->nlights; i++) {
-        if (!light_terms(env, mat, &env->lights[i], P, N, V, t, &f)) continue;
+        if (!light_terms(env, mat, &env->lights[i], P, N, V, t, &att, &spot)) continue;
+        f = spot * att;
         *mul = v3_add(*mul, v3_scale(v3_add(t[0], t[1]), f));
         *add = v3_add(*add, v3_scale(t[2], f));
     }
+}
+
+/* The terms one by one, as light_shade_split finds them: the same
+ * light_terms, with T applied where the split's mul part takes it. */
+vec3 light_probe(const light_env *env, const material *mat, vec3 P, vec3 N,
+                 vec3 T, vec3 *emission, vec3 *ambient, light_part *parts,
+                 int max)
+{
+    vec3 V = v3_norm(v3_sub(env->eye, P)), t[3], sum;
+    int i;
+    *emission = mat->emission;
+    *ambient = v3_mul(T, v3_mul(mat->ka, env->ambient));
+    sum = v3_add(*emission, *ambient);
+    for (i = 0; i < env->nlights; i++) {
+        light_part p;
+        float f;
+        memset(&p, 0, sizeof p);
+        if (light_terms(env, mat, &env->lights[i], P, N, V, t, &p.att, &p.spot)) {
+            f = p.spot * p.att;
+            p.ambient = v3_mul(T, v3_scale(t[0], f));
+            p.diffuse = v3_mul(T, v3_scale(t[1], f));
+            p.specular = v3_scale(t[2], f);
+        }
+        sum = v3_add(sum, v3_add(p.ambient, v3_add(p.diffuse, p.specular)));
+        if (i < max) parts[i] = p;
+    }
+    return sum;
 }

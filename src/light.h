@@ -7,7 +7,8 @@
 #include "vec.h"
 
 typedef enum { SPEC_BLINN_PHONG, SPEC_PHONG } spec_model;
-typedef enum { LIGHT_POINT, LIGHT_DIRECTIONAL, LIGHT_SPOT } light_type;
+/* Named in this order by scn_light_types (model.h). */
+typedef enum { LIGHT_POINT, LIGHT_DIRECTIONAL, LIGHT_SPOT, LIGHT_TYPE_COUNT } light_type;
 
 /* Material coefficients k_a, k_d, k_s, emission and the exponent p, and
  * the texture whose colour multiplies k_a and k_d (NULL: none). */
@@ -59,5 +60,23 @@ vec3 light_shade(const light_env *env, const material *mat, vec3 P, vec3 N);
  * (through k_a and k_d), add the emission and the specular terms. */
 void light_shade_split(const light_env *env, const material *mat, vec3 P,
                        vec3 N, vec3 *mul, vec3 *add);
+
+/* One light's part of the colour at a point, as the probe shows it: its
+ * ambient, diffuse and specular terms each already times att * spot, so
+ * that the three add up to what the light gives, and those factors. */
+typedef struct light_part {
+    vec3 ambient, diffuse, specular;
+    float att, spot;
+} light_part;
+
+/* The equation at P with unit normal N term by term, the texture colour T
+ * (1, 1, 1 untextured) multiplying the terms k_a and k_d are in: the
+ * emission and the global ambient term into *emission and *ambient, light
+ * i's part into parts[i] for i < max. Returns the sum over every light,
+ * which is light_shade's colour (add + T * mul of light_shade_split) but
+ * for the order of the float additions. */
+vec3 light_probe(const light_env *env, const material *mat, vec3 P, vec3 N,
+                 vec3 T, vec3 *emission, vec3 *ambient, light_part *parts,
+                 int max);
 
 #endif

@@ -9,6 +9,7 @@
 #include "model.h"
 
 const char *const scn_shadings[SHADE_COUNT] = {"flat", "gouraud", "phong"};
+const char *const scn_light_types[LIGHT_TYPE_COUNT] = {"point", "directional", "spot"};
 
 /* t eased: 0 linear, 1 smoothstep. */
 static float ease(int how, float t)

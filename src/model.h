@@ -140,6 +140,8 @@ void scn_light_at(const scn_light_def *d, float frame, light *out);
 /* The names of the shade_mode values, in order: the scene format's and
  * the command line's (sl_shading_name). */
 extern const char *const scn_shadings[SHADE_COUNT];
+/* The names of the light_type values, in order: the scene format's. */
+extern const char *const scn_light_types[LIGHT_TYPE_COUNT];
 
 /* Takes p over: it is freed with doc. Returns p, or NULL (p freed) when
  * out of memory. */

@@ -59,16 +59,9 @@ static void png_flush_fd(png_structp png)
     (void)png;
 }
 
-/* Clamps to [0,1] (NaN to 0) and rounds to the nearest of max+1 levels. */
-static unsigned png_quantise(float v, float max)
-{
-    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
-    return (unsigned)(v * max + 0.5f);
-}
-
-/* Converts one row of linear RGBA floats to PNG samples: colour through
- * the transfer function first, then clamp and quantise; alpha is always
- * linear. 16-bit samples are big-endian, as PNG stores them. */
+/* Converts one row of linear RGBA floats to PNG samples (img_png_level;
+ * alpha is always linear). 16-bit samples are big-endian, as PNG stores
+ * them. */
 static void png_fill_row(const float *src, int width, const img_format *fmt,
                          const img_srgb8 *srgb8, png_bytep row)
 {
@@ -77,13 +70,7 @@ static void png_fill_row(const float *src, int width, const img_format *fmt,
     for (x = 0; x < width; x++)
         for (c = 0; c < nch; c++) {
             float v = src[x * 4 + c];
-            unsigned q;
-            if (c < 3 && srgb8) {
-                *row++ = (png_byte)img_srgb8_level(srgb8, v);
-                continue;
-            }
-            if (c < 3 && fmt->srgb) v = img_srgb_encode(v);
-            q = png_quantise(v, max);
+            unsigned q = c < 3 ? img_png_level(v, fmt, srgb8) : img_quantise(v, max);
             if (fmt->png_bits == 16) *row++ = (png_byte)(q >> 8);
             *row++ = (png_byte)(q & 0xff);
         }
@@ -98,12 +85,8 @@ static void png_emit(png_structp png, png_infop info, const img *im,
                      const img_format *fmt, png_bytep row)
 {
     img_srgb8 table;
-    const img_srgb8 *srgb8 = NULL;
+    const img_srgb8 *srgb8 = img_srgb8_for(fmt, &table);
     int y;
-    if (fmt->srgb && fmt->png_bits == 8) {
-        img_srgb8_init(&table);
-        srgb8 = &table;
-    }
     png_set_IHDR(png, info, (png_uint_32)im->width, (png_uint_32)im->height,
                  fmt->png_bits,
                  fmt->alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,

@@ -282,6 +282,7 @@ static void emit_span(const ras_input *in, const ras_poly *p, const ras_edge *l,
     s.y = row;
     s.x0 = (int)c0;
     s.x1 = (int)c1;
+    s.poly = (uint32_t)(p - in->polys);
     s.tag = p->tag;
     s.na = (int)p->na;
     for (k = 0; k < s.na; k++) {

@@ -69,7 +69,8 @@ typedef struct ras_table {
     size_t cap_row_start, cap_row_polys, cap_carry_start, cap_carry_polys, cap_rows;
 } ras_table;
 
-/* A run of covered pixels x0 <= x < x1 on row y of polygon tag: a[] are
+/* A run of covered pixels x0 <= x < x1 on row y of polygon poly (its
+ * index in the input) with that polygon's tag: a[] are
  * the attributes at the centre of pixel x0, da[] their change per pixel
  * and dady[] per row (the polygon's gradient, found from its left edge's
  * step: exact for attributes that are linear over the polygon, as every
@@ -77,6 +78,7 @@ typedef struct ras_table {
  * derivatives, such as a texture's level of detail. */
 typedef struct ras_span {
     int y, x0, x1;
+    uint32_t poly;
     uint32_t tag;
     int na;
     double a[ATTR_MAX];

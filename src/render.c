@@ -12,6 +12,7 @@
 #include "geometry.h"
 #include "lim.h"
 #include "pool.h"
+#include "probe.h"
 #include "raster.h"
 #include "render.h"
 #include "shade.h"
@@ -46,6 +47,7 @@ typedef struct frame_ctx {
     int n;          /* samples per pixel along each axis */
     int out_rows;   /* output rows per band */
     img *out;       /* bands write only their own rows */
+    shade_probe *probe; /* NULL: no probe; written by its sample's band */
 } frame_ctx;
 
 /* Wall-clock milliseconds on the monotonic clock. */
@@ -133,6 +135,7 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     sb.rgba = bb->rgba;
     sb.depth = bb->depth;
     sb.normal = fc->out->normal ? bb->normal : NULL;
+    sb.probe = fc->probe && fc->probe->y >= sb.y0 && fc->probe->y < y1 * fc->n ? fc->probe : NULL;
     sb.spans = sb.pixels = 0;
     if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return -1;
     for (y = y0; y < y1; y++)
@@ -142,15 +145,23 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     return 0;
 }
 
+/* Samples per pixel along each axis. */
+static int samples_of(const render_settings *r)
+{
+    return r->samples < 1 ? 1 : r->samples > LIM_SAMPLES_MAX ? LIM_SAMPLES_MAX : r->samples;
+}
+
 /* Camera, lights, geometry and edge table of frame f for an image out
- * already allocated. Returns 0, or -1 (out of memory). */
+ * already allocated. The probe, when there is one, needs every polygon's
+ * origin and Gouraud's normal, which only adds attributes: no pixel
+ * changes. Returns 0, or -1 (out of memory). */
 static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
 {
     const render_settings *r = &f->render;
     ras_input in;
     fc->f = f;
     fc->out = out;
-    fc->n = r->samples < 1 ? 1 : r->samples > LIM_SAMPLES_MAX ? LIM_SAMPLES_MAX : r->samples;
+    fc->n = samples_of(r);
     fc->out_rows = BAND_SAMPLES / fc->n;
     cam_setup(&fc->cam, &f->camera, (float)r->width / (float)r->height);
     fc->env.lights = f->lights;
@@ -164,7 +175,8 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
     fc->setup.height = r->height * fc->n;
     fc->setup.cull = r->cull;
     fc->setup.perspective_correct = r->perspective_correct;
-    fc->setup.want_normal = (r->aovs & AOV_NORMAL) != 0 || fc->view == SL_VIEW_NORMAL;
+    fc->setup.want_normal = (r->aovs & AOV_NORMAL) != 0 || fc->view == SL_VIEW_NORMAL || fc->probe;
+    fc->setup.want_origin = fc->probe != NULL;
     if (geo_rebuild(fc->geo, f, &fc->setup)) return -1;
     in = geo_raster_input(fc->geo, &fc->setup, fc->out_rows * fc->n);
     return ras_table_rebuild(fc->table, &in);
@@ -286,6 +298,7 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     double t0 = now_ms();
     frame_ctx fc;
     band_pool pool;
+    shade_probe probe;
     int failed = 1;
     memset(&fc, 0, sizeof fc);
     memset(&pool, 0, sizeof pool);
@@ -295,10 +308,18 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     pool.kept = &rs->band;
     pool.cancel = opt ? opt->cancel : NULL;
     if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
+    if (opt && opt->probe) {
+        if (probe_aim(opt->probe, &f->render, samples_of(&f->render), &probe, err)) {
+            img_free(out);
+            return -1;
+        }
+        fc.probe = &probe;
+    }
     if (frame_setup(&fc, f, out)) goto fail;
     if ((failed = fill_bands(&fc, opt && opt->threads > 1 ? opt->threads : 1, &pool)))
         goto fail;
     finish_view(fc.view, out);
+    if (fc.probe) probe_report(opt->probe, fc.probe, f, &fc.setup, fc.geo, out);
     if (stats) {
         stats->triangles_in = fc.geo->faces_in;
         stats->polygons_drawn = (long long)fc.geo->npolys;

@@ -8,9 +8,11 @@
 
 /* Renders f into out, which it allocates at f->render.width x height with
  * the AOV planes f->render.aovs asks for, filling bands on opt->threads
- * threads (opt may be NULL: one). The pixels do not depend on the number
- * of threads. stats may be NULL. Returns 0, or -1 with err filled (out of
- * memory, cancelled through opt->cancel) and out empty. */
+ * threads (opt may be NULL: one), and fills opt->probe but for its stored
+ * values when there is one (probe.h). The pixels depend neither on the
+ * number of threads nor on the probe. stats may be NULL. Returns 0, or -1
+ * with err filled (out of memory, cancelled through opt->cancel, a probe
+ * pixel outside the image) and out empty. */
 int render_frame(const scn_frame *f, const sl_render_options *opt, img *out,
                  sl_stats *stats, sl_error *err);
 

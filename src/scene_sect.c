@@ -32,7 +32,6 @@ static const char *const filters[] = {"nearest", "bilinear", "trilinear", "aniso
 static const char *const light_keys[] = {
     "type", "color", "intensity", "ambient", "diffuse", "specular",
     "position", "direction", "attenuation", "cutoff", "exponent", "inner"};
-static const char *const light_types[] = {"point", "directional", "spot"};
 
 static const scn_range positive = {0.0, HUGE_VAL, 1};
 static const scn_range non_negative = {0.0, HUGE_VAL, 0};
@@ -306,7 +305,7 @@ static int check_light_keys(scn_ctx *c, const cJSON *v, const char *path,
                            applies[i].which);
         if (i < 2 && fits && !scn_item(v, applies[i].key))
             bad |= scn_err(c, path, 0, "a %s light needs '%s'",
-                           light_types[type], applies[i].key);
+                           scn_light_types[type], applies[i].key);
     }
     return bad;
 }
@@ -338,7 +337,9 @@ int scn_read_light(scn_ctx *c, const cJSON *v, const char *path,
     if (scn_need_object(c, v, path, "light")) return -1;
     scn_check_keys(c, v, path, "light", light_keys, COUNT(light_keys));
     if (!scn_item(v, "type")) return scn_err(c, path, 0, "a light needs 'type'");
-    if (scn_get_enum(c, v, path, "type", "light type", light_types, 3, &type)) return -1;
+    if (scn_get_enum(c, v, path, "type", "light type", scn_light_types, LIGHT_TYPE_COUNT,
+                     &type))
+        return -1;
     out->type = (light_type)type;
     bad |= check_light_keys(c, v, path, out->type);
     bad |= scn_get_value(c, v, path, "color", &SCN_COLOUR, NULL, &color);

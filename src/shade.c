@@ -43,11 +43,13 @@ static vec3 cur_vec(const cursor *c, int k)
 }
 
 /* What a shader found at one sample: the lit colour, and what the views
- * show. */
+ * and the probe show. */
 typedef struct frag {
     vec3 colour;
     const vec3 *normal;   /* world, unit; NULL: not made */
+    const vec3 *pos;      /* world, where it was lit; NULL: at the vertices */
     float u, v, lod;      /* when textured */
+    vec3 T;               /* when textured: the texture colour */
     bool textured;
     bool edge;            /* the first or last sample of its span */
 } frag;
@@ -87,10 +89,30 @@ static vec3 view_colour(const shade_band *b, const frag *f, const float *p, doub
     }
 }
 
-/* Stores one shaded sample at column x of row (absolute) y, depth key z:
- * its lit colour or the view's. */
-static void put(shade_band *b, int x, int y, const frag *f, double z)
+/* Keeps what the probe reports of the write of f from span s. */
+static void probe_keep(shade_probe *p, const shade_surf *sf, const ras_span *s,
+                       const frag *f, double z)
 {
+    p->hit = true;
+    p->poly = s->poly;
+    p->surf = sf;
+    p->colour = f->colour;
+    if (f->normal) p->normal = *f->normal;
+    p->has_pos = f->pos != NULL;
+    if (f->pos) p->pos = *f->pos;
+    p->textured = f->textured;
+    p->u = f->u;
+    p->v = f->v;
+    p->lod = f->lod;
+    p->T = f->T;
+    p->z = z;
+}
+
+/* Stores one shaded sample of span s at column x, depth key z: its lit
+ * colour or the view's; the probe's sample is kept for it too. */
+static void put(shade_band *b, const ras_span *s, int x, const frag *f, double z)
+{
+    int y = s->y;
     size_t i = (size_t)(y - b->y0) * (size_t)b->width + (size_t)x;
     float *p = b->rgba + 4 * i;
     vec3 c = b->view == SL_VIEW_LIT ? f->colour : view_colour(b, f, p, z);
@@ -99,6 +121,8 @@ static void put(shade_band *b, int x, int y, const frag *f, double z)
     p[2] = c.z;
     p[3] = 1.0f;
     if (b->normal && f->normal) b->normal[i] = *f->normal;
+    if (b->probe && x == b->probe->x && y == b->probe->y)
+        probe_keep(b->probe, &b->surfs[s->tag], s, f, z);
     b->pixels++;
 }
 
@@ -131,7 +155,8 @@ static vec3 texel(const shade_surf *sf, const ras_span *s, const cursor *c, int 
     f->u = (float)u;
     f->v = (float)v;
     f->lod = tex_lod(sf->mat->texture, d[0], d[1], d[2], d[3]);
-    return v3(rgb[0], rgb[1], rgb[2]);
+    f->T = v3(rgb[0], rgb[1], rgb[2]);
+    return f->T;
 }
 
 /* rest + T * colour: a textured colour put together. */
@@ -161,9 +186,10 @@ static void shade_flat(shade_band *b, const shade_surf *sf, const ras_span *s)
         frag f = frag_at(s, x);
         if (!depth_pass(b, x, s->y, c.q[ATTR_DEPTH])) continue;
         f.normal = &sf->normal;
+        f.pos = &sf->centroid;
         f.colour = sf->textured ? textured(sf->colour, sf->rest, texel(sf, s, &c, l->uv, &f))
                                 : sf->colour;
-        put(b, x, s->y, &f, c.q[ATTR_DEPTH]);
+        put(b, s, x, &f, c.q[ATTR_DEPTH]);
     }
 }
 
@@ -186,7 +212,7 @@ static void shade_gouraud(shade_band *b, const shade_surf *sf, const ras_span *s
         f.colour = cur_vec(&c, l->colour);
         if (sf->textured)
             f.colour = textured(f.colour, cur_vec(&c, l->rest), texel(sf, s, &c, l->uv, &f));
-        put(b, x, s->y, &f, c.q[ATTR_DEPTH]);
+        put(b, s, x, &f, c.q[ATTR_DEPTH]);
     }
 }
 
@@ -207,13 +233,14 @@ static void shade_phong(shade_band *b, const shade_surf *sf, const ras_span *s)
         if (sf->flip) n = v3_neg(n);
         f.normal = &n;
         P = cur_vec(&c, l->pos);
+        f.pos = &P;
         if (sf->textured) {
             light_shade_split(b->env, sf->mat, P, n, &f.colour, &rest);
             f.colour = textured(f.colour, rest, texel(sf, s, &c, l->uv, &f));
         } else {
             f.colour = light_shade(b->env, sf->mat, P, n);
         }
-        put(b, x, s->y, &f, c.q[ATTR_DEPTH]);
+        put(b, s, x, &f, c.q[ATTR_DEPTH]);
     }
 }
 

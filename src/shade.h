@@ -22,10 +22,33 @@ typedef struct shade_surf {
     vec3 colour;          /* flat */
     vec3 rest;            /* flat, textured */
     vec3 normal;          /* flat: the unit normal the colour was lit with */
+    vec3 centroid;        /* flat: the world point it was lit at */
     shade_mode mode;
     bool flip;            /* phong: light with -N (two-sided back face) */
     bool textured;
 } shade_surf;
+
+/* What a probe keeps of the last write to its sample (x, y) of the
+ * sample grid: the polygon (its index in the raster input) and surface,
+ * and what the shader found there. hit stays false while nothing was
+ * drawn there. */
+typedef struct shade_probe {
+    int x, y;
+    bool hit;
+    uint32_t poly;
+    const shade_surf *surf;
+    vec3 colour;          /* the lit colour written */
+    vec3 normal;          /* unit, world: what it was lit with (Gouraud:
+                           * the interpolated one, which a probed frame
+                           * carries) */
+    vec3 pos;             /* world: where it was lit, when has_pos (not
+                           * Gouraud, which is lit at its vertices) */
+    bool has_pos;
+    bool textured;
+    float u, v, lod;      /* textured */
+    vec3 T;               /* textured: the texture colour */
+    double z;             /* the depth key */
+} shade_probe;
 
 /* The band being shaded: rows y0 .. y0 + rows - 1 of a width-wide sample
  * grid. rgba is RGBA per sample, depth the depth key (+inf where empty),
@@ -39,6 +62,7 @@ typedef struct shade_band {
     float *rgba;
     float *depth;
     vec3 *normal;
+    shade_probe *probe;   /* NULL, or the probe whose sample is in the band */
     long long spans, pixels;
 } shade_band;
 
@@ -54,7 +78,8 @@ vec3 shade_lod_colour(float lod);
 
 /* A ras_span_fn: shades span s into the shade_band ctx with its surface
  * s->tag. Each pixel passing the depth test (less) gets its colour, alpha
- * 1, its depth key and, when asked, its unit normal. */
+ * 1, its depth key and, when asked, its unit normal; the probe's
+ * sample, when written, is kept in b->probe. */
 void shade_span(void *ctx, const ras_span *s);
 
 #endif

@@ -18,6 +18,7 @@ typedef struct cli {
     int shard_k, shard_n;
     int check, list, deps, stats, quiet, resume;
     sl_view view;       /* --view */
+    int probe, probe_x, probe_y; /* --probe */
     int progress;       /* 1 on, 0 off, -1 when standard error is a terminal */
     char **files;
     int nfiles;
@@ -25,6 +26,13 @@ typedef struct cli {
 
 /* Writes "scanlit: error: " and the message, and the hint to --help. */
 void cli_usage_error(const char *fmt, const char *arg);
+
+/* Whether the options given go with --probe: 0, or -1 on a usage error
+ * (reported). */
+int cli_check_probe(const cli *c);
+/* Prints what the probe p found in frame of output, as scanlit(1) says
+ * under PROBE, on standard output. */
+void cli_print_probe(const sl_probe *p, const char *output, int frame);
 
 /* Renders, lists or prints the make rules for every frame of the loaded
  * scenes as c asks; loaded holds what loading each scene reported (and

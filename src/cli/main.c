@@ -7,7 +7,7 @@
 
 enum {
     OPT_SHADING = 256, OPT_SAMPLES, OPT_SHARD, OPT_LIST, OPT_CHECK, OPT_STATS,
-    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_VIEW
+    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_VIEW, OPT_PROBE
 };
 
 static const char usage_text[] =
@@ -30,6 +30,8 @@ static const char usage_text[] =
     "      --stats           one line of figures per frame, peak memory at the end\n"
     "      --view VIEW       a false-colour view instead of the lit image: normal,\n"
     "                        depth, uv, lod, overdraw or edges (lit: the image)\n"
+    "      --probe X,Y       print what makes pixel X,Y of each frame: polygon,\n"
+    "                        normal, texture, each light's terms, the stored value\n"
     "      --progress        progress on standard error (default on a terminal)\n"
     "  -q, --quiet           errors only\n"
     "  -h, --help            this help\n"
@@ -128,6 +130,26 @@ static int set_shard(cli *c, const char *arg)
     return 0;
 }
 
+/* --probe X,Y: the pixel is checked against the image once the frame's
+ * size is known (the library fails the frame naming the size). */
+static int set_probe(cli *c, const char *arg)
+{
+    const char *comma = strchr(arg, ',');
+    char fmt[120];
+    long x, y;
+    if (!comma || read_int(arg, comma, 0, SL_MAX_IMAGE_SIZE - 1, &x) ||
+        read_int(comma + 1, NULL, 0, SL_MAX_IMAGE_SIZE - 1, &y)) {
+        snprintf(fmt, sizeof fmt, "--probe takes a pixel X,Y from 0,0 to %d,%d, e.g. 120,80, "
+                 "not '%%s'", SL_MAX_IMAGE_SIZE - 1, SL_MAX_IMAGE_SIZE - 1);
+        cli_usage_error(fmt, arg);
+        return -1;
+    }
+    c->probe = 1;
+    c->probe_x = (int)x;
+    c->probe_y = (int)y;
+    return 0;
+}
+
 static int set_threads(cli *c, const char *arg)
 {
     char fmt[80];
@@ -194,6 +216,7 @@ static const struct option longs[] = {
     {"resume", no_argument, NULL, OPT_RESUME},
     {"stats", no_argument, NULL, OPT_STATS},
     {"view", required_argument, NULL, OPT_VIEW},
+    {"probe", required_argument, NULL, OPT_PROBE},
     {"progress", no_argument, NULL, OPT_PROGRESS},
     {"quiet", no_argument, NULL, 'q'},
     {"help", no_argument, NULL, 'h'},
@@ -219,6 +242,7 @@ static int take_option(cli *c, int ch, char **argv)
     case OPT_RESUME: c->resume = 1; return 0;
     case OPT_STATS: c->stats = 1; return 0;
     case OPT_VIEW: return set_view(c, optarg);
+    case OPT_PROBE: return set_probe(c, optarg);
     case OPT_PROGRESS: c->progress = 1; return 0;
     case 'q': c->quiet = 1; c->progress = 0; return 0;
     case 'h': fputs(usage_text, stdout); return 1;
@@ -247,7 +271,7 @@ static int parse_args(cli *c, int argc, char **argv)
         cli_usage_error("%s", "no scene file given");
         return -1;
     }
-    return 0;
+    return cli_check_probe(c);
 }
 
 static void print_diag(const sl_diag *d, int quiet)

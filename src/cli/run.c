@@ -225,6 +225,7 @@ static void on_done(void *ctx, const sl_task_result *r)
     progress *g = ctx;
     const sl_task *t = &g->p->tasks[r->index];
     g->done++;
+    if (r->probe) cli_print_probe(r->probe, t->output, t->frame);
     if (r->failed) {
         report_failure(g, r);
     } else if (g->c->stats && !r->skipped) {
@@ -264,6 +265,9 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     opt.threads = c->threads;
     opt.resume = c->resume;
     opt.view = c->view;
+    opt.probe = c->probe;
+    opt.probe_x = c->probe_x;
+    opt.probe_y = c->probe_y;
     opt.cancel = &stop_signal;
     opt.done = on_done;
     opt.ctx = &g;
