@@ -3,18 +3,6 @@
 #include <string.h>
 #include "clip.h"
 
-enum { NPLANES = 10 };
-
-/* Plane k of the outcode: j = k mod 6 picks the axis (j / 2) and side
- * (even: c >= -w, odd: c <= w); planes 6-9 scale w by the guard band. */
-static float plane_dist(vec4 p, int k)
-{
-    int j = k < 6 ? k : k - 6;
-    float c = j < 2 ? p.x : j < 4 ? p.y : p.z;
-    float w = k < 6 ? p.w : CLIP_GUARD * p.w;
-    return j % 2 == 0 ? w + c : w - c;
-}
-
 /* Puts p exactly on plane k, so later planes and the perspective divide
  * see the boundary value rather than an interpolation residue. */
 static void snap_to_plane(vec4 *p, int k)
@@ -27,20 +15,6 @@ static void snap_to_plane(vec4 *p, int k)
     else p->z = c;
 }
 
-static int is_finite4(vec4 p)
-{
-    return isfinite(p.x) && isfinite(p.y) && isfinite(p.z) && isfinite(p.w);
-}
-
-unsigned clip_outcode(vec4 p)
-{
-    unsigned code = 0;
-    int k;
-    if (!is_finite4(p)) return (1u << NPLANES) - 1;
-    for (k = 0; k < NPLANES; k++)
-        if (plane_dist(p, k) < 0.0f) code |= 1u << k;
-    return code;
-}
 
 /* The point where segment in -> out crosses plane k (din >= 0 > dout). */
 static clip_vert intersect(const clip_vert *in, float din, const clip_vert *out,
@@ -65,7 +39,7 @@ static int clip_plane(const clip_vert *src, int n, int na, int k, clip_vert *dst
     int i, m = 0;
     for (i = 0; i < n; i++) {
         const clip_vert *a = &src[i], *b = &src[(i + 1) % n];
-        float da = plane_dist(a->pos, k), db = plane_dist(b->pos, k);
+        float da = clip_plane_dist(a->pos, k), db = clip_plane_dist(b->pos, k);
         if (da >= 0.0f) {
             dst[m++] = *a;
             if (db < 0.0f) dst[m++] = intersect(a, da, b, db, na, k);
@@ -86,7 +60,7 @@ int clip_polygon(const clip_vert *in, int n, int na, clip_vert *out,
     unsigned any = 0;
     int i, k;
     for (i = 0; i < n; i++) {
-        if (!is_finite4(in[i].pos)) return 0;
+        if (!clip_finite4(in[i].pos)) return 0;
         any |= clip_outcode(in[i].pos);
     }
     for (k = 0; k < 6 && n >= 3; k++) {

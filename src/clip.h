@@ -8,6 +8,7 @@
 
 #include "attr.h"
 #include "lim.h"
+#include <math.h>
 #include "vec.h"
 
 /* The guard band is |x|, |y| <= CLIP_GUARD * w: projected corners then
@@ -38,8 +39,36 @@ typedef struct clip_vert {
  * on every other edge), and 1.5^6 < 12; a convex polygon needs n + 6. */
 #define CLIP_CAP(n) (12 * (n))
 
-/* The outcode of p; a non-finite p is outside every plane. */
-unsigned clip_outcode(vec4 p);
+enum { CLIP_NPLANES = 10 };
+
+/* Plane k of the outcode: j = k mod 6 picks the axis (j / 2) and side
+ * (even: c >= -w, odd: c <= w); planes 6-9 scale w by the guard band. */
+static inline float clip_plane_dist(vec4 p, int k)
+{
+    int j = k < 6 ? k : k - 6;
+    float c = j < 2 ? p.x : j < 4 ? p.y : p.z;
+    float w = k < 6 ? p.w : CLIP_GUARD * p.w;
+    return j % 2 == 0 ? w + c : w - c;
+}
+
+static inline int clip_finite4(vec4 p)
+{
+    return isfinite(p.x) && isfinite(p.y) && isfinite(p.z) && isfinite(p.w);
+}
+
+/* Bit k of the outcode of p. */
+#define CLIP_OUT(p, k) ((unsigned)(clip_plane_dist((p), (k)) < 0.0f) << (k))
+
+/* The outcode of p; a non-finite p is outside every plane. Inline, the
+ * planes spelt out so that each folds to one comparison: every vertex of
+ * every frame goes through it. */
+static inline unsigned clip_outcode(vec4 p)
+{
+    if (!clip_finite4(p)) return (1u << CLIP_NPLANES) - 1;
+    return CLIP_OUT(p, 0) | CLIP_OUT(p, 1) | CLIP_OUT(p, 2) | CLIP_OUT(p, 3) |
+           CLIP_OUT(p, 4) | CLIP_OUT(p, 5) | CLIP_OUT(p, 6) | CLIP_OUT(p, 7) |
+           CLIP_OUT(p, 8) | CLIP_OUT(p, 9);
+}
 
 /* Clips the simple polygon in[0..n-1] against the near, far and guard
  * band planes (Sutherland-Hodgman, one plane after another) into out. out

@@ -17,11 +17,12 @@ struct gvert {
     vec3 R[2];
     uint32_t rv[2];     /* its raster vertex per variant, NO_VERT until made */
     unsigned short out; /* clip outcode */
-    unsigned char lit;  /* bit v: C[v] computed */
+    unsigned char lit;  /* bit v: C[v] computed; NORMAL_MADE: N */
 };
 typedef struct gvert gvert;
 
 #define NO_VERT UINT32_MAX
+#define NORMAL_MADE 4u
 
 /* The object being set up; its scratch memory is the frame's (g->P, gv
  * and cbuf), reused across objects and frames. */
@@ -88,7 +89,6 @@ static int transform_object(obj_ctx *oc)
         gvert *v = &oc->gv[i];
         vec4 p;
         P[i] = m4_point(&oc->o->model, m->pos[i]);
-        v->N = m->nrm ? v3_norm(m3_apply(&oc->o->normal, m->nrm[i])) : v3(0, 0, 0);
         p.x = P[i].x; p.y = P[i].y; p.z = P[i].z; p.w = 1.0f;
         v->clip = m4_apply(&oc->s->cam->view_proj, p);
         v->out = (unsigned short)clip_outcode(v->clip);
@@ -99,13 +99,27 @@ static int transform_object(obj_ctx *oc)
     return 0;
 }
 
+/* The unit world normal of vertex vi, made the first time a drawn
+ * polygon needs it: at small sizes most vertices of a fine mesh are
+ * never drawn. */
+static vec3 vertex_normal(const obj_ctx *oc, uint32_t vi)
+{
+    gvert *v = &oc->gv[vi];
+    const mesh *m = oc->o->mesh;
+    if (!(v->lit & NORMAL_MADE)) {
+        v->N = m->nrm ? v3_norm(m3_apply(&oc->o->normal, m->nrm[vi])) : v3(0, 0, 0);
+        v->lit |= NORMAL_MADE;
+    }
+    return v->N;
+}
+
 /* The Gouraud colour of vertex vi lit with N (variant 0) or -N (1),
  * evaluated the first time a drawn polygon needs it. */
 static vec3 vertex_colour(const obj_ctx *oc, uint32_t vi, int variant)
 {
     gvert *v = &oc->gv[vi];
     if (!(v->lit & (1u << variant))) {
-        vec3 N = variant ? v3_neg(v->N) : v->N;
+        vec3 N = variant ? v3_neg(vertex_normal(oc, vi)) : vertex_normal(oc, vi);
         if (oc->textured)
             light_shade_split(oc->s->env, oc->mat, oc->P[vi], N, &v->C[variant], &v->R[variant]);
         else
@@ -132,7 +146,7 @@ static void carry3(float *a, int at, vec3 v)
 static void carry(const obj_ctx *oc, uint32_t vi, int variant, float *a)
 {
     const attr_layout *l = &oc->lay;
-    vec3 N = oc->gv[vi].N;
+    vec3 N = vertex_normal(oc, vi);
     if (l->colour != ATTR_NONE) carry3(a, l->colour, vertex_colour(oc, vi, variant));
     if (l->rest != ATTR_NONE) carry3(a, l->rest, oc->gv[vi].R[variant]);
     carry3(a, l->pos, oc->P[vi]);
