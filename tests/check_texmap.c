@@ -434,6 +434,43 @@ START_TEST(lod_grows_with_distance_on_a_receding_plane)
 }
 END_TEST
 
+/* A grey of 128 in a PNG is the sRGB level 128, linear 0.215861, unless
+ * texture_encoding says the file holds linear values: 128 / 255. The
+ * colour is T * ka * ambient = T exactly. */
+static float grey_128_as(const char *encoding)
+{
+    static const unsigned char grey[1] = {128};
+    char text[1024];
+    sl_diag d;
+    sl_scene *s;
+    sl_image *im;
+    float v;
+    write_strip("g128.png", 1, grey);
+    snprintf(text, sizeof text,
+        "{\"render\": {\"width\": 8, \"height\": 8},"
+        " \"camera\": {\"position\": [0, 0, 0], \"target\": [0, 0, -1], \"fov\": 90},"
+        " \"ambient\": 1,"
+        " \"materials\": {\"t\": {\"diffuse\": 0, \"ambient\": 1, \"texture\": \"g128.png\","
+        "   \"texture_encoding\": \"%s\"}},"
+        " \"objects\": [{\"mesh\": {\"primitive\": \"plane\"}, \"material\": \"t\","
+        "   \"rotate\": [90, 0, 0], \"translate\": [0, 0, -1]}]}", encoding);
+    s = load_scene("g128.json", text, &d);
+    ck_assert_ptr_nonnull(s);
+    im = render(s);
+    v = red(im, 4, 4);
+    sl_image_free(im);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+    return v;
+}
+
+START_TEST(png_textures_are_decoded_from_srgb_unless_linear)
+{
+    ck_assert_float_eq_tol(grey_128_as("srgb"), 0.2158605f, 1e-6f);
+    ck_assert_float_eq_tol(grey_128_as("linear"), 128.0f / 255.0f, 1e-6f);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("texmap");
@@ -457,5 +494,7 @@ int main(void)
     ts_add(s, "edges_view_marks_the_ends_of_spans", edges_view_marks_the_ends_of_spans, 0);
     ts_add(s, "lod_grows_with_distance_on_a_receding_plane",
            lod_grows_with_distance_on_a_receding_plane, 0);
+    ts_add(s, "png_textures_are_decoded_from_srgb_unless_linear",
+           png_textures_are_decoded_from_srgb_unless_linear, 0);
     return ts_run(s);
 }
