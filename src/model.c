@@ -126,6 +126,57 @@ static const sl_error *view_failure(const scn_view *v)
     return NULL;
 }
 
+/* The bounding sphere of every object's world-space vertices in f: the
+ * centre of their axis-aligned box and the largest distance from it. It
+ * is deterministic and, unlike the smallest sphere, found in two plain
+ * passes; its radius is at most sqrt(3) times the smallest one's. Returns
+ * 0, or -1 when the vertices do not span a sphere (none, or one point). */
+static int frame_sphere(const scn_frame *f, vec3 *centre, float *radius)
+{
+    vec3 lo = v3(INFINITY, INFINITY, INFINITY), hi = v3(-INFINITY, -INFINITY, -INFINITY), c;
+    float r2 = 0.0f;
+    uint32_t k;
+    int i;
+    for (i = 0; i < f->nobjects; i++)
+        for (k = 0; k < f->objects[i].mesh->nverts; k++) {
+            vec3 p = m4_point(&f->objects[i].model, f->objects[i].mesh->pos[k]);
+            lo = v3(fminf(lo.x, p.x), fminf(lo.y, p.y), fminf(lo.z, p.z));
+            hi = v3(fmaxf(hi.x, p.x), fmaxf(hi.y, p.y), fmaxf(hi.z, p.z));
+        }
+    c = v3_scale(v3_add(lo, hi), 0.5f);
+    for (i = 0; i < f->nobjects; i++)
+        for (k = 0; k < f->objects[i].mesh->nverts; k++) {
+            vec3 d = v3_sub(m4_point(&f->objects[i].model, f->objects[i].mesh->pos[k]), c);
+            r2 = fmaxf(r2, v3_dot(d, d));
+        }
+    *centre = c;
+    *radius = sqrtf(r2);
+    return *radius > 0.0f && isfinite(*radius) ? 0 : -1;
+}
+
+/* camera.fit, as the scene format defines it: the sphere seen whole from
+ * along the camera's own view direction, with near and far around it. A
+ * frame with nothing to frame keeps its camera. */
+static void fit_camera(scn_frame *f)
+{
+    camera *cam = &f->camera;
+    vec3 c, dir = v3_norm(v3_sub(cam->target, cam->position));
+    float r, d, half_v, half_h;
+    if (frame_sphere(f, &c, &r)) return;
+    if (cam->ortho) {
+        cam->height = 2.1f * r;
+        d = 2.0f * r;
+    } else {
+        half_v = deg2rad(cam->fov) * 0.5f;
+        half_h = atanf(tanf(half_v) * (float)f->render.width / (float)f->render.height);
+        d = 1.05f * r / sinf(fminf(half_v, half_h));
+    }
+    cam->target = c;
+    cam->position = v3_sub(c, v3_scale(dir, d));
+    cam->near = fmaxf(d - 1.1f * r, d / 1000.0f);
+    cam->far = d + 1.1f * r;
+}
+
 int scn_frame_build(const scn_doc *doc, size_t job, int frame, scn_frame *out,
                     sl_error *err)
 {
@@ -158,6 +209,7 @@ int scn_frame_build(const scn_doc *doc, size_t job, int frame, scn_frame *out,
     for (i = 0; i < v->nlights; i++) scn_light_at(&v->lights[i], fr, &out->lights[i]);
     for (i = 0; i < v->nobjects; i++)
         object_at(doc, v, &v->objects[i], fr, out, &out->objects[i]);
+    if (v->camera.fit) fit_camera(out);
     return 0;
 }
 

@@ -50,8 +50,10 @@ typedef struct scn_light_def {
     bool has_inner;
 } scn_light_def;
 
+/* fit: frame every object at each frame (camera.fit), keeping the view
+ * direction and up and replacing the rest (scn_frame_build). */
 typedef struct scn_camera_def {
-    bool ortho;
+    bool ortho, fit;
     scn_value position, target, up, fov, height, near, far;
 } scn_camera_def;
 

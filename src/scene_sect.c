@@ -18,7 +18,7 @@ static const char *const exr_pixels[] = {"half", "float"};
 static const char *const aov_names[] = {"depth", "normal"};
 
 static const char *const camera_keys[] = {"type", "position", "target", "up",
-                                          "fov", "height", "near", "far"};
+                                          "fov", "height", "near", "far", "fit"};
 static const char *const camera_types[] = {"perspective", "orthographic"};
 
 static const char *const material_keys[] = {
@@ -213,6 +213,7 @@ int scn_read_camera(scn_ctx *c, const cJSON *v, const char *path,
     bad |= scn_get_num(c, v, path, "height", &positive, &out->height);
     bad |= scn_get_num(c, v, path, "near", &positive, &out->near);
     bad |= scn_get_num(c, v, path, "far", &positive, &out->far);
+    bad |= scn_get_bool(c, v, path, "fit", &out->fit);
     out->ortho = type == 1;
     return bad;
 }

@@ -84,11 +84,84 @@ START_TEST(depth_and_normal_aovs_hold_known_values)
 }
 END_TEST
 
+/* A sphere of radius 2 at (10, 0, 0), emissive white on black, far to
+ * the side of the default camera, as a 64 x 48 image through camera.fit
+ * with the camera of the given type. */
+static sl_image *render_fitted(const char *type)
+{
+    char dir[512], path[600], text[1024];
+    sl_diag d;
+    sl_error e;
+    sl_scene *s;
+    sl_image *im;
+    FILE *f;
+    snprintf(path, sizeof path, "%s/fit-%s.json", ts_dir("tmp/api", dir, sizeof dir), type);
+    snprintf(text, sizeof text,
+             "{\"render\": {\"width\": 64, \"height\": 48},"
+             " \"camera\": {\"type\": \"%s\", \"fit\": true},"
+             " \"objects\": [{\"mesh\": {\"primitive\": \"sphere\", \"radius\": 2},"
+             " \"material\": {\"diffuse\": 0, \"emission\": 1},"
+             " \"translate\": [10, 0, 0]}]}", type);
+    f = fopen(path, "w");
+    ck_assert_ptr_nonnull(f);
+    fputs(text, f);
+    fclose(f);
+    sl_diag_init(&d);
+    s = sl_scene_load(path, NULL, &d);
+    ck_assert_ptr_nonnull(s);
+    im = sl_render(s, 0, 1, NULL, NULL, &e);
+    ck_assert_ptr_nonnull(im);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+    return im;
+}
+
+/* Every pixel of the image's border is the background, the centre is
+ * the sphere, and the rows and columns it covers are centred to a pixel
+ * and span most of the height: framed, not merely visible. */
+static void assert_framed(sl_image *im)
+{
+    const float *px = sl_image_pixels(im);
+    int w = sl_image_width(im), h = sl_image_height(im), x, y;
+    int x0 = w, x1 = -1, y0 = h, y1 = -1;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            float v = px[4 * (y * w + x)];
+            if (x == 0 || y == 0 || x == w - 1 || y == h - 1)
+                ck_assert_msg(v == 0.0f, "pixel (%d, %d) on the border is drawn", x, y);
+            if (v > 0.5f) {
+                if (x < x0) x0 = x;
+                if (x > x1) x1 = x;
+                if (y < y0) y0 = y;
+                if (y > y1) y1 = y;
+            }
+        }
+    ck_assert_float_eq(px[4 * (h / 2 * w + w / 2)], 1.0f);
+    ck_assert_int_le(abs(x0 + x1 - (w - 1)), 1);
+    ck_assert_int_le(abs(y0 + y1 - (h - 1)), 1);
+    ck_assert_int_ge(y1 - y0 + 1, h * 8 / 10);
+    sl_image_free(im);
+}
+
+START_TEST(fit_frames_an_object_off_to_the_side)
+{
+    assert_framed(render_fitted("perspective"));
+}
+END_TEST
+
+START_TEST(fit_frames_it_with_an_orthographic_camera_too)
+{
+    assert_framed(render_fitted("orthographic"));
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("api");
     ts_add(s, "output_path", output_path_pads_the_frame_number, 0);
     ts_add(s, "deps", dependencies_are_the_scene_and_its_mesh_files, 0);
     ts_add(s, "aovs", depth_and_normal_aovs_hold_known_values, 0);
+    ts_add(s, "fit", fit_frames_an_object_off_to_the_side, 0);
+    ts_add(s, "fit_orthographic", fit_frames_it_with_an_orthographic_camera_too, 0);
     return ts_run(s);
 }

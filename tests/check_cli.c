@@ -198,6 +198,24 @@ START_TEST(missing_output_directories_are_created)
 }
 END_TEST
 
+START_TEST(fit_option_frames_what_the_camera_misses)
+{
+    tp_image im;
+    /* small.json's cube moved far off to the side: only --fit sees it */
+    ck_assert_int_eq(scanlit("-D objects.box.translate=[40,0,0] -o %s/missed.png "
+                             "tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(tp_read(at("missed.png"), &im), 0);
+    ck_assert_uint_eq(im.data[(24 * 64 + 32) * 3], 0);
+    tp_free(&im);
+    ck_assert_int_eq(scanlit("--fit -D objects.box.translate=[40,0,0] -o %s/fitted.png "
+                             "tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(tp_read(at("fitted.png"), &im), 0);
+    ck_assert_uint_gt(im.data[(24 * 64 + 32) * 3], 0);
+    ck_assert_uint_eq(im.data[0], 0);
+    tp_free(&im);
+}
+END_TEST
+
 /* Seconds a test may take: each test runs $BUILD/scanlit. */
 #define TIMEOUT 60
 
@@ -225,5 +243,6 @@ int main(void)
     ts_add(s, "unwritable_output",
            unwritable_output_exits_1_naming_job_and_frame, TIMEOUT);
     ts_add(s, "mkdir", missing_output_directories_are_created, TIMEOUT);
+    ts_add(s, "fit", fit_option_frames_what_the_camera_misses, TIMEOUT);
     return ts_run(s);
 }

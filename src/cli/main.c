@@ -7,7 +7,7 @@
 
 enum {
     OPT_SHADING = 256, OPT_SAMPLES, OPT_SHARD, OPT_LIST, OPT_CHECK, OPT_STATS,
-    OPT_PROGRESS, OPT_RESUME, OPT_VERSION
+    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_FIT
 };
 
 static const char usage_text[] =
@@ -21,6 +21,7 @@ static const char usage_text[] =
     "      --samples N       override render.samples (N x N per pixel)\n"
     "  -f, --frames A[-B]    render only these frames of each job\n"
     "  -D, --set PATH=VALUE  override one scene value; repeatable\n"
+    "      --fit             frame every object: -D camera.fit=true\n"
     "  -j, --threads N       worker threads (default: online CPUs)\n"
     "      --shard K/N       render only share K of N of the frame list\n"
     "      --list            print the output paths and exit\n"
@@ -168,6 +169,7 @@ static const struct option longs[] = {
     {"samples", required_argument, NULL, OPT_SAMPLES},
     {"frames", required_argument, NULL, 'f'},
     {"set", required_argument, NULL, 'D'},
+    {"fit", no_argument, NULL, OPT_FIT},
     {"threads", required_argument, NULL, 'j'},
     {"shard", required_argument, NULL, OPT_SHARD},
     {"list", no_argument, NULL, OPT_LIST},
@@ -192,6 +194,7 @@ static int take_option(cli *c, int ch, char **argv)
     case OPT_SAMPLES: return add_set(c, "render.samples", optarg);
     case 'f': return set_frames(c, optarg);
     case 'D': return add_assignment(c, optarg);
+    case OPT_FIT: return add_set(c, "camera.fit", "true");
     case 'j': return set_threads(c, optarg);
     case OPT_SHARD: return set_shard(c, optarg);
     case OPT_LIST: c->list = 1; return 0;
