@@ -77,6 +77,14 @@ typedef struct sl_scene sl_scene;
  * error in diag, and sl_render fails for those jobs with it. */
 sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
                         sl_diag *diag);
+/* The same for a scene held in memory: len bytes of text (copied; the
+ * caller keeps it). name stands for the file in messages and gives the
+ * default output name (its base name + ".png"); relative paths in the
+ * text resolve against base_dir (NULL or "": the current directory). The
+ * text is not among sl_scene_dep's files; what it includes is. */
+sl_scene *sl_scene_load_string(const char *name, const char *text, size_t len,
+                               const char *base_dir, const sl_load_options *opt,
+                               sl_diag *diag);
 void sl_scene_free(sl_scene *s);
 
 /* One job of a scene: where its frames go and which frames it has. */

@@ -8,23 +8,32 @@
 #include "job.h"
 #include "scene.h"
 
+/* The handle over a loaded model, or NULL (doc freed, or its failure
+ * already in diag when doc is NULL). */
+static sl_scene *scene_of(scn_doc *doc, const char *name, sl_diag *diag)
+{
+    sl_scene *s = doc ? malloc(sizeof *s) : NULL;
+    sl_error e;
+    if (doc && !s) {
+        scn_free(doc);
+        err_set(&e, name, 0, 0, NULL, "out of memory");
+        err_push(diag, &e);
+    }
+    if (s) s->doc = doc;
+    return s;
+}
+
 sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
                         sl_diag *diag)
 {
-    static const sl_load_options none;
-    sl_scene *s = malloc(sizeof *s);
-    sl_error e;
-    if (!s) {
-        err_set(&e, path, 0, 0, NULL, "out of memory");
-        err_push(diag, &e);
-        return NULL;
-    }
-    s->doc = scn_load(path, opt ? opt : &none, diag);
-    if (!s->doc) {
-        free(s);
-        return NULL;
-    }
-    return s;
+    return scene_of(scn_load(path, opt, diag), path, diag);
+}
+
+sl_scene *sl_scene_load_string(const char *name, const char *text, size_t len,
+                               const char *base_dir, const sl_load_options *opt,
+                               sl_diag *diag)
+{
+    return scene_of(scn_load_text(name, text, len, base_dir, opt, diag), name, diag);
 }
 
 void sl_scene_free(sl_scene *s)

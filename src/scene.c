@@ -157,16 +157,16 @@ static void check_jobs(scn_loader *doc, sl_diag *diag)
     }
 }
 
-/* The names of the files read, kept by the model for make. Returns 0 or
- * -1 (out of memory). */
+/* The names of the files read, kept by the model for make (text given
+ * in memory is no file). Returns 0 or -1 (out of memory). */
 static int keep_files(scn_loader *doc)
 {
     scn_doc *model = doc->model;
     size_t i;
     if (!(model->files = calloc(doc->nfiles ? doc->nfiles : 1, sizeof *model->files)))
         return -1;
-    for (i = 0; i < doc->nfiles; i++, model->nfiles++)
-        if (!(model->files[i] = strdup(doc->files[i].file))) return -1;
+    for (i = doc->text_dir ? 1 : 0; i < doc->nfiles; i++)
+        if (!(model->files[model->nfiles++] = strdup(doc->files[i].file))) return -1;
     return 0;
 }
 
@@ -234,22 +234,41 @@ static void loader_free(scn_loader *doc)
     for (i = 0; i < doc->nfiles; i++) js_free(&doc->files[i]);
     free(doc->files);
     free(doc->specs);
+    free(doc->text_dir);
 }
 
-scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag)
+/* dir as scn_file_dir gives it: "" for none, else with a trailing '/'
+ * (malloc'd; NULL when out of memory). */
+static char *as_dir(const char *dir)
+{
+    size_t n = dir ? strlen(dir) : 0;
+    char *d = malloc(n + 2);
+    if (!d) return NULL;
+    if (n) memcpy(d, dir, n);
+    if (n && dir[n - 1] != '/') d[n++] = '/';
+    d[n] = '\0';
+    return d;
+}
+
+/* Loads the file at path, or when text is non-NULL its len bytes named
+ * path, whose relative paths resolve against dir. */
+static scn_doc *load(const char *path, const char *text, size_t len,
+                     const char *dir, const sl_load_options *opt, sl_diag *diag)
 {
     static const sl_load_options none;
     size_t before = sl_diag_errors(diag), start = diag->count;
     scn_loader doc;
     int failed;
     memset(&doc, 0, sizeof doc);
-    if (!(doc.model = calloc(1, sizeof *doc.model))) {
+    if (!(doc.model = calloc(1, sizeof *doc.model)) ||
+        (text && !(doc.text_dir = as_dir(dir)))) {
+        free(doc.model);
         scn_push_oom(diag, path);
         return NULL;
     }
     doc.model->shading = -1;
     ast_init(&doc.model->assets, scn_free_asset);
-    failed = scn_src_load(&doc, path, &doc.base.tree, diag) ||
+    failed = scn_src_load(&doc, path, text, len, &doc.base.tree, diag) ||
              load_rest(&doc, path, opt ? opt : &none, diag, before);
     loader_free(&doc);
     if (failed) {
@@ -258,4 +277,16 @@ scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag)
     }
     sort_diag(diag, start);
     return doc.model;
+}
+
+scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag)
+{
+    return load(path, NULL, 0, NULL, opt, diag);
+}
+
+scn_doc *scn_load_text(const char *name, const char *text, size_t len,
+                       const char *dir, const sl_load_options *opt,
+                       sl_diag *diag)
+{
+    return load(name, text, len, dir, opt, diag);
 }

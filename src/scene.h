@@ -16,4 +16,12 @@
  * error. */
 scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag);
 
+/* The same for len bytes of text that no file holds: name stands for the
+ * file in messages and in the default output name, and relative paths
+ * resolve against dir (NULL or "": the current directory). The text is
+ * not one of the model's files (scn_dep). */
+scn_doc *scn_load_text(const char *name, const char *text, size_t len,
+                       const char *dir, const sl_load_options *opt,
+                       sl_diag *diag);
+
 #endif

@@ -81,6 +81,8 @@ typedef struct scn_loader {
     scn_spec *specs;
     size_t nspecs, capspecs;
     size_t deferred;  /* errors in diag that fail only the jobs needing them */
+    char *text_dir;   /* files[0] is text, not a file: where its relative
+                         paths resolve ("" or ending in '/'); NULL for a file */
 } scn_loader;
 
 /* One reading of a tree. diag NULL reports nothing; loading non-NULL
@@ -137,13 +139,16 @@ int scn_apply_sets(scn_tree *t, const sl_load_options *opt, sl_diag *diag);
 
 /* ---- scene_src.c: files, includes ---- */
 
-/* Adds the file at path and every file it includes to doc->files and
- * builds their merged tree into t. Returns 0 (with any errors reported),
- * or -1 when reading must stop (a file that is not JSON, out of memory). */
-int scn_src_load(scn_loader *doc, const char *path, scn_tree *t, sl_diag *diag);
-/* The directory part of path, with its trailing '/', or "" (malloc'd). */
-char *scn_dirname(const char *path);
-/* rel resolved against dir (as scn_dirname gives it), malloc'd. */
+/* Adds the file at path (or when text is non-NULL its len bytes, named
+ * path in messages) and every file it includes to doc->files and builds
+ * their merged tree into t. Returns 0 (with any errors reported), or -1
+ * when reading must stop (a file that is not JSON, out of memory). */
+int scn_src_load(scn_loader *doc, const char *path, const char *text,
+                 size_t len, scn_tree *t, sl_diag *diag);
+/* The directory that relative paths in files[k] resolve against, with its
+ * trailing '/', or "" (malloc'd; NULL when out of memory). */
+char *scn_file_dir(const scn_loader *doc, size_t k);
+/* rel resolved against dir (as scn_file_dir gives it), malloc'd. */
 char *scn_path_join(const char *dir, const char *rel);
 
 /* ---- scene_read.c: typed values ---- */

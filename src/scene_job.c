@@ -210,7 +210,7 @@ static int list_scene(scn_ctx *c, const char *file, const char *path,
     }
     sc->real = real;
     doc->scenes[doc->nscenes++] = sc;
-    if (scn_src_load(doc, file, &sc->tree, c->diag)) return -1;
+    if (scn_src_load(doc, file, NULL, 0, &sc->tree, c->diag)) return -1;
     if (scn_is_job_list(sc->tree.root)) {
         scn_err(c, path, 0, "'%s' is a job list, not a scene", file);
         return 0;
@@ -223,8 +223,8 @@ static int list_scene(scn_ctx *c, const char *file, const char *path,
 
 /* A job list's job: its scene, frames, output and overrides. */
 static int read_list_job(scn_ctx *c, const cJSON *v, const char *path,
-                         const char *list, const sl_load_options *opt,
-                         scn_jobdef *job, scn_jobsrc *src)
+                         const sl_load_options *opt, scn_jobdef *job,
+                         scn_jobsrc *src)
 {
     char p[256];
     const char *name = NULL;
@@ -235,7 +235,7 @@ static int read_list_job(scn_ctx *c, const cJSON *v, const char *path,
         if (!name) scn_err(c, path, 0, "a job in a job list needs 'scene'");
         return 0;
     }
-    dir = scn_dirname(list);
+    dir = scn_file_dir(c->doc, 0); /* the job list is the file loaded */
     file = dir ? scn_path_join(dir, name) : NULL;
     free(dir);
     if (!file) return scn_err(c, path, 0, "out of memory");
@@ -262,7 +262,7 @@ static int read_job(scn_ctx *c, const cJSON *v, const char *path,
     }
     scn_check_keys(c, v, path, "job", job_keys, COUNT(job_keys));
     read_frames(c, v, path, job);
-    if (list) return read_list_job(c, v, path, file, opt, job, src);
+    if (list) return read_list_job(c, v, path, opt, job, src);
     if (scn_item(v, "scene"))
         scn_err(c, scn_join(c, p, sizeof p, path, "scene"), 1, "'scene' is for "
                 "job lists (files with 'jobs' and no 'objects'), not for a scene's jobs");

@@ -381,7 +381,7 @@ static char *file_dir(const scn_ctx *c, const char *path)
     scn_origin o;
     snprintf(p, sizeof p, "%s.file", path);
     scn_origin_of(c->tree, p, &o, buf, sizeof buf);
-    return scn_dirname(c->doc->files[o.kind == ORG_SET ? 0 : o.file].file);
+    return scn_file_dir(c->doc, o.kind == ORG_SET ? 0 : o.file);
 }
 
 /* The mesh file of the spec at path through the registry. A file seen

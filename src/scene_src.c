@@ -28,7 +28,8 @@ typedef struct src_state {
     size_t root;     /* the file loaded */
 } src_state;
 
-char *scn_dirname(const char *path)
+/* The directory part of path, with its trailing '/', or "" (malloc'd). */
+static char *dirname_of(const char *path)
 {
     const char *slash = strrchr(path, '/');
     size_t n = slash ? (size_t)(slash - path) + 1 : 0;
@@ -37,6 +38,12 @@ char *scn_dirname(const char *path)
     memcpy(d, path, n);
     d[n] = '\0';
     return d;
+}
+
+char *scn_file_dir(const scn_loader *doc, size_t k)
+{
+    if (k == 0 && doc->text_dir) return scn_path_join(doc->text_dir, "");
+    return dirname_of(doc->files[k].file);
 }
 
 char *scn_path_join(const char *dir, const char *rel)
@@ -131,9 +138,11 @@ static int grow(src_state *st)
     return k ? 0 : -1;
 }
 
-/* Reads the file at path (real is its realpath, taken over) as
- * files[*k]. Returns 0, or -1 when loading must stop. */
-static int add_file(src_state *st, const char *path, char *real, size_t *k)
+/* Reads the file at path, or when text is non-NULL parses its len bytes
+ * named path, as files[*k] (real is its realpath, taken over). Returns 0,
+ * or -1 when loading must stop. */
+static int add_file(src_state *st, const char *path, const char *text,
+                    size_t len, char *real, size_t *k)
 {
     scn_loader *doc = st->doc;
     sl_error e;
@@ -145,7 +154,7 @@ static int add_file(src_state *st, const char *path, char *real, size_t *k)
         return scn_push_oom(st->diag, path);
     }
     d = &doc->files[doc->nfiles];
-    if (js_load(d, path, &e)) {
+    if (text ? js_parse(d, path, text, len, &e) : js_load(d, path, &e)) {
         free(real);
         err_push(st->diag, &e);
         return -1;
@@ -185,7 +194,7 @@ static int visit(src_state *st, size_t k);
 static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
                   const char *path)
 {
-    char *dir = scn_dirname(st->doc->files[k].file), *full = NULL, *real = NULL;
+    char *dir = scn_file_dir(st->doc, k), *full = NULL, *real = NULL;
     size_t i, j;
     int r = 0;
     if (!dir || !(full = scn_path_join(dir, rel))) goto oom;
@@ -205,7 +214,7 @@ static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
     for (i = st->first; i < st->doc->nfiles; i++)
         if (strcmp(st->real[i], real) == 0) break;
     if (i < st->doc->nfiles) free(real);  /* already merged: once is enough */
-    else r = add_file(st, full, real, &j) ? -1 : visit(st, j);
+    else r = add_file(st, full, NULL, 0, real, &j) ? -1 : visit(st, j);
 done:
     free(dir);
     free(full);
@@ -306,19 +315,21 @@ static int merge(scn_loader *doc, const src_state *st, scn_tree *t)
     return 0;
 }
 
-int scn_src_load(scn_loader *doc, const char *path, scn_tree *t, sl_diag *diag)
+int scn_src_load(scn_loader *doc, const char *path, const char *text,
+                 size_t len, scn_tree *t, sl_diag *diag)
 {
     src_state st;
     size_t i;
     int r = -1;
-    char *real = realpath(path, NULL);
+    /* Text is no file: "" is the realpath of none, so no include is it. */
+    char *real = text ? NULL : realpath(path, NULL);
     memset(&st, 0, sizeof st);
     st.doc = doc;
     st.diag = diag;
     st.first = doc->nfiles;
     /* Without a realpath js_load reports why the file cannot be read. */
-    if (!real && !(real = scn_path_join("", path))) return scn_push_oom(diag, path);
-    if (add_file(&st, path, real, &st.root) || visit(&st, st.root)) goto done;
+    if (!real && !(real = scn_path_join("", text ? "" : path))) return scn_push_oom(diag, path);
+    if (add_file(&st, path, text, len, real, &st.root) || visit(&st, st.root)) goto done;
     t->root = doc->files[st.root].root;
     t->base_file = st.root;
     if (merge(doc, &st, t)) {

@@ -84,6 +84,50 @@ START_TEST(depth_and_normal_aovs_hold_known_values)
 }
 END_TEST
 
+/* A scene in memory: its mesh file found from the base directory given
+ * (with or without a trailing '/'), its default output named after it,
+ * and only the mesh file among its dependencies. */
+START_TEST(string_scene_resolves_paths_from_its_base_dir)
+{
+    static const char text[] =
+        "{\"meshes\": {\"t\": {\"file\": \"tetra.obj\"}},"
+        " \"lights\": [{\"type\": \"point\", \"position\": [2, 3, 4]}],"
+        " \"objects\": [{\"mesh\": \"t\"}]}";
+    static const char *const dirs[] = {"tests/scenes", "tests/scenes/"};
+    sl_job_info info;
+    sl_diag d;
+    sl_scene *s;
+    int i;
+    for (i = 0; i < 2; i++) {
+        sl_diag_init(&d);
+        s = sl_scene_load_string("memory/held.json", text, sizeof text - 1, dirs[i], NULL, &d);
+        ck_assert_ptr_nonnull(s);
+        ck_assert_uint_eq(d.count, 0);
+        ck_assert_str_eq(sl_scene_dep(s, 0), "tests/scenes/tetra.obj");
+        ck_assert_ptr_null(sl_scene_dep(s, 1));
+        ck_assert_int_eq(sl_scene_job(s, 0, &info), 0);
+        ck_assert_str_eq(info.output, "held.png");
+        sl_scene_free(s);
+        sl_diag_free(&d);
+    }
+}
+END_TEST
+
+/* Errors in a scene in memory are placed in its text, under its name. */
+START_TEST(string_scene_errors_carry_its_name)
+{
+    static const char text[] = "{\"render\": {\"width\": 0}}";
+    sl_diag d;
+    sl_diag_init(&d);
+    ck_assert_ptr_null(sl_scene_load_string("held", text, sizeof text - 1, NULL, NULL, &d));
+    ck_assert_uint_eq(sl_diag_errors(&d), 1);
+    ck_assert_str_eq(d.items[0].file, "held");
+    ck_assert_int_eq(d.items[0].line, 1);
+    ck_assert_int_eq(d.items[0].column, 22);
+    sl_diag_free(&d);
+}
+END_TEST
+
 /* A sphere of radius 2 at (10, 0, 0), emissive white on black, far to
  * the side of the default camera, as a 64 x 48 image through camera.fit
  * with the camera of the given type. */
@@ -161,6 +205,8 @@ int main(void)
     ts_add(s, "output_path", output_path_pads_the_frame_number, 0);
     ts_add(s, "deps", dependencies_are_the_scene_and_its_mesh_files, 0);
     ts_add(s, "aovs", depth_and_normal_aovs_hold_known_values, 0);
+    ts_add(s, "string_scene", string_scene_resolves_paths_from_its_base_dir, 0);
+    ts_add(s, "string_scene_errors", string_scene_errors_carry_its_name, 0);
     ts_add(s, "fit", fit_frames_an_object_off_to_the_side, 0);
     ts_add(s, "fit_orthographic", fit_frames_it_with_an_orthographic_camera_too, 0);
     return ts_run(s);

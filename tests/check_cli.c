@@ -156,13 +156,19 @@ START_TEST(shading_option_changes_the_picture)
 }
 END_TEST
 
-START_TEST(default_output_is_the_scene_name_in_the_current_directory)
+/* Runs scanlit on file (from the project root) in tmp, where its default
+ * output goes; returns its exit status. */
+static int scanlit_in_tmp(const char *file)
 {
     char cmd[8192], cwd[1024];
     ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
-    snprintf(cmd, sizeof cmd, "cd %s && %s/%s/scanlit %s/tests/scenes/small.json",
-             tmp, cwd, ts_build(), cwd);
-    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 0);
+    snprintf(cmd, sizeof cmd, "cd %s && %s/%s/scanlit %s/%s", tmp, cwd, ts_build(), cwd, file);
+    return tp_run(cmd, err, sizeof err);
+}
+
+START_TEST(default_output_is_the_scene_name_in_the_current_directory)
+{
+    ck_assert_int_eq(scanlit_in_tmp("tests/scenes/small.json"), 0);
     ck_assert(file_exists(at("small.png")));
 }
 END_TEST
@@ -198,6 +204,19 @@ START_TEST(missing_output_directories_are_created)
 }
 END_TEST
 
+/* tmp/name is a width x height image with something drawn at its centre
+ * and the background in its top left corner. */
+static void assert_framed(const char *name, int width, int height)
+{
+    tp_image im;
+    ck_assert_int_eq(tp_read(at(name), &im), 0);
+    ck_assert_int_eq(im.width, width);
+    ck_assert_int_eq(im.height, height);
+    ck_assert_uint_gt(im.data[((size_t)height / 2 * width + width / 2) * 3], 0);
+    ck_assert_uint_eq(im.data[0], 0);
+    tp_free(&im);
+}
+
 START_TEST(fit_option_frames_what_the_camera_misses)
 {
     tp_image im;
@@ -209,10 +228,41 @@ START_TEST(fit_option_frames_what_the_camera_misses)
     tp_free(&im);
     ck_assert_int_eq(scanlit("--fit -D objects.box.translate=[40,0,0] -o %s/fitted.png "
                              "tests/scenes/small.json", tmp), 0);
-    ck_assert_int_eq(tp_read(at("fitted.png"), &im), 0);
-    ck_assert_uint_gt(im.data[(24 * 64 + 32) * 3], 0);
-    ck_assert_uint_eq(im.data[0], 0);
+    assert_framed("fitted.png", 64, 48);
+}
+END_TEST
+
+START_TEST(mesh_file_renders_framed_to_its_name_in_the_current_directory)
+{
+    remove(at("tetra.png"));
+    ck_assert_int_eq(scanlit_in_tmp("tests/scenes/tetra.obj"), 0);
+    assert_framed("tetra.png", 640, 480);
+}
+END_TEST
+
+START_TEST(options_apply_to_a_mesh_file)
+{
+    tp_image im;
+    ck_assert_int_eq(scanlit("-s 64x48 -D ambient=1 -o %s/quad.png tests/data/quad_ascii.ply",
+                             tmp), 0);
+    ck_assert_int_eq(tp_read(at("quad.png"), &im), 0);
+    ck_assert_int_eq(im.width, 64);
+    ck_assert_int_eq(im.height, 48);
     tp_free(&im);
+    ck_assert_int_eq(scanlit("-M tests/scenes/tetra.obj"), 0);
+    tp_slurp(at("stdout.txt"), err, sizeof err);
+    ck_assert_str_eq(err, "tetra.png: tests/scenes/tetra.obj\n\ntests/scenes/tetra.obj:\n");
+}
+END_TEST
+
+/* The implied scene is no file: what is reported there has no position. */
+START_TEST(missing_mesh_file_is_reported_without_a_position)
+{
+    ck_assert_int_eq(scanlit("-o %s/none.png tests/scenes/no-such.obj", tmp), 1);
+    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/no-such.obj: error: cannot read mesh file "
+                                      "'tests/scenes/no-such.obj'"));
+    ck_assert_ptr_null(strstr(err, "no-such.obj:1"));
+    ck_assert_ptr_null(strstr(err, "note:"));
 }
 END_TEST
 
@@ -244,5 +294,9 @@ int main(void)
            unwritable_output_exits_1_naming_job_and_frame, TIMEOUT);
     ts_add(s, "mkdir", missing_output_directories_are_created, TIMEOUT);
     ts_add(s, "fit", fit_option_frames_what_the_camera_misses, TIMEOUT);
+    ts_add(s, "mesh_file", mesh_file_renders_framed_to_its_name_in_the_current_directory,
+           TIMEOUT);
+    ts_add(s, "mesh_file_options", options_apply_to_a_mesh_file, TIMEOUT);
+    ts_add(s, "mesh_file_missing", missing_mesh_file_is_reported_without_a_position, TIMEOUT);
     return ts_run(s);
 }

@@ -22,6 +22,15 @@ typedef struct cli {
     int nfiles;
 } cli;
 
+/* Whether path names a mesh file (.obj or .ply), which is rendered with
+ * the scene that cli.md implies for it. */
+int cli_is_mesh_file(const char *path);
+
+/* A mesh file's implied scene is text the user never saw: an error that
+ * loading or rendering file placed in it loses its line and column.
+ * Returns 1 when e was so placed. */
+int cli_unplace(sl_error *e, const char *file);
+
 /* Writes "scanlit: error: " and the message, and the hint to --help. */
 void cli_usage_error(const char *fmt, const char *arg);
 

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include "cli.h"
 
 enum {
@@ -13,7 +14,7 @@ enum {
 static const char usage_text[] =
     "Usage: scanlit [OPTION]... FILE...\n"
     "Render JSON scene files (or job lists) with a scanline renderer to PNG or\n"
-    "OpenEXR.\n"
+    "OpenEXR. A mesh file (.obj, .ply) is rendered framed and lit, to MODEL.png.\n"
     "\n"
     "  -o, --output PATH     output of the one job given (.png or .exr; # for frames)\n"
     "  -s, --size WxH        override render.width and render.height\n"
@@ -247,6 +248,80 @@ static void print_diag(const sl_diag *d, int quiet)
     }
 }
 
+int cli_is_mesh_file(const char *path)
+{
+    size_t n = strlen(path);
+    return n > 4 && (strcasecmp(path + n - 4, ".obj") == 0 ||
+                     strcasecmp(path + n - 4, ".ply") == 0);
+}
+
+/* The scene of cli.md's "Rendering a mesh file" for the mesh file at
+ * path (as given: relative to the current directory, or absolute), its
+ * name a JSON string. Returns it malloc'd, or NULL when out of memory. */
+static char *implied_scene(const char *path)
+{
+    static const char head[] =
+        "{\"render\": {\"shading\": \"phong\"},\n"
+        " \"camera\": {\"position\": [0.45, 0.35, 1], \"target\": [0, 0, 0], \"fov\": 35, \"fit\": true},\n"
+        " \"ambient\": 0.12,\n"
+        " \"materials\": {\"default\": {\"diffuse\": 0.8, \"specular\": 0.3, \"shininess\": 40}},\n"
+        " \"meshes\": {\"model\": {\"file\": \"";
+    static const char tail[] =
+        "\"}},\n"
+        " \"lights\": [{\"type\": \"directional\", \"direction\": [-0.5, -0.7, -0.5]},\n"
+        "            {\"type\": \"directional\", \"direction\": [0.6, -0.2, 0.4], \"diffuse\": 0.25, \"specular\": 0}],\n"
+        " \"objects\": [{\"mesh\": \"model\", \"material\": \"default\"}]}\n";
+    char *text = malloc(sizeof head + 6 * strlen(path) + sizeof tail), *t;
+    if (!text) return NULL;
+    t = text + sprintf(text, "%s", head);
+    for (; *path; path++) {
+        unsigned char ch = (unsigned char)*path;
+        if (ch < 0x20) t += sprintf(t, "\\u%04x", ch);
+        else if (ch == '"' || ch == '\\') t += sprintf(t, "\\%c", ch);
+        else *t++ = (char)ch;
+    }
+    sprintf(t, "%s", tail);
+    return text;
+}
+
+/* The mesh file's own messages have no column: only the implied scene's
+ * have one. */
+int cli_unplace(sl_error *e, const char *file)
+{
+    if (!cli_is_mesh_file(file) || strcmp(e->file, file) != 0 || e->column == 0) return 0;
+    e->line = e->column = 0;
+    return 1;
+}
+
+/* Unplaces what loading file reported; a note that only pointed into
+ * the implied scene goes. */
+static void unplace_implied(sl_diag *d, const char *file)
+{
+    size_t i, k = 0;
+    for (i = 0; i < d->count; i++)
+        if (!cli_unplace(&d->items[i], file) || d->items[i].severity != SL_NOTE)
+            d->items[k++] = d->items[i];
+    d->count = k;
+}
+
+/* Loads file: a scene or job list, or a mesh file with its implied scene.
+ * NULL when it is invalid (reported in diag, or here when out of memory). */
+static sl_scene *load_file(const char *file, const sl_load_options *opt,
+                           sl_diag *diag)
+{
+    sl_scene *s;
+    char *text;
+    if (!cli_is_mesh_file(file)) return sl_scene_load(file, opt, diag);
+    if (!(text = implied_scene(file))) {
+        cli_usage_error("%s", "out of memory");
+        return NULL;
+    }
+    s = sl_scene_load_string(file, text, strlen(text), NULL, opt, diag);
+    free(text);
+    unplace_implied(diag, file);
+    return s;
+}
+
 /* Loads every file, printing every error into diags[i]; all or nothing.
  * Returns 0, or -1 when any file was invalid. */
 static int load_all(const cli *c, sl_scene **scenes, sl_diag *diags)
@@ -257,7 +332,7 @@ static int load_all(const cli *c, sl_scene **scenes, sl_diag *diags)
     opt.nsets = c->nsets;
     opt.shading = c->shading;
     for (i = 0; i < c->nfiles; i++) {
-        scenes[i] = sl_scene_load(c->files[i], &opt, &diags[i]);
+        scenes[i] = load_file(c->files[i], &opt, &diags[i]);
         print_diag(&diags[i], c->quiet);
         /* A mesh file that cannot be read fails only its jobs' frames,
          * but --check is there to find it. */

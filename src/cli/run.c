@@ -181,10 +181,12 @@ static int seen_before(progress *g, const sl_error *e)
 static void report_failure(progress *g, const sl_task_result *r)
 {
     const sl_task *t = &g->p->tasks[r->index];
+    sl_error e = r->error;
     char msg[4096];
     g->failed++;
-    if (seen_before(g, &r->error)) return;
-    sl_error_format(&r->error, msg, sizeof msg);
+    cli_unplace(&e, g->p->files[r->index]);
+    if (seen_before(g, &e)) return;
+    sl_error_format(&e, msg, sizeof msg);
     if (g->live) fputc('\n', stderr);
     fprintf(stderr, "%s: error: job %zu frame %d: %s\n", g->p->files[r->index],
             t->job + 1, t->frame, msg);
