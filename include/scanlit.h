@@ -111,13 +111,18 @@ const char *sl_shading_name(int i);
  * into buf. Returns 0, or -1 when buf is too small. */
 int sl_output_path(const char *pattern, int frame, char *buf, size_t size);
 
-/* Figures about one rendered frame. */
+/* Figures about one rendered frame. outside, clipped and culled count
+ * the polygons left out for each reason, so that a frame showing nothing
+ * can say why. */
 typedef struct sl_stats {
     long long triangles_in;   /* polygons submitted */
     long long polygons_drawn; /* after culling and clipping */
     long long spans;
     long long pixels;         /* pixels shaded (passed the depth test) */
     double ms;
+    long long outside;        /* behind the camera or beside its view */
+    long long clipped;        /* nearer than near or beyond far */
+    long long culled;         /* facing the way render.cull removes */
 } sl_stats;
 
 typedef struct sl_image sl_image;

@@ -22,6 +22,7 @@
  * needs clipping when any corner has a CLIP_CUT bit. */
 enum {
     CLIP_VIEW = 0x3f,
+    CLIP_SIDES = 0x0f,  /* the view's left, right, bottom and top */
     CLIP_CUT = 0x30 | 0x3c0
 };
 

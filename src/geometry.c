@@ -261,7 +261,10 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
         carry(oc, idx[i], var, in[i].a);
     }
     m = clip_polygon(in, (int)n, attr_clip_count(&oc->lay), out, out + cap);
-    if (m < 3) return 0;
+    if (m < 3) {
+        g->clipped++;
+        return 0;
+    }
     first = g->nindex;
     if (reserve_index(g, first + (size_t)m)) return -1;
     for (j = 0; j < m; j++) {
@@ -289,6 +292,22 @@ static int holds_centre(const obj_ctx *oc, const uint32_t *idx, uint32_t n)
     return ras_box_holds_centre(xlo, xhi, ylo, yhi, oc->s->width, oc->s->height);
 }
 
+/* Counts a face wholly outside one plane of the view (its corners'
+ * common outcode bits all) under the reason a frame that shows nothing
+ * gives: beside the view, or behind a perspective camera (every corner at
+ * w <= 0, which also puts it outside the near plane), else nearer than
+ * near or beyond far. */
+static void count_outside(geo_frame *g, const obj_ctx *oc, const uint32_t *idx,
+                          uint32_t n, unsigned all)
+{
+    uint32_t i;
+    int behind = 1;
+    for (i = 0; i < n && behind && !(all & CLIP_SIDES); i++)
+        behind = oc->gv[idx[i]].clip.w <= 0.0f;
+    if (behind) g->outside++;
+    else g->clipped++;
+}
+
 /* Culls, rejects, clips and emits face f of the object. The facing test
  * is the sign of the world-space Newell normal against the direction to
  * the viewer, which stays right for faces crossing the near plane. The
@@ -311,13 +330,18 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
         all &= oc->gv[idx[i]].out;
         any |= oc->gv[idx[i]].out;
     }
-    if (all & CLIP_VIEW) return 0; /* wholly outside one side of the view */
+    if (all & CLIP_VIEW) { /* wholly outside one side of the view */
+        count_outside(g, oc, idx, n, all);
+        return 0;
+    }
     if (!(any & CLIP_CUT) && !holds_centre(oc, idx, n)) return 0;
     nrm = mesh_newell(oc->P, idx, n);
     cen = v3_scale(cen, 1.0f / (float)n);
     front = v3_dot(nrm, cam_toward_viewer(oc->s->cam, cen)) > 0.0f;
-    if ((oc->s->cull == CULL_BACK && !front) || (oc->s->cull == CULL_FRONT && front))
+    if ((oc->s->cull == CULL_BACK && !front) || (oc->s->cull == CULL_FRONT && front)) {
+        g->culled++;
         return 0;
+    }
     flip = !front && oc->mat->two_sided;
     tag = face_surface(g, oc, flip, cen, v3_norm(nrm));
     if (tag < 0) return -1;

@@ -38,6 +38,7 @@ typedef struct geo_frame {
     shade_surf *surfs;
     size_t nsurfs, cap_surfs;
     long long faces_in;        /* faces submitted */
+    long long outside, clipped, culled; /* faces left out, by reason (sl_stats) */
 } geo_frame;
 
 /* Builds g from every object of f (an object without a mesh or material,

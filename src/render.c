@@ -231,6 +231,9 @@ int render_frame(const scn_frame *f, const sl_render_options *opt, img *out,
         stats->polygons_drawn = (long long)fc.geo.npolys;
         stats->spans = pool.spans;
         stats->pixels = pool.pixels;
+        stats->outside = fc.geo.outside;
+        stats->clipped = fc.geo.clipped;
+        stats->culled = fc.geo.culled;
     }
     ras_table_free(&fc.table);
     geo_free(&fc.geo);

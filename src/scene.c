@@ -157,6 +157,21 @@ static void check_jobs(scn_loader *doc, sl_diag *diag)
     }
 }
 
+/* A scene without lights is lit by ambient light and emission alone,
+ * which is seldom what its author meant: each such scene (not each of
+ * its jobs) gets a warning. */
+static void warn_unlit(scn_loader *doc, sl_diag *diag)
+{
+    size_t i;
+    for (i = 0; i < doc->model->njobs; i++) {
+        scn_ctx c;
+        if (doc->model->jobs[i].view.nlights > 0) continue;
+        ctx_init(&c, doc, doc->jobs[i].tree, diag);
+        scn_warn(&c, "lights", 1, "no lights: only 'ambient' and the materials' "
+                 "'emission' light the scene, so its objects look flat");
+    }
+}
+
 /* The names of the files read, kept by the model for make (text given
  * in memory is no file). Returns 0 or -1 (out of memory). */
 static int keep_files(scn_loader *doc)
@@ -183,7 +198,10 @@ static int load_rest(scn_loader *doc, const char *path, const sl_load_options *o
     if (scn_jobs_load(doc, path, opt, diag) || compile_jobs(doc, diag) || keep_files(doc))
         return scn_push_oom(diag, path);
     if (sl_diag_errors(diag) - doc->deferred == errors_before) check_jobs(doc, diag);
-    return sl_diag_errors(diag) - doc->deferred > errors_before ? -1 : 0;
+    if (sl_diag_errors(diag) - doc->deferred > errors_before) return -1;
+    /* a warning would only be noise beside a mesh file that failed */
+    if (sl_diag_errors(diag) == errors_before) warn_unlit(doc, diag);
+    return 0;
 }
 
 /* Where entry i of d sorts against entry j: its file (ranked by first

@@ -266,6 +266,31 @@ START_TEST(missing_mesh_file_is_reported_without_a_position)
 }
 END_TEST
 
+/* The number of times needle occurs in hay. */
+static int occurrences(const char *hay, const char *needle)
+{
+    int n = 0;
+    for (; (hay = strstr(hay, needle)); hay++) n++;
+    return n;
+}
+
+/* Three frames of one job, all empty: one warning, saying why and what
+ * to do; -q silences it. */
+START_TEST(frames_that_draw_nothing_warn_once_per_job)
+{
+    ck_assert_int_eq(scanlit("-D objects.0.translate=[0,0,50] -o %s/away-#.png "
+                             "tests/scenes/tetra.json", tmp), 0);
+    ck_assert_int_eq(occurrences(err, "drew nothing"), 1);
+    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/tetra.json: warning: job 1 frame 1 drew "
+                                      "nothing: of its 4 polygons: 4 behind the camera or "
+                                      "outside its view\n"));
+    ck_assert_ptr_nonnull(strstr(err, "--fit"));
+    ck_assert_int_eq(scanlit("-q -D objects.0.translate=[0,0,50] -o %s/away-#.png "
+                             "tests/scenes/tetra.json", tmp), 0);
+    ck_assert_str_eq(err, "");
+}
+END_TEST
+
 /* Seconds a test may take: each test runs $BUILD/scanlit. */
 #define TIMEOUT 60
 
@@ -298,5 +323,6 @@ int main(void)
            TIMEOUT);
     ts_add(s, "mesh_file_options", options_apply_to_a_mesh_file, TIMEOUT);
     ts_add(s, "mesh_file_missing", missing_mesh_file_is_reported_without_a_position, TIMEOUT);
+    ts_add(s, "drew_nothing", frames_that_draw_nothing_warn_once_per_job, TIMEOUT);
     return ts_run(s);
 }

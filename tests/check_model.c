@@ -24,7 +24,7 @@ static scn_doc *load_text(const char *name, const char *text)
     sl_diag_init(&d);
     doc = scn_load(path, NULL, &d);
     if (d.count) sl_error_format(&d.items[0], msg, sizeof msg);
-    ck_assert_msg(doc && d.count == 0, "%s: %s", path, msg);
+    ck_assert_msg(doc && sl_diag_errors(&d) == 0, "%s: %s", path, msg);
     sl_diag_free(&d);
     return doc;
 }

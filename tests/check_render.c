@@ -220,6 +220,59 @@ START_TEST(back_face_culling_modes)
 }
 END_TEST
 
+/* Renders one square of half-size 0.5 at (cx, cy, z), facing the camera
+ * unless flipped, and returns the frame's figures. The camera looks down
+ * -Z from the origin with near 0.1 and far 100 (fx_init). */
+static sl_stats left_out(float cx, float cy, float z, int flipped)
+{
+    fixture x;
+    mesh *m;
+    uint32_t t;
+    fx_init(&x);
+    m = fx_square(&x, cx, cy, 0.5f, z);
+    if (flipped) {
+        t = m->index[1];
+        m->index[1] = m->index[3];
+        m->index[3] = t;
+    }
+    fx_object(&x, m, 0, SHADE_FLAT);
+    fx_render(&x);
+    fx_free(&x);
+    ck_assert_int_eq(x.st.triangles_in, 1);
+    ck_assert_int_eq(x.st.pixels, 0);
+    return x.st;
+}
+
+/* Beside the view (x = 50 at depth 2) or behind the eye (z = +2): both
+ * are "outside", which camera.fit mends. */
+START_TEST(stats_count_polygons_outside_the_view)
+{
+    sl_stats beside = left_out(50, 0, -2, 0), behind = left_out(0, 0, 2, 0);
+    ck_assert_int_eq(beside.outside, 1);
+    ck_assert_int_eq(behind.outside, 1);
+    ck_assert_int_eq(beside.clipped + beside.culled + behind.clipped + behind.culled, 0);
+}
+END_TEST
+
+/* Between the eye and near (z = -0.05) or beyond far (z = -200). */
+START_TEST(stats_count_polygons_clipped_by_near_and_far)
+{
+    sl_stats close = left_out(0, 0, -0.05f, 0), far = left_out(0, 0, -200, 0);
+    ck_assert_int_eq(close.clipped, 1);
+    ck_assert_int_eq(far.clipped, 1);
+    ck_assert_int_eq(close.outside + close.culled + far.outside + far.culled, 0);
+}
+END_TEST
+
+/* In plain view but wound clockwise: a back face. */
+START_TEST(stats_count_culled_polygons)
+{
+    sl_stats st = left_out(0, 0, -2, 1);
+    ck_assert_int_eq(st.culled, 1);
+    ck_assert_int_eq(st.outside + st.clipped, 0);
+}
+END_TEST
+
 START_TEST(two_sided_back_face_lit_with_flipped_normal)
 {
     /* A square at z = -2 wound clockwise seen from the camera (normal
@@ -644,6 +697,9 @@ int main(void)
     ts_add(s, "near_plane", triangle_crossing_near_plane_covers_floor_only, 0);
     ts_add(s, "inside_box", camera_inside_box_covers_every_pixel, 0);
     ts_add(s, "culling", back_face_culling_modes, 0);
+    ts_add(s, "stats_outside", stats_count_polygons_outside_the_view, 0);
+    ts_add(s, "stats_clipped", stats_count_polygons_clipped_by_near_and_far, 0);
+    ts_add(s, "stats_culled", stats_count_culled_polygons, 0);
     ts_add(s, "two_sided", two_sided_back_face_lit_with_flipped_normal, 0);
     ts_add(s, "directional",
            shading_modes_match_lighting_equation_under_directional_light, 0);

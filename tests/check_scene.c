@@ -716,6 +716,34 @@ START_TEST(animation_checked_at_every_frame)
 }
 END_TEST
 
+/* A scene without lights loads, with one warning however many jobs it
+ * has, at the place lights would be; a scene that has errors gets none. */
+START_TEST(scene_without_lights_warns_once)
+{
+    char path[512];
+    sl_diag d;
+    write_file(path, sizeof path, "unlit.json",
+        "{\"objects\": [{\"mesh\": {\"primitive\": \"cube\"}}],\n"
+        " \"jobs\": [{\"output\": \"a.png\"}, {\"output\": \"b.png\", \"render\": {\"width\": 9}}]}");
+    sl_diag_init(&d);
+    scn_free(load_with("unlit.json", NULL, &d));
+    ck_assert_uint_eq(d.count, 1);
+    ck_assert_uint_eq(sl_diag_errors(&d), 0);
+    ck_assert_str_eq(d.items[0].file, path);
+    ck_assert(d.items[0].line == 1 && d.items[0].column == 1);
+    ck_assert_str_eq(d.items[0].message, "no lights: only 'ambient' and the materials' "
+                                         "'emission' light the scene, so its objects look flat");
+    sl_diag_free(&d);
+    write_file(path, sizeof path, "unlit_bad.json",
+        "{\"render\": {\"width\": 0}, \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}}]}");
+    sl_diag_init(&d);
+    ck_assert_ptr_null(load_with("unlit_bad.json", NULL, &d));
+    ck_assert_uint_eq(d.count, 1);
+    ck_assert_int_eq(d.items[0].severity, SL_ERROR);
+    sl_diag_free(&d);
+}
+END_TEST
+
 /* Textures are not drawn yet: the scene loads, with a warning. */
 START_TEST(texture_warns)
 {
@@ -724,7 +752,8 @@ START_TEST(texture_warns)
     scn_doc *doc;
     write_file(path, sizeof path, "texture.json",
         "{\"objects\": [{\"mesh\": {\"primitive\": \"cube\"},"
-        " \"material\": {\"texture\": \"wood.png\", \"texture_filter\": \"nearest\"}}]}");
+        " \"material\": {\"texture\": \"wood.png\", \"texture_filter\": \"nearest\"}}],"
+        " \"lights\": [{\"type\": \"point\", \"position\": [0, 0, 5]}]}");
     sl_diag_init(&d);
     doc = load_with("texture.json", NULL, &d);
     ck_assert_ptr_nonnull(doc);
@@ -874,6 +903,7 @@ int main(void)
     ts_add(s, "animation_linear_and_smooth", animation_linear_and_smooth, 0);
     ts_add(s, "animation_checked_at_every_frame",
            animation_checked_at_every_frame, 0);
+    ts_add(s, "scene_without_lights_warns_once", scene_without_lights_warns_once, 0);
     ts_add(s, "texture_warns", texture_warns, 0);
     ts_add(s, "frames_build_on_threads_at_once",
            frames_build_on_threads_at_once, 0);

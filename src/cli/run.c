@@ -24,6 +24,12 @@ typedef struct seen_error {
     size_t repeats;
 } seen_error;
 
+/* A job one of whose frames drew nothing: warned about once. */
+typedef struct blank_job {
+    const sl_scene *scene;
+    size_t job;
+} blank_job;
+
 typedef struct progress {
     const cli *c;
     const plan *p;
@@ -32,6 +38,8 @@ typedef struct progress {
     struct timespec start;
     seen_error *seen;    /* printed once each, however many frames fail */
     size_t nseen;
+    blank_job *blank;    /* jobs warned about for drawing nothing */
+    size_t nblank;
 } progress;
 
 static volatile sig_atomic_t stop_signal;
@@ -221,6 +229,58 @@ static void seen_free(progress *g)
     free(g->seen);
 }
 
+/* Whether task t's job was warned about for drawing nothing before,
+ * else remembers it. Returns 1 when it was. */
+static int blank_before(progress *g, const sl_task *t)
+{
+    blank_job *b;
+    size_t i;
+    for (i = 0; i < g->nblank; i++)
+        if (g->blank[i].scene == t->scene && g->blank[i].job == t->job) return 1;
+    if (!(b = realloc(g->blank, (g->nblank + 1) * sizeof *b))) return 0;
+    g->blank = b;
+    b[g->nblank].scene = t->scene;
+    b[g->nblank++].job = t->job;
+    return 0;
+}
+
+/* Appends "SEP N WHAT" to buf (len bytes used) when n is not 0: SEP is
+ * ':' for the first count, ',' after. */
+static size_t add_count(char *buf, size_t size, size_t len, long long n, const char *what)
+{
+    if (n == 0 || len >= size) return len;
+    return len + (size_t)snprintf(buf + len, size - len, "%s %lld %s",
+                                  strchr(buf, ':') ? "," : ":", n, what);
+}
+
+/* A frame that drew no pixel: why, from its figures, once per job. The
+ * polygons not left out for a reason were too small or thin to cover a
+ * pixel centre. */
+static void warn_blank(progress *g, const sl_task_result *r)
+{
+    const sl_task *t = &g->p->tasks[r->index];
+    const sl_stats *st = &r->stats;
+    long long small = st->triangles_in - st->outside - st->clipped - st->culled;
+    char why[512];
+    size_t len;
+    if (blank_before(g, t)) return;
+    if (g->live) fputc('\n', stderr);
+    if (st->triangles_in == 0) {
+        fprintf(stderr, "%s: warning: job %zu frame %d drew nothing: there are no polygons\n",
+                g->p->files[r->index], t->job + 1, t->frame);
+        return;
+    }
+    len = (size_t)snprintf(why, sizeof why, "of its %lld polygons", st->triangles_in);
+    len = add_count(why, sizeof why, len, st->outside, "behind the camera or outside its view");
+    len = add_count(why, sizeof why, len, st->clipped,
+                    "nearer than camera.near or beyond camera.far");
+    len = add_count(why, sizeof why, len, st->culled, "culled by render.cull");
+    add_count(why, sizeof why, len, small, "too small to cover a pixel centre");
+    fprintf(stderr, "%s: warning: job %zu frame %d drew nothing: %s\n"
+            "%s: note: --fit (camera.fit) points the camera at everything\n",
+            g->p->files[r->index], t->job + 1, t->frame, why, g->p->files[r->index]);
+}
+
 /* Called by sl_run for each finished frame, one at a time. */
 static void on_done(void *ctx, const sl_task_result *r)
 {
@@ -229,7 +289,10 @@ static void on_done(void *ctx, const sl_task_result *r)
     g->done++;
     if (r->failed) {
         report_failure(g, r);
-    } else if (g->c->stats && !r->skipped) {
+    } else if (!r->skipped && r->stats.pixels == 0 && !g->c->quiet) {
+        warn_blank(g, r);
+    }
+    if (!r->failed && g->c->stats && !r->skipped) {
         printf("%s: triangles %lld, polygons %lld, spans %lld, pixels %lld, %.1f ms\n",
                t->output, r->stats.triangles_in, r->stats.polygons_drawn,
                r->stats.spans, r->stats.pixels, r->stats.ms);
@@ -272,6 +335,7 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     failed = sl_run(p->tasks, p->n, &opt);
     report_repeats(&g);
     seen_free(&g);
+    free(g.blank);
     if (c->stats) {
         struct rusage ru;
         getrusage(RUSAGE_SELF, &ru);
