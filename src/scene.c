@@ -237,7 +237,7 @@ static void sort_diag(sl_diag *d, size_t from)
         for (i = 0; i < k; i++)
             for (j = start[i]; j == start[i] || (j < d->count && d->items[j].severity == SL_NOTE); j++)
                 sorted[m++] = d->items[j];
-        memcpy(d->items + from, sorted, m * sizeof *sorted);
+        if (m) memcpy(d->items + from, sorted, m * sizeof *sorted); /* items may be NULL */
     }
     free(start);
     free(sorted);
