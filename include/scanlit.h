@@ -63,6 +63,10 @@ typedef struct sl_load_options {
     const char *const *sets; /* "PATH=VALUE" overrides, applied in order */
     size_t nsets;
     const char *shading;     /* non-NULL: the shading of every object */
+    /* What each of sets was given as ("--samples 9"), in place of a file
+     * name in the messages about its value; NULL (or a NULL entry) for
+     * "--set PATH=VALUE". */
+    const char *const *set_names;
 } sl_load_options;
 
 typedef struct sl_scene sl_scene;
@@ -146,6 +150,14 @@ sl_image *sl_render(const sl_scene *s, size_t job, int frame,
  * temporary name in the same directory and renamed into place; missing
  * directories are created. Returns 0, or -1 with err filled. */
 int sl_image_write(const sl_image *img, const char *path, sl_error *err);
+
+/* Checks, before any rendering, that sl_image_write could write an image
+ * to path: its extension names a format, it is not a directory, and its
+ * directory exists or can be made and takes new files (a temporary file
+ * is made in the deepest directory that exists, and removed). Nothing it
+ * makes stays. Returns 0, or -1 with err filled, naming the directory at
+ * fault. */
+int sl_output_check(const char *path, sl_error *err);
 
 int sl_image_width(const sl_image *img);
 int sl_image_height(const sl_image *img);

@@ -98,6 +98,11 @@ int sl_image_write(const sl_image *im, const char *path, sl_error *err)
     return img_write(&im->im, path, &im->fmt, err);
 }
 
+int sl_output_check(const char *path, sl_error *err)
+{
+    return img_check_path(path, err);
+}
+
 int sl_image_width(const sl_image *im) { return im->im.width; }
 int sl_image_height(const sl_image *im) { return im->im.height; }
 const float *sl_image_pixels(const sl_image *im) { return im->im.rgba; }

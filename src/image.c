@@ -182,25 +182,58 @@ static int img_mkdir1(const char *dir)
     return -1;
 }
 
-/* mkdir -p: creates each component of dir in turn. dir is cut at each
- * '/' during the walk and restored. 0, or -1 with err naming the
- * component that failed. */
-static int img_mkdirs(char *dir, const char *path, sl_error *err)
+/* A walk down the directories of an image's path (img_walk): the path,
+ * where a failure is reported, and how far the checking walk got. */
+typedef struct img_dirs {
+    const char *path;
+    sl_error *err;
+    size_t found;    /* length of the deepest directory that exists */
+    size_t missing;  /* length of the first that does not, or 0 */
+} img_dirs;
+
+/* Calls step with each directory on the way down dir ("a", then "a/b"
+ * for "a/b/"; dir is cut at each '/' for the call and restored) until one
+ * returns non-zero; returns that, or 0. */
+static int img_walk(char *dir, int (*step)(const char *dir, img_dirs *d), img_dirs *d)
 {
     char *p = dir + strspn(dir, "/");
-    while (*p) {
+    int rc = 0;
+    while (*p && rc == 0) {
         char saved;
-        int rc;
         p += strcspn(p, "/");
         saved = *p;
         *p = '\0';
-        rc = img_mkdir1(dir);
-        if (rc != 0)
-            img_sys_error(err, path, "cannot create directory '%s'", dir);
+        rc = step(dir, d);
         *p = saved;
-        if (rc != 0) return -1;
         p += strspn(p, "/");
     }
+    return rc;
+}
+
+/* mkdir -p, one directory: 0, or -1 with the error naming it. */
+static int img_make_step(const char *dir, img_dirs *d)
+{
+    if (img_mkdir1(dir) == 0) return 0;
+    return img_sys_error(d->err, d->path, "cannot create directory '%s'", dir);
+}
+
+/* The checking walk, one directory: 0 when it is one, 1 (stop) when it
+ * does not exist, -1 with the error naming it when something else is in
+ * the way or it cannot be looked at. */
+static int img_find_step(const char *dir, img_dirs *d)
+{
+    struct stat st;
+    if (stat(dir, &st) != 0) {
+        if (errno != ENOENT)
+            return img_sys_error(d->err, d->path, "cannot create directory '%s'", dir);
+        d->missing = strlen(dir);
+        return 1;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        errno = ENOTDIR;
+        return img_sys_error(d->err, d->path, "cannot create directory '%s'", dir);
+    }
+    d->found = strlen(dir);
     return 0;
 }
 
@@ -213,11 +246,12 @@ static int img_open_temp(const char *path, char **tmp, sl_error *err)
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
     size_t size = strlen(path) + sizeof "..XXXXXX";
     char *name = malloc(size);
+    img_dirs d = {path, err, 0, 0};
     int fd = -1;
     if (!name) return err_set(err, path, 0, 0, NULL, "out of memory");
     memcpy(name, path, dirlen);
     name[dirlen] = '\0';
-    if (img_mkdirs(name, path, err) != 0) goto fail;
+    if (img_walk(name, img_make_step, &d) != 0) goto fail;
     snprintf(name + dirlen, size - dirlen, ".%s.XXXXXX", path + dirlen);
     fd = img_refused(name) ? -1 : mkstemp(name);
     if (fd < 0) {
@@ -239,6 +273,55 @@ fail:
     }
     free(name);
     return -1;
+}
+
+/* Makes and removes the temporary file img_write would make, but in
+ * dir[0..d->found) (the current directory, or "/", when d->found is 0),
+ * the deepest directory that exists, after which a file or directory can
+ * be made there; dir has room for it. Only trying says so: permissions do
+ * not bind root, a read-only mount has any, and the name may be too long.
+ * 0, or -1 with err naming the directory that could not be written, or
+ * made. */
+static int img_probe(char *dir, const img_dirs *d, sl_error *err)
+{
+    const char *slash = strrchr(d->path, '/');
+    size_t at = d->found ? d->found + 1 : dir[0] == '/';
+    int fd;
+    sprintf(dir + at, ".%s.XXXXXX", slash ? slash + 1 : d->path);
+    fd = img_refused(dir) ? -1 : mkstemp(dir);
+    if (fd >= 0) {
+        close(fd);
+        unlink(dir);
+        return 0;
+    }
+    if (d->missing)
+        return img_sys_error(err, d->path, "cannot create directory '%.*s'",
+                             (int)d->missing, d->path);
+    if (at == 0) return img_sys_error(err, d->path, "cannot create files in directory '.'");
+    return img_sys_error(err, d->path, "cannot create files in directory '%.*s'",
+                         (int)(d->found ? d->found : 1), d->path);
+}
+
+int img_check_path(const char *path, sl_error *err)
+{
+    const char *slash = strrchr(path, '/');
+    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+    char *dir = malloc(strlen(path) + sizeof "..XXXXXX");
+    img_dirs d = {path, err, 0, 0};
+    struct stat st;
+    img_kind kind;
+    int rc = -1;
+    if (!dir) return err_set(err, path, 0, 0, NULL, "out of memory");
+    memcpy(dir, path, dirlen);
+    dir[dirlen] = '\0';
+    if (img_kind_of(path, &kind, err) == 0) {
+        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+            err_set(err, path, 0, 0, NULL, "is a directory: the output must be an image file's path");
+        else if (img_walk(dir, img_find_step, &d) >= 0)
+            rc = img_probe(dir, &d, err);
+    }
+    free(dir);
+    return rc;
 }
 
 /* Encodes im into fd with the writer for kind; -1 with err on failure. */

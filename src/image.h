@@ -55,10 +55,19 @@ unsigned img_srgb8_level(const img_srgb8 *t, float linear);
 int img_write(const img *im, const char *path, const img_format *fmt,
               sl_error *err);
 
-/* A seam for the tests, NULL otherwise. When set, img_write calls it with
- * each directory and temporary file it is about to create, and a non-zero
- * return (errno set) makes that creation fail: the tests' directory that
- * refuses new files, whoever runs them (permissions do not stop root). */
+/* Checks that img_write could write path, creating nothing that stays:
+ * its extension names a format, it is not a directory, and the
+ * directories on the way are directories or missing ones that can be
+ * made (the deepest that exists takes a new file: one is made and
+ * removed, through img_create_hook). Returns 0, or -1 with err filled,
+ * naming the directory at fault. */
+int img_check_path(const char *path, sl_error *err);
+
+/* A seam for the tests, NULL otherwise. When set, img_write and
+ * img_check_path call it with each directory and file they are about to
+ * create, and a non-zero return (errno set) makes that creation fail: the
+ * tests' directory that refuses new files, whoever runs them (permissions
+ * do not stop root). */
 extern int (*img_create_hook)(const char *path);
 
 #endif

@@ -206,26 +206,53 @@ static int apply(const set_target *tg, cJSON *value)
     return ok ? 0 : -1;
 }
 
-/* VALUE as JSON, or when it is not JSON the string it spells, without the
- * whitespace around it. NULL when memory runs out. */
-static cJSON *parse_override(const char *s)
+/* Whether the n bytes of s start the way only JSON does: an array, an
+ * object, a string, a number or a literal (a whole word). */
+static int looks_like_json(const char *s, size_t n)
+{
+    static const char *const literals[] = {"true", "false", "null"};
+    size_t w = js_skip_word(s, n, 0), i;
+    if (n == 0) return 0;
+    if (strchr("[{\"-", s[0]) || (s[0] >= '0' && s[0] <= '9')) return 1;
+    for (i = 0; i < 3; i++)
+        if (w == strlen(literals[i]) && memcmp(s, literals[i], w) == 0) return 1;
+    return 0;
+}
+
+/* VALUE without the whitespace around it: JSON when it starts like JSON,
+ * so that a typo in it is an error rather than a string, else the string
+ * it spells. NULL with err filled when it is not JSON after all, or when
+ * memory runs out. */
+static cJSON *parse_override(const char *s, sl_error *err)
 {
     size_t n;
-    const char *end = NULL;
     char *word;
+    js_doc d;
+    sl_error why;
     cJSON *v;
     while (*s && js_is_ws((unsigned char)*s)) s++;
     n = strlen(s);
     while (n > 0 && js_is_ws((unsigned char)s[n - 1])) n--;
-    v = n ? cJSON_ParseWithLengthOpts(s, n, &end, 0) : NULL;
-    if (v && end == s + n) return v;
-    cJSON_Delete(v);
+    if (looks_like_json(s, n)) {
+        if (js_parse(&d, "--set", s, n, &why) != 0) {
+            err_set(err, "--set", 0, 0, "", "the value '%.*s' is not JSON: %s (at character %d)",
+                    (int)n, s, why.message, why.column);
+            return NULL;
+        }
+        v = d.root;
+        d.root = NULL;
+        js_free(&d);
+        return v;
+    }
     word = malloc(n + 1);
-    if (!word) return NULL;
-    memcpy(word, s, n);
-    word[n] = '\0';
-    v = cJSON_CreateString(word);
-    free(word);
+    v = NULL;
+    if (word) {
+        memcpy(word, s, n);
+        word[n] = '\0';
+        v = cJSON_CreateString(word);
+        free(word);
+    }
+    if (!v) err_set(err, "--set", 0, 0, "", "out of memory");
     return v;
 }
 
@@ -256,13 +283,12 @@ int js_set(cJSON *root, const char *assignment, sl_error *err)
         ncomps += assignment[i] == '.';
     }
     comps[plen] = '\0';
-    if (find_target(root, assignment, comps, ncomps, &tg, err) == 0) {
-        value = parse_override(eq + 1);
-        rc = value && apply(&tg, value) == 0
+    if (find_target(root, assignment, comps, ncomps, &tg, err) == 0 &&
+        (value = parse_override(eq + 1, err)) != NULL)
+        rc = apply(&tg, value) == 0
                  ? 0
                  : err_set(err, "--set", 0, 0, "", "%.*s: out of memory",
                            (int)plen, assignment);
-    }
     free(comps);
     return rc;
 }

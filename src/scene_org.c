@@ -265,7 +265,10 @@ int scn_apply_sets(scn_tree *t, const sl_load_options *opt, sl_diag *diag)
     sl_error e;
     size_t i;
     for (i = 0; i < opt->nsets; i++) {
-        snprintf(text, sizeof text, "--set %s", opt->sets[i]);
+        if (opt->set_names && opt->set_names[i])
+            snprintf(text, sizeof text, "%s", opt->set_names[i]);
+        else
+            snprintf(text, sizeof text, "--set %s", opt->sets[i]);
         if (scn_apply_set(t, opt->sets[i], &org, &e)) {
             snprintf(e.file, sizeof e.file, "%s", text);
             err_push(diag, &e);

@@ -5,6 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
+#include <sys/stat.h>
+#include "image.h"
 #include "scanlit.h"
 #include "testexr.h"
 #include "testsuite.h"
@@ -128,6 +131,63 @@ START_TEST(string_scene_errors_carry_its_name)
 }
 END_TEST
 
+/* sl_run's done callback: keeps each result by its task's index. */
+static void record_result(void *ctx, const sl_task_result *r)
+{
+    ((sl_task_result *)ctx)[r->index] = *r;
+}
+
+/* The directory img_create_hook keeps from being made. */
+static char refused[600];
+
+static int refuse_dir(const char *path)
+{
+    if (strcmp(path, refused) != 0) return 0;
+    errno = EACCES;
+    return -1;
+}
+
+/* The second of three frames cannot be written: it alone fails, with
+ * the reason, and the others are written. */
+START_TEST(run_goes_on_after_a_failed_frame)
+{
+    char dir[512], out[3][700];
+    sl_task tasks[3];
+    sl_task_result seen[3];
+    sl_run_options opt;
+    sl_diag d;
+    sl_scene *s;
+    struct stat st;
+    int i;
+    ts_dir("tmp/api/run", dir, sizeof dir);
+    snprintf(refused, sizeof refused, "%s/refused", dir);
+    sl_diag_init(&d);
+    s = sl_scene_load("tests/scenes/small.json", NULL, &d);
+    ck_assert_ptr_nonnull(s);
+    for (i = 0; i < 3; i++) {
+        snprintf(out[i], sizeof out[i], "%s/%s%d.png", dir, i == 1 ? "refused/" : "", i);
+        remove(out[i]);
+        tasks[i].scene = s;
+        tasks[i].job = 0;
+        tasks[i].frame = 1;
+        tasks[i].output = out[i];
+    }
+    memset(&opt, 0, sizeof opt);
+    opt.threads = 1;
+    opt.done = record_result;
+    opt.ctx = seen;
+    img_create_hook = refuse_dir;
+    ck_assert_int_eq(sl_run(tasks, 3, &opt), 1);
+    img_create_hook = NULL;
+    ck_assert(!seen[0].failed && seen[1].failed && !seen[2].failed);
+    ck_assert_ptr_nonnull(strstr(seen[1].error.message, strerror(EACCES)));
+    ck_assert_int_eq(stat(out[0], &st), 0);
+    ck_assert_int_eq(stat(out[2], &st), 0);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
 /* A sphere of radius 2 at (10, 0, 0), emissive white on black, far to
  * the side of the default camera, as a 64 x 48 image through camera.fit
  * with the camera of the given type. */
@@ -207,6 +267,7 @@ int main(void)
     ts_add(s, "aovs", depth_and_normal_aovs_hold_known_values, 0);
     ts_add(s, "string_scene", string_scene_resolves_paths_from_its_base_dir, 0);
     ts_add(s, "string_scene_errors", string_scene_errors_carry_its_name, 0);
+    ts_add(s, "run_goes_on", run_goes_on_after_a_failed_frame, 0);
     ts_add(s, "fit", fit_frames_an_object_off_to_the_side, 0);
     ts_add(s, "fit_orthographic", fit_frames_it_with_an_orthographic_camera_too, 0);
     return ts_run(s);

@@ -159,14 +159,16 @@ START_TEST(resume_skips_frames_that_exist)
 }
 END_TEST
 
-START_TEST(a_failed_frame_does_not_stop_the_others)
+START_TEST(a_bad_output_stops_the_run_before_any_frame)
 {
-    /* Frame 2's output directory is a file: that frame fails, 1 and 3 are
-     * written, the run exits 1 naming the job and frame. */
+    /* Frame 2's output is a directory: every output is checked first, so
+     * the run exits 2 naming the job and that output, and renders nothing
+     * (a frame that fails while rendering does not stop the others: the
+     * api suite's run_goes_on_after_a_failed_frame). */
     ck_assert_int_eq(sh("mkdir -p fail/spin && mkdir fail/spin/f-002.png"), 0);
-    ck_assert_int_eq(run_in("fail", "-j1 -f 1-3 %s/spin.json", scenes), 1);
-    ck_assert_ptr_nonnull(strstr(err, "spin.json: error: job 1 frame 2: "));
-    ck_assert_int_eq(sh("test -s fail/spin/f-001.png && test -s fail/spin/f-003.png"), 0);
+    ck_assert_int_eq(run_in("fail", "-j1 -f 1-3 %s/spin.json", scenes), 2);
+    ck_assert_ptr_nonnull(strstr(err, "spin.json: error: job 1: output 'spin/f-002.png': "));
+    ck_assert_int_ne(sh("test -e fail/spin/f-001.png || test -e fail/spin/f-003.png"), 0);
 }
 END_TEST
 
@@ -357,7 +359,7 @@ int main(void)
     ts_add(s, "identical_bytes",
            threads_and_shards_write_identical_bytes, TIMEOUT);
     ts_add(s, "resume", resume_skips_frames_that_exist, TIMEOUT);
-    ts_add(s, "failed_frame", a_failed_frame_does_not_stop_the_others, TIMEOUT);
+    ts_add(s, "bad_output", a_bad_output_stops_the_run_before_any_frame, TIMEOUT);
     ts_add(s, "missing_mesh_once", a_missing_mesh_is_reported_once_for_all_its_frames,
            TIMEOUT);
     ts_add(s, "unreadable_mesh",

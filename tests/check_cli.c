@@ -187,13 +187,66 @@ START_TEST(exr_extension_writes_openexr)
 }
 END_TEST
 
-START_TEST(unwritable_output_exits_1_naming_job_and_frame)
+/* The output's directory would have to be made where a file is: refused
+ * before rendering, naming the job and the directory, by the render,
+ * --check and --list alike (mkdir fails there whoever runs the test). */
+START_TEST(unwritable_output_directory_exits_2_naming_it)
 {
+    static const char *const modes[] = {"", "--check", "--list"};
+    char want[2048];
     FILE *f = fopen(at("afile"), "w");
+    int i;
     ck_assert_ptr_nonnull(f);
     fclose(f);
-    ck_assert_int_eq(scanlit("-o %s/afile/x.png tests/scenes/small.json", tmp), 1);
-    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/small.json: error: job 1 frame 1:"));
+    for (i = 0; i < 3; i++) {
+        ck_assert_int_eq(scanlit("%s -o %s/afile/x.png tests/scenes/small.json", modes[i], tmp), 2);
+        snprintf(want, sizeof want, "tests/scenes/small.json: error: job 1: output "
+                 "'%s/afile/x.png': cannot create directory '%s/afile': Not a directory\n",
+                 tmp, tmp);
+        ck_assert_str_eq(err, want);
+    }
+}
+END_TEST
+
+/* A wrong extension, or an output that is a directory, is refused
+ * before rendering by every mode; nothing is written. */
+START_TEST(bad_output_paths_exit_2_before_rendering)
+{
+    static const char *const modes[] = {"", "--check", "--list"};
+    int i;
+    ck_assert_int_eq(mkdir(at("dir.png"), 0777) == 0 || file_exists(at("dir.png")), 1);
+    for (i = 0; i < 3; i++) {
+        ck_assert_int_eq(scanlit("%s -o %s/out.jpg tests/scenes/small.json", modes[i], tmp), 2);
+        ck_assert_ptr_nonnull(strstr(err, "unsupported image format '.jpg': use .png or .exr"));
+        ck_assert_int_eq(scanlit("%s -o %s/dir.png tests/scenes/small.json", modes[i], tmp), 2);
+        ck_assert_ptr_nonnull(strstr(err, "dir.png': is a directory"));
+    }
+    ck_assert(!file_exists(at("out.jpg")));
+    tp_slurp(at("stdout.txt"), err, sizeof err);
+    ck_assert_str_eq(err, "");
+}
+END_TEST
+
+/* -f that meets no job's frames is an error listing what the jobs have;
+ * one that meets some job's frames is not. */
+START_TEST(frames_outside_every_job_exit_2_naming_their_ranges)
+{
+    ck_assert_int_eq(scanlit("--list -f 30-40 tests/scenes/tetra.json tests/scenes/small.json"), 2);
+    ck_assert_str_eq(err, "scanlit: error: -f 30-40: no job has these frames (tests/scenes/"
+                          "tetra.json job 1: 1-3, tests/scenes/small.json job 1: 1)\n");
+    ck_assert_int_eq(scanlit("--list -f 3-40 tests/scenes/tetra.json tests/scenes/small.json"), 0);
+}
+END_TEST
+
+/* A bad value is reported under the option that gave it, as written. */
+START_TEST(bad_option_value_names_the_option)
+{
+    ck_assert_int_eq(scanlit("--check --samples 9 tests/scenes/small.json"), 2);
+    ck_assert_str_eq(err, "--samples 9: error: 'samples' must be 1..8, not 9\n");
+    ck_assert_int_eq(scanlit("--check tests/scenes/small.json -s 0x48"), 2);
+    ck_assert_str_eq(err, "-s 0x48: error: 'width' must be 1..16384, not 0\n");
+    ck_assert_int_eq(scanlit("--check --set=render.cull=frnt tests/scenes/small.json"), 2);
+    ck_assert_ptr_nonnull(strstr(err, "--set=render.cull=frnt: error: unknown cull mode 'frnt'"));
 }
 END_TEST
 
@@ -281,9 +334,10 @@ START_TEST(frames_that_draw_nothing_warn_once_per_job)
     ck_assert_int_eq(scanlit("-D objects.0.translate=[0,0,50] -o %s/away-#.png "
                              "tests/scenes/tetra.json", tmp), 0);
     ck_assert_int_eq(occurrences(err, "drew nothing"), 1);
-    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/tetra.json: warning: job 1 frame 1 drew "
-                                      "nothing: of its 4 polygons: 4 behind the camera or "
-                                      "outside its view\n"));
+    /* whichever frame finishes first */
+    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/tetra.json: warning: job 1 frame "));
+    ck_assert_ptr_nonnull(strstr(err, " drew nothing: of its 4 polygons: 4 behind the camera "
+                                      "or outside its view\n"));
     ck_assert_ptr_nonnull(strstr(err, "--fit"));
     ck_assert_int_eq(scanlit("-q -D objects.0.translate=[0,0,50] -o %s/away-#.png "
                              "tests/scenes/tetra.json", tmp), 0);
@@ -315,8 +369,10 @@ int main(void)
     ts_add(s, "default_output",
            default_output_is_the_scene_name_in_the_current_directory, TIMEOUT);
     ts_add(s, "exr", exr_extension_writes_openexr, TIMEOUT);
-    ts_add(s, "unwritable_output",
-           unwritable_output_exits_1_naming_job_and_frame, TIMEOUT);
+    ts_add(s, "unwritable_output", unwritable_output_directory_exits_2_naming_it, TIMEOUT);
+    ts_add(s, "bad_output_paths", bad_output_paths_exit_2_before_rendering, TIMEOUT);
+    ts_add(s, "frames_outside", frames_outside_every_job_exit_2_naming_their_ranges, TIMEOUT);
+    ts_add(s, "option_named", bad_option_value_names_the_option, TIMEOUT);
     ts_add(s, "mkdir", missing_output_directories_are_created, TIMEOUT);
     ts_add(s, "fit", fit_option_frames_what_the_camera_misses, TIMEOUT);
     ts_add(s, "mesh_file", mesh_file_renders_framed_to_its_name_in_the_current_directory,

@@ -719,6 +719,62 @@ START_TEST(unwritable_directory_fails_cleanly)
 }
 END_TEST
 
+/* img_check_path tries what img_write would do: a directory that takes
+ * no new file is refused, named, and so is one that could not be made
+ * under it; a file in the way of a directory names that file. */
+START_TEST(check_path_tries_the_directory)
+{
+    char dir[512], path[900], file[700];
+    sl_error err;
+    scratch("check", dir, sizeof dir);
+    snprintf(denied, sizeof denied, "%s/ro", dir);
+    ck_assert_int_eq(mkdir(denied, 0777), 0);
+    img_create_hook = refuse_in_denied;
+    snprintf(path, sizeof path, "%s/out.png", denied);
+    ck_assert_int_eq(img_check_path(path, &err), -1);
+    ck_assert_str_eq(err.file, path);
+    snprintf(file, sizeof file, "cannot create files in directory '%s': %s", denied,
+             strerror(EACCES));
+    ck_assert_str_eq(err.message, file);
+    snprintf(path, sizeof path, "%s/sub/deeper/out.exr", denied);
+    ck_assert_int_eq(img_check_path(path, &err), -1);
+    snprintf(file, sizeof file, "cannot create directory '%s/sub': %s", denied,
+             strerror(EACCES));
+    ck_assert_str_eq(err.message, file);
+    img_create_hook = NULL;
+    snprintf(file, sizeof file, "%s/plain", dir);
+    ck_assert_int_eq(tp_write(file, "x"), 0);
+    snprintf(path, sizeof path, "%s/sub/out.png", file);
+    ck_assert_int_eq(img_check_path(path, &err), -1);
+    ck_assert_ptr_nonnull(strstr(err.message, "cannot create directory"));
+    ck_assert_ptr_nonnull(strstr(err.message, "plain"));
+    ck_assert_ptr_nonnull(strstr(err.message, strerror(ENOTDIR)));
+    rm_rf(dir);
+}
+END_TEST
+
+/* A path that can be written passes and leaves nothing behind: no
+ * directory made, no file; a directory or a wrong extension does not. */
+START_TEST(check_path_creates_nothing)
+{
+    char dir[512], path[700];
+    sl_error err;
+    scratch("check-ok", dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/a/b/out.png", dir);
+    ck_assert_int_eq(img_check_path(path, &err), 0);
+    snprintf(path, sizeof path, "%s/out.exr", dir);
+    ck_assert_int_eq(img_check_path(path, &err), 0);
+    ck_assert_int_eq(entries(dir, NULL, 0), 0);
+    ck_assert_int_eq(img_check_path(dir, &err), -1);
+    ck_assert_ptr_nonnull(strstr(err.message, "unsupported image format"));
+    snprintf(path, sizeof path, "%s/d.png", dir);
+    ck_assert_int_eq(mkdir(path, 0777), 0);
+    ck_assert_int_eq(img_check_path(path, &err), -1);
+    ck_assert_ptr_nonnull(strstr(err.message, "is a directory"));
+    rm_rf(dir);
+}
+END_TEST
+
 /* Writes a noisy 128 x 128 image to path with the file size limit at 4 KiB
  * (SIGXFSZ ignored, so write fails with EFBIG) and restores both. */
 static int write_limited(const char *path, const img_format *fmt,
@@ -805,5 +861,7 @@ int main(void)
     ts_add(s, "unwritable_directory_fails_cleanly",
            unwritable_directory_fails_cleanly, 0);
     ts_add(s, "failed_write_leaves_nothing", failed_write_leaves_nothing, 0);
+    ts_add(s, "check_path_tries_the_directory", check_path_tries_the_directory, 0);
+    ts_add(s, "check_path_creates_nothing", check_path_creates_nothing, 0);
     return ts_run(s);
 }

@@ -559,6 +559,24 @@ START_TEST(set_error_not_an_object)
 }
 END_TEST
 
+/* A value that starts like JSON is JSON, or an error that says where it
+ * stops being JSON; only a value that does not is a bare word. */
+START_TEST(set_value_that_starts_like_json_must_be_json)
+{
+    expect_set_error("lights.0.color=[1, 0", "the value '[1, 0' is not JSON: unexpected end "
+                     "of file (truncated?) (at character 6)", "");
+    expect_set_error("render.width=-x", "the value '-x' is not JSON: syntax error: invalid "
+                     "number '-x' (at character 1)", "");
+    expect_set_error("render.width=\"640", "the value '\"640' is not JSON: unterminated "
+                     "string (truncated?) (at character 1)", "");
+    expect_set_error("render.alpha=true false", "the value 'true false' is not JSON: syntax "
+                     "error: unexpected 'false' after the end of the JSON value (at character 6)", "");
+    expect_set("render.shading=truecolor",
+               "{\"render\": {\"width\": 640, \"shading\": \"truecolor\"}, \"lights\": [{\"type\": \"point\"}, {\"type\": \"spot\"}],"
+               " \"objects\": [{\"name\": \"bunny\"}, {\"name\": \"teapot\"}, 3]}");
+}
+END_TEST
+
 /* Checks that js_resolve_path(assignment) on base gives want and rc. */
 static void expect_resolved(const char *assignment, size_t size, int rc,
                             const char *want)
@@ -674,6 +692,8 @@ int main(void)
     ts_add(s, "set_error_no_such_element", set_error_no_such_element, 0);
     ts_add(s, "set_error_no_named_object", set_error_no_named_object, 0);
     ts_add(s, "set_error_not_an_object", set_error_not_an_object, 0);
+    ts_add(s, "set_value_that_starts_like_json_must_be_json",
+           set_value_that_starts_like_json_must_be_json, 0);
     ts_add(s, "resolve_names_elements_by_index",
            resolve_names_elements_by_index, 0);
     ts_add(s, "resolve_keeps_indices", resolve_keeps_indices, 0);

@@ -12,6 +12,7 @@ typedef struct cli {
     const char *output;
     const char *shading;
     char **sets;        /* owned "PATH=VALUE" strings, in command-line order */
+    char **set_names;   /* owned: the option that gave each, as written */
     size_t nsets;
     int threads;        /* 0: online CPUs */
     int has_frames, first, last; /* --frames */
@@ -34,8 +35,9 @@ int cli_unplace(sl_error *e, const char *file);
 /* Writes "scanlit: error: " and the message, and the hint to --help. */
 void cli_usage_error(const char *fmt, const char *arg);
 
-/* Renders, lists or prints the make rules for every frame of the loaded
- * scenes as c asks; loaded holds what loading each scene reported (and
+/* Checks every output of every frame of the loaded scenes, then renders
+ * them, lists them or prints their make rules as c asks (--check: none
+ * of these); loaded holds what loading each scene reported (and
  * printed). Returns the exit status. */
 int cli_run(const cli *c, sl_scene *const *scenes, const sl_diag *loaded);
 

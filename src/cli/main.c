@@ -45,19 +45,25 @@ void cli_usage_error(const char *fmt, const char *arg)
     fprintf(stderr, "\nTry 'scanlit --help' for more information.\n");
 }
 
-/* Appends a copy of "PATH=VALUE"; returns 0, or -1 when out of memory. */
-static int add_set(cli *c, const char *path, const char *value)
+/* Appends a copy of "PATH=VALUE", and of given, the option that carried
+ * it as written, which messages about the value name. Returns 0, or -1
+ * when out of memory. */
+static int add_set(cli *c, const char *path, const char *value, const char *given)
 {
     size_t n = strlen(path) + strlen(value) + 2;
     char **sets = realloc(c->sets, (c->nsets + 1) * sizeof *sets);
-    char *s = malloc(n);
+    char **names = sets ? realloc(c->set_names, (c->nsets + 1) * sizeof *names) : NULL;
+    char *s = malloc(n), *g = strdup(given);
     if (sets) c->sets = sets;
-    if (!sets || !s) {
+    if (names) c->set_names = names;
+    if (!names || !s || !g) {
         free(s);
+        free(g);
         cli_usage_error("%s", "out of memory");
         return -1;
     }
     snprintf(s, n, "%s=%s", path, value);
+    c->set_names[c->nsets] = g;
     c->sets[c->nsets++] = s;
     return 0;
 }
@@ -74,7 +80,7 @@ static int read_int(const char *s, const char *end, long lo, long hi, long *v)
 }
 
 /* -s WxH becomes two overrides, so the scene validates the numbers. */
-static int add_size(cli *c, const char *arg)
+static int add_size(cli *c, const char *arg, const char *given)
 {
     const char *x = strpbrk(arg, "xX");
     char w[32];
@@ -84,10 +90,11 @@ static int add_size(cli *c, const char *arg)
         return -1;
     }
     snprintf(w, sizeof w, "%.*s", (int)(x - arg), arg);
-    return add_set(c, "render.width", w) || add_set(c, "render.height", x + 1) ? -1 : 0;
+    return add_set(c, "render.width", w, given) || add_set(c, "render.height", x + 1, given)
+               ? -1 : 0;
 }
 
-static int add_assignment(cli *c, const char *arg)
+static int add_assignment(cli *c, const char *arg, const char *given)
 {
     const char *eq = strchr(arg, '=');
     char path[512];
@@ -96,7 +103,7 @@ static int add_assignment(cli *c, const char *arg)
         return -1;
     }
     snprintf(path, sizeof path, "%.*s", (int)(eq - arg), arg);
-    return add_set(c, path, eq + 1);
+    return add_set(c, path, eq + 1, given);
 }
 
 static int set_frames(cli *c, const char *arg)
@@ -184,18 +191,32 @@ static const struct option longs[] = {
     {"version", no_argument, NULL, OPT_VERSION},
     {NULL, 0, NULL, 0}};
 
+/* The option getopt_long returned last, as the user wrote it: the word
+ * of argv it was, and its value when that was the next word. */
+static const char *option_given(char **argv, char *buf, size_t size)
+{
+    const char *last = argv[optind - 1];
+    if (optarg && last == optarg && optind >= 2)
+        snprintf(buf, size, "%s %s", argv[optind - 2], optarg);
+    else
+        snprintf(buf, size, "%s", last);
+    return buf;
+}
+
 /* Handles one option; returns 0 to go on, 1 when it answered (--help,
  * --version), -1 on a usage error (already reported). */
 static int take_option(cli *c, int ch, char **argv)
 {
+    char given[1024];
     switch (ch) {
     case 'o': c->output = optarg; return 0;
-    case 's': return add_size(c, optarg);
+    case 's': return add_size(c, optarg, option_given(argv, given, sizeof given));
     case OPT_SHADING: return set_shading(c, optarg);
-    case OPT_SAMPLES: return add_set(c, "render.samples", optarg);
+    case OPT_SAMPLES:
+        return add_set(c, "render.samples", optarg, option_given(argv, given, sizeof given));
     case 'f': return set_frames(c, optarg);
-    case 'D': return add_assignment(c, optarg);
-    case OPT_FIT: return add_set(c, "camera.fit", "true");
+    case 'D': return add_assignment(c, optarg, option_given(argv, given, sizeof given));
+    case OPT_FIT: return add_set(c, "camera.fit", "true", option_given(argv, given, sizeof given));
     case 'j': return set_threads(c, optarg);
     case OPT_SHARD: return set_shard(c, optarg);
     case OPT_LIST: c->list = 1; return 0;
@@ -329,6 +350,7 @@ static int load_all(const cli *c, sl_scene **scenes, sl_diag *diags)
     sl_load_options opt = {0};
     int i, bad = 0;
     opt.sets = (const char *const *)c->sets;
+    opt.set_names = (const char *const *)c->set_names;
     opt.nsets = c->nsets;
     opt.shading = c->shading;
     for (i = 0; i < c->nfiles; i++) {
@@ -360,13 +382,17 @@ int main(int argc, char **argv)
         goto done;
     }
     if (load_all(&c, scenes, diags) != 0) goto done;
-    status = c.check ? 0 : cli_run(&c, scenes, diags);
+    status = cli_run(&c, scenes, diags);
 done:
     for (i = 0; scenes && i < c.nfiles; i++) sl_scene_free(scenes[i]);
     for (i = 0; diags && i < c.nfiles; i++) sl_diag_free(&diags[i]);
     free(scenes);
     free(diags);
-    for (i = 0; i < (int)c.nsets; i++) free(c.sets[i]);
+    for (i = 0; i < (int)c.nsets; i++) {
+        free(c.sets[i]);
+        free(c.set_names[i]);
+    }
     free(c.sets);
+    free(c.set_names);
     return status;
 }

@@ -109,6 +109,37 @@ static int plan_job(plan *p, const cli *c, const char *file, const sl_scene *s,
     return 0;
 }
 
+/* "A-B", or "A" when B is A, into buf. */
+static const char *range_text(char buf[32], int a, int b)
+{
+    if (a == b) snprintf(buf, 32, "%d", a);
+    else snprintf(buf, 32, "%d-%d", a, b);
+    return buf;
+}
+
+/* -f FIRST-LAST meets none of the jobs' frames: an error that lists the
+ * jobs' ranges (the first four). Returns -1. */
+static int frames_error(const cli *c, sl_scene *const *scenes)
+{
+    char list[1200] = "", frames[32], range[32];
+    size_t len = 0, shown = 0, j;
+    int k;
+    for (k = 0; k < c->nfiles && shown < 5; k++)
+        for (j = 0; j < sl_scene_job_count(scenes[k]) && shown < 5; j++, shown++) {
+            sl_job_info info;
+            sl_scene_job(scenes[k], j, &info);
+            if (shown == 4)
+                snprintf(list + len, sizeof list - len, ", ...");
+            else
+                len += (size_t)snprintf(list + len, sizeof list - len, "%s%.200s job %zu: %s",
+                                        shown ? ", " : "", c->files[k], j + 1,
+                                        range_text(range, info.first, info.last));
+        }
+    fprintf(stderr, "scanlit: error: -f %s: no job has these frames (%s)\n",
+            range_text(frames, c->first, c->last), list);
+    return -1;
+}
+
 /* The whole frame list, then only this shard's share of it: frame i
  * belongs to share i mod N + 1, so shares differ in size by one at most and
  * each gets its part of every job. */
@@ -126,6 +157,7 @@ static int plan_build(plan *p, const cli *c, sl_scene *const *scenes)
         for (j = 0; j < n; j++)
             if (plan_job(p, c, c->files[k], scenes[k], j) != 0) return -1;
     }
+    if (c->has_frames && p->n == 0) return frames_error(c, scenes);
     if (!c->shard_n) return 0;
     for (i = 0; i < p->n; i++) {
         if (i % (size_t)c->shard_n == (size_t)(c->shard_k - 1)) {
@@ -385,17 +417,39 @@ static void print_deps(const plan *p, const cli *c, sl_scene *const *scenes)
     }
 }
 
+/* Every output checked before anything is rendered (sl_output_check):
+ * the first bad one of each job is reported. Returns 0, or -1. */
+static int plan_check(const plan *p)
+{
+    const sl_task *bad = NULL;
+    size_t i;
+    for (i = 0; i < p->n; i++) {
+        const sl_task *t = &p->tasks[i];
+        sl_error e;
+        /* a job's frames are next to each other in the list */
+        if ((bad && bad->scene == t->scene && bad->job == t->job) ||
+            sl_output_check(t->output, &e) == 0)
+            continue;
+        fprintf(stderr, "%s: error: job %zu: output '%s': %s\n", p->files[i], t->job + 1,
+                t->output, e.message);
+        bad = t;
+    }
+    return bad ? -1 : 0;
+}
+
 int cli_run(const cli *c, sl_scene *const *scenes, const sl_diag *loaded)
 {
     plan p;
     size_t i;
     int status = 0;
     memset(&p, 0, sizeof p);
-    if (plan_build(&p, c, scenes) != 0) {
+    if (plan_build(&p, c, scenes) != 0 || plan_check(&p) != 0) {
         plan_free(&p);
         return EXIT_USAGE;
     }
-    if (c->deps)
+    if (c->check)
+        ;
+    else if (c->deps)
         print_deps(&p, c, scenes);
     else if (c->list)
         for (i = 0; i < p.n; i++) printf("%s\n", p.tasks[i].output);
