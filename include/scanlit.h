@@ -151,6 +151,23 @@ sl_image *sl_render(const sl_scene *s, size_t job, int frame,
  * directories are created. Returns 0, or -1 with err filled. */
 int sl_image_write(const sl_image *img, const char *path, sl_error *err);
 
+/* The formats sl_image_encode writes. */
+enum sl_format { SL_FORMAT_PNG = 0, SL_FORMAT_EXR = 1 };
+
+/* Where sl_image_encode sends an image: write takes the n bytes at data,
+ * all of them, after those sent before, and returns 0, or -1 with errno
+ * set (its reason goes into the error). */
+typedef int (*sl_write_fn)(void *ctx, const void *data, size_t n);
+
+/* Encodes the image as format (SL_FORMAT_PNG or SL_FORMAT_EXR) with the
+ * encoding the job's render settings asked for, as sl_image_write would,
+ * and sends it to write with ctx: the same bytes the file would hold.
+ * PNG goes out as it is made; OpenEXR is made whole in memory first (its
+ * chunk offset table goes before the chunks but is known last). Returns
+ * 0, or -1 with err filled. */
+int sl_image_encode(const sl_image *img, int format, sl_write_fn write,
+                    void *ctx, sl_error *err);
+
 /* Checks, before any rendering, that sl_image_write could write an image
  * to path: its extension names a format, it is not a directory, and its
  * directory exists or can be made and takes new files (a temporary file

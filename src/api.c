@@ -98,6 +98,18 @@ int sl_image_write(const sl_image *im, const char *path, sl_error *err)
     return img_write(&im->im, path, &im->fmt, err);
 }
 
+int sl_image_encode(const sl_image *im, int format, sl_write_fn write,
+                    void *ctx, sl_error *err)
+{
+    img_sink out;
+    if (format != SL_FORMAT_PNG && format != SL_FORMAT_EXR)
+        return err_set(err, NULL, 0, 0, NULL, "unknown image format %d", format);
+    out.write = write;
+    out.ctx = ctx;
+    return img_encode(&im->im, format == SL_FORMAT_PNG ? IMG_PNG : IMG_EXR, &im->fmt, &out,
+                      "", err);
+}
+
 int sl_output_check(const char *path, sl_error *err)
 {
     return img_check_path(path, err);

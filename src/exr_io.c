@@ -1,5 +1,8 @@
 /* The OpenEXR writer, on the OpenEXRCore C API: one scanline part, ZIP
- * compressed, written through a callback to a file descriptor. Values are
+ * compressed, written through a callback into memory, then to the sink
+ * in one piece: the chunk offset table, which comes before the chunks,
+ * is only written at the end, so the file cannot go out as it is made
+ * when the sink is a pipe. Values are
  * linear and unclamped. The encoder's pack stage converts our floats to
  * half itself (user_data_type FLOAT into a HALF channel), rounding to
  * nearest even with inf, NaN and denormals kept (check_image pins this),
@@ -7,17 +10,20 @@
 #include <errno.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
+#include "array.h"
 #include "exr_c99.h"
 #include "image_io.h"
 
 /* The most planes an image has: R G B A Z N.X N.Y N.Z. */
 #define EXR_MAX_PLANES 8
 
-/* Where the encoder writes and where its first error message goes. */
+/* The file as the encoder writes it, and where its first error message
+ * goes. */
 typedef struct exr_sink {
-    int fd;
+    unsigned char *data;
+    size_t len, cap;
     char *msg;
     size_t size;
 } exr_sink;
@@ -44,28 +50,25 @@ static void exr_on_error(exr_const_context_t ctxt, exr_result_t code,
     if (!s->msg[0]) snprintf(s->msg, s->size, "%s", what);
 }
 
-/* The write callback: all of buffer at offset, retrying short writes.
- * Returns sz, or -1 after reporting strerror through error_cb. */
+/* The write callback: buffer at offset in the file in memory, which
+ * grows to hold it. Returns sz, or -1 after reporting through error_cb
+ * when out of memory. */
 static int64_t exr_put(exr_const_context_t ctxt, void *ud, const void *buffer,
                        uint64_t sz, uint64_t offset,
                        exr_stream_error_func_ptr_t error_cb)
 {
-    const exr_sink *s = ud;
-    const unsigned char *p = buffer;
-    uint64_t done = 0;
-    while (done < sz) {
-        ssize_t w = pwrite(s->fd, p + done, (size_t)(sz - done),
-                           (off_t)(offset + done));
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) {
-            char why[256];
-            if (strerror_r(w < 0 ? errno : EIO, why, sizeof why) != 0)
-                snprintf(why, sizeof why, "write error");
-            error_cb(ctxt, EXR_ERR_WRITE_IO, "%s", why);
-            return -1;
-        }
-        done += (uint64_t)w;
+    exr_sink *s = ud;
+    unsigned char *d = offset + sz <= SIZE_MAX
+                           ? arr_grow(s->data, &s->cap, (size_t)(offset + sz), 1)
+                           : NULL;
+    if (!d) {
+        error_cb(ctxt, EXR_ERR_OUT_OF_MEMORY, "out of memory");
+        return -1;
     }
+    s->data = d;
+    if (offset > s->len) memset(d + s->len, 0, (size_t)offset - s->len);
+    memcpy(d + offset, buffer, (size_t)sz);
+    if (offset + sz > s->len) s->len = (size_t)(offset + sz);
     return (int64_t)sz;
 }
 
@@ -171,9 +174,9 @@ static exr_result_t exr_emit(exr_context_t ctxt, const img *im,
     return rv;
 }
 
-/* Owns one write context from start to finish; the context is finished
- * (and its memory freed) on every path. */
-int img_exr_write(const img *im, const img_format *fmt, int fd,
+/* Owns one write context from start to finish, and the file in memory;
+ * the context is finished (and its memory freed) on every path. */
+int img_exr_write(const img *im, const img_format *fmt, const img_sink *out,
                   const char *name, char *msg, size_t size)
 {
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
@@ -181,15 +184,16 @@ int img_exr_write(const img *im, const img_format *fmt, int fd,
     exr_plane planes[EXR_MAX_PLANES];
     exr_sink sink;
     exr_result_t rv, fin;
-    int n = exr_planes(im, fmt, planes);
-    sink.fd = fd;
+    int n = exr_planes(im, fmt, planes), e;
+    memset(&sink, 0, sizeof sink);
     sink.msg = msg;
     sink.size = size;
     msg[0] = '\0';
     init.error_handler_fn = exr_on_error;
     init.user_data = &sink;
     init.write_fn = exr_put;
-    rv = exr_start_write(&ctxt, name, EXR_WRITE_FILE_DIRECTLY, &init);
+    /* OpenEXR wants a name even for a stream, where it names nothing */
+    rv = exr_start_write(&ctxt, name[0] ? name : "image", EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv == EXR_ERR_SUCCESS) rv = exr_define(ctxt, im, planes, n);
     if (rv == EXR_ERR_SUCCESS) rv = exr_emit(ctxt, im, planes, n);
     if (ctxt) {
@@ -197,7 +201,17 @@ int img_exr_write(const img *im, const img_format *fmt, int fd,
         fin = exr_finish(&ctxt);
         if (rv == EXR_ERR_SUCCESS) rv = fin;
     }
-    if (rv == EXR_ERR_SUCCESS) return 0;
-    if (!msg[0]) snprintf(msg, size, "%s", exr_get_default_error_message(rv));
+    if (rv == EXR_ERR_SUCCESS) {
+        errno = 0;
+        if (out->write(out->ctx, sink.data, sink.len) == 0) {
+            free(sink.data);
+            return 0;
+        }
+        e = errno ? errno : EIO;
+        if (strerror_r(e, msg, size) != 0) snprintf(msg, size, "write error");
+    } else if (!msg[0]) {
+        snprintf(msg, size, "%s", exr_get_default_error_message(rv));
+    }
+    free(sink.data);
     return -1;
 }

@@ -121,8 +121,6 @@ unsigned img_srgb8_level(const img_srgb8 *t, float linear)
     return level;
 }
 
-typedef enum { IMG_PNG, IMG_EXR } img_kind;
-
 /* The format named by the extension of path's last component: 0, or -1
  * with err saying which extensions are supported. */
 static int img_kind_of(const char *path, img_kind *kind, sl_error *err)
@@ -324,20 +322,39 @@ int img_check_path(const char *path, sl_error *err)
     return rc;
 }
 
-/* Encodes im into fd with the writer for kind; -1 with err on failure. */
-static int img_encode(const img *im, const char *path, img_kind kind,
-                      const img_format *fmt, int fd, sl_error *err)
+int img_encode(const img *im, img_kind kind, const img_format *fmt,
+               const img_sink *out, const char *name, sl_error *err)
 {
     char msg[512];
     int rc;
     msg[0] = '\0';
+    if (!im->rgba || im->width <= 0 || im->height <= 0)
+        return err_set(err, name, 0, 0, NULL, "the image is empty");
     if (kind == IMG_PNG)
-        rc = img_png_write(im, fmt, fd, msg, sizeof msg);
+        rc = img_png_write(im, fmt, out, msg, sizeof msg);
     else
-        rc = img_exr_write(im, fmt, fd, path, msg, sizeof msg);
+        rc = img_exr_write(im, fmt, out, name, msg, sizeof msg);
     if (rc != 0)
-        return err_set(err, path, 0, 0, NULL, "cannot write %s: %s",
+        return err_set(err, name, 0, 0, NULL, "cannot write %s: %s",
                        kind == IMG_PNG ? "PNG" : "OpenEXR", msg);
+    return 0;
+}
+
+/* The sink of a file descriptor (ctx points to it): all of data,
+ * retrying short writes. */
+static int img_fd_put(void *ctx, const void *data, size_t n)
+{
+    const char *p = data;
+    while (n > 0) {
+        ssize_t w = write(*(const int *)ctx, p, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) {
+            if (w == 0) errno = EIO;
+            return -1;
+        }
+        p += w;
+        n -= (size_t)w;
+    }
     return 0;
 }
 
@@ -347,6 +364,7 @@ int img_write(const img *im, const char *path, const img_format *fmt,
               sl_error *err)
 {
     img_kind kind = IMG_PNG;
+    img_sink out;
     char *tmp = NULL;
     int fd, rc;
     if (img_kind_of(path, &kind, err) != 0) return -1;
@@ -354,7 +372,9 @@ int img_write(const img *im, const char *path, const img_format *fmt,
         return err_set(err, path, 0, 0, NULL, "the image is empty");
     fd = img_open_temp(path, &tmp, err);
     if (fd < 0) return -1;
-    rc = img_encode(im, path, kind, fmt, fd, err);
+    out.write = img_fd_put;
+    out.ctx = &fd;
+    rc = img_encode(im, kind, fmt, &out, path, err);
     /* close can be the first to report a failed write (NFS, quotas) */
     if (close(fd) != 0 && rc == 0) rc = img_sys_error(err, path, "cannot write");
     if (rc == 0 && rename(tmp, path) != 0)

@@ -24,6 +24,15 @@ typedef struct img_format {
     bool exr_float;  /* EXR colour channels: float, else half */
 } img_format;
 
+/* Where an encoded image goes: write sends the n bytes at data, all of
+ * them, after those sent before; it returns 0, or -1 with errno set. */
+typedef struct img_sink {
+    int (*write)(void *ctx, const void *data, size_t n);
+    void *ctx;
+} img_sink;
+
+typedef enum { IMG_PNG, IMG_EXR } img_kind;
+
 /* Allocates a width x height image, cleared to zero, with the AOV planes
  * that aovs (AOV_* bits of scene.h) asks for. Returns 0, or -1 leaving im
  * empty. */
@@ -54,6 +63,12 @@ unsigned img_srgb8_level(const img_srgb8 *t, float linear);
  * left behind. Returns 0, or -1 with err filled. */
 int img_write(const img *im, const char *path, const img_format *fmt,
               sl_error *err);
+
+/* Encodes im as kind into out, with fmt's encoding. name labels the
+ * messages (err's file). Returns 0, or -1 with err filled ("cannot write
+ * PNG: REASON"). */
+int img_encode(const img *im, img_kind kind, const img_format *fmt,
+               const img_sink *out, const char *name, sl_error *err);
 
 /* Checks that img_write could write path, creating nothing that stays:
  * its extension names a format, it is not a directory, and the

@@ -1,5 +1,5 @@
-/* The per-format image writers behind img_write (img_). Each encodes a
- * whole image to an open file descriptor that the caller owns (it is
+/* The per-format image writers behind img_encode (img_). Each encodes a
+ * whole image into a sink, which the caller owns (a file descriptor's is
  * neither closed nor unlinked here). On failure they return -1 with the
  * reason (a libpng or OpenEXR message, or strerror) in msg. */
 #ifndef SL_IMAGE_IO_H
@@ -8,12 +8,16 @@
 #include <stddef.h>
 #include "image.h"
 
-/* PNG: 8 or 16 bits, RGB or RGBA, sRGB or linear, as fmt says. */
-int img_png_write(const img *im, const img_format *fmt, int fd, char *msg,
-                  size_t size);
+/* PNG: 8 or 16 bits, RGB or RGBA, sRGB or linear, as fmt says, sent to
+ * the sink as it is made. */
+int img_png_write(const img *im, const img_format *fmt, const img_sink *out,
+                  char *msg, size_t size);
 /* OpenEXR: scanlines, ZIP, R G B A as half or float, plus Z and N.X N.Y
- * N.Z (float) for the AOV planes im has. name only labels messages. */
-int img_exr_write(const img *im, const img_format *fmt, int fd,
+ * N.Z (float) for the AOV planes im has. The whole file is made in
+ * memory and then sent to the sink: OpenEXR writes its chunk offset
+ * table last, before the chunks, which a pipe cannot take. name only
+ * labels messages. */
+int img_exr_write(const img *im, const img_format *fmt, const img_sink *out,
                   const char *name, char *msg, size_t size);
 
 #endif

@@ -1,4 +1,4 @@
-/* The PNG writer: libpng with its output sent to a file descriptor. libpng
+/* The PNG writer: libpng with its output sent to a sink. libpng
  * reports errors by longjmp; the jump is confined to png_encode, whose
  * caller owns every resource, so nothing can leak across it. */
 #include <errno.h>
@@ -6,13 +6,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 #include "image_io.h"
 
 /* Where libpng writes and where its errors go. errnum is set by a failed
  * write so the message can be the system's rather than libpng's. */
 typedef struct png_sink {
-    int fd;
+    const img_sink *out;
     int errnum;
     char *msg;
     size_t size;
@@ -35,25 +34,20 @@ static void png_warn(png_structp png, png_const_charp what)
     (void)what;
 }
 
-/* Writes all of data, retrying short writes; a failure becomes a libpng
- * error carrying errno. */
+/* Sends data to the sink; a failure becomes a libpng error carrying
+ * errno. */
 static void png_put(png_structp png, png_bytep data, size_t n)
 {
     png_sink *s = png_get_io_ptr(png);
-    while (n > 0) {
-        ssize_t w = write(s->fd, data, n);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) {
-            s->errnum = w < 0 ? errno : EIO;
-            png_error(png, "write failed");
-        }
-        data += w;
-        n -= (size_t)w;
+    errno = 0;
+    if (s->out->write(s->out->ctx, data, n) != 0) {
+        s->errnum = errno ? errno : EIO;
+        png_error(png, "write failed");
     }
 }
 
-/* Nothing is buffered in user space; without this libpng would fflush
- * the io pointer as if it were a FILE. */
+/* The sink keeps nothing back; without this libpng would fflush the io
+ * pointer as if it were a FILE. */
 static void png_flush_fd(png_structp png)
 {
     (void)png;
@@ -136,15 +130,15 @@ static int png_encode(png_structp png, png_infop info, const img *im,
 
 /* Owns the libpng structures and the row buffer for one write; both are
  * released on every path. */
-int img_png_write(const img *im, const img_format *fmt, int fd, char *msg,
-                  size_t size)
+int img_png_write(const img *im, const img_format *fmt, const img_sink *out,
+                  char *msg, size_t size)
 {
     png_sink sink;
     png_structp png;
     png_infop info = NULL;
     png_bytep row = NULL;
     int rc = -1;
-    sink.fd = fd;
+    sink.out = out;
     sink.errnum = 0;
     sink.msg = msg;
     sink.size = size;

@@ -131,6 +131,93 @@ START_TEST(string_scene_errors_carry_its_name)
 }
 END_TEST
 
+/* Frame 1 of the scene file at path (the image outlives the scene). */
+static sl_image *render_file(const char *path)
+{
+    sl_diag d;
+    sl_error e;
+    sl_scene *s;
+    sl_image *im;
+    sl_diag_init(&d);
+    s = sl_scene_load(path, NULL, &d);
+    ck_assert_ptr_nonnull(s);
+    im = sl_render(s, 0, 1, NULL, NULL, &e);
+    ck_assert_ptr_nonnull(im);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+    return im;
+}
+
+/* A buffer that sl_image_encode writes into; a write fails (EPIPE) once
+ * it would hold more than limit bytes. */
+typedef struct sink {
+    unsigned char data[1 << 16];
+    size_t len, limit;
+} sink;
+
+static int put(void *ctx, const void *data, size_t n)
+{
+    sink *s = ctx;
+    if (s->len + n > s->limit) {
+        errno = EPIPE;
+        return -1;
+    }
+    memcpy(s->data + s->len, data, n);
+    s->len += n;
+    return 0;
+}
+
+/* Whether the file at path holds exactly the n bytes at data. */
+static int file_holds(const char *path, const unsigned char *data, size_t n)
+{
+    static unsigned char buf[1 << 16];
+    FILE *f = fopen(path, "rb");
+    size_t got;
+    ck_assert_ptr_nonnull(f);
+    got = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    return got == n && memcmp(buf, data, n) == 0;
+}
+
+/* The bytes sent to a writer are those of the file, PNG and OpenEXR. */
+START_TEST(encode_sends_what_the_file_holds)
+{
+    static const char *const names[] = {"enc.png", "enc.exr"};
+    static sink s;
+    char dir[512], path[600];
+    sl_error e;
+    sl_image *im = render_file("tests/scenes/small.json");
+    int f;
+    for (f = SL_FORMAT_PNG; f <= SL_FORMAT_EXR; f++) {
+        snprintf(path, sizeof path, "%s/%s", ts_dir("tmp/api", dir, sizeof dir), names[f]);
+        ck_assert_int_eq(sl_image_write(im, path, &e), 0);
+        s.len = 0;
+        s.limit = sizeof s.data;
+        ck_assert_int_eq(sl_image_encode(im, f, put, &s, &e), 0);
+        ck_assert_msg(file_holds(path, s.data, s.len), "%s differs", names[f]);
+    }
+    sl_image_free(im);
+}
+END_TEST
+
+/* A writer that fails stops the encoding, with its reason. */
+START_TEST(encode_reports_a_failed_write)
+{
+    static sink s;
+    sl_error e;
+    sl_image *im = render_file("tests/scenes/small.json");
+    int f;
+    for (f = SL_FORMAT_PNG; f <= SL_FORMAT_EXR; f++) {
+        s.len = 0;
+        s.limit = 100;
+        ck_assert_int_eq(sl_image_encode(im, f, put, &s, &e), -1);
+        ck_assert_ptr_nonnull(strstr(e.message, strerror(EPIPE)));
+    }
+    ck_assert_int_eq(sl_image_encode(im, 7, put, &s, &e), -1);
+    sl_image_free(im);
+}
+END_TEST
+
 /* sl_run's done callback: keeps each result by its task's index. */
 static void record_result(void *ctx, const sl_task_result *r)
 {
@@ -194,10 +281,6 @@ END_TEST
 static sl_image *render_fitted(const char *type)
 {
     char dir[512], path[600], text[1024];
-    sl_diag d;
-    sl_error e;
-    sl_scene *s;
-    sl_image *im;
     FILE *f;
     snprintf(path, sizeof path, "%s/fit-%s.json", ts_dir("tmp/api", dir, sizeof dir), type);
     snprintf(text, sizeof text,
@@ -210,14 +293,7 @@ static sl_image *render_fitted(const char *type)
     ck_assert_ptr_nonnull(f);
     fputs(text, f);
     fclose(f);
-    sl_diag_init(&d);
-    s = sl_scene_load(path, NULL, &d);
-    ck_assert_ptr_nonnull(s);
-    im = sl_render(s, 0, 1, NULL, NULL, &e);
-    ck_assert_ptr_nonnull(im);
-    sl_scene_free(s);
-    sl_diag_free(&d);
-    return im;
+    return render_file(path);
 }
 
 /* Every pixel of the image's border is the background, the centre is
@@ -268,6 +344,8 @@ int main(void)
     ts_add(s, "string_scene", string_scene_resolves_paths_from_its_base_dir, 0);
     ts_add(s, "string_scene_errors", string_scene_errors_carry_its_name, 0);
     ts_add(s, "run_goes_on", run_goes_on_after_a_failed_frame, 0);
+    ts_add(s, "encode", encode_sends_what_the_file_holds, 0);
+    ts_add(s, "encode_fails", encode_reports_a_failed_write, 0);
     ts_add(s, "fit", fit_frames_an_object_off_to_the_side, 0);
     ts_add(s, "fit_orthographic", fit_frames_it_with_an_orthographic_camera_too, 0);
     return ts_run(s);

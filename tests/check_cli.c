@@ -1,6 +1,8 @@
 /* The command line: options, messages, outputs and exit statuses of
  * $BUILD/scanlit, run as a user would run it. */
+#define _XOPEN_SOURCE 600 /* posix_openpt */
 #include <check.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -345,6 +347,79 @@ START_TEST(frames_that_draw_nothing_warn_once_per_job)
 }
 END_TEST
 
+/* Whether the files at a and b hold the same bytes. */
+static int same_bytes(const char *a, const char *b)
+{
+    char cmd[5200];
+    snprintf(cmd, sizeof cmd, "cmp -s %s %s", a, b);
+    return system(cmd) == 0;
+}
+
+/* -o - writes to standard output the bytes the file would hold: PNG,
+ * or OpenEXR with --format exr; --format alone is a usage error. */
+START_TEST(stdout_output_holds_the_file_s_bytes)
+{
+    char file[1100], out[1100];
+    tp_image im;
+    ck_assert_int_eq(scanlit("-o %s/file.png tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(scanlit("-o - tests/scenes/small.json"), 0);
+    snprintf(file, sizeof file, "%s", at("file.png"));
+    snprintf(out, sizeof out, "%s", at("stdout.txt"));
+    ck_assert(same_bytes(out, file));
+    ck_assert_int_eq(tp_read(out, &im), 0);
+    ck_assert_int_eq(im.width, 64);
+    tp_free(&im);
+    ck_assert_int_eq(scanlit("-o %s/file.exr tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(scanlit("--format exr -o - tests/scenes/small.json"), 0);
+    snprintf(file, sizeof file, "%s", at("file.exr"));
+    ck_assert(same_bytes(out, file));
+    ck_assert_int_eq(scanlit("--format exr -o %s/x.png tests/scenes/small.json", tmp), 2);
+    ck_assert_ptr_nonnull(strstr(err, "--format is the format of -o -"));
+}
+END_TEST
+
+/* "-" reads the scene from standard input: relative paths from the
+ * current directory, messages and the default output under "stdin". */
+START_TEST(stdin_scene_renders_like_the_file)
+{
+    char cmd[4096], cwd[1024];
+    snprintf(cmd, sizeof cmd, "cat tests/scenes/small.json | %s/scanlit - -o %s/piped.png",
+             ts_build(), tmp);
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 0);
+    ck_assert_int_eq(scanlit("-o %s/direct.png tests/scenes/small.json", tmp), 0);
+    snprintf(cmd, sizeof cmd, "%s", at("piped.png"));
+    ck_assert(same_bytes(cmd, at("direct.png")));
+    snprintf(cmd, sizeof cmd, "echo '{\"meshes\": {\"t\": {\"file\": \"tests/scenes/tetra.obj\"}},"
+             " \"objects\": [{\"mesh\": \"t\"}], \"render\": {\"width\": 0}}' | %s/scanlit -",
+             ts_build());
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 2);
+    ck_assert_str_eq(err, "stdin:1:103: error: 'width' must be 1..16384, not 0\n");
+    remove(at("stdin.png"));
+    ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
+    snprintf(cmd, sizeof cmd, "cd %s && echo '{\"objects\": []}' | %s/%s/scanlit -q -", tmp, cwd,
+             ts_build());
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 0);
+    ck_assert(file_exists(at("stdin.png")));
+}
+END_TEST
+
+/* An image is not sent to a terminal: standard output on a pseudo
+ * terminal makes -o - a usage error, and nothing is rendered. */
+START_TEST(stdout_output_to_a_terminal_is_refused)
+{
+    char cmd[2048];
+    int fd = posix_openpt(O_RDWR | O_NOCTTY);
+    ck_assert_int_ge(fd, 0);
+    ck_assert_int_eq(grantpt(fd), 0);
+    ck_assert_int_eq(unlockpt(fd), 0);
+    snprintf(cmd, sizeof cmd, "%s/scanlit -o - tests/scenes/small.json >%s", ts_build(),
+             ptsname(fd));
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 2);
+    ck_assert_ptr_nonnull(strstr(err, "standard output, which is a terminal"));
+    close(fd);
+}
+END_TEST
+
 /* Seconds a test may take: each test runs $BUILD/scanlit. */
 #define TIMEOUT 60
 
@@ -352,6 +427,7 @@ int main(void)
 {
     Suite *s = suite_create("cli");
     char cmd[1200];
+    int pty;
     ts_dir("tmp/cli", tmp, sizeof tmp);
     snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
     if (system(cmd) != 0) return 1;
@@ -380,5 +456,14 @@ int main(void)
     ts_add(s, "mesh_file_options", options_apply_to_a_mesh_file, TIMEOUT);
     ts_add(s, "mesh_file_missing", missing_mesh_file_is_reported_without_a_position, TIMEOUT);
     ts_add(s, "drew_nothing", frames_that_draw_nothing_warn_once_per_job, TIMEOUT);
+    ts_add(s, "stdout", stdout_output_holds_the_file_s_bytes, TIMEOUT);
+    ts_add(s, "stdin", stdin_scene_renders_like_the_file, TIMEOUT);
+    /* without a pseudo terminal there is no terminal to refuse */
+    if ((pty = posix_openpt(O_RDWR | O_NOCTTY)) >= 0) {
+        close(pty);
+        ts_add(s, "stdout_terminal", stdout_output_to_a_terminal_is_refused, TIMEOUT);
+    } else {
+        ts_skip("stdout_terminal", 1, "no pseudo terminal to stand for one");
+    }
     return ts_run(s);
 }

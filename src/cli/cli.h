@@ -18,6 +18,7 @@ typedef struct cli {
     int has_frames, first, last; /* --frames */
     int shard_k, shard_n;
     int check, list, deps, stats, quiet, resume;
+    int format, has_format; /* --format: an sl_format, for -o - */
     int progress;       /* 1 on, 0 off, -1 when standard error is a terminal */
     char **files;
     int nfiles;
@@ -26,6 +27,13 @@ typedef struct cli {
 /* Whether path names a mesh file (.obj or .ply), which is rendered with
  * the scene that cli.md implies for it. */
 int cli_is_mesh_file(const char *path);
+
+/* What FILE file is called in messages and default outputs: "stdin" for
+ * "-", the scene read from standard input. */
+const char *cli_scene_name(const char *file);
+
+/* Whether -o - sends the image to standard output. */
+int cli_to_stdout(const cli *c);
 
 /* A mesh file's implied scene is text the user never saw: an error that
  * loading or rendering file placed in it loses its line and column.

@@ -1,22 +1,27 @@
 /* scanlit(1): options, loading and exit status over the public API. */
+#include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <unistd.h>
 #include "cli.h"
 
 enum {
     OPT_SHADING = 256, OPT_SAMPLES, OPT_SHARD, OPT_LIST, OPT_CHECK, OPT_STATS,
-    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_FIT
+    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_FIT, OPT_FORMAT
 };
 
 static const char usage_text[] =
     "Usage: scanlit [OPTION]... FILE...\n"
     "Render JSON scene files (or job lists) with a scanline renderer to PNG or\n"
-    "OpenEXR. A mesh file (.obj, .ply) is rendered framed and lit, to MODEL.png.\n"
+    "OpenEXR. A mesh file (.obj, .ply) is rendered framed and lit, to MODEL.png;\n"
+    "- reads a scene from standard input.\n"
     "\n"
-    "  -o, --output PATH     output of the one job given (.png or .exr; # for frames)\n"
+    "  -o, --output PATH     output of the one job given (.png or .exr; # for frames;\n"
+    "                        - for standard output)\n"
+    "      --format FORMAT   png (default) or exr: the format of -o -\n"
     "  -s, --size WxH        override render.width and render.height\n"
     "      --shading MODE    shading of every object: flat, gouraud, phong\n"
     "      --samples N       override render.samples (N x N per pixel)\n"
@@ -149,6 +154,18 @@ static int set_threads(cli *c, const char *arg)
     return 0;
 }
 
+/* --format png|exr. */
+static int set_format(cli *c, const char *f)
+{
+    if (strcmp(f, "png") != 0 && strcmp(f, "exr") != 0) {
+        cli_usage_error("--format takes png or exr, not '%s'", f);
+        return -1;
+    }
+    c->format = strcmp(f, "png") == 0 ? SL_FORMAT_PNG : SL_FORMAT_EXR;
+    c->has_format = 1;
+    return 0;
+}
+
 /* --shading MODE: a name sl_shading_name gives; the message lists them. */
 static int set_shading(cli *c, const char *m)
 {
@@ -172,6 +189,7 @@ static int set_shading(cli *c, const char *m)
 
 static const struct option longs[] = {
     {"output", required_argument, NULL, 'o'},
+    {"format", required_argument, NULL, OPT_FORMAT},
     {"size", required_argument, NULL, 's'},
     {"shading", required_argument, NULL, OPT_SHADING},
     {"samples", required_argument, NULL, OPT_SAMPLES},
@@ -210,6 +228,7 @@ static int take_option(cli *c, int ch, char **argv)
     char given[1024];
     switch (ch) {
     case 'o': c->output = optarg; return 0;
+    case OPT_FORMAT: return set_format(c, optarg);
     case 's': return add_size(c, optarg, option_given(argv, given, sizeof given));
     case OPT_SHADING: return set_shading(c, optarg);
     case OPT_SAMPLES:
@@ -237,6 +256,29 @@ static int take_option(cli *c, int ch, char **argv)
     }
 }
 
+int cli_to_stdout(const cli *c)
+{
+    return c->output && strcmp(c->output, "-") == 0;
+}
+
+/* -o - and what goes with it: --format only with it, and when the image
+ * is rendered, no terminal to receive it and no --stats lines to mix
+ * with it. Returns 0, or -1 (reported). */
+static int check_stdout(const cli *c)
+{
+    const char *why = NULL;
+    int renders = !c->check && !c->list && !c->deps;
+    if (c->has_format && !cli_to_stdout(c))
+        why = "--format is the format of -o -; a file's extension gives its own";
+    else if (cli_to_stdout(c) && renders && isatty(STDOUT_FILENO))
+        why = "-o - writes the image to standard output, which is a terminal: "
+              "redirect it to a file or a pipe";
+    else if (cli_to_stdout(c) && renders && c->stats)
+        why = "--stats prints on standard output, where -o - writes the image";
+    if (why) cli_usage_error("%s", why);
+    return why ? -1 : 0;
+}
+
 /* Fills c from argv. Returns 0 to go on, 1 when --help or --version was
  * answered, -1 on a usage error (already reported). */
 static int parse_args(cli *c, int argc, char **argv)
@@ -252,7 +294,7 @@ static int parse_args(cli *c, int argc, char **argv)
         cli_usage_error("%s", "no scene file given");
         return -1;
     }
-    return 0;
+    return check_stdout(c);
 }
 
 static void print_diag(const sl_diag *d, int quiet)
@@ -325,19 +367,58 @@ static void unplace_implied(sl_diag *d, const char *file)
     d->count = k;
 }
 
-/* Loads file: a scene or job list, or a mesh file with its implied scene.
- * NULL when it is invalid (reported in diag, or here when out of memory). */
+const char *cli_scene_name(const char *file)
+{
+    return strcmp(file, "-") == 0 ? "stdin" : file;
+}
+
+/* All of standard input, malloc'd, its length in *len; NULL when it
+ * cannot be read or memory runs out (reported). */
+static char *read_stdin(size_t *len)
+{
+    size_t cap = 0, n = 0;
+    char *buf = NULL, *b;
+    do {
+        if (n == cap) {
+            cap = cap ? 2 * cap : 65536;
+            if (!(b = realloc(buf, cap))) {
+                free(buf);
+                cli_usage_error("%s", "out of memory");
+                return NULL;
+            }
+            buf = b;
+        }
+        n += fread(buf + n, 1, cap - n, stdin);
+    } while (!feof(stdin) && !ferror(stdin));
+    if (ferror(stdin)) {
+        fprintf(stderr, "scanlit: error: cannot read the scene from standard input: %s\n",
+                strerror(errno));
+        free(buf);
+        return NULL;
+    }
+    *len = n;
+    return buf;
+}
+
+/* Loads file: a scene or job list, "-" for one from standard input (its
+ * relative paths from the current directory), or a mesh file with its
+ * implied scene. NULL when it is invalid (reported in diag, or here when
+ * it cannot be read or memory runs out). */
 static sl_scene *load_file(const char *file, const sl_load_options *opt,
                            sl_diag *diag)
 {
+    int mesh = cli_is_mesh_file(file);
+    size_t len = 0;
     sl_scene *s;
     char *text;
-    if (!cli_is_mesh_file(file)) return sl_scene_load(file, opt, diag);
-    if (!(text = implied_scene(file))) {
-        cli_usage_error("%s", "out of memory");
+    if (!mesh && strcmp(file, "-") != 0) return sl_scene_load(file, opt, diag);
+    text = mesh ? implied_scene(file) : read_stdin(&len);
+    if (!text) {
+        if (mesh) cli_usage_error("%s", "out of memory");
         return NULL;
     }
-    s = sl_scene_load_string(file, text, strlen(text), NULL, opt, diag);
+    s = sl_scene_load_string(cli_scene_name(file), text, mesh ? strlen(text) : len, NULL, opt,
+                             diag);
     free(text);
     unplace_implied(diag, file);
     return s;

@@ -1,5 +1,6 @@
 /* The run: every frame of every job of every file, listed, printed as make
  * rules or rendered with progress, stats and signals. */
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -132,7 +133,7 @@ static int frames_error(const cli *c, sl_scene *const *scenes)
                 snprintf(list + len, sizeof list - len, ", ...");
             else
                 len += (size_t)snprintf(list + len, sizeof list - len, "%s%.200s job %zu: %s",
-                                        shown ? ", " : "", c->files[k], j + 1,
+                                        shown ? ", " : "", cli_scene_name(c->files[k]), j + 1,
                                         range_text(range, info.first, info.last));
         }
     fprintf(stderr, "scanlit: error: -f %s: no job has these frames (%s)\n",
@@ -155,7 +156,7 @@ static int plan_build(plan *p, const cli *c, sl_scene *const *scenes)
     for (k = 0; k < c->nfiles; k++) {
         size_t j, n = sl_scene_job_count(scenes[k]);
         for (j = 0; j < n; j++)
-            if (plan_job(p, c, c->files[k], scenes[k], j) != 0) return -1;
+            if (plan_job(p, c, cli_scene_name(c->files[k]), scenes[k], j) != 0) return -1;
     }
     if (c->has_frames && p->n == 0) return frames_error(c, scenes);
     if (!c->shard_n) return 0;
@@ -344,6 +345,48 @@ static void catch_signals(void)
     sigaction(SIGTERM, &sa, NULL);
 }
 
+/* sl_write_fn over a FILE (ctx). */
+static int put_file(void *ctx, const void *data, size_t n)
+{
+    return fwrite(data, 1, n, ctx) == n ? 0 : -1;
+}
+
+/* -o -: the plan's one frame (if the shard kept it), rendered on every
+ * core unless -j says otherwise and encoded to standard output as
+ * --format says, then reported as sl_run would. Returns the number of
+ * frames that failed, or -1 when the run was cancelled. */
+static long render_to_stdout(progress *g, const plan *p)
+{
+    const sl_task *t = p->tasks;
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    sl_render_options ro;
+    sl_task_result r;
+    sl_image *im;
+    if (p->n == 0) return 0;
+    memset(&ro, 0, sizeof ro);
+    memset(&r, 0, sizeof r);
+    ro.threads = g->c->threads                ? g->c->threads
+                 : cpus < 1                     ? 1
+                 : cpus > SL_MAX_THREADS        ? SL_MAX_THREADS
+                                                : (int)cpus;
+    ro.cancel = &stop_signal;
+    im = sl_render(t->scene, t->job, t->frame, &ro, &r.stats, &r.error);
+    if (stop_signal) {
+        sl_image_free(im);
+        return -1;
+    }
+    if (!im || sl_image_encode(im, g->c->format, put_file, stdout, &r.error) != 0) {
+        r.failed = 1;
+    } else if (fflush(stdout) != 0) {
+        r.failed = 1;
+        snprintf(r.error.message, sizeof r.error.message, "cannot write to standard output: %s",
+                 strerror(errno));
+    }
+    sl_image_free(im);
+    on_done(g, &r);
+    return r.failed;
+}
+
 static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
 {
     sl_run_options opt;
@@ -364,7 +407,7 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     opt.done = on_done;
     opt.ctx = &g;
     catch_signals();
-    failed = sl_run(p->tasks, p->n, &opt);
+    failed = cli_to_stdout(c) ? render_to_stdout(&g, p) : sl_run(p->tasks, p->n, &opt);
     report_repeats(&g);
     seen_free(&g);
     free(g.blank);
@@ -426,9 +469,10 @@ static int plan_check(const plan *p)
     for (i = 0; i < p->n; i++) {
         const sl_task *t = &p->tasks[i];
         sl_error e;
-        /* a job's frames are next to each other in the list */
+        /* a job's frames are next to each other in the list; standard
+         * output was checked with the options */
         if ((bad && bad->scene == t->scene && bad->job == t->job) ||
-            sl_output_check(t->output, &e) == 0)
+            strcmp(t->output, "-") == 0 || sl_output_check(t->output, &e) == 0)
             continue;
         fprintf(stderr, "%s: error: job %zu: output '%s': %s\n", p->files[i], t->job + 1,
                 t->output, e.message);
