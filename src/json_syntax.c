@@ -235,6 +235,21 @@ static int scan_token(scanner *s, size_t *i, js_fault *f)
     return unexpected(s, *i, f);
 }
 
+/* The text ended at offset end inside the innermost container still
+ * open (a value was expected at the top level only when there is none):
+ * says where that one opened, which is where the closer is missing. */
+static void unclosed_fault(const scanner *s, size_t end, js_fault *f)
+{
+    int line, col;
+    if (s->depth == 0) {
+        faultf(f, end, "unexpected end of file (truncated?)");
+        return;
+    }
+    js_text_line_col(s->t, s->len, s->open[s->depth - 1], &line, &col);
+    faultf(f, end, "unexpected end of file: unclosed '%c' (opened at %d:%d)",
+           s->kind[s->depth - 1], line, col);
+}
+
 /* Finds the first place where the structure of t (brackets, commas,
  * colons, quotes, keys) is not JSON; the insides of tokens are left to
  * token_fault. Returns the offset of the offending token with f filled,
@@ -251,7 +266,7 @@ static size_t structure_fault(const char *t, size_t len, js_fault *f)
         if (scan_token(&s, &i, f) < 0) return i;
     if (s.expect == X_END) return len + 1;
     while (end > 0 && js_is_ws((unsigned char)t[end - 1])) end--;
-    faultf(f, end, "unexpected end of file (truncated?)");
+    unclosed_fault(&s, end, f);
     return len;
 }
 

@@ -342,6 +342,16 @@ static int has_obj_extension(const char *path)
     return e[0] == '.' && (e[1] | 32) == 'o' && (e[2] | 32) == 'b' && (e[3] | 32) == 'j';
 }
 
+/* A file of points (or lines) alone draws nothing, which would look like
+ * a camera looking the wrong way: an error, m emptied. */
+static int no_faces(mesh *m, const char *path, sl_error *err)
+{
+    uint32_t n = m->nverts;
+    mesh_free(m);
+    return err_set(err, path, 0, 0, NULL, "no faces (%u vertices): nothing to draw; a mesh "
+                   "file needs faces ('f' lines in OBJ, a face element in PLY)", n);
+}
+
 int mesh_load_file(mesh *m, const char *path, sl_error *err)
 {
     mesh_src src;
@@ -358,5 +368,6 @@ int mesh_load_file(mesh *m, const char *path, sl_error *err)
         rc = err_set(err, path, 0, 0, NULL,
                      "unknown mesh format (expected a PLY file or a .obj file)");
     file_free(&src);
+    if (rc == 0 && m->nfaces == 0) rc = no_faces(m, path, err);
     return rc;
 }

@@ -34,6 +34,8 @@ typedef struct ply_prop {
 
 typedef struct ply_element {
     ply_kind kind;
+    char name[32];       /* as the header names it (cut), for messages */
+    int line;            /* of its "element" line in the header */
     uint32_t count;
     int nprops;
     ply_prop props[MAX_PROPS];
@@ -49,7 +51,8 @@ typedef struct ply_header {
 } ply_header;
 
 /* Where the data is being read. line counts newlines for ascii data;
- * kept is where the pages not yet given back start. */
+ * kept is where the pages not yet given back start; el is the element
+ * whose data is being read (NULL in the header). */
 typedef struct ply_reader {
     const char *path;
     sl_error *err;
@@ -57,6 +60,7 @@ typedef struct ply_reader {
     const unsigned char *base, *p, *end, *kept;
     ply_format format;
     int line;
+    const ply_element *el;
 } ply_reader;
 
 /* Faces as they are read, in arrays that grow; they become the mesh's. */
@@ -77,7 +81,9 @@ static const char *const role_names[][4] = {
     {"x"}, {"y"}, {"z"}, {"nx"}, {"ny"}, {"nz"},
     {"u", "s", "texture_u", "texture_s"}, {"v", "t", "texture_v", "texture_t"}};
 
-/* Reports an error at `at`: the line for ascii, the byte offset for binary. */
+/* Reports an error at `at`: the line for ascii; for binary data, which
+ * has no lines, the byte offset, placed at the header line of the
+ * element being read, which says what the bytes there should hold. */
 static int fail_at(const ply_reader *r, const unsigned char *at, const char *fmt, ...)
     SL_PRINTF(3, 4);
 static int fail_at(const ply_reader *r, const unsigned char *at, const char *fmt, ...)
@@ -88,7 +94,8 @@ static int fail_at(const ply_reader *r, const unsigned char *at, const char *fmt
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     if (r->format == FMT_ASCII) return err_set(r->err, r->path, r->line, 0, NULL, "%s", msg);
-    return err_set(r->err, r->path, 0, 0, NULL, "at byte %ld: %s", (long)(at - r->base), msg);
+    return err_set(r->err, r->path, r->el->line, 0, NULL, "in element '%s' declared here, "
+                   "at byte %ld: %s", r->el->name, (long)(at - r->base), msg);
 }
 
 /* ---- header ---- */
@@ -173,6 +180,8 @@ static int header_element(ply_reader *r, ply_header *h, const char *p, const cha
         return fail_at(r, r->p, "bad element count '%.*s'", (int)nc, c);
     memset(e, 0, sizeof *e);
     e->count = (uint32_t)count;
+    e->line = r->line;
+    snprintf(e->name, sizeof e->name, "%.*s", (int)n, w);
     e->kind = word_is(w, n, "vertex") ? EL_VERTEX
               : word_is(w, n, "face") ? EL_FACE
               : word_is(w, n, "tristrips") ? EL_STRIPS
@@ -497,6 +506,7 @@ int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err)
     r.base = r.p = r.kept = (const unsigned char *)src->data;
     r.end = r.base + src->len;
     r.format = FMT_ASCII;
+    r.el = NULL;
     if (!h) {
         err_set(err, path, 0, 0, NULL, "out of memory");
         goto fail;
@@ -509,7 +519,9 @@ int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err)
         goto fail;
     }
     for (k = 0; k < h->nelements; k++) {
-        int rc = h->el[k].kind == EL_VERTEX ? read_vertices(&r, h->el + k, m)
+        int rc;
+        r.el = h->el + k;
+        rc = h->el[k].kind == EL_VERTEX ? read_vertices(&r, h->el + k, m)
                                             : read_element(&r, h->el + k, h->nverts, &fl);
         if (rc < 0) goto fail;
     }

@@ -42,10 +42,11 @@ void scn_check_version(scn_ctx *c, const cJSON *root)
 const cJSON *scn_section(scn_ctx *c, const cJSON *root, const char *key,
                          bool named)
 {
+    char what[SCN_DESCRIBE];
     const cJSON *v = scn_item(root, key);
     if (!v || (named ? cJSON_IsObject(v) : cJSON_IsArray(v))) return v;
-    scn_err(c, key, 0, "'%s' must be %s", key,
-            named ? "an object of named entries" : "an array");
+    scn_err(c, key, 0, "'%s' must be %s, not %s", key,
+            named ? "an object of named entries" : "an array", scn_describe(what, v));
     return NULL;
 }
 
@@ -96,7 +97,7 @@ static void load_named_meshes(scn_ctx *c, const cJSON *root)
 static int read_object_mesh(scn_ctx *c, const cJSON *root, const cJSON *v,
                             const char *path, scn_object_def *out)
 {
-    char p[256], sp[256];
+    char p[256], sp[256], what[SCN_DESCRIBE];
     const cJSON *spec = scn_item(v, "mesh");
     const char *specpath = scn_join(c, p, sizeof p, path, "mesh");
     if (!spec) return scn_err(c, path, 0, "an object needs 'mesh'");
@@ -106,7 +107,8 @@ static int read_object_mesh(scn_ctx *c, const cJSON *root, const cJSON *v,
         if (!spec) return -1;
         specpath = scn_join(c, sp, sizeof sp, "meshes", spec->string);
     } else if (!cJSON_IsObject(spec)) {
-        return scn_err(c, p, 0, "'mesh' must be a mesh name or a mesh object");
+        return scn_err(c, p, 0, "'mesh' must be a mesh name or a mesh object, not %s",
+                       scn_describe(what, spec));
     }
     return scn_mesh_spec(c, spec, specpath, &out->mesh, &out->failure);
 }
@@ -123,7 +125,7 @@ static int read_object_material(scn_ctx *c, const cJSON *root, const cJSON *v,
                                 const char *path, mat_slots *ms,
                                 scn_object_def *out)
 {
-    char p[256];
+    char p[256], what[SCN_DESCRIBE];
     const cJSON *m = scn_item(v, "material");
     int i = ms->n - 1;
     scn_join(c, p, sizeof p, path, "material");
@@ -135,7 +137,8 @@ static int read_object_material(scn_ctx *c, const cJSON *root, const cJSON *v,
         i = ms->next_inline++;
         if (scn_read_material(c, m, p, &ms->defs[i])) return -1;
     } else if (m) {
-        return scn_err(c, p, 0, "'material' must be a material name or a material object");
+        return scn_err(c, p, 0, "'material' must be a material name or a material object, "
+                       "not %s", scn_describe(what, m));
     }
     out->material = i;
     return 0;

@@ -148,6 +148,11 @@ int scn_src_load(scn_loader *doc, const char *path, const char *text,
 /* The directory that relative paths in files[k] resolve against, with its
  * trailing '/', or "" (malloc'd; NULL when out of memory). */
 char *scn_file_dir(const scn_loader *doc, size_t k);
+/* For a file at path that could not be opened with errno err: when err
+ * is ENOENT and path's directory holds a name close to path's last
+ * component (a misspelling, by js_suggest), " (did you mean 'DIR/NAME'?)"
+ * with path's directory as written; else "". Written into buf. */
+const char *scn_missing_hint(const char *path, int err, char *buf, size_t size);
 /* rel resolved against dir (as scn_file_dir gives it), malloc'd. */
 char *scn_path_join(const char *dir, const char *rel);
 
@@ -215,6 +220,11 @@ int scn_check_keys(scn_ctx *c, const cJSON *obj, const char *path,
 /* Reports v unless it is an object ("'name' must be an object"). */
 int scn_need_object(scn_ctx *c, const cJSON *v, const char *path,
                     const char *name);
+/* v in a few words, for "must be X, not Y", into buf (SCN_DESCRIBE
+ * bytes): the string in quotes (cut after about 20 bytes), the number,
+ * an array of N values, an empty array, an object, true, false or null. */
+#define SCN_DESCRIBE 64
+const char *scn_describe(char *buf, const cJSON *v);
 /* A number for messages: integers without a fraction. */
 const char *scn_fmt_num(char buf[32], double v);
 /* "a, b or c" into buf. */

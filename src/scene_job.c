@@ -191,7 +191,10 @@ static int list_scene(scn_ctx *c, const char *file, const char *path,
     size_t i;
     *out = NULL;
     if (!real) {
-        scn_err(c, path, 0, "cannot read scene '%s': %s", file, strerror(errno));
+        int e = errno;
+        char hint[512];
+        scn_err(c, path, 0, "cannot read scene '%s': %s%s", file, strerror(e),
+                scn_missing_hint(file, e, hint, sizeof hint));
         return 0;
     }
     for (i = 0; i < doc->nscenes; i++)

@@ -343,10 +343,12 @@ static int build_inline(scn_ctx *c, const cJSON *spec, mesh_params *p, mesh *m)
 static void *load_mesh_file(ast_entry *e)
 {
     FILE *f = fopen(e->path, "rb");
+    char hint[512];
     mesh *m;
+    int why = errno;
     if (!f) {
-        err_set(&e->failure, NULL, 0, 0, NULL, "cannot read mesh file '%s': %s",
-                e->path, strerror(errno));
+        err_set(&e->failure, NULL, 0, 0, NULL, "cannot read mesh file '%s': %s%s", e->path,
+                strerror(why), scn_missing_hint(e->path, why, hint, sizeof hint));
         return NULL;
     }
     fclose(f);

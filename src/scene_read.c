@@ -69,6 +69,34 @@ const char *scn_fmt_list(char *buf, size_t size, const char *const *names,
     return buf;
 }
 
+/* A string is quoted up to about this many bytes, then cut with "...". */
+#define DESCRIBE_STRING 20
+
+const char *scn_describe(char *buf, const cJSON *v)
+{
+    char ns[32];
+    size_t n = 0;
+    int size = cJSON_GetArraySize(v);
+    if (cJSON_IsString(v)) {
+        const char *t = v->valuestring;
+        char *q;
+        /* cut at a character boundary */
+        while (t[n] && (n < DESCRIBE_STRING || ((unsigned char)t[n] & 0xC0) == 0x80)) n++;
+        snprintf(buf, SCN_DESCRIBE, "the string \"%.*s%s\"", (int)n, t, t[n] ? "..." : "");
+        /* a control character would break the message's line */
+        for (q = buf; *q; q++)
+            if ((unsigned char)*q < ' ') *q = ' ';
+        return buf;
+    }
+    if (cJSON_IsNumber(v)) snprintf(buf, SCN_DESCRIBE, "%s", scn_fmt_num(ns, v->valuedouble));
+    else if (cJSON_IsArray(v) && size == 0) snprintf(buf, SCN_DESCRIBE, "an empty array");
+    else if (cJSON_IsArray(v))
+        snprintf(buf, SCN_DESCRIBE, "an array of %d value%s", size, size == 1 ? "" : "s");
+    else if (cJSON_IsObject(v)) snprintf(buf, SCN_DESCRIBE, "an object");
+    else snprintf(buf, SCN_DESCRIBE, "%s", cJSON_IsTrue(v) ? "true" : cJSON_IsFalse(v) ? "false" : "null");
+    return buf;
+}
+
 /* The range as words: "1..16384", "> 0 and < 180", ">= 0". */
 static const char *fmt_range(char *buf, size_t size, const scn_range *r)
 {
@@ -101,7 +129,8 @@ static int rd_number(scn_ctx *c, const cJSON *v, const char *path,
 {
     char rs[96], ns[32];
     if (!isfinite(v->valuedouble))
-        return scn_err(c, path, 0, "'%s' must be a finite number", name);
+        return scn_err(c, path, 0, "'%s' must be a finite number, not %s", name,
+                       scn_fmt_num(ns, v->valuedouble));
     if (!in_range(r, v->valuedouble))
         return scn_err(c, path, 0, "'%s'%s must be %s, not %s", name,
                        component ? " values" : "", fmt_range(rs, sizeof rs, r),
@@ -115,6 +144,7 @@ static int rd_plain(scn_ctx *c, const cJSON *v, const char *path,
                     const char *name, const scn_kind *k, const scn_range *r,
                     float *out)
 {
+    char what[SCN_DESCRIBE];
     float tmp[4];
     int i = 0, bad = 0;
     const cJSON *e;
@@ -124,12 +154,14 @@ static int rd_plain(scn_ctx *c, const cJSON *v, const char *path,
     } else if (k->n > 1 && cJSON_IsArray(v) && cJSON_GetArraySize(v) == k->n) {
         cJSON_ArrayForEach(e, v) {
             if (!cJSON_IsNumber(e))
-                return scn_err(c, path, 0, "'%s' must be %s", name, k->what);
+                return scn_err(c, path, 0, "'%s' must be %s; entry %d is %s", name, k->what,
+                               i, scn_describe(what, e));
             bad |= rd_number(c, e, path, name, r, true, &tmp[i++]);
         }
         if (bad) return -1;
     } else {
-        return scn_err(c, path, 0, "'%s' must be %s", name, k->what);
+        return scn_err(c, path, 0, "'%s' must be %s, not %s", name, k->what,
+                       scn_describe(what, v));
     }
     memcpy(out, tmp, (size_t)k->n * sizeof *out);
     return 0;
@@ -140,11 +172,12 @@ static int rd_key(scn_ctx *c, const cJSON *key, const char *path,
                   const char *name, const scn_kind *k, const scn_range *r,
                   double *frame, float *val)
 {
-    char vp[256];
+    char vp[256], what[SCN_DESCRIBE];
     const cJSON *f = cJSON_GetArrayItem(key, 0);
     if (!cJSON_IsArray(key) || cJSON_GetArraySize(key) != 2 ||
         !cJSON_IsNumber(f) || !isfinite(f->valuedouble))
-        return scn_err(c, path, 0, "an animation key must be [frame, value]");
+        return scn_err(c, path, 0, "an animation key must be [frame, value], not %s",
+                       scn_describe(what, key));
     *frame = f->valuedouble;
     return rd_plain(c, key->child->next, scn_joini(c, vp, sizeof vp, path, 1),
                     name, k, r, val);
@@ -200,7 +233,7 @@ static int rd_anim(scn_ctx *c, const cJSON *v, const char *path,
                    const char *name, const scn_kind *k, const scn_range *r,
                    scn_value *out)
 {
-    char kp[256];
+    char kp[256], what[SCN_DESCRIBE];
     const cJSON *keys = scn_item(v, "keys");
     scn_curve *cv = NULL;
     scn_value res;
@@ -214,7 +247,8 @@ static int rd_anim(scn_ctx *c, const cJSON *v, const char *path,
     scn_join(c, kp, sizeof kp, path, "keys");
     if (!keys) return scn_err(c, path, 0, "an animation needs 'keys'");
     if (!cJSON_IsArray(keys) || !keys->child)
-        return scn_err(c, kp, 0, "'keys' must be a non-empty array of [frame, value]");
+        return scn_err(c, kp, 0, "'keys' must be a non-empty array of [frame, value], not %s",
+                       scn_describe(what, keys));
     if (c->loading &&
         !(cv = new_curve(c, k->n, (size_t)cJSON_GetArraySize(keys))))
         return scn_err(c, path, 0, "out of memory");
@@ -279,11 +313,12 @@ static int animated_here(scn_ctx *c, const cJSON *v, const char *path,
 int scn_rd_int(scn_ctx *c, const cJSON *v, const char *path, const char *name,
                int lo, int hi, int *out)
 {
-    char ns[32];
+    char ns[32], what[SCN_DESCRIBE];
     double d = v->valuedouble;
     if (animated_here(c, v, path, name)) return -1;
     if (!cJSON_IsNumber(v) || !isfinite(d) || d != floor(d))
-        return scn_err(c, path, 0, "'%s' must be an integer", name);
+        return scn_err(c, path, 0, "'%s' must be an integer, not %s", name,
+                       scn_describe(what, v));
     if (d < lo || d > hi)
         return scn_err(c, path, 0, "'%s' must be %d..%d, not %s", name, lo, hi,
                        scn_fmt_num(ns, d));
@@ -304,12 +339,14 @@ int scn_get_int(scn_ctx *c, const cJSON *obj, const char *path,
 int scn_get_bool(scn_ctx *c, const cJSON *obj, const char *path,
                  const char *key, bool *out)
 {
-    char p[256];
+    char p[256], what[SCN_DESCRIBE];
     const cJSON *v = scn_item(obj, key);
     if (!v) return 0;
     scn_join(c, p, sizeof p, path, key);
     if (animated_here(c, v, p, key)) return -1;
-    if (!cJSON_IsBool(v)) return scn_err(c, p, 0, "'%s' must be true or false", key);
+    if (!cJSON_IsBool(v))
+        return scn_err(c, p, 0, "'%s' must be true or false, not %s", key,
+                       scn_describe(what, v));
     *out = cJSON_IsTrue(v);
     return 0;
 }
@@ -317,12 +354,12 @@ int scn_get_bool(scn_ctx *c, const cJSON *obj, const char *path,
 int scn_get_string(scn_ctx *c, const cJSON *obj, const char *path,
                    const char *key, const char **out)
 {
-    char p[256];
+    char p[256], what[SCN_DESCRIBE];
     const cJSON *v = scn_item(obj, key);
     if (!v) return 0;
     if (!cJSON_IsString(v))
         return scn_err(c, scn_join(c, p, sizeof p, path, key), 0,
-                       "'%s' must be a string", key);
+                       "'%s' must be a string, not %s", key, scn_describe(what, v));
     *out = v->valuestring;
     return 0;
 }
@@ -331,13 +368,13 @@ int scn_rd_enum(scn_ctx *c, const cJSON *v, const char *path,
                 const char *name, const char *noun, const char *const *names,
                 size_t n, int *out)
 {
-    char list[256];
+    char list[256], what[SCN_DESCRIBE];
     const char *near;
     size_t i;
     if (animated_here(c, v, path, name)) return -1;
     if (!cJSON_IsString(v))
-        return scn_err(c, path, 0, "'%s' must be a string: %s", name,
-                       scn_fmt_list(list, sizeof list, names, n));
+        return scn_err(c, path, 0, "'%s' must be a string: %s, not %s", name,
+                       scn_fmt_list(list, sizeof list, names, n), scn_describe(what, v));
     for (i = 0; i < n; i++)
         if (strcmp(v->valuestring, names[i]) == 0) {
             *out = (int)i;
@@ -390,6 +427,7 @@ int scn_check_keys(scn_ctx *c, const cJSON *obj, const char *path,
 int scn_need_object(scn_ctx *c, const cJSON *v, const char *path,
                     const char *name)
 {
+    char what[SCN_DESCRIBE];
     if (cJSON_IsObject(v)) return 0;
-    return scn_err(c, path, 0, "'%s' must be an object", name);
+    return scn_err(c, path, 0, "'%s' must be an object, not %s", name, scn_describe(what, v));
 }

@@ -60,7 +60,7 @@ static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
                            float *rgba)
 {
     static const scn_kind rgba_kind = {3, true, "a colour: a number, [r, g, b] or [r, g, b, a]"};
-    char p[256];
+    char p[256], what[SCN_DESCRIBE];
     const cJSON *v = scn_item(obj, "background"), *e;
     float tmp[4];
     int i = 0;
@@ -73,7 +73,8 @@ static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
     }
     cJSON_ArrayForEach(e, v) {
         if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble))
-            return scn_err(c, p, 0, "'background' must be %s", rgba_kind.what);
+            return scn_err(c, p, 0, "'background' must be %s; entry %d is %s", rgba_kind.what,
+                           i, scn_describe(what, e));
         tmp[i++] = (float)e->valuedouble;
     }
     memcpy(rgba, tmp, sizeof tmp);
@@ -84,14 +85,15 @@ static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
 static int read_aovs(scn_ctx *c, const cJSON *obj, const char *path,
                      unsigned *out)
 {
-    char p[256], ep[256];
+    char p[256], ep[256], what[SCN_DESCRIBE];
     const cJSON *v = scn_item(obj, "aovs"), *e;
     unsigned bits = 0;
     int i = 0, a, bad = 0;
     if (!v) return 0;
     scn_join(c, p, sizeof p, path, "aovs");
     if (!cJSON_IsArray(v))
-        return scn_err(c, p, 0, "'aovs' must be an array of \"depth\" and \"normal\"");
+        return scn_err(c, p, 0, "'aovs' must be an array of \"depth\" and \"normal\", not %s",
+                       scn_describe(what, v));
     cJSON_ArrayForEach(e, v) {
         scn_joini(c, ep, sizeof ep, p, i++);
         if (scn_rd_enum(c, e, ep, "aovs", "aov", aov_names, 2, &a)) bad = -1;

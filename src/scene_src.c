@@ -4,6 +4,7 @@
  * come first; a name defined later (in the including file, or in a later
  * include) replaces an earlier one. */
 #define _XOPEN_SOURCE 700 /* realpath */
+#include <dirent.h>
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
@@ -44,6 +45,45 @@ char *scn_file_dir(const scn_loader *doc, size_t k)
 {
     if (k == 0 && doc->text_dir) return scn_path_join(doc->text_dir, "");
     return dirname_of(doc->files[k].file);
+}
+
+/* The names in dir (malloc'd, as is the array), *n of them; NULL when
+ * it cannot be listed or memory runs out. */
+static char **list_dir(const char *dir, size_t *n)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    char **names = NULL, **a;
+    size_t cap = 0;
+    *n = 0;
+    while (d && (e = readdir(d)) != NULL) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        if (!(a = arr_grow(names, &cap, *n + 1, sizeof *a)) || !(a[*n] = strdup(e->d_name))) {
+            if (a) names = a;
+            break;
+        }
+        names = a;
+        ++*n;
+    }
+    if (d) closedir(d);
+    return names;
+}
+
+const char *scn_missing_hint(const char *path, int err, char *buf, size_t size)
+{
+    const char *slash = strrchr(path, '/'), *guess;
+    size_t n = 0, i, dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+    char *dir = err == ENOENT ? strdup(dirlen ? path : ".") : NULL, **names;
+    buf[0] = '\0';
+    if (!dir) return buf;
+    if (dirlen) dir[dirlen] = '\0';
+    names = list_dir(dir, &n);
+    guess = names ? js_suggest(path + dirlen, (const char *const *)names, n) : NULL;
+    if (guess) snprintf(buf, size, " (did you mean '%.*s%s'?)", (int)dirlen, path, guess);
+    for (i = 0; i < n; i++) free(names[i]);
+    free(names);
+    free(dir);
+    return buf;
 }
 
 char *scn_path_join(const char *dir, const char *rel)
@@ -199,9 +239,11 @@ static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
     int r = 0;
     if (!dir || !(full = scn_path_join(dir, rel))) goto oom;
     if (!(real = realpath(full, NULL))) {
-        if (errno == ENOMEM) goto oom;
-        scn_err(c, path, 0, "cannot read included file '%s': %s", full,
-                strerror(errno));
+        int e = errno;
+        char hint[512];
+        if (e == ENOMEM) goto oom;
+        scn_err(c, path, 0, "cannot read included file '%s': %s%s", full, strerror(e),
+                scn_missing_hint(full, e, hint, sizeof hint));
         goto done;
     }
     for (i = 0; i < st->depth; i++)

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include "testpng.h"
 #include "testsuite.h"
@@ -403,20 +404,74 @@ START_TEST(stdin_scene_renders_like_the_file)
 }
 END_TEST
 
-/* An image is not sent to a terminal: standard output on a pseudo
- * terminal makes -o - a usage error, and nothing is rendered. */
-START_TEST(stdout_output_to_a_terminal_is_refused)
+/* A pseudo terminal for scanlit's output: its master, whose reads give
+ * what was written to the slave at path; the slave is kept open in
+ * *slave so that the output stays to be read after scanlit exits. */
+static int pty_open(char *path, size_t size, int *slave)
 {
-    char cmd[2048];
     int fd = posix_openpt(O_RDWR | O_NOCTTY);
     ck_assert_int_ge(fd, 0);
     ck_assert_int_eq(grantpt(fd), 0);
     ck_assert_int_eq(unlockpt(fd), 0);
-    snprintf(cmd, sizeof cmd, "%s/scanlit -o - tests/scenes/small.json >%s", ts_build(),
-             ptsname(fd));
+    snprintf(path, size, "%s", ptsname(fd));
+    *slave = open(path, O_RDWR | O_NOCTTY);
+    ck_assert_int_ge(*slave, 0);
+    ck_assert_int_eq(fcntl(fd, F_SETFL, O_NONBLOCK), 0);
+    return fd;
+}
+
+/* Runs "ENV scanlit ARGS" with standard error on a pseudo terminal and
+ * standard output in tmp/stdout.txt; what the terminal got goes into
+ * out. Returns the exit status. */
+static int scanlit_on_terminal(const char *env, const char *args, char *out, size_t size)
+{
+    char tty[256], cmd[4096];
+    int slave, fd = pty_open(tty, sizeof tty, &slave), st;
+    ssize_t n;
+    snprintf(cmd, sizeof cmd, "%s %s/scanlit %s 2>%s >%s", env, ts_build(), args, tty,
+             at("stdout.txt"));
+    st = system(cmd);
+    n = read(fd, out, size - 1);
+    out[n > 0 ? n : 0] = '\0';
+    close(slave);
+    close(fd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* An image is not sent to a terminal: standard output on a pseudo
+ * terminal makes -o - a usage error, and nothing is rendered. */
+START_TEST(stdout_output_to_a_terminal_is_refused)
+{
+    char cmd[2048], tty[256];
+    int slave, fd = pty_open(tty, sizeof tty, &slave);
+    snprintf(cmd, sizeof cmd, "%s/scanlit -o - tests/scenes/small.json >%s", ts_build(), tty);
     ck_assert_int_eq(tp_run(cmd, err, sizeof err), 2);
     ck_assert_ptr_nonnull(strstr(err, "standard output, which is a terminal"));
+    close(slave);
     close(fd);
+}
+END_TEST
+
+/* On a terminal, messages are coloured as gcc colours them: the place in
+ * bold, error bold red, warning bold magenta, note bold cyan; not with
+ * NO_COLOR set, and never into a file (the other tests). */
+START_TEST(messages_on_a_terminal_are_coloured)
+{
+    char out[8192];
+    ck_assert_int_eq(scanlit_on_terminal("", "--check tests/scenes/typo.json", out, sizeof out),
+                     2);
+    ck_assert_ptr_nonnull(strstr(out, "\033[01mtests/scenes/typo.json:2:27:\033[m "
+                                      "\033[01;31merror:\033[m unknown key 'hieght'"));
+    ck_assert_int_eq(scanlit_on_terminal("", "-D objects.box.translate=[0,0,50] -o - "
+                                         "tests/scenes/small.json", out, sizeof out), 0);
+    ck_assert_ptr_nonnull(strstr(out, "\033[01;35mwarning:\033[m job 1 frame 1 drew nothing"));
+    ck_assert_ptr_nonnull(strstr(out, "\033[01;36mnote:\033[m --fit"));
+    ck_assert_int_eq(scanlit_on_terminal("NO_COLOR=1", "--check tests/scenes/typo.json", out,
+                                         sizeof out), 2);
+    ck_assert_ptr_null(strchr(out, '\033'));
+    ck_assert_ptr_nonnull(strstr(out, "tests/scenes/typo.json:2:27: error: unknown key"));
+    ck_assert_int_eq(scanlit("--check tests/scenes/typo.json"), 2);
+    ck_assert_ptr_null(strchr(err, '\033'));
 }
 END_TEST
 
@@ -462,8 +517,10 @@ int main(void)
     if ((pty = posix_openpt(O_RDWR | O_NOCTTY)) >= 0) {
         close(pty);
         ts_add(s, "stdout_terminal", stdout_output_to_a_terminal_is_refused, TIMEOUT);
+        ts_add(s, "colours", messages_on_a_terminal_are_coloured, TIMEOUT);
     } else {
         ts_skip("stdout_terminal", 1, "no pseudo terminal to stand for one");
+        ts_skip("colours", 1, "no pseudo terminal to stand for one");
     }
     return ts_run(s);
 }

@@ -115,8 +115,11 @@ END_TEST
 
 START_TEST(fault_truncated)
 {
-    expect_fault("{\"a\": [1, 2", "unexpected end of file (truncated?)", 1, 12);
-    expect_fault("{\n  \"a\": 1,\n\n", "unexpected end of file (truncated?)", 2, 10);
+    expect_fault("{\"a\": [1, 2", "unexpected end of file: unclosed '[' (opened at 1:7)", 1, 12);
+    expect_fault("{\n  \"a\": 1,\n\n", "unexpected end of file: unclosed '{' (opened at 1:1)",
+                 2, 10);
+    expect_fault("{\"a\": {\"b\": [1]}, \"c\": {\"d\": 2}",
+                 "unexpected end of file: unclosed '{' (opened at 1:1)", 1, 32);
     expect_fault("{\"a\": \"abc", "unterminated string (truncated?)", 1, 7);
 }
 END_TEST
@@ -564,7 +567,7 @@ END_TEST
 START_TEST(set_value_that_starts_like_json_must_be_json)
 {
     expect_set_error("lights.0.color=[1, 0", "the value '[1, 0' is not JSON: unexpected end "
-                     "of file (truncated?) (at character 6)", "");
+                     "of file: unclosed '[' (opened at 1:1) (at character 6)", "");
     expect_set_error("render.width=-x", "the value '-x' is not JSON: syntax error: invalid "
                      "number '-x' (at character 1)", "");
     expect_set_error("render.width=\"640", "the value '\"640' is not JSON: unterminated "

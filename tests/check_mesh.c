@@ -773,7 +773,7 @@ END_TEST
 
 START_TEST(ply_errors_name_line_or_byte)
 {
-    char want[128], path[600];
+    char want[160], path[600];
     long h;
     load_fails("tests/data/bad_index.ply", 13, "index 3 out of range (mesh has 3 vertices)");
     load_fails("tests/data/bad_header.ply", 6, "unknown property type 'quad'");
@@ -783,12 +783,14 @@ START_TEST(ply_errors_name_line_or_byte)
      * triangle's count and two indices: its third index at 140+18+17+9 */
     snprintf(path, sizeof path, "%s/bad_index.ply", tmp);
     h = write_binary_ply(path, 0, 9, 0);
-    snprintf(want, sizeof want, "at byte %ld: index 9 out of range (mesh has 4 vertices)", h + 184);
-    load_fails(path, 0, want);
+    snprintf(want, sizeof want, "in element 'face' declared here, at byte %ld: index 9 out of "
+             "range (mesh has 4 vertices)", h + 184);
+    load_fails(path, 16, want);
     snprintf(path, sizeof path, "%s/short.ply", tmp);
     h = write_binary_ply(path, 1, 3, 2);
-    snprintf(want, sizeof want, "at byte %ld: data ends early", h + 184);
-    load_fails(path, 0, want);
+    snprintf(want, sizeof want, "in element 'face' declared here, at byte %ld: data ends early",
+             h + 184);
+    load_fails(path, 16, want);
 }
 END_TEST
 
@@ -801,6 +803,14 @@ START_TEST(load_file_picks_format_by_content)
     mesh_free(&m);
     load_fails("tests/data/unknown.txt", 0, "unknown mesh format");
     load_fails("tests/data/no_such_file.obj", 0, "cannot read: No such file");
+}
+END_TEST
+
+/* A file with vertices and no faces would draw nothing: an error. */
+START_TEST(load_file_without_faces_fails)
+{
+    load_fails("tests/data/no_faces.obj", 0, "no faces (3 vertices): nothing to draw");
+    load_fails("tests/data/points.ply", 0, "no faces (2 vertices): nothing to draw");
 }
 END_TEST
 
@@ -957,6 +967,7 @@ int main(void)
     add(s, "ply_binary_both_byte_orders", ply_binary_both_byte_orders);
     add(s, "ply_errors_name_line_or_byte", ply_errors_name_line_or_byte);
     add(s, "load_file_picks_format_by_content", load_file_picks_format_by_content);
+    add(s, "load_file_without_faces_fails", load_file_without_faces_fails);
     add(s, "load_file_of_a_whole_page", load_file_of_a_whole_page);
     add(s, "large_files_load_whole_as_pages_are_given_back",
         large_files_load_whole_as_pages_are_given_back);

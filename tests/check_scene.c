@@ -523,7 +523,7 @@ START_TEST(include_error_at_its_own_position)
         " \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}, \"material\": \"wood\"}]}");
     first_error("incerr/main.json", NULL, msg, sizeof msg);
     snprintf(want, sizeof want, "%s/incerr/lib.json:3:25: error: 'diffuse' must be "
-             "a colour: a number or [r, g, b]", tmp);
+             "a colour: a number or [r, g, b], not an array of 2 values", tmp);
     ck_assert_str_eq(msg, want);
 }
 END_TEST

@@ -40,6 +40,23 @@ int cli_to_stdout(const cli *c);
  * Returns 1 when e was so placed. */
 int cli_unplace(sl_error *e, const char *file);
 
+#if defined(__GNUC__)
+#define CLI_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define CLI_PRINTF(a, b)
+#endif
+
+/* Writes "WHERE: KIND: MESSAGE" and a newline on standard error (no
+ * "WHERE: " when where is ""), kind being "error", "warning" or "note",
+ * coloured as gcc colours them (the location bold, the kind bold red,
+ * magenta or cyan) when standard error is a terminal and NO_COLOR is not
+ * set to something. */
+void cli_message(const char *where, const char *kind, const char *fmt, ...)
+    CLI_PRINTF(3, 4);
+
+/* A diagnostic of the library, through cli_message. */
+void cli_print_error(const sl_error *e);
+
 /* Writes "scanlit: error: " and the message, and the hint to --help. */
 void cli_usage_error(const char *fmt, const char *arg);
 

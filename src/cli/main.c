@@ -1,6 +1,7 @@
 /* scanlit(1): options, loading and exit status over the public API. */
 #include <errno.h>
 #include <getopt.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,11 +44,52 @@ static const char usage_text[] =
     "Exit status: 0 success, 1 a frame failed, 2 usage error or invalid file,\n"
     "130 or 143 interrupted. See scanlit(1) and scanlit-scene(5).\n";
 
+/* Whether messages are coloured, decided once. */
+static int colour(void)
+{
+    static int on = -1;
+    const char *no = getenv("NO_COLOR");
+    if (on < 0) on = isatty(STDERR_FILENO) && !(no && *no);
+    return on;
+}
+
+void cli_message(const char *where, const char *kind, const char *fmt, ...)
+{
+    const char *hue = strcmp(kind, "error") == 0     ? "01;31"
+                      : strcmp(kind, "warning") == 0 ? "01;35"
+                                                     : "01;36";
+    int c = colour();
+    va_list ap;
+    if (where[0] && c) fprintf(stderr, "\033[01m%s:\033[m ", where);
+    else if (where[0]) fprintf(stderr, "%s: ", where);
+    if (c) fprintf(stderr, "\033[%sm%s:\033[m ", hue, kind);
+    else fprintf(stderr, "%s: ", kind);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+/* sl_error_format writes the location, when there is one, before
+ * ": KIND: MESSAGE": that is what is left of its line without them. */
+void cli_print_error(const sl_error *e)
+{
+    static const char *const kinds[] = {"error", "warning", "note"};
+    const char *kind = kinds[e->severity == SL_WARNING ? 1 : e->severity == SL_NOTE ? 2 : 0];
+    char line[4096];
+    size_t len = (size_t)sl_error_format(e, line, sizeof line);
+    size_t tail = strlen(kind) + 2 + strlen(e->message);
+    size_t where = len < sizeof line && len >= tail + 2 ? len - tail - 2 : 0;
+    line[where] = '\0';
+    cli_message(line, kind, "%s", e->message);
+}
+
 void cli_usage_error(const char *fmt, const char *arg)
 {
-    fprintf(stderr, "scanlit: error: ");
-    fprintf(stderr, fmt, arg);
-    fprintf(stderr, "\nTry 'scanlit --help' for more information.\n");
+    char msg[4096];
+    snprintf(msg, sizeof msg, fmt, arg);
+    cli_message("scanlit", "error", "%s", msg);
+    fprintf(stderr, "Try 'scanlit --help' for more information.\n");
 }
 
 /* Appends a copy of "PATH=VALUE", and of given, the option that carried
@@ -299,15 +341,12 @@ static int parse_args(cli *c, int argc, char **argv)
 
 static void print_diag(const sl_diag *d, int quiet)
 {
-    char line[4096];
     size_t i;
     int shown = 1;
     for (i = 0; i < d->count; i++) {
         /* a note goes with the entry before it */
         if (d->items[i].severity != SL_NOTE) shown = !quiet || d->items[i].severity != SL_WARNING;
-        if (!shown) continue;
-        sl_error_format(&d->items[i], line, sizeof line);
-        fprintf(stderr, "%s\n", line);
+        if (shown) cli_print_error(&d->items[i]);
     }
 }
 
@@ -391,8 +430,8 @@ static char *read_stdin(size_t *len)
         n += fread(buf + n, 1, cap - n, stdin);
     } while (!feof(stdin) && !ferror(stdin));
     if (ferror(stdin)) {
-        fprintf(stderr, "scanlit: error: cannot read the scene from standard input: %s\n",
-                strerror(errno));
+        cli_message("scanlit", "error", "cannot read the scene from standard input: %s",
+                    strerror(errno));
         free(buf);
         return NULL;
     }

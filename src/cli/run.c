@@ -65,7 +65,7 @@ static int plan_add(plan *p, const char *file, const sl_scene *s, size_t job,
 {
     char out[4096];
     if (sl_output_path(pattern, frame, out, sizeof out) != 0) {
-        fprintf(stderr, "%s: error: job %zu: output path too long\n", file, job + 1);
+        cli_message(file, "error", "job %zu: output path too long", job + 1);
         return -1;
     }
     if (p->n == p->cap) {
@@ -100,9 +100,8 @@ static int plan_job(plan *p, const cli *c, const char *file, const sl_scene *s,
     last = c->has_frames && c->last < info.last ? c->last : info.last;
     pattern = c->output ? c->output : info.output;
     if (last > first && !strchr(pattern, '#')) {
-        fprintf(stderr, "%s: error: job %zu renders frames %d to %d, but its "
-                "output '%s' has no '#' for the frame number\n",
-                file, job + 1, first, last, pattern);
+        cli_message(file, "error", "job %zu renders frames %d to %d, but its output '%s' "
+                    "has no '#' for the frame number", job + 1, first, last, pattern);
         return -1;
     }
     for (f = first; f <= last; f++)
@@ -136,8 +135,8 @@ static int frames_error(const cli *c, sl_scene *const *scenes)
                                         shown ? ", " : "", cli_scene_name(c->files[k]), j + 1,
                                         range_text(range, info.first, info.last));
         }
-    fprintf(stderr, "scanlit: error: -f %s: no job has these frames (%s)\n",
-            range_text(frames, c->first, c->last), list);
+    cli_message("scanlit", "error", "-f %s: no job has these frames (%s)",
+                range_text(frames, c->first, c->last), list);
     return -1;
 }
 
@@ -229,8 +228,8 @@ static void report_failure(progress *g, const sl_task_result *r)
     if (seen_before(g, &e)) return;
     sl_error_format(&e, msg, sizeof msg);
     if (g->live) fputc('\n', stderr);
-    fprintf(stderr, "%s: error: job %zu frame %d: %s\n", g->p->files[r->index],
-            t->job + 1, t->frame, msg);
+    cli_message(g->p->files[r->index], "error", "job %zu frame %d: %s", t->job + 1, t->frame,
+                msg);
 }
 
 /* One line for each error printed once that failed more frames. */
@@ -299,8 +298,8 @@ static void warn_blank(progress *g, const sl_task_result *r)
     if (blank_before(g, t)) return;
     if (g->live) fputc('\n', stderr);
     if (st->triangles_in == 0) {
-        fprintf(stderr, "%s: warning: job %zu frame %d drew nothing: there are no polygons\n",
-                g->p->files[r->index], t->job + 1, t->frame);
+        cli_message(g->p->files[r->index], "warning",
+                    "job %zu frame %d drew nothing: there are no polygons", t->job + 1, t->frame);
         return;
     }
     len = (size_t)snprintf(why, sizeof why, "of its %lld polygons", st->triangles_in);
@@ -309,9 +308,9 @@ static void warn_blank(progress *g, const sl_task_result *r)
                     "nearer than camera.near or beyond camera.far");
     len = add_count(why, sizeof why, len, st->culled, "culled by render.cull");
     add_count(why, sizeof why, len, small, "too small to cover a pixel centre");
-    fprintf(stderr, "%s: warning: job %zu frame %d drew nothing: %s\n"
-            "%s: note: --fit (camera.fit) points the camera at everything\n",
-            g->p->files[r->index], t->job + 1, t->frame, why, g->p->files[r->index]);
+    cli_message(g->p->files[r->index], "warning", "job %zu frame %d drew nothing: %s",
+                t->job + 1, t->frame, why);
+    cli_message(g->p->files[r->index], "note", "--fit (camera.fit) points the camera at everything");
 }
 
 /* Called by sl_run for each finished frame, one at a time. */
@@ -474,8 +473,8 @@ static int plan_check(const plan *p)
         if ((bad && bad->scene == t->scene && bad->job == t->job) ||
             strcmp(t->output, "-") == 0 || sl_output_check(t->output, &e) == 0)
             continue;
-        fprintf(stderr, "%s: error: job %zu: output '%s': %s\n", p->files[i], t->job + 1,
-                t->output, e.message);
+        cli_message(p->files[i], "error", "job %zu: output '%s': %s", t->job + 1, t->output,
+                    e.message);
         bad = t;
     }
     return bad ? -1 : 0;
