@@ -3,6 +3,7 @@
  * temporary file in the target's directory renamed into place, nothing
  * left behind on failure). The encoders are in png_io.c and exr_io.c. */
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdint.h>
@@ -59,6 +60,15 @@ float img_srgb_encode(float linear)
 {
     if (linear <= 0.0031308f) return 12.92f * linear;
     return 1.055f * powf(linear, 1.0f / 2.4f) - 0.055f;
+}
+
+/* The inverse of img_srgb_encode, in double so that the result is the
+ * formula's to the float's last bit. */
+float img_srgb_decode(float encoded)
+{
+    double c = encoded;
+    if (c <= 0.04045) return (float)(c / 12.92);
+    return (float)pow((c + 0.055) / 1.055, 2.4);
 }
 
 /* Encoded, clamped and rounded to 8 bits: the definition the table follows. */

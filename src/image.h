@@ -39,8 +39,10 @@ typedef enum { IMG_PNG, IMG_EXR } img_kind;
 int img_alloc(img *im, int width, int height, unsigned aovs);
 void img_free(img *im);
 
-/* The sRGB transfer function (IEC 61966-2-1) for a linear value. */
+/* The sRGB transfer function (IEC 61966-2-1) for a linear value, and
+ * its inverse: the linear value of an sRGB one. */
 float img_srgb_encode(float linear);
+float img_srgb_decode(float encoded);
 
 /* The 8-bit sRGB level of a linear value without a pow per sample: step[k]
  * is the smallest linear value whose level is k + 1, found by bisection on

@@ -165,11 +165,14 @@ typedef struct scn_range {
 } scn_range;
 
 /* The shape of a value: n numbers (1..4), and whether one number may
- * stand for all of them; what names the shape in messages. */
+ * stand for all of them; what names the shape in messages. A colour
+ * (hex) may also be the string "#rrggbb" or "#rgb", sRGB as colour
+ * pickers write it, which is decoded to linear. */
 typedef struct scn_kind {
     int n;
     bool splat;
     const char *what;
+    bool hex;
 } scn_kind;
 
 extern const scn_kind SCN_NUMBER, SCN_COLOUR, SCN_VEC3, SCN_SCALE;

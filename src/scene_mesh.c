@@ -50,7 +50,7 @@ static const char *const file_keys[] = {"file", "smooth_angle"};
 static const char *const inline_keys[] = {"positions", "normals", "uvs",
                                           "faces", "smooth_angle"};
 static const scn_range positive = {0.0, HUGE_VAL, 1};
-static const scn_kind pair_kind = {2, false, "[w, d]"};
+static const scn_kind pair_kind = {2, false, "[w, d]", false};
 
 typedef enum { MK_PRIM, MK_FILE, MK_INLINE } mesh_kind;
 

@@ -5,12 +5,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "image.h"
 #include "scene_int.h"
 
-const scn_kind SCN_NUMBER = {1, false, "a number"};
-const scn_kind SCN_COLOUR = {3, true, "a colour: a number or [r, g, b]"};
-const scn_kind SCN_VEC3 = {3, false, "a vec3: [x, y, z]"};
-const scn_kind SCN_SCALE = {3, true, "a number or [x, y, z]"};
+const scn_kind SCN_NUMBER = {1, false, "a number", false};
+const scn_kind SCN_COLOUR = {3, true, "a colour: a number, [r, g, b] or \"#rrggbb\"", true};
+const scn_kind SCN_VEC3 = {3, false, "a vec3: [x, y, z]", false};
+const scn_kind SCN_SCALE = {3, true, "a number or [x, y, z]", false};
 
 static const char *const anim_keys[] = {"keys", "ease"};
 static const char *const eases[] = {"linear", "smooth"};
@@ -139,6 +140,24 @@ static int rd_number(scn_ctx *c, const cJSON *v, const char *path,
     return 0;
 }
 
+/* "#rrggbb" or "#rgb" (hex digits in either case), each digit of the
+ * short form standing for two, as sRGB: the linear colour into rgb.
+ * Returns 0, or -1 when s is neither. */
+static int rd_hex(const char *s, float *rgb)
+{
+    size_t n = strlen(s), w = n == 4 ? 1 : 2, i;
+    if (s[0] != '#' || (n != 4 && n != 7) || strspn(s + 1, "0123456789abcdefABCDEF") != n - 1)
+        return -1;
+    for (i = 0; i < 3; i++) {
+        char digits[3] = {0};
+        unsigned long v;
+        memcpy(digits, s + 1 + i * w, w);
+        v = strtoul(digits, NULL, 16) * (w == 1 ? 17 : 1);
+        rgb[i] = img_srgb_decode((float)v / 255.0f);
+    }
+    return 0;
+}
+
 /* A value of kind k that is not animated. */
 static int rd_plain(scn_ctx *c, const cJSON *v, const char *path,
                     const char *name, const scn_kind *k, const scn_range *r,
@@ -151,6 +170,8 @@ static int rd_plain(scn_ctx *c, const cJSON *v, const char *path,
     if (cJSON_IsNumber(v) && (k->n == 1 || k->splat)) {
         if (rd_number(c, v, path, name, r, k->n > 1, &tmp[0])) return -1;
         for (i = 1; i < k->n; i++) tmp[i] = tmp[0];
+    } else if (k->hex && cJSON_IsString(v) && rd_hex(v->valuestring, tmp) == 0) {
+        /* a colour has no range to check */
     } else if (k->n > 1 && cJSON_IsArray(v) && cJSON_GetArraySize(v) == k->n) {
         cJSON_ArrayForEach(e, v) {
             if (!cJSON_IsNumber(e))

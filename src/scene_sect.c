@@ -59,7 +59,8 @@ void scn_default_render(render_settings *r)
 static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
                            float *rgba)
 {
-    static const scn_kind rgba_kind = {3, true, "a colour: a number, [r, g, b] or [r, g, b, a]"};
+    static const scn_kind rgba_kind = {
+        3, true, "a colour: a number, [r, g, b], [r, g, b, a] or \"#rrggbb\"", true};
     char p[256], what[SCN_DESCRIBE];
     const cJSON *v = scn_item(obj, "background"), *e;
     float tmp[4];
@@ -318,7 +319,7 @@ static int read_spot(scn_ctx *c, const cJSON *v, const char *path,
 int scn_read_light(scn_ctx *c, const cJSON *v, const char *path,
                    scn_light_def *out)
 {
-    static const scn_kind att_kind = {3, false, "[c, l, q]"};
+    static const scn_kind att_kind = {3, false, "[c, l, q]", false};
     scn_value color = constant(1, 1, 1);
     int type = -1, bad = 0;
     memset(out, 0, sizeof *out);

@@ -316,6 +316,22 @@ static unsigned srgb8_by_pow(float v)
     return (unsigned)(v * 255.0f + 0.5f);
 }
 
+/* The inverse, on the same values: 0.02584 / 12.92 = 0.002 on the linear
+ * segment, ((0.735357 + 0.055) / 1.055)^2.4 = 0.5 on the power one; and
+ * every 8-bit level comes back to itself through the encoder. */
+START_TEST(srgb_decode_inverts_the_transfer_function)
+{
+    int level;
+    ck_assert_float_eq_tol(img_srgb_decode(0.0f), 0.0f, 1e-7f);
+    ck_assert_float_eq_tol(img_srgb_decode(0.02584f), 0.002f, 1e-7f);
+    ck_assert_float_eq_tol(img_srgb_decode(0.735357f), 0.5f, 1e-6f);
+    ck_assert_float_eq_tol(img_srgb_decode(0.461356f), 0.18f, 1e-6f);
+    ck_assert_float_eq(img_srgb_decode(1.0f), 1.0f);
+    for (level = 0; level < 256; level++)
+        ck_assert_int_eq(srgb8_by_pow(img_srgb_decode((float)level / 255.0f)), level);
+}
+END_TEST
+
 START_TEST(srgb8_table_gives_the_levels_of_the_transfer_function)
 {
     /* Every 4096th float from 0 to 1.5, and both sides of every step: the
@@ -839,6 +855,7 @@ int main(void)
     Suite *s = suite_create("image");
     ts_add(s, "alloc_planes_follow_aovs", alloc_planes_follow_aovs, 0);
     ts_add(s, "srgb_transfer_function", srgb_transfer_function, 0);
+    ts_add(s, "srgb_decode", srgb_decode_inverts_the_transfer_function, 0);
     ts_add(s, "srgb8_table", srgb8_table_gives_the_levels_of_the_transfer_function, 0);
     ts_add(s, "png_8bit_srgb_rgb", png_8bit_srgb_rgb, 0);
     ts_add(s, "png_8bit_linear_rgba", png_8bit_linear_rgba, 0);

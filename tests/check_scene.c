@@ -232,6 +232,41 @@ START_TEST(colour_shorthand)
 }
 END_TEST
 
+/* "#rrggbb" and "#rgb" are sRGB, decoded to linear by IEC 61966-2-1
+ * (worked in double): 0xcc = 0.8 -> 0.6038273, 0x99 = 0.6 -> 0.3185468,
+ * 0x66 = 0.4 -> 0.1328683, 0x88 -> 0.2462013, 0x33 -> 0.0331048, and
+ * 0x01 on the linear segment: 1 / 255 / 12.92 = 0.000303527. Wherever a
+ * colour goes: materials, lights, ambient, the background (opaque), keys
+ * (interpolated in linear light) and overrides (bare words). */
+START_TEST(hex_colours_are_srgb)
+{
+    static const char *const sets[] = {"materials.b.diffuse=#f00"};
+    sl_load_options opt = {sets, 1, NULL, NULL};
+    scn_doc *doc = load_ok("hex.json",
+        "{\"ambient\": \"#010101\", \"render\": {\"background\": \"#333\"},"
+        " \"materials\": {\"a\": {\"color\": \"#cc9966\", \"specular\": \"#FFF\"},"
+        "  \"b\": {\"emission\": {\"keys\": [[1, \"#000\"], [3, \"#8888Cc\"]]}}},"
+        " \"lights\": [{\"type\": \"point\", \"position\": [0, 0, 5], \"color\": \"#08f\"}],"
+        " \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}, \"material\": \"a\"},"
+        "  {\"mesh\": {\"primitive\": \"cube\"}, \"material\": \"b\"}]}", &opt);
+    scn_frame f;
+    build(doc, 0, 3, &f);
+    assert_v3(f.objects[0].mat->kd, 0.6038273f, 0.3185468f, 0.1328683f);
+    assert_v3(f.objects[0].mat->ks, 1, 1, 1);
+    assert_v3(f.objects[1].mat->kd, 1, 0, 0);
+    assert_v3(f.objects[1].mat->emission, 0.2462013f, 0.2462013f, 0.6038273f);
+    assert_v3(f.lights[0].id, 0, 0.2462013f, 1);
+    assert_v3(f.ambient, 0.000303527f, 0.000303527f, 0.000303527f);
+    ck_assert(fabsf(f.render.background[0] - 0.0331048f) < TOL &&
+              f.render.background[3] == 1.0f);
+    scn_frame_free(&f);
+    build(doc, 0, 2, &f);
+    assert_v3(f.objects[1].mat->emission, 0.1231007f, 0.1231007f, 0.3019137f);
+    scn_frame_free(&f);
+    scn_free(doc);
+}
+END_TEST
+
 /* color sets diffuse; ambient defaults to diffuse unless given. */
 START_TEST(color_sets_diffuse_and_ambient)
 {
@@ -523,7 +558,7 @@ START_TEST(include_error_at_its_own_position)
         " \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}, \"material\": \"wood\"}]}");
     first_error("incerr/main.json", NULL, msg, sizeof msg);
     snprintf(want, sizeof want, "%s/incerr/lib.json:3:25: error: 'diffuse' must be "
-             "a colour: a number or [r, g, b], not an array of 2 values", tmp);
+             "a colour: a number, [r, g, b] or \"#rrggbb\", not an array of 2 values", tmp);
     ck_assert_str_eq(msg, want);
 }
 END_TEST
@@ -904,6 +939,7 @@ int main(void)
     ts_add(s, "animation_checked_at_every_frame",
            animation_checked_at_every_frame, 0);
     ts_add(s, "scene_without_lights_warns_once", scene_without_lights_warns_once, 0);
+    ts_add(s, "hex_colours_are_srgb", hex_colours_are_srgb, 0);
     ts_add(s, "texture_warns", texture_warns, 0);
     ts_add(s, "frames_build_on_threads_at_once",
            frames_build_on_threads_at_once, 0);
