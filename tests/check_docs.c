@@ -1,0 +1,101 @@
+/* The man pages as man prints them: every JSON example must come out as
+ * JSON, so that it can be copied into a scene file. An example is a line
+ * whose first character that is not blank is '{', and the lines after it
+ * up to the brace that closes it (man's own macros used to eat the
+ * double quotes of such lines). Run from the project root; skipped, with
+ * a line that says so, where man or col is not installed. */
+#include <check.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cJSON.h>
+#include "testsuite.h"
+
+/* The page as `man -l` prints it 100 columns wide, overstrikes removed,
+ * into buf. UTF-8 is asked for, where a typographic quote or minus would
+ * show. */
+static void render(const char *page, char *buf, size_t size)
+{
+    char cmd[512];
+    size_t n;
+    FILE *p;
+    snprintf(cmd, sizeof cmd, "LC_ALL=C.UTF-8 MANWIDTH=100 man -l %s 2>/dev/null | col -b", page);
+    p = popen(cmd, "r");
+    ck_assert_ptr_nonnull(p);
+    n = fread(buf, 1, size - 1, p);
+    buf[n] = '\0';
+    ck_assert_int_eq(pclose(p), 0);
+    ck_assert_uint_lt(n, size - 1);
+    ck_assert_uint_gt(n, 1000);
+}
+
+/* The end of the JSON value that starts with the brace at s: after the
+ * bracket that balances it (strings stepped over), or the end of the
+ * text when none does. */
+static const char *value_end(const char *s)
+{
+    int depth = 0, in_string = 0;
+    for (; *s; s++) {
+        if (in_string) {
+            if (*s == '\\' && s[1]) s++;
+            else if (*s == '"') in_string = 0;
+        } else if (*s == '"') {
+            in_string = 1;
+        } else if (*s == '{' || *s == '[') {
+            depth++;
+        } else if ((*s == '}' || *s == ']') && --depth == 0) {
+            return s + 1;
+        }
+    }
+    return s;
+}
+
+/* Parses every example of the page; returns how many there are. */
+static int check_examples(const char *page)
+{
+    static char text[1 << 18];
+    const char *line;
+    int n = 0;
+    render(page, text, sizeof text);
+    for (line = text; *line; line += strcspn(line, "\n"), line += *line == '\n') {
+        const char *start = line + strspn(line, " \t"), *end;
+        cJSON *v;
+        if (*start != '{') continue;
+        end = value_end(start);
+        v = cJSON_ParseWithLength(start, (size_t)(end - start));
+        ck_assert_msg(v != NULL, "%s: an example is not JSON:\n%.*s", page, (int)(end - start),
+                      start);
+        cJSON_Delete(v);
+        n++;
+        line = end;
+    }
+    return n;
+}
+
+/* The primitives, files and inline meshes, a job list, keys, a job's
+ * overrides, the meshes and objects example and the whole scene. */
+START_TEST(scene_format_examples_are_json)
+{
+    ck_assert_int_ge(check_examples("man/scanlit-scene.5"), 13);
+}
+END_TEST
+
+/* The scene a mesh file is rendered with. */
+START_TEST(command_examples_are_json)
+{
+    ck_assert_int_ge(check_examples("man/scanlit.1"), 1);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("docs");
+    if (system("command -v man >/dev/null 2>&1 && command -v col >/dev/null 2>&1") != 0) {
+        ts_skip("scene_format_examples_are_json", 1, "man or col is not installed");
+        ts_skip("command_examples_are_json", 1, "man or col is not installed");
+    } else {
+        ts_add(s, "scene_format_examples_are_json", scene_format_examples_are_json, 0);
+        ts_add(s, "command_examples_are_json", command_examples_are_json, 0);
+    }
+    return ts_run(s);
+}
