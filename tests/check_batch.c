@@ -172,14 +172,6 @@ START_TEST(a_bad_output_stops_the_run_before_any_frame)
 }
 END_TEST
 
-/* The number of times needle occurs in hay. */
-static int count(const char *hay, const char *needle)
-{
-    int n = 0;
-    for (; (hay = strstr(hay, needle)); hay++) n++;
-    return n;
-}
-
 START_TEST(a_missing_mesh_is_reported_once_for_all_its_frames)
 {
     /* 24 frames need the missing mesh: one message names it, at the key
@@ -188,7 +180,7 @@ START_TEST(a_missing_mesh_is_reported_once_for_all_its_frames)
                               "{\"objects\": [{\"mesh\": {\"file\": \"gone.obj\"}}], "
                               "\"jobs\": [{\"output\": \"f-##.png\", \"frames\": 24}]}"), 0);
     ck_assert_int_eq(run_in("once24", "-j2 s.json"), 1);
-    ck_assert_int_eq(count(err, "gone.obj"), 1);
+    ck_assert_int_eq(tp_count(err, "gone.obj"), 1);
     ck_assert_ptr_nonnull(strstr(err, "s.json:1:32: error: cannot read mesh file 'gone.obj'"));
     ck_assert_ptr_nonnull(strstr(err, "scanlit: 24 frames not rendered because of the error at s.json:1:32\n"));
     ck_assert_int_eq(sh("test ! -e once24/f-01.png"), 0);
@@ -202,7 +194,7 @@ START_TEST(an_unreadable_mesh_fails_only_the_jobs_that_need_it)
      * is printed once, at load; the frame is counted against it. */
     ck_assert_int_eq(run_in("list2", "-j2 %s/joblist.json", scenes), 1);
     ck_assert_ptr_nonnull(strstr(err, "scanlit: 1 frame not rendered because of the error at "));
-    ck_assert_int_eq(count(err, "cannot read mesh file"), 1);
+    ck_assert_int_eq(tp_count(err, "cannot read mesh file"), 1);
     ck_assert_ptr_null(strstr(err, "job 1 frame"));
     ck_assert_int_eq(sh("cd list2/list && test -s spin-1.png && test -s spin-2.png && "
                         "test -s big.png && test ! -e broken.png"), 0);

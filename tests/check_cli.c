@@ -322,21 +322,13 @@ START_TEST(missing_mesh_file_is_reported_without_a_position)
 }
 END_TEST
 
-/* The number of times needle occurs in hay. */
-static int occurrences(const char *hay, const char *needle)
-{
-    int n = 0;
-    for (; (hay = strstr(hay, needle)); hay++) n++;
-    return n;
-}
-
 /* Three frames of one job, all empty: one warning, saying why and what
  * to do; -q silences it. */
 START_TEST(frames_that_draw_nothing_warn_once_per_job)
 {
     ck_assert_int_eq(scanlit("-D objects.0.translate=[0,0,50] -o %s/away-#.png "
                              "tests/scenes/tetra.json", tmp), 0);
-    ck_assert_int_eq(occurrences(err, "drew nothing"), 1);
+    ck_assert_int_eq(tp_count(err, "drew nothing"), 1);
     /* whichever frame finishes first */
     ck_assert_ptr_nonnull(strstr(err, "tests/scenes/tetra.json: warning: job 1 frame "));
     ck_assert_ptr_nonnull(strstr(err, " drew nothing: of its 4 polygons: 4 behind the camera "

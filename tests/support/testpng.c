@@ -88,6 +88,13 @@ int tp_run(const char *cmd, char *err, size_t size)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
+int tp_count(const char *hay, const char *needle)
+{
+    int n = 0;
+    for (; (hay = strstr(hay, needle)); hay++) n++;
+    return n;
+}
+
 /* Creates every directory on the way to path, then the file. */
 int tp_write(const char *path, const char *text)
 {

@@ -32,4 +32,7 @@ int tp_write(const char *path, const char *text);
  * with its standard error in err (NUL-terminated, truncated to size). */
 int tp_run(const char *cmd, char *err, size_t size);
 
+/* The number of times needle occurs in hay (overlapping ones too). */
+int tp_count(const char *hay, const char *needle);
+
 #endif
