@@ -338,8 +338,6 @@ int img_encode(const img *im, img_kind kind, const img_format *fmt,
     char msg[512];
     int rc;
     msg[0] = '\0';
-    if (!im->rgba || im->width <= 0 || im->height <= 0)
-        return err_set(err, name, 0, 0, NULL, "the image is empty");
     if (kind == IMG_PNG)
         rc = img_png_write(im, fmt, out, msg, sizeof msg);
     else
