@@ -63,6 +63,10 @@ typedef struct sl_load_options {
     const char *const *sets; /* "PATH=VALUE" overrides, applied in order */
     size_t nsets;
     const char *shading;     /* non-NULL: the shading of every object */
+    /* What each of sets was given as ("--samples 9"), in place of a file
+     * name in the messages about its value; NULL (or a NULL entry) for
+     * "--set PATH=VALUE". */
+    const char *const *set_names;
 } sl_load_options;
 
 typedef struct sl_scene sl_scene;
@@ -77,6 +81,14 @@ typedef struct sl_scene sl_scene;
  * error in diag, and sl_render fails for those jobs with it. */
 sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
                         sl_diag *diag);
+/* The same for a scene held in memory: len bytes of text (copied; the
+ * caller keeps it). name stands for the file in messages and gives the
+ * default output name (its base name + ".png"); relative paths in the
+ * text resolve against base_dir (NULL or "": the current directory). The
+ * text is not among sl_scene_dep's files; what it includes is. */
+sl_scene *sl_scene_load_string(const char *name, const char *text, size_t len,
+                               const char *base_dir, const sl_load_options *opt,
+                               sl_diag *diag);
 void sl_scene_free(sl_scene *s);
 
 /* One job of a scene: where its frames go and which frames it has. */
@@ -107,13 +119,18 @@ const char *sl_light_name(int i);
  * into buf. Returns 0, or -1 when buf is too small. */
 int sl_output_path(const char *pattern, int frame, char *buf, size_t size);
 
-/* Figures about one rendered frame. */
+/* Figures about one rendered frame. outside, clipped and culled count
+ * the polygons left out for each reason, so that a frame showing nothing
+ * can say why. */
 typedef struct sl_stats {
     long long triangles_in;   /* polygons submitted */
     long long polygons_drawn; /* after culling and clipping */
     long long spans;
     long long pixels;         /* pixels shaded (passed the depth test) */
     double ms;
+    long long outside;        /* behind the camera or beside its view */
+    long long clipped;        /* nearer than near or beyond far */
+    long long culled;         /* facing the way render.cull removes */
 } sl_stats;
 
 typedef struct sl_image sl_image;
@@ -232,6 +249,31 @@ sl_image *sl_render(const sl_scene *s, size_t job, int frame,
  * temporary name in the same directory and renamed into place; missing
  * directories are created. Returns 0, or -1 with err filled. */
 int sl_image_write(const sl_image *img, const char *path, sl_error *err);
+
+/* The formats sl_image_encode writes. */
+enum sl_format { SL_FORMAT_PNG = 0, SL_FORMAT_EXR = 1 };
+
+/* Where sl_image_encode sends an image: write takes the n bytes at data,
+ * all of them, after those sent before, and returns 0, or -1 with errno
+ * set (its reason goes into the error). */
+typedef int (*sl_write_fn)(void *ctx, const void *data, size_t n);
+
+/* Encodes the image as format (SL_FORMAT_PNG or SL_FORMAT_EXR) with the
+ * encoding the job's render settings asked for, as sl_image_write would,
+ * and sends it to write with ctx: the same bytes the file would hold.
+ * PNG goes out as it is made; OpenEXR is made whole in memory first (its
+ * chunk offset table goes before the chunks but is known last). Returns
+ * 0, or -1 with err filled. */
+int sl_image_encode(const sl_image *img, int format, sl_write_fn write,
+                    void *ctx, sl_error *err);
+
+/* Checks, before any rendering, that sl_image_write could write an image
+ * to path: its extension names a format, it is not a directory, and its
+ * directory exists or can be made and takes new files (a temporary file
+ * is made in the deepest directory that exists, and removed). Nothing it
+ * makes stays. Returns 0, or -1 with err filled, naming the directory at
+ * fault. */
+int sl_output_check(const char *path, sl_error *err);
 
 int sl_image_width(const sl_image *img);
 int sl_image_height(const sl_image *img);

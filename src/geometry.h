@@ -56,6 +56,7 @@ typedef struct geo_frame {
     size_t cap_gv;
     clip_vert *cbuf;           /* a polygon being clipped */
     size_t cap_cbuf;
+    long long outside, clipped, culled; /* faces left out, by reason (sl_stats) */
 } geo_frame;
 
 /* Builds g from every object of f (an object without a mesh or material,

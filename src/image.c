@@ -3,6 +3,7 @@
  * temporary file in the target's directory renamed into place, nothing
  * left behind on failure). The encoders are in png_io.c and exr_io.c. */
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdint.h>
@@ -59,6 +60,15 @@ float img_srgb_encode(float linear)
 {
     if (linear <= 0.0031308f) return 12.92f * linear;
     return 1.055f * powf(linear, 1.0f / 2.4f) - 0.055f;
+}
+
+/* The inverse of img_srgb_encode, in double so that the result is the
+ * formula's to the float's last bit. */
+float img_srgb_decode(float encoded)
+{
+    double c = encoded;
+    if (c <= 0.04045) return (float)(c / 12.92);
+    return (float)pow((c + 0.055) / 1.055, 2.4);
 }
 
 /* Encoded, clamped and rounded to 8 bits: the definition the table follows. */
@@ -145,6 +155,8 @@ float img_half_value(float v)
     return fabsf(v) > 65504.0f ? copysignf(INFINITY, v) : v;
 }
 
+/* The format named by the extension of path's last component: 0, or -1
+ * with err saying which extensions are supported. */
 int img_kind_of(const char *path, img_kind *kind, sl_error *err)
 {
     const char *base = strrchr(path, '/');
@@ -202,25 +214,58 @@ static int img_mkdir1(const char *dir)
     return -1;
 }
 
-/* mkdir -p: creates each component of dir in turn. dir is cut at each
- * '/' during the walk and restored. 0, or -1 with err naming the
- * component that failed. */
-static int img_mkdirs(char *dir, const char *path, sl_error *err)
+/* A walk down the directories of an image's path (img_walk): the path,
+ * where a failure is reported, and how far the checking walk got. */
+typedef struct img_dirs {
+    const char *path;
+    sl_error *err;
+    size_t found;    /* length of the deepest directory that exists */
+    size_t missing;  /* length of the first that does not, or 0 */
+} img_dirs;
+
+/* Calls step with each directory on the way down dir ("a", then "a/b"
+ * for "a/b/"; dir is cut at each '/' for the call and restored) until one
+ * returns non-zero; returns that, or 0. */
+static int img_walk(char *dir, int (*step)(const char *dir, img_dirs *d), img_dirs *d)
 {
     char *p = dir + strspn(dir, "/");
-    while (*p) {
+    int rc = 0;
+    while (*p && rc == 0) {
         char saved;
-        int rc;
         p += strcspn(p, "/");
         saved = *p;
         *p = '\0';
-        rc = img_mkdir1(dir);
-        if (rc != 0)
-            img_sys_error(err, path, "cannot create directory '%s'", dir);
+        rc = step(dir, d);
         *p = saved;
-        if (rc != 0) return -1;
         p += strspn(p, "/");
     }
+    return rc;
+}
+
+/* mkdir -p, one directory: 0, or -1 with the error naming it. */
+static int img_make_step(const char *dir, img_dirs *d)
+{
+    if (img_mkdir1(dir) == 0) return 0;
+    return img_sys_error(d->err, d->path, "cannot create directory '%s'", dir);
+}
+
+/* The checking walk, one directory: 0 when it is one, 1 (stop) when it
+ * does not exist, -1 with the error naming it when something else is in
+ * the way or it cannot be looked at. */
+static int img_find_step(const char *dir, img_dirs *d)
+{
+    struct stat st;
+    if (stat(dir, &st) != 0) {
+        if (errno != ENOENT)
+            return img_sys_error(d->err, d->path, "cannot create directory '%s'", dir);
+        d->missing = strlen(dir);
+        return 1;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        errno = ENOTDIR;
+        return img_sys_error(d->err, d->path, "cannot create directory '%s'", dir);
+    }
+    d->found = strlen(dir);
     return 0;
 }
 
@@ -233,11 +278,12 @@ static int img_open_temp(const char *path, char **tmp, sl_error *err)
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
     size_t size = strlen(path) + sizeof "..XXXXXX";
     char *name = malloc(size);
+    img_dirs d = {path, err, 0, 0};
     int fd = -1;
     if (!name) return err_set(err, path, 0, 0, NULL, "out of memory");
     memcpy(name, path, dirlen);
     name[dirlen] = '\0';
-    if (img_mkdirs(name, path, err) != 0) goto fail;
+    if (img_walk(name, img_make_step, &d) != 0) goto fail;
     snprintf(name + dirlen, size - dirlen, ".%s.XXXXXX", path + dirlen);
     fd = img_refused(name) ? -1 : mkstemp(name);
     if (fd < 0) {
@@ -261,20 +307,86 @@ fail:
     return -1;
 }
 
-/* Encodes im into fd with the writer for kind; -1 with err on failure. */
-static int img_encode(const img *im, const char *path, img_kind kind,
-                      const img_format *fmt, int fd, sl_error *err)
+/* Makes and removes the temporary file img_write would make, but in
+ * dir[0..d->found) (the current directory, or "/", when d->found is 0),
+ * the deepest directory that exists, after which a file or directory can
+ * be made there; dir has room for it. Only trying says so: permissions do
+ * not bind root, a read-only mount has any, and the name may be too long.
+ * 0, or -1 with err naming the directory that could not be written, or
+ * made. */
+static int img_probe(char *dir, const img_dirs *d, sl_error *err)
+{
+    const char *slash = strrchr(d->path, '/');
+    size_t at = d->found ? d->found + 1 : dir[0] == '/';
+    int fd;
+    sprintf(dir + at, ".%s.XXXXXX", slash ? slash + 1 : d->path);
+    fd = img_refused(dir) ? -1 : mkstemp(dir);
+    if (fd >= 0) {
+        close(fd);
+        unlink(dir);
+        return 0;
+    }
+    if (d->missing)
+        return img_sys_error(err, d->path, "cannot create directory '%.*s'",
+                             (int)d->missing, d->path);
+    if (at == 0) return img_sys_error(err, d->path, "cannot create files in directory '.'");
+    return img_sys_error(err, d->path, "cannot create files in directory '%.*s'",
+                         (int)(d->found ? d->found : 1), d->path);
+}
+
+int img_check_path(const char *path, sl_error *err)
+{
+    const char *slash = strrchr(path, '/');
+    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+    char *dir = malloc(strlen(path) + sizeof "..XXXXXX");
+    img_dirs d = {path, err, 0, 0};
+    struct stat st;
+    img_kind kind;
+    int rc = -1;
+    if (!dir) return err_set(err, path, 0, 0, NULL, "out of memory");
+    memcpy(dir, path, dirlen);
+    dir[dirlen] = '\0';
+    if (img_kind_of(path, &kind, err) == 0) {
+        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+            err_set(err, path, 0, 0, NULL, "is a directory: the output must be an image file's path");
+        else if (img_walk(dir, img_find_step, &d) >= 0)
+            rc = img_probe(dir, &d, err);
+    }
+    free(dir);
+    return rc;
+}
+
+int img_encode(const img *im, img_kind kind, const img_format *fmt,
+               const img_sink *out, const char *name, sl_error *err)
 {
     char msg[512];
     int rc;
     msg[0] = '\0';
     if (kind == IMG_PNG)
-        rc = img_png_write(im, fmt, fd, msg, sizeof msg);
+        rc = img_png_write(im, fmt, out, msg, sizeof msg);
     else
-        rc = img_exr_write(im, fmt, fd, path, msg, sizeof msg);
+        rc = img_exr_write(im, fmt, out, name, msg, sizeof msg);
     if (rc != 0)
-        return err_set(err, path, 0, 0, NULL, "cannot write %s: %s",
+        return err_set(err, name, 0, 0, NULL, "cannot write %s: %s",
                        kind == IMG_PNG ? "PNG" : "OpenEXR", msg);
+    return 0;
+}
+
+/* The sink of a file descriptor (ctx points to it): all of data,
+ * retrying short writes. */
+static int img_fd_put(void *ctx, const void *data, size_t n)
+{
+    const char *p = data;
+    while (n > 0) {
+        ssize_t w = write(*(const int *)ctx, p, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) {
+            if (w == 0) errno = EIO;
+            return -1;
+        }
+        p += w;
+        n -= (size_t)w;
+    }
     return 0;
 }
 
@@ -284,6 +396,7 @@ int img_write(const img *im, const char *path, const img_format *fmt,
               sl_error *err)
 {
     img_kind kind = IMG_PNG;
+    img_sink out;
     char *tmp = NULL;
     int fd, rc;
     if (img_kind_of(path, &kind, err) != 0) return -1;
@@ -291,7 +404,9 @@ int img_write(const img *im, const char *path, const img_format *fmt,
         return err_set(err, path, 0, 0, NULL, "the image is empty");
     fd = img_open_temp(path, &tmp, err);
     if (fd < 0) return -1;
-    rc = img_encode(im, path, kind, fmt, fd, err);
+    out.write = img_fd_put;
+    out.ctx = &fd;
+    rc = img_encode(im, kind, fmt, &out, path, err);
     /* close can be the first to report a failed write (NFS, quotas) */
     if (close(fd) != 0 && rc == 0) rc = img_sys_error(err, path, "cannot write");
     if (rc == 0 && rename(tmp, path) != 0)

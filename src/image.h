@@ -24,14 +24,25 @@ typedef struct img_format {
     bool exr_float;  /* EXR colour channels: float, else half */
 } img_format;
 
+/* Where an encoded image goes: write sends the n bytes at data, all of
+ * them, after those sent before; it returns 0, or -1 with errno set. */
+typedef struct img_sink {
+    int (*write)(void *ctx, const void *data, size_t n);
+    void *ctx;
+} img_sink;
+
+typedef enum { IMG_PNG, IMG_EXR } img_kind;
+
 /* Allocates a width x height image, cleared to zero, with the AOV planes
  * that aovs (AOV_* bits of scene.h) asks for. Returns 0, or -1 leaving im
  * empty. */
 int img_alloc(img *im, int width, int height, unsigned aovs);
 void img_free(img *im);
 
-/* The sRGB transfer function (IEC 61966-2-1) for a linear value. */
+/* The sRGB transfer function (IEC 61966-2-1) for a linear value, and
+ * its inverse: the linear value of an sRGB one. */
 float img_srgb_encode(float linear);
+float img_srgb_decode(float encoded);
 
 /* The 8-bit sRGB level of a linear value without a pow per sample: step[k]
  * is the smallest linear value whose level is k + 1, found by bisection on
@@ -78,8 +89,6 @@ static inline unsigned img_png_level(float v, const img_format *fmt, const img_s
  * (exr_io.c). */
 float img_half_value(float v);
 
-typedef enum { IMG_PNG, IMG_EXR } img_kind;
-
 /* The format named by the extension of path's last component (.png or
  * .exr, case-insensitive): 0, or -1 with err saying which extensions are
  * supported. */
@@ -92,10 +101,25 @@ int img_kind_of(const char *path, img_kind *kind, sl_error *err);
 int img_write(const img *im, const char *path, const img_format *fmt,
               sl_error *err);
 
-/* A seam for the tests, NULL otherwise. When set, img_write calls it with
- * each directory and temporary file it is about to create, and a non-zero
- * return (errno set) makes that creation fail: the tests' directory that
- * refuses new files, whoever runs them (permissions do not stop root). */
+/* Encodes im as kind into out, with fmt's encoding. name labels the
+ * messages (err's file). Returns 0, or -1 with err filled ("cannot write
+ * PNG: REASON"). */
+int img_encode(const img *im, img_kind kind, const img_format *fmt,
+               const img_sink *out, const char *name, sl_error *err);
+
+/* Checks that img_write could write path, creating nothing that stays:
+ * its extension names a format, it is not a directory, and the
+ * directories on the way are directories or missing ones that can be
+ * made (the deepest that exists takes a new file: one is made and
+ * removed, through img_create_hook). Returns 0, or -1 with err filled,
+ * naming the directory at fault. */
+int img_check_path(const char *path, sl_error *err);
+
+/* A seam for the tests, NULL otherwise. When set, img_write and
+ * img_check_path call it with each directory and file they are about to
+ * create, and a non-zero return (errno set) makes that creation fail: the
+ * tests' directory that refuses new files, whoever runs them (permissions
+ * do not stop root). */
 extern int (*img_create_hook)(const char *path);
 
 #endif

@@ -325,6 +325,9 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
         stats->polygons_drawn = (long long)fc.geo->npolys;
         stats->spans = pool.spans;
         stats->pixels = pool.pixels;
+        stats->outside = fc.geo->outside;
+        stats->clipped = fc.geo->clipped;
+        stats->culled = fc.geo->culled;
         stats->ms = now_ms() - t0;
     }
     return 0;

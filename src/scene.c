@@ -157,16 +157,31 @@ static void check_jobs(scn_loader *doc, sl_diag *diag)
     }
 }
 
-/* The names of the files read, kept by the model for make. Returns 0 or
- * -1 (out of memory). */
+/* A scene without lights is lit by ambient light and emission alone,
+ * which is seldom what its author meant: each such scene (not each of
+ * its jobs) gets a warning. */
+static void warn_unlit(scn_loader *doc, sl_diag *diag)
+{
+    size_t i;
+    for (i = 0; i < doc->model->njobs; i++) {
+        scn_ctx c;
+        if (doc->model->jobs[i].view.nlights > 0) continue;
+        ctx_init(&c, doc, doc->jobs[i].tree, diag);
+        scn_warn(&c, "lights", 1, "no lights: only 'ambient' and the materials' "
+                 "'emission' light the scene, so its objects look flat");
+    }
+}
+
+/* The names of the files read, kept by the model for make (text given
+ * in memory is no file). Returns 0 or -1 (out of memory). */
 static int keep_files(scn_loader *doc)
 {
     scn_doc *model = doc->model;
     size_t i;
     if (!(model->files = calloc(doc->nfiles ? doc->nfiles : 1, sizeof *model->files)))
         return -1;
-    for (i = 0; i < doc->nfiles; i++, model->nfiles++)
-        if (!(model->files[i] = strdup(doc->files[i].file))) return -1;
+    for (i = doc->text_dir ? 1 : 0; i < doc->nfiles; i++)
+        if (!(model->files[model->nfiles++] = strdup(doc->files[i].file))) return -1;
     return 0;
 }
 
@@ -183,7 +198,10 @@ static int load_rest(scn_loader *doc, const char *path, const sl_load_options *o
     if (scn_jobs_load(doc, path, opt, diag) || compile_jobs(doc, diag) || keep_files(doc))
         return scn_push_oom(diag, path);
     if (sl_diag_errors(diag) - doc->deferred == errors_before) check_jobs(doc, diag);
-    return sl_diag_errors(diag) - doc->deferred > errors_before ? -1 : 0;
+    if (sl_diag_errors(diag) - doc->deferred > errors_before) return -1;
+    /* a warning would only be noise beside a mesh file that failed */
+    if (sl_diag_errors(diag) == errors_before) warn_unlit(doc, diag);
+    return 0;
 }
 
 /* Where entry i of d sorts against entry j: its file (ranked by first
@@ -221,7 +239,7 @@ static void sort_diag(sl_diag *d, size_t from)
         for (i = 0; i < k; i++)
             for (j = start[i]; j == start[i] || (j < d->count && d->items[j].severity == SL_NOTE); j++)
                 sorted[m++] = d->items[j];
-        if (m) memcpy(d->items + from, sorted, m * sizeof *sorted);
+        if (m) memcpy(d->items + from, sorted, m * sizeof *sorted); /* items may be NULL */
     }
     free(start);
     free(sorted);
@@ -236,22 +254,41 @@ static void loader_free(scn_loader *doc)
     for (i = 0; i < doc->nfiles; i++) js_free(&doc->files[i]);
     free(doc->files);
     free(doc->specs);
+    free(doc->text_dir);
 }
 
-scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag)
+/* dir as scn_file_dir gives it: "" for none, else with a trailing '/'
+ * (malloc'd; NULL when out of memory). */
+static char *as_dir(const char *dir)
+{
+    size_t n = dir ? strlen(dir) : 0;
+    char *d = malloc(n + 2);
+    if (!d) return NULL;
+    if (n) memcpy(d, dir, n);
+    if (n && dir[n - 1] != '/') d[n++] = '/';
+    d[n] = '\0';
+    return d;
+}
+
+/* Loads the file at path, or when text is non-NULL its len bytes named
+ * path, whose relative paths resolve against dir. */
+static scn_doc *load(const char *path, const char *text, size_t len,
+                     const char *dir, const sl_load_options *opt, sl_diag *diag)
 {
     static const sl_load_options none;
     size_t before = sl_diag_errors(diag), start = diag->count;
     scn_loader doc;
     int failed;
     memset(&doc, 0, sizeof doc);
-    if (!(doc.model = calloc(1, sizeof *doc.model))) {
+    if (!(doc.model = calloc(1, sizeof *doc.model)) ||
+        (text && !(doc.text_dir = as_dir(dir)))) {
+        free(doc.model);
         scn_push_oom(diag, path);
         return NULL;
     }
     doc.model->shading = -1;
     ast_init(&doc.model->assets, scn_free_asset);
-    failed = scn_src_load(&doc, path, &doc.base.tree, diag) ||
+    failed = scn_src_load(&doc, path, text, len, &doc.base.tree, diag) ||
              load_rest(&doc, path, opt ? opt : &none, diag, before);
     loader_free(&doc);
     if (failed) {
@@ -260,4 +297,16 @@ scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag)
     }
     sort_diag(diag, start);
     return doc.model;
+}
+
+scn_doc *scn_load(const char *path, const sl_load_options *opt, sl_diag *diag)
+{
+    return load(path, NULL, 0, NULL, opt, diag);
+}
+
+scn_doc *scn_load_text(const char *name, const char *text, size_t len,
+                       const char *dir, const sl_load_options *opt,
+                       sl_diag *diag)
+{
+    return load(name, text, len, dir, opt, diag);
 }

@@ -44,7 +44,7 @@ static char *naming_dir(const scn_ctx *c, const char *keypath)
     char buf[512];
     scn_origin o;
     scn_origin_of(c->tree, keypath, &o, buf, sizeof buf);
-    return scn_dirname(c->doc->files[o.kind == ORG_SET ? 0 : o.file].file);
+    return scn_file_dir(c->doc, o.kind == ORG_SET ? 0 : o.file);
 }
 
 const ast_entry *scn_asset(scn_ctx *c, ast_kind kind, const char *keypath,

@@ -81,6 +81,8 @@ typedef struct scn_loader {
     scn_spec *specs;
     size_t nspecs, capspecs;
     size_t deferred;  /* errors in diag that fail only the jobs needing them */
+    char *text_dir;   /* files[0] is text, not a file: where its relative
+                         paths resolve ("" or ending in '/'); NULL for a file */
 } scn_loader;
 
 /* One reading of a tree. diag NULL reports nothing; loading non-NULL
@@ -137,13 +139,21 @@ int scn_apply_sets(scn_tree *t, const sl_load_options *opt, sl_diag *diag);
 
 /* ---- scene_src.c: files, includes ---- */
 
-/* Adds the file at path and every file it includes to doc->files and
- * builds their merged tree into t. Returns 0 (with any errors reported),
- * or -1 when reading must stop (a file that is not JSON, out of memory). */
-int scn_src_load(scn_loader *doc, const char *path, scn_tree *t, sl_diag *diag);
-/* The directory part of path, with its trailing '/', or "" (malloc'd). */
-char *scn_dirname(const char *path);
-/* rel resolved against dir (as scn_dirname gives it), malloc'd. */
+/* Adds the file at path (or when text is non-NULL its len bytes, named
+ * path in messages) and every file it includes to doc->files and builds
+ * their merged tree into t. Returns 0 (with any errors reported), or -1
+ * when reading must stop (a file that is not JSON, out of memory). */
+int scn_src_load(scn_loader *doc, const char *path, const char *text,
+                 size_t len, scn_tree *t, sl_diag *diag);
+/* The directory that relative paths in files[k] resolve against, with its
+ * trailing '/', or "" (malloc'd; NULL when out of memory). */
+char *scn_file_dir(const scn_loader *doc, size_t k);
+/* For a file at path that could not be opened with errno err: when err
+ * is ENOENT and path's directory holds a name close to path's last
+ * component (a misspelling, by js_suggest), " (did you mean 'DIR/NAME'?)"
+ * with path's directory as written; else "". Written into buf. */
+const char *scn_missing_hint(const char *path, int err, char *buf, size_t size);
+/* rel resolved against dir (as scn_file_dir gives it), malloc'd. */
 char *scn_path_join(const char *dir, const char *rel);
 
 /* ---- scene_read.c: typed values ---- */
@@ -155,11 +165,14 @@ typedef struct scn_range {
 } scn_range;
 
 /* The shape of a value: n numbers (1..4), and whether one number may
- * stand for all of them; what names the shape in messages. */
+ * stand for all of them; what names the shape in messages. A colour
+ * (hex) may also be the string "#rrggbb" or "#rgb", sRGB as colour
+ * pickers write it, which is decoded to linear. */
 typedef struct scn_kind {
     int n;
     bool splat;
     const char *what;
+    bool hex;
 } scn_kind;
 
 extern const scn_kind SCN_NUMBER, SCN_COLOUR, SCN_VEC3, SCN_SCALE;
@@ -210,6 +223,11 @@ int scn_check_keys(scn_ctx *c, const cJSON *obj, const char *path,
 /* Reports v unless it is an object ("'name' must be an object"). */
 int scn_need_object(scn_ctx *c, const cJSON *v, const char *path,
                     const char *name);
+/* v in a few words, for "must be X, not Y", into buf (SCN_DESCRIBE
+ * bytes): the string in quotes (cut after about 20 bytes), the number,
+ * an array of N values, an empty array, an object, true, false or null. */
+#define SCN_DESCRIBE 64
+const char *scn_describe(char *buf, const cJSON *v);
 /* A number for messages: integers without a fraction. */
 const char *scn_fmt_num(char buf[32], double v);
 /* "a, b or c" into buf. */

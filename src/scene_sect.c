@@ -18,7 +18,7 @@ static const char *const exr_pixels[] = {"half", "float"};
 static const char *const aov_names[] = {"depth", "normal"};
 
 static const char *const camera_keys[] = {"type", "position", "target", "up",
-                                          "fov", "height", "near", "far"};
+                                          "fov", "height", "near", "far", "fit"};
 static const char *const camera_types[] = {"perspective", "orthographic"};
 
 static const char *const material_keys[] = {
@@ -60,8 +60,9 @@ void scn_default_render(render_settings *r)
 static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
                            float *rgba)
 {
-    static const scn_kind rgba_kind = {3, true, "a colour: a number, [r, g, b] or [r, g, b, a]"};
-    char p[256];
+    static const scn_kind rgba_kind = {
+        3, true, "a colour: a number, [r, g, b], [r, g, b, a] or \"#rrggbb\"", true};
+    char p[256], what[SCN_DESCRIBE];
     const cJSON *v = scn_item(obj, "background"), *e;
     float tmp[4];
     int i = 0;
@@ -74,7 +75,8 @@ static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
     }
     cJSON_ArrayForEach(e, v) {
         if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble))
-            return scn_err(c, p, 0, "'background' must be %s", rgba_kind.what);
+            return scn_err(c, p, 0, "'background' must be %s; entry %d is %s", rgba_kind.what,
+                           i, scn_describe(what, e));
         tmp[i++] = (float)e->valuedouble;
     }
     memcpy(rgba, tmp, sizeof tmp);
@@ -85,14 +87,15 @@ static int read_background(scn_ctx *c, const cJSON *obj, const char *path,
 static int read_aovs(scn_ctx *c, const cJSON *obj, const char *path,
                      unsigned *out)
 {
-    char p[256], ep[256];
+    char p[256], ep[256], what[SCN_DESCRIBE];
     const cJSON *v = scn_item(obj, "aovs"), *e;
     unsigned bits = 0;
     int i = 0, a, bad = 0;
     if (!v) return 0;
     scn_join(c, p, sizeof p, path, "aovs");
     if (!cJSON_IsArray(v))
-        return scn_err(c, p, 0, "'aovs' must be an array of \"depth\" and \"normal\"");
+        return scn_err(c, p, 0, "'aovs' must be an array of \"depth\" and \"normal\", not %s",
+                       scn_describe(what, v));
     cJSON_ArrayForEach(e, v) {
         scn_joini(c, ep, sizeof ep, p, i++);
         if (scn_rd_enum(c, e, ep, "aovs", "aov", aov_names, 2, &a)) bad = -1;
@@ -214,6 +217,7 @@ int scn_read_camera(scn_ctx *c, const cJSON *v, const char *path,
     bad |= scn_get_num(c, v, path, "height", &positive, &out->height);
     bad |= scn_get_num(c, v, path, "near", &positive, &out->near);
     bad |= scn_get_num(c, v, path, "far", &positive, &out->far);
+    bad |= scn_get_bool(c, v, path, "fit", &out->fit);
     out->ortho = type == 1;
     return bad;
 }
@@ -328,7 +332,7 @@ static int read_spot(scn_ctx *c, const cJSON *v, const char *path,
 int scn_read_light(scn_ctx *c, const cJSON *v, const char *path,
                    scn_light_def *out)
 {
-    static const scn_kind att_kind = {3, false, "[c, l, q]"};
+    static const scn_kind att_kind = {3, false, "[c, l, q]", false};
     scn_value color = constant(1, 1, 1);
     int type = -1, bad = 0;
     memset(out, 0, sizeof *out);

@@ -5,6 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
+#include <sys/stat.h>
+#include "image.h"
 #include "scanlit.h"
 #include "testexr.h"
 #include "testsuite.h"
@@ -84,11 +87,266 @@ START_TEST(depth_and_normal_aovs_hold_known_values)
 }
 END_TEST
 
+/* A scene in memory: its mesh file found from the base directory given
+ * (with or without a trailing '/'), its default output named after it,
+ * and only the mesh file among its dependencies. */
+START_TEST(string_scene_resolves_paths_from_its_base_dir)
+{
+    static const char text[] =
+        "{\"meshes\": {\"t\": {\"file\": \"tetra.obj\"}},"
+        " \"lights\": [{\"type\": \"point\", \"position\": [2, 3, 4]}],"
+        " \"objects\": [{\"mesh\": \"t\"}]}";
+    static const char *const dirs[] = {"tests/scenes", "tests/scenes/"};
+    sl_job_info info;
+    sl_diag d;
+    sl_scene *s;
+    int i;
+    for (i = 0; i < 2; i++) {
+        sl_diag_init(&d);
+        s = sl_scene_load_string("memory/held.json", text, sizeof text - 1, dirs[i], NULL, &d);
+        ck_assert_ptr_nonnull(s);
+        ck_assert_uint_eq(d.count, 0);
+        ck_assert_str_eq(sl_scene_dep(s, 0), "tests/scenes/tetra.obj");
+        ck_assert_ptr_null(sl_scene_dep(s, 1));
+        ck_assert_int_eq(sl_scene_job(s, 0, &info), 0);
+        ck_assert_str_eq(info.output, "held.png");
+        sl_scene_free(s);
+        sl_diag_free(&d);
+    }
+}
+END_TEST
+
+/* Errors in a scene in memory are placed in its text, under its name. */
+START_TEST(string_scene_errors_carry_its_name)
+{
+    static const char text[] = "{\"render\": {\"width\": 0}}";
+    sl_diag d;
+    sl_diag_init(&d);
+    ck_assert_ptr_null(sl_scene_load_string("held", text, sizeof text - 1, NULL, NULL, &d));
+    ck_assert_uint_eq(sl_diag_errors(&d), 1);
+    ck_assert_str_eq(d.items[0].file, "held");
+    ck_assert_int_eq(d.items[0].line, 1);
+    ck_assert_int_eq(d.items[0].column, 22);
+    sl_diag_free(&d);
+}
+END_TEST
+
+/* Frame 1 of the scene file at path (the image outlives the scene). */
+static sl_image *render_file(const char *path)
+{
+    sl_diag d;
+    sl_error e;
+    sl_scene *s;
+    sl_image *im;
+    sl_diag_init(&d);
+    s = sl_scene_load(path, NULL, &d);
+    ck_assert_ptr_nonnull(s);
+    im = sl_render(s, 0, 1, NULL, NULL, &e);
+    ck_assert_ptr_nonnull(im);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+    return im;
+}
+
+/* A buffer that sl_image_encode writes into; a write fails (EPIPE) once
+ * it would hold more than limit bytes. */
+typedef struct sink {
+    unsigned char data[1 << 16];
+    size_t len, limit;
+} sink;
+
+static int put(void *ctx, const void *data, size_t n)
+{
+    sink *s = ctx;
+    if (s->len + n > s->limit) {
+        errno = EPIPE;
+        return -1;
+    }
+    memcpy(s->data + s->len, data, n);
+    s->len += n;
+    return 0;
+}
+
+/* Whether the file at path holds exactly the n bytes at data. */
+static int file_holds(const char *path, const unsigned char *data, size_t n)
+{
+    static unsigned char buf[1 << 16];
+    FILE *f = fopen(path, "rb");
+    size_t got;
+    ck_assert_ptr_nonnull(f);
+    got = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    return got == n && memcmp(buf, data, n) == 0;
+}
+
+/* The bytes sent to a writer are those of the file, PNG and OpenEXR. */
+START_TEST(encode_sends_what_the_file_holds)
+{
+    static const char *const names[] = {"enc.png", "enc.exr"};
+    static sink s;
+    char dir[512], path[600];
+    sl_error e;
+    sl_image *im = render_file("tests/scenes/small.json");
+    int f;
+    for (f = SL_FORMAT_PNG; f <= SL_FORMAT_EXR; f++) {
+        snprintf(path, sizeof path, "%s/%s", ts_dir("tmp/api", dir, sizeof dir), names[f]);
+        ck_assert_int_eq(sl_image_write(im, path, &e), 0);
+        s.len = 0;
+        s.limit = sizeof s.data;
+        ck_assert_int_eq(sl_image_encode(im, f, put, &s, &e), 0);
+        ck_assert_msg(file_holds(path, s.data, s.len), "%s differs", names[f]);
+    }
+    sl_image_free(im);
+}
+END_TEST
+
+/* A writer that fails stops the encoding, with its reason. */
+START_TEST(encode_reports_a_failed_write)
+{
+    static sink s;
+    sl_error e;
+    sl_image *im = render_file("tests/scenes/small.json");
+    int f;
+    for (f = SL_FORMAT_PNG; f <= SL_FORMAT_EXR; f++) {
+        s.len = 0;
+        s.limit = 100;
+        ck_assert_int_eq(sl_image_encode(im, f, put, &s, &e), -1);
+        ck_assert_ptr_nonnull(strstr(e.message, strerror(EPIPE)));
+    }
+    ck_assert_int_eq(sl_image_encode(im, 7, put, &s, &e), -1);
+    sl_image_free(im);
+}
+END_TEST
+
+/* sl_run's done callback: keeps each result by its task's index. */
+static void record_result(void *ctx, const sl_task_result *r)
+{
+    ((sl_task_result *)ctx)[r->index] = *r;
+}
+
+/* The directory img_create_hook keeps from being made. */
+static char refused[600];
+
+static int refuse_dir(const char *path)
+{
+    if (strcmp(path, refused) != 0) return 0;
+    errno = EACCES;
+    return -1;
+}
+
+/* The second of three frames cannot be written: it alone fails, with
+ * the reason, and the others are written. */
+START_TEST(run_goes_on_after_a_failed_frame)
+{
+    char dir[512], out[3][700];
+    sl_task tasks[3];
+    sl_task_result seen[3];
+    sl_run_options opt;
+    sl_diag d;
+    sl_scene *s;
+    struct stat st;
+    int i;
+    ts_dir("tmp/api/run", dir, sizeof dir);
+    snprintf(refused, sizeof refused, "%s/refused", dir);
+    sl_diag_init(&d);
+    s = sl_scene_load("tests/scenes/small.json", NULL, &d);
+    ck_assert_ptr_nonnull(s);
+    for (i = 0; i < 3; i++) {
+        snprintf(out[i], sizeof out[i], "%s/%s%d.png", dir, i == 1 ? "refused/" : "", i);
+        remove(out[i]);
+        tasks[i].scene = s;
+        tasks[i].job = 0;
+        tasks[i].frame = 1;
+        tasks[i].output = out[i];
+    }
+    memset(&opt, 0, sizeof opt);
+    opt.threads = 1;
+    opt.done = record_result;
+    opt.ctx = seen;
+    img_create_hook = refuse_dir;
+    ck_assert_int_eq(sl_run(tasks, 3, &opt), 1);
+    img_create_hook = NULL;
+    ck_assert(!seen[0].failed && seen[1].failed && !seen[2].failed);
+    ck_assert_ptr_nonnull(strstr(seen[1].error.message, strerror(EACCES)));
+    ck_assert_int_eq(stat(out[0], &st), 0);
+    ck_assert_int_eq(stat(out[2], &st), 0);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
+/* A sphere of radius 2 at (10, 0, 0), emissive white on black, far to
+ * the side of the default camera, as a 64 x 48 image through camera.fit
+ * with the camera of the given type. */
+static sl_image *render_fitted(const char *type)
+{
+    char dir[512], path[600], text[1024];
+    FILE *f;
+    snprintf(path, sizeof path, "%s/fit-%s.json", ts_dir("tmp/api", dir, sizeof dir), type);
+    snprintf(text, sizeof text,
+             "{\"render\": {\"width\": 64, \"height\": 48},"
+             " \"camera\": {\"type\": \"%s\", \"fit\": true},"
+             " \"objects\": [{\"mesh\": {\"primitive\": \"sphere\", \"radius\": 2},"
+             " \"material\": {\"diffuse\": 0, \"emission\": 1},"
+             " \"translate\": [10, 0, 0]}]}", type);
+    f = fopen(path, "w");
+    ck_assert_ptr_nonnull(f);
+    fputs(text, f);
+    fclose(f);
+    return render_file(path);
+}
+
+/* Every pixel of the image's border is the background, the centre is
+ * the sphere, and the rows and columns it covers are centred to a pixel
+ * and span most of the height: framed, not merely visible. */
+static void assert_framed(sl_image *im)
+{
+    const float *px = sl_image_pixels(im);
+    int w = sl_image_width(im), h = sl_image_height(im), x, y;
+    int x0 = w, x1 = -1, y0 = h, y1 = -1;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            float v = px[4 * (y * w + x)];
+            if (x == 0 || y == 0 || x == w - 1 || y == h - 1)
+                ck_assert_msg(v == 0.0f, "pixel (%d, %d) on the border is drawn", x, y);
+            if (v > 0.5f) {
+                if (x < x0) x0 = x;
+                if (x > x1) x1 = x;
+                if (y < y0) y0 = y;
+                if (y > y1) y1 = y;
+            }
+        }
+    ck_assert_float_eq(px[4 * (h / 2 * w + w / 2)], 1.0f);
+    ck_assert_int_le(abs(x0 + x1 - (w - 1)), 1);
+    ck_assert_int_le(abs(y0 + y1 - (h - 1)), 1);
+    ck_assert_int_ge(y1 - y0 + 1, h * 8 / 10);
+    sl_image_free(im);
+}
+
+START_TEST(fit_frames_an_object_off_to_the_side)
+{
+    assert_framed(render_fitted("perspective"));
+}
+END_TEST
+
+START_TEST(fit_frames_it_with_an_orthographic_camera_too)
+{
+    assert_framed(render_fitted("orthographic"));
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("api");
     ts_add(s, "output_path", output_path_pads_the_frame_number, 0);
     ts_add(s, "deps", dependencies_are_the_scene_and_its_mesh_files, 0);
     ts_add(s, "aovs", depth_and_normal_aovs_hold_known_values, 0);
+    ts_add(s, "string_scene", string_scene_resolves_paths_from_its_base_dir, 0);
+    ts_add(s, "string_scene_errors", string_scene_errors_carry_its_name, 0);
+    ts_add(s, "run_goes_on", run_goes_on_after_a_failed_frame, 0);
+    ts_add(s, "encode", encode_sends_what_the_file_holds, 0);
+    ts_add(s, "encode_fails", encode_reports_a_failed_write, 0);
+    ts_add(s, "fit", fit_frames_an_object_off_to_the_side, 0);
+    ts_add(s, "fit_orthographic", fit_frames_it_with_an_orthographic_camera_too, 0);
     return ts_run(s);
 }

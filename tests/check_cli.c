@@ -1,11 +1,14 @@
 /* The command line: options, messages, outputs and exit statuses of
  * $BUILD/scanlit, run as a user would run it. */
+#define _XOPEN_SOURCE 600 /* posix_openpt */
 #include <check.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include "testpng.h"
 #include "testsuite.h"
@@ -156,13 +159,19 @@ START_TEST(shading_option_changes_the_picture)
 }
 END_TEST
 
-START_TEST(default_output_is_the_scene_name_in_the_current_directory)
+/* Runs scanlit on file (from the project root) in tmp, where its default
+ * output goes; returns its exit status. */
+static int scanlit_in_tmp(const char *file)
 {
     char cmd[8192], cwd[1024];
     ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
-    snprintf(cmd, sizeof cmd, "cd %s && %s/%s/scanlit %s/tests/scenes/small.json",
-             tmp, cwd, ts_build(), cwd);
-    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 0);
+    snprintf(cmd, sizeof cmd, "cd %s && %s/%s/scanlit %s/%s", tmp, cwd, ts_build(), cwd, file);
+    return tp_run(cmd, err, sizeof err);
+}
+
+START_TEST(default_output_is_the_scene_name_in_the_current_directory)
+{
+    ck_assert_int_eq(scanlit_in_tmp("tests/scenes/small.json"), 0);
     ck_assert(file_exists(at("small.png")));
 }
 END_TEST
@@ -181,13 +190,66 @@ START_TEST(exr_extension_writes_openexr)
 }
 END_TEST
 
-START_TEST(unwritable_output_exits_1_naming_job_and_frame)
+/* The output's directory would have to be made where a file is: refused
+ * before rendering, naming the job and the directory, by the render,
+ * --check and --list alike (mkdir fails there whoever runs the test). */
+START_TEST(unwritable_output_directory_exits_2_naming_it)
 {
+    static const char *const modes[] = {"", "--check", "--list"};
+    char want[2048];
     FILE *f = fopen(at("afile"), "w");
+    int i;
     ck_assert_ptr_nonnull(f);
     fclose(f);
-    ck_assert_int_eq(scanlit("-o %s/afile/x.png tests/scenes/small.json", tmp), 1);
-    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/small.json: error: job 1 frame 1:"));
+    for (i = 0; i < 3; i++) {
+        ck_assert_int_eq(scanlit("%s -o %s/afile/x.png tests/scenes/small.json", modes[i], tmp), 2);
+        snprintf(want, sizeof want, "tests/scenes/small.json: error: job 1: output "
+                 "'%s/afile/x.png': cannot create directory '%s/afile': Not a directory\n",
+                 tmp, tmp);
+        ck_assert_str_eq(err, want);
+    }
+}
+END_TEST
+
+/* A wrong extension, or an output that is a directory, is refused
+ * before rendering by every mode; nothing is written. */
+START_TEST(bad_output_paths_exit_2_before_rendering)
+{
+    static const char *const modes[] = {"", "--check", "--list"};
+    int i;
+    ck_assert_int_eq(mkdir(at("dir.png"), 0777) == 0 || file_exists(at("dir.png")), 1);
+    for (i = 0; i < 3; i++) {
+        ck_assert_int_eq(scanlit("%s -o %s/out.jpg tests/scenes/small.json", modes[i], tmp), 2);
+        ck_assert_ptr_nonnull(strstr(err, "unsupported image format '.jpg': use .png or .exr"));
+        ck_assert_int_eq(scanlit("%s -o %s/dir.png tests/scenes/small.json", modes[i], tmp), 2);
+        ck_assert_ptr_nonnull(strstr(err, "dir.png': is a directory"));
+    }
+    ck_assert(!file_exists(at("out.jpg")));
+    tp_slurp(at("stdout.txt"), err, sizeof err);
+    ck_assert_str_eq(err, "");
+}
+END_TEST
+
+/* -f that meets no job's frames is an error listing what the jobs have;
+ * one that meets some job's frames is not. */
+START_TEST(frames_outside_every_job_exit_2_naming_their_ranges)
+{
+    ck_assert_int_eq(scanlit("--list -f 30-40 tests/scenes/tetra.json tests/scenes/small.json"), 2);
+    ck_assert_str_eq(err, "scanlit: error: -f 30-40: no job has these frames (tests/scenes/"
+                          "tetra.json job 1: 1-3, tests/scenes/small.json job 1: 1)\n");
+    ck_assert_int_eq(scanlit("--list -f 3-40 tests/scenes/tetra.json tests/scenes/small.json"), 0);
+}
+END_TEST
+
+/* A bad value is reported under the option that gave it, as written. */
+START_TEST(bad_option_value_names_the_option)
+{
+    ck_assert_int_eq(scanlit("--check --samples 9 tests/scenes/small.json"), 2);
+    ck_assert_str_eq(err, "--samples 9: error: 'samples' must be 1..8, not 9\n");
+    ck_assert_int_eq(scanlit("--check tests/scenes/small.json -s 0x48"), 2);
+    ck_assert_str_eq(err, "-s 0x48: error: 'width' must be 1..16384, not 0\n");
+    ck_assert_int_eq(scanlit("--check --set=render.cull=frnt tests/scenes/small.json"), 2);
+    ck_assert_ptr_nonnull(strstr(err, "--set=render.cull=frnt: error: unknown cull mode 'frnt'"));
 }
 END_TEST
 
@@ -198,6 +260,213 @@ START_TEST(missing_output_directories_are_created)
 }
 END_TEST
 
+/* tmp/name is a width x height image with something drawn at its centre
+ * and the background in its top left corner. */
+static void assert_framed(const char *name, int width, int height)
+{
+    tp_image im;
+    ck_assert_int_eq(tp_read(at(name), &im), 0);
+    ck_assert_int_eq(im.width, width);
+    ck_assert_int_eq(im.height, height);
+    ck_assert_uint_gt(im.data[((size_t)height / 2 * width + width / 2) * 3], 0);
+    ck_assert_uint_eq(im.data[0], 0);
+    tp_free(&im);
+}
+
+START_TEST(fit_option_frames_what_the_camera_misses)
+{
+    tp_image im;
+    /* small.json's cube moved far off to the side: only --fit sees it */
+    ck_assert_int_eq(scanlit("-D objects.box.translate=[40,0,0] -o %s/missed.png "
+                             "tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(tp_read(at("missed.png"), &im), 0);
+    ck_assert_uint_eq(im.data[(24 * 64 + 32) * 3], 0);
+    tp_free(&im);
+    ck_assert_int_eq(scanlit("--fit -D objects.box.translate=[40,0,0] -o %s/fitted.png "
+                             "tests/scenes/small.json", tmp), 0);
+    assert_framed("fitted.png", 64, 48);
+}
+END_TEST
+
+START_TEST(mesh_file_renders_framed_to_its_name_in_the_current_directory)
+{
+    remove(at("tetra.png"));
+    ck_assert_int_eq(scanlit_in_tmp("tests/scenes/tetra.obj"), 0);
+    assert_framed("tetra.png", 640, 480);
+}
+END_TEST
+
+START_TEST(options_apply_to_a_mesh_file)
+{
+    tp_image im;
+    ck_assert_int_eq(scanlit("-s 64x48 -D ambient=1 -o %s/quad.png tests/data/quad_ascii.ply",
+                             tmp), 0);
+    ck_assert_int_eq(tp_read(at("quad.png"), &im), 0);
+    ck_assert_int_eq(im.width, 64);
+    ck_assert_int_eq(im.height, 48);
+    tp_free(&im);
+    ck_assert_int_eq(scanlit("-M tests/scenes/tetra.obj"), 0);
+    tp_slurp(at("stdout.txt"), err, sizeof err);
+    ck_assert_str_eq(err, "tetra.png: tests/scenes/tetra.obj\n\ntests/scenes/tetra.obj:\n");
+}
+END_TEST
+
+/* The implied scene is no file: what is reported there has no position. */
+START_TEST(missing_mesh_file_is_reported_without_a_position)
+{
+    ck_assert_int_eq(scanlit("-o %s/none.png tests/scenes/no-such.obj", tmp), 1);
+    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/no-such.obj: error: cannot read mesh file "
+                                      "'tests/scenes/no-such.obj'"));
+    ck_assert_ptr_null(strstr(err, "no-such.obj:1"));
+    ck_assert_ptr_null(strstr(err, "note:"));
+}
+END_TEST
+
+/* Three frames of one job, all empty: one warning, saying why and what
+ * to do; -q silences it. */
+START_TEST(frames_that_draw_nothing_warn_once_per_job)
+{
+    ck_assert_int_eq(scanlit("-D objects.0.translate=[0,0,50] -o %s/away-#.png "
+                             "tests/scenes/tetra.json", tmp), 0);
+    ck_assert_int_eq(tp_count(err, "drew nothing"), 1);
+    /* whichever frame finishes first */
+    ck_assert_ptr_nonnull(strstr(err, "tests/scenes/tetra.json: warning: job 1 frame "));
+    ck_assert_ptr_nonnull(strstr(err, " drew nothing: of its 4 polygons: 4 behind the camera "
+                                      "or outside its view\n"));
+    ck_assert_ptr_nonnull(strstr(err, "--fit"));
+    ck_assert_int_eq(scanlit("-q -D objects.0.translate=[0,0,50] -o %s/away-#.png "
+                             "tests/scenes/tetra.json", tmp), 0);
+    ck_assert_str_eq(err, "");
+}
+END_TEST
+
+/* Whether the files at a and b hold the same bytes. */
+static int same_bytes(const char *a, const char *b)
+{
+    char cmd[5200];
+    snprintf(cmd, sizeof cmd, "cmp -s %s %s", a, b);
+    return system(cmd) == 0;
+}
+
+/* -o - writes to standard output the bytes the file would hold: PNG,
+ * or OpenEXR with --format exr; --format alone is a usage error. */
+START_TEST(stdout_output_holds_the_file_s_bytes)
+{
+    char file[1100], out[1100];
+    tp_image im;
+    ck_assert_int_eq(scanlit("-o %s/file.png tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(scanlit("-o - tests/scenes/small.json"), 0);
+    snprintf(file, sizeof file, "%s", at("file.png"));
+    snprintf(out, sizeof out, "%s", at("stdout.txt"));
+    ck_assert(same_bytes(out, file));
+    ck_assert_int_eq(tp_read(out, &im), 0);
+    ck_assert_int_eq(im.width, 64);
+    tp_free(&im);
+    ck_assert_int_eq(scanlit("-o %s/file.exr tests/scenes/small.json", tmp), 0);
+    ck_assert_int_eq(scanlit("--format exr -o - tests/scenes/small.json"), 0);
+    snprintf(file, sizeof file, "%s", at("file.exr"));
+    ck_assert(same_bytes(out, file));
+    ck_assert_int_eq(scanlit("--format exr -o %s/x.png tests/scenes/small.json", tmp), 2);
+    ck_assert_ptr_nonnull(strstr(err, "--format is the format of -o -"));
+}
+END_TEST
+
+/* "-" reads the scene from standard input: relative paths from the
+ * current directory, messages and the default output under "stdin". */
+START_TEST(stdin_scene_renders_like_the_file)
+{
+    char cmd[4096], cwd[1024];
+    snprintf(cmd, sizeof cmd, "cat tests/scenes/small.json | %s/scanlit - -o %s/piped.png",
+             ts_build(), tmp);
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 0);
+    ck_assert_int_eq(scanlit("-o %s/direct.png tests/scenes/small.json", tmp), 0);
+    snprintf(cmd, sizeof cmd, "%s", at("piped.png"));
+    ck_assert(same_bytes(cmd, at("direct.png")));
+    snprintf(cmd, sizeof cmd, "echo '{\"meshes\": {\"t\": {\"file\": \"tests/scenes/tetra.obj\"}},"
+             " \"objects\": [{\"mesh\": \"t\"}], \"render\": {\"width\": 0}}' | %s/scanlit -",
+             ts_build());
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 2);
+    ck_assert_str_eq(err, "stdin:1:103: error: 'width' must be 1..16384, not 0\n");
+    remove(at("stdin.png"));
+    ck_assert_ptr_nonnull(getcwd(cwd, sizeof cwd));
+    snprintf(cmd, sizeof cmd, "cd %s && echo '{\"objects\": []}' | %s/%s/scanlit -q -", tmp, cwd,
+             ts_build());
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 0);
+    ck_assert(file_exists(at("stdin.png")));
+}
+END_TEST
+
+/* A pseudo terminal for scanlit's output: its master, whose reads give
+ * what was written to the slave at path; the slave is kept open in
+ * *slave so that the output stays to be read after scanlit exits. */
+static int pty_open(char *path, size_t size, int *slave)
+{
+    int fd = posix_openpt(O_RDWR | O_NOCTTY);
+    ck_assert_int_ge(fd, 0);
+    ck_assert_int_eq(grantpt(fd), 0);
+    ck_assert_int_eq(unlockpt(fd), 0);
+    snprintf(path, size, "%s", ptsname(fd));
+    *slave = open(path, O_RDWR | O_NOCTTY);
+    ck_assert_int_ge(*slave, 0);
+    ck_assert_int_eq(fcntl(fd, F_SETFL, O_NONBLOCK), 0);
+    return fd;
+}
+
+/* Runs "ENV scanlit ARGS" with standard error on a pseudo terminal and
+ * standard output in tmp/stdout.txt; what the terminal got goes into
+ * out. Returns the exit status. */
+static int scanlit_on_terminal(const char *env, const char *args, char *out, size_t size)
+{
+    char tty[256], cmd[4096];
+    int slave, fd = pty_open(tty, sizeof tty, &slave), st;
+    ssize_t n;
+    snprintf(cmd, sizeof cmd, "%s %s/scanlit %s 2>%s >%s", env, ts_build(), args, tty,
+             at("stdout.txt"));
+    st = system(cmd);
+    n = read(fd, out, size - 1);
+    out[n > 0 ? n : 0] = '\0';
+    close(slave);
+    close(fd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* An image is not sent to a terminal: standard output on a pseudo
+ * terminal makes -o - a usage error, and nothing is rendered. */
+START_TEST(stdout_output_to_a_terminal_is_refused)
+{
+    char cmd[2048], tty[256];
+    int slave, fd = pty_open(tty, sizeof tty, &slave);
+    snprintf(cmd, sizeof cmd, "%s/scanlit -o - tests/scenes/small.json >%s", ts_build(), tty);
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 2);
+    ck_assert_ptr_nonnull(strstr(err, "standard output, which is a terminal"));
+    close(slave);
+    close(fd);
+}
+END_TEST
+
+/* On a terminal, messages are coloured as gcc colours them: the place in
+ * bold, error bold red, warning bold magenta, note bold cyan; not with
+ * NO_COLOR set, and never into a file (the other tests). */
+START_TEST(messages_on_a_terminal_are_coloured)
+{
+    char out[8192];
+    ck_assert_int_eq(scanlit_on_terminal("", "--check tests/scenes/typo.json", out, sizeof out),
+                     2);
+    ck_assert_ptr_nonnull(strstr(out, "\033[01mtests/scenes/typo.json:2:27:\033[m "
+                                      "\033[01;31merror:\033[m unknown key 'hieght'"));
+    ck_assert_int_eq(scanlit_on_terminal("", "-D objects.box.translate=[0,0,50] -o - "
+                                         "tests/scenes/small.json", out, sizeof out), 0);
+    ck_assert_ptr_nonnull(strstr(out, "\033[01;35mwarning:\033[m job 1 frame 1 drew nothing"));
+    ck_assert_ptr_nonnull(strstr(out, "\033[01;36mnote:\033[m --fit"));
+    ck_assert_int_eq(scanlit_on_terminal("NO_COLOR=1", "--check tests/scenes/typo.json", out,
+                                         sizeof out), 2);
+    ck_assert_ptr_null(strchr(out, '\033'));
+    ck_assert_ptr_nonnull(strstr(out, "tests/scenes/typo.json:2:27: error: unknown key"));
+    ck_assert_int_eq(scanlit("--check tests/scenes/typo.json"), 2);
+    ck_assert_ptr_null(strchr(err, '\033'));
+}
+END_TEST
+
 /* Seconds a test may take: each test runs $BUILD/scanlit. */
 #define TIMEOUT 60
 
@@ -205,6 +474,7 @@ int main(void)
 {
     Suite *s = suite_create("cli");
     char cmd[1200];
+    int pty;
     ts_dir("tmp/cli", tmp, sizeof tmp);
     snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmp, tmp);
     if (system(cmd) != 0) return 1;
@@ -222,8 +492,27 @@ int main(void)
     ts_add(s, "default_output",
            default_output_is_the_scene_name_in_the_current_directory, TIMEOUT);
     ts_add(s, "exr", exr_extension_writes_openexr, TIMEOUT);
-    ts_add(s, "unwritable_output",
-           unwritable_output_exits_1_naming_job_and_frame, TIMEOUT);
+    ts_add(s, "unwritable_output", unwritable_output_directory_exits_2_naming_it, TIMEOUT);
+    ts_add(s, "bad_output_paths", bad_output_paths_exit_2_before_rendering, TIMEOUT);
+    ts_add(s, "frames_outside", frames_outside_every_job_exit_2_naming_their_ranges, TIMEOUT);
+    ts_add(s, "option_named", bad_option_value_names_the_option, TIMEOUT);
     ts_add(s, "mkdir", missing_output_directories_are_created, TIMEOUT);
+    ts_add(s, "fit", fit_option_frames_what_the_camera_misses, TIMEOUT);
+    ts_add(s, "mesh_file", mesh_file_renders_framed_to_its_name_in_the_current_directory,
+           TIMEOUT);
+    ts_add(s, "mesh_file_options", options_apply_to_a_mesh_file, TIMEOUT);
+    ts_add(s, "mesh_file_missing", missing_mesh_file_is_reported_without_a_position, TIMEOUT);
+    ts_add(s, "drew_nothing", frames_that_draw_nothing_warn_once_per_job, TIMEOUT);
+    ts_add(s, "stdout", stdout_output_holds_the_file_s_bytes, TIMEOUT);
+    ts_add(s, "stdin", stdin_scene_renders_like_the_file, TIMEOUT);
+    /* without a pseudo terminal there is no terminal to refuse */
+    if ((pty = posix_openpt(O_RDWR | O_NOCTTY)) >= 0) {
+        close(pty);
+        ts_add(s, "stdout_terminal", stdout_output_to_a_terminal_is_refused, TIMEOUT);
+        ts_add(s, "colours", messages_on_a_terminal_are_coloured, TIMEOUT);
+    } else {
+        ts_skip("stdout_terminal", 1, "no pseudo terminal to stand for one");
+        ts_skip("colours", 1, "no pseudo terminal to stand for one");
+    }
     return ts_run(s);
 }

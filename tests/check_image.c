@@ -316,6 +316,22 @@ static unsigned srgb8_by_pow(float v)
     return (unsigned)(v * 255.0f + 0.5f);
 }
 
+/* The inverse, on the same values: 0.02584 / 12.92 = 0.002 on the linear
+ * segment, ((0.735357 + 0.055) / 1.055)^2.4 = 0.5 on the power one; and
+ * every 8-bit level comes back to itself through the encoder. */
+START_TEST(srgb_decode_inverts_the_transfer_function)
+{
+    int level;
+    ck_assert_float_eq_tol(img_srgb_decode(0.0f), 0.0f, 1e-7f);
+    ck_assert_float_eq_tol(img_srgb_decode(0.02584f), 0.002f, 1e-7f);
+    ck_assert_float_eq_tol(img_srgb_decode(0.735357f), 0.5f, 1e-6f);
+    ck_assert_float_eq_tol(img_srgb_decode(0.461356f), 0.18f, 1e-6f);
+    ck_assert_float_eq(img_srgb_decode(1.0f), 1.0f);
+    for (level = 0; level < 256; level++)
+        ck_assert_int_eq(srgb8_by_pow(img_srgb_decode((float)level / 255.0f)), level);
+}
+END_TEST
+
 START_TEST(srgb8_table_gives_the_levels_of_the_transfer_function)
 {
     /* Every 4096th float from 0 to 1.5, and both sides of every step: the
@@ -719,6 +735,62 @@ START_TEST(unwritable_directory_fails_cleanly)
 }
 END_TEST
 
+/* img_check_path tries what img_write would do: a directory that takes
+ * no new file is refused, named, and so is one that could not be made
+ * under it; a file in the way of a directory names that file. */
+START_TEST(check_path_tries_the_directory)
+{
+    char dir[512], path[900], file[700];
+    sl_error err;
+    scratch("check", dir, sizeof dir);
+    snprintf(denied, sizeof denied, "%s/ro", dir);
+    ck_assert_int_eq(mkdir(denied, 0777), 0);
+    img_create_hook = refuse_in_denied;
+    snprintf(path, sizeof path, "%s/out.png", denied);
+    ck_assert_int_eq(img_check_path(path, &err), -1);
+    ck_assert_str_eq(err.file, path);
+    snprintf(file, sizeof file, "cannot create files in directory '%s': %s", denied,
+             strerror(EACCES));
+    ck_assert_str_eq(err.message, file);
+    snprintf(path, sizeof path, "%s/sub/deeper/out.exr", denied);
+    ck_assert_int_eq(img_check_path(path, &err), -1);
+    snprintf(file, sizeof file, "cannot create directory '%s/sub': %s", denied,
+             strerror(EACCES));
+    ck_assert_str_eq(err.message, file);
+    img_create_hook = NULL;
+    snprintf(file, sizeof file, "%s/plain", dir);
+    ck_assert_int_eq(tp_write(file, "x"), 0);
+    snprintf(path, sizeof path, "%s/sub/out.png", file);
+    ck_assert_int_eq(img_check_path(path, &err), -1);
+    ck_assert_ptr_nonnull(strstr(err.message, "cannot create directory"));
+    ck_assert_ptr_nonnull(strstr(err.message, "plain"));
+    ck_assert_ptr_nonnull(strstr(err.message, strerror(ENOTDIR)));
+    rm_rf(dir);
+}
+END_TEST
+
+/* A path that can be written passes and leaves nothing behind: no
+ * directory made, no file; a directory or a wrong extension does not. */
+START_TEST(check_path_creates_nothing)
+{
+    char dir[512], path[700];
+    sl_error err;
+    scratch("check-ok", dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/a/b/out.png", dir);
+    ck_assert_int_eq(img_check_path(path, &err), 0);
+    snprintf(path, sizeof path, "%s/out.exr", dir);
+    ck_assert_int_eq(img_check_path(path, &err), 0);
+    ck_assert_int_eq(entries(dir, NULL, 0), 0);
+    ck_assert_int_eq(img_check_path(dir, &err), -1);
+    ck_assert_ptr_nonnull(strstr(err.message, "unsupported image format"));
+    snprintf(path, sizeof path, "%s/d.png", dir);
+    ck_assert_int_eq(mkdir(path, 0777), 0);
+    ck_assert_int_eq(img_check_path(path, &err), -1);
+    ck_assert_ptr_nonnull(strstr(err.message, "is a directory"));
+    rm_rf(dir);
+}
+END_TEST
+
 /* Writes a noisy 128 x 128 image to path with the file size limit at 4 KiB
  * (SIGXFSZ ignored, so write fails with EFBIG) and restores both. */
 static int write_limited(const char *path, const img_format *fmt,
@@ -783,6 +855,7 @@ int main(void)
     Suite *s = suite_create("image");
     ts_add(s, "alloc_planes_follow_aovs", alloc_planes_follow_aovs, 0);
     ts_add(s, "srgb_transfer_function", srgb_transfer_function, 0);
+    ts_add(s, "srgb_decode", srgb_decode_inverts_the_transfer_function, 0);
     ts_add(s, "srgb8_table", srgb8_table_gives_the_levels_of_the_transfer_function, 0);
     ts_add(s, "png_8bit_srgb_rgb", png_8bit_srgb_rgb, 0);
     ts_add(s, "png_8bit_linear_rgba", png_8bit_linear_rgba, 0);
@@ -805,5 +878,7 @@ int main(void)
     ts_add(s, "unwritable_directory_fails_cleanly",
            unwritable_directory_fails_cleanly, 0);
     ts_add(s, "failed_write_leaves_nothing", failed_write_leaves_nothing, 0);
+    ts_add(s, "check_path_tries_the_directory", check_path_tries_the_directory, 0);
+    ts_add(s, "check_path_creates_nothing", check_path_creates_nothing, 0);
     return ts_run(s);
 }

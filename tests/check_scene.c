@@ -232,6 +232,41 @@ START_TEST(colour_shorthand)
 }
 END_TEST
 
+/* "#rrggbb" and "#rgb" are sRGB, decoded to linear by IEC 61966-2-1
+ * (worked in double): 0xcc = 0.8 -> 0.6038273, 0x99 = 0.6 -> 0.3185468,
+ * 0x66 = 0.4 -> 0.1328683, 0x88 -> 0.2462013, 0x33 -> 0.0331048, and
+ * 0x01 on the linear segment: 1 / 255 / 12.92 = 0.000303527. Wherever a
+ * colour goes: materials, lights, ambient, the background (opaque), keys
+ * (interpolated in linear light) and overrides (bare words). */
+START_TEST(hex_colours_are_srgb)
+{
+    static const char *const sets[] = {"materials.b.diffuse=#f00"};
+    sl_load_options opt = {sets, 1, NULL, NULL};
+    scn_doc *doc = load_ok("hex.json",
+        "{\"ambient\": \"#010101\", \"render\": {\"background\": \"#333\"},"
+        " \"materials\": {\"a\": {\"color\": \"#cc9966\", \"specular\": \"#FFF\"},"
+        "  \"b\": {\"emission\": {\"keys\": [[1, \"#000\"], [3, \"#8888Cc\"]]}}},"
+        " \"lights\": [{\"type\": \"point\", \"position\": [0, 0, 5], \"color\": \"#08f\"}],"
+        " \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}, \"material\": \"a\"},"
+        "  {\"mesh\": {\"primitive\": \"cube\"}, \"material\": \"b\"}]}", &opt);
+    scn_frame f;
+    build(doc, 0, 3, &f);
+    assert_v3(f.objects[0].mat->kd, 0.6038273f, 0.3185468f, 0.1328683f);
+    assert_v3(f.objects[0].mat->ks, 1, 1, 1);
+    assert_v3(f.objects[1].mat->kd, 1, 0, 0);
+    assert_v3(f.objects[1].mat->emission, 0.2462013f, 0.2462013f, 0.6038273f);
+    assert_v3(f.lights[0].id, 0, 0.2462013f, 1);
+    assert_v3(f.ambient, 0.000303527f, 0.000303527f, 0.000303527f);
+    ck_assert(fabsf(f.render.background[0] - 0.0331048f) < TOL &&
+              f.render.background[3] == 1.0f);
+    scn_frame_free(&f);
+    build(doc, 0, 2, &f);
+    assert_v3(f.objects[1].mat->emission, 0.1231007f, 0.1231007f, 0.3019137f);
+    scn_frame_free(&f);
+    scn_free(doc);
+}
+END_TEST
+
 /* color sets diffuse; ambient defaults to diffuse unless given. */
 START_TEST(color_sets_diffuse_and_ambient)
 {
@@ -402,7 +437,7 @@ START_TEST(overrides_apply)
         "render.width=100", "camera.fov=30", "materials.red.shininess=5",
         "lights.0.color=[0, 1, 0]", "objects.box.rotate=[0, 90, 0]",
         "render.samples=2", "render.shading=flat"};
-    sl_load_options opt = {sets, 7, NULL};
+    sl_load_options opt = {sets, 7, NULL, NULL};
     scn_doc *doc = load_ok("overrides.json",
         "{\"render\": {\"width\": 64},"
         " \"materials\": {\"red\": {\"color\": [1, 0, 0], \"shininess\": 50}},"
@@ -429,7 +464,7 @@ END_TEST
 START_TEST(bad_override_reported_as_override)
 {
     static const char *const sets[] = {"camera.fov=200"};
-    sl_load_options opt = {sets, 1, NULL};
+    sl_load_options opt = {sets, 1, NULL, NULL};
     char path[512], msg[2048];
     write_file(path, sizeof path, "bad_override.json", minimal);
     first_error("bad_override.json", &opt, msg, sizeof msg);
@@ -440,7 +475,7 @@ END_TEST
 /* --shading wins over the render default and each object's own. */
 START_TEST(shading_override)
 {
-    sl_load_options opt = {NULL, 0, "gouraud"};
+    sl_load_options opt = {NULL, 0, "gouraud", NULL};
     scn_doc *doc = load_ok("shading.json",
         "{\"render\": {\"shading\": \"flat\"},"
         " \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}, \"shading\": \"phong\"},"
@@ -523,7 +558,7 @@ START_TEST(include_error_at_its_own_position)
         " \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}, \"material\": \"wood\"}]}");
     first_error("incerr/main.json", NULL, msg, sizeof msg);
     snprintf(want, sizeof want, "%s/incerr/lib.json:3:25: error: 'diffuse' must be "
-             "a colour: a number or [r, g, b]", tmp);
+             "a colour: a number, [r, g, b] or \"#rrggbb\", not an array of 2 values", tmp);
     ck_assert_str_eq(msg, want);
 }
 END_TEST
@@ -607,7 +642,7 @@ END_TEST
 START_TEST(job_list_jobs_name_scenes)
 {
     static const char *const sets[] = {"render.height=10"};
-    sl_load_options opt = {sets, 1, NULL};
+    sl_load_options opt = {sets, 1, NULL, NULL};
     char path[512];
     sl_job_info job;
     scn_doc *doc;
@@ -715,6 +750,34 @@ START_TEST(animation_checked_at_every_frame)
     snprintf(want, sizeof want, "%s/anim_bad.json:1:12: error: 'up' is parallel to the "
              "view direction (target - position) (at frame 5)", tmp);
     ck_assert_str_eq(msg, want);
+}
+END_TEST
+
+/* A scene without lights loads, with one warning however many jobs it
+ * has, at the place lights would be; a scene that has errors gets none. */
+START_TEST(scene_without_lights_warns_once)
+{
+    char path[512];
+    sl_diag d;
+    write_file(path, sizeof path, "unlit.json",
+        "{\"objects\": [{\"mesh\": {\"primitive\": \"cube\"}}],\n"
+        " \"jobs\": [{\"output\": \"a.png\"}, {\"output\": \"b.png\", \"render\": {\"width\": 9}}]}");
+    sl_diag_init(&d);
+    scn_free(load_with("unlit.json", NULL, &d));
+    ck_assert_uint_eq(d.count, 1);
+    ck_assert_uint_eq(sl_diag_errors(&d), 0);
+    ck_assert_str_eq(d.items[0].file, path);
+    ck_assert(d.items[0].line == 1 && d.items[0].column == 1);
+    ck_assert_str_eq(d.items[0].message, "no lights: only 'ambient' and the materials' "
+                                         "'emission' light the scene, so its objects look flat");
+    sl_diag_free(&d);
+    write_file(path, sizeof path, "unlit_bad.json",
+        "{\"render\": {\"width\": 0}, \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}}]}");
+    sl_diag_init(&d);
+    ck_assert_ptr_null(load_with("unlit_bad.json", NULL, &d));
+    ck_assert_uint_eq(d.count, 1);
+    ck_assert_int_eq(d.items[0].severity, SL_ERROR);
+    sl_diag_free(&d);
 }
 END_TEST
 
@@ -853,6 +916,8 @@ int main(void)
     ts_add(s, "animation_linear_and_smooth", animation_linear_and_smooth, 0);
     ts_add(s, "animation_checked_at_every_frame",
            animation_checked_at_every_frame, 0);
+    ts_add(s, "scene_without_lights_warns_once", scene_without_lights_warns_once, 0);
+    ts_add(s, "hex_colours_are_srgb", hex_colours_are_srgb, 0);
     ts_add(s, "frames_build_on_threads_at_once",
            frames_build_on_threads_at_once, 0);
     ts_add(s, "no_json_tree_outlives_loading", no_json_tree_outlives_loading, 0);

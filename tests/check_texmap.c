@@ -84,7 +84,7 @@ START_TEST(a_texture_shared_by_many_objects_and_jobs_is_loaded_once)
     sl_diag_init(&d);
     doc = scn_load(p, NULL, &d);
     ck_assert_ptr_nonnull(doc);
-    ck_assert_uint_eq(d.count, 0);
+    ck_assert_uint_eq(sl_diag_errors(&d), 0);
     ck_assert_uint_eq(doc->assets.n, 1);
     for (i = 0; i < 10; i++) {
         ck_assert_ptr_nonnull(doc->jobs[i].view.materials[0].texture);

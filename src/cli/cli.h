@@ -12,6 +12,7 @@ typedef struct cli {
     const char *output;
     const char *shading;
     char **sets;        /* owned "PATH=VALUE" strings, in command-line order */
+    char **set_names;   /* owned: the option that gave each, as written */
     size_t nsets;
     int threads;        /* 0: online CPUs */
     int has_frames, first, last; /* --frames */
@@ -19,10 +20,44 @@ typedef struct cli {
     int check, list, deps, stats, quiet, resume;
     sl_view view;       /* --view */
     int probe, probe_x, probe_y; /* --probe */
+    int format, has_format; /* --format: an sl_format, for -o - */
     int progress;       /* 1 on, 0 off, -1 when standard error is a terminal */
     char **files;
     int nfiles;
 } cli;
+
+/* Whether path names a mesh file (.obj or .ply), which is rendered with
+ * the scene that cli.md implies for it. */
+int cli_is_mesh_file(const char *path);
+
+/* What FILE file is called in messages and default outputs: "stdin" for
+ * "-", the scene read from standard input. */
+const char *cli_scene_name(const char *file);
+
+/* Whether -o - sends the image to standard output. */
+int cli_to_stdout(const cli *c);
+
+/* A mesh file's implied scene is text the user never saw: an error that
+ * loading or rendering file placed in it loses its line and column.
+ * Returns 1 when e was so placed. */
+int cli_unplace(sl_error *e, const char *file);
+
+#if defined(__GNUC__)
+#define CLI_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define CLI_PRINTF(a, b)
+#endif
+
+/* Writes "WHERE: KIND: MESSAGE" and a newline on standard error (no
+ * "WHERE: " when where is ""), kind being "error", "warning" or "note",
+ * coloured as gcc colours them (the location bold, the kind bold red,
+ * magenta or cyan) when standard error is a terminal and NO_COLOR is not
+ * set to something. */
+void cli_message(const char *where, const char *kind, const char *fmt, ...)
+    CLI_PRINTF(3, 4);
+
+/* A diagnostic of the library, through cli_message. */
+void cli_print_error(const sl_error *e);
 
 /* Writes "scanlit: error: " and the message, and the hint to --help. */
 void cli_usage_error(const char *fmt, const char *arg);
@@ -34,8 +69,9 @@ int cli_check_probe(const cli *c);
  * under PROBE, on standard output. */
 void cli_print_probe(const sl_probe *p, const char *output, int frame);
 
-/* Renders, lists or prints the make rules for every frame of the loaded
- * scenes as c asks; loaded holds what loading each scene reported (and
+/* Checks every output of every frame of the loaded scenes, then renders
+ * them, lists them or prints their make rules as c asks (--check: none
+ * of these); loaded holds what loading each scene reported (and
  * printed). Returns the exit status. */
 int cli_run(const cli *c, sl_scene *const *scenes, const sl_diag *loaded);
 

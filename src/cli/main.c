@@ -1,26 +1,34 @@
 /* scanlit(1): options, loading and exit status over the public API. */
+#include <errno.h>
 #include <getopt.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <unistd.h>
 #include "cli.h"
 
 enum {
     OPT_SHADING = 256, OPT_SAMPLES, OPT_SHARD, OPT_LIST, OPT_CHECK, OPT_STATS,
-    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_VIEW, OPT_PROBE
+    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_VIEW, OPT_PROBE, OPT_FIT, OPT_FORMAT
 };
 
 static const char usage_text[] =
     "Usage: scanlit [OPTION]... FILE...\n"
     "Render JSON scene files (or job lists) with a scanline renderer to PNG or\n"
-    "OpenEXR.\n"
+    "OpenEXR. A mesh file (.obj, .ply) is rendered framed and lit, to MODEL.png;\n"
+    "- reads a scene from standard input.\n"
     "\n"
-    "  -o, --output PATH     output of the one job given (.png or .exr; # for frames)\n"
+    "  -o, --output PATH     output of the one job given (.png or .exr; # for frames;\n"
+    "                        - for standard output)\n"
+    "      --format FORMAT   png (default) or exr: the format of -o -\n"
     "  -s, --size WxH        override render.width and render.height\n"
     "      --shading MODE    shading of every object: flat, gouraud, phong\n"
     "      --samples N       override render.samples (N x N per pixel)\n"
     "  -f, --frames A[-B]    render only these frames of each job\n"
     "  -D, --set PATH=VALUE  override one scene value; repeatable\n"
+    "      --fit             frame every object: -D camera.fit=true\n"
     "  -j, --threads N       worker threads (default: online CPUs)\n"
     "      --shard K/N       render only share K of N of the frame list\n"
     "      --list            print the output paths and exit\n"
@@ -40,26 +48,73 @@ static const char usage_text[] =
     "Exit status: 0 success, 1 a frame failed, 2 usage error or invalid file,\n"
     "130 or 143 interrupted. See scanlit(1) and scanlit-scene(5).\n";
 
-void cli_usage_error(const char *fmt, const char *arg)
+/* Whether messages are coloured, decided once. */
+static int colour(void)
 {
-    fprintf(stderr, "scanlit: error: ");
-    fprintf(stderr, fmt, arg);
-    fprintf(stderr, "\nTry 'scanlit --help' for more information.\n");
+    static int on = -1;
+    const char *no = getenv("NO_COLOR");
+    if (on < 0) on = isatty(STDERR_FILENO) && !(no && *no);
+    return on;
 }
 
-/* Appends a copy of "PATH=VALUE"; returns 0, or -1 when out of memory. */
-static int add_set(cli *c, const char *path, const char *value)
+void cli_message(const char *where, const char *kind, const char *fmt, ...)
+{
+    const char *hue = strcmp(kind, "error") == 0     ? "01;31"
+                      : strcmp(kind, "warning") == 0 ? "01;35"
+                                                     : "01;36";
+    int c = colour();
+    va_list ap;
+    if (where[0] && c) fprintf(stderr, "\033[01m%s:\033[m ", where);
+    else if (where[0]) fprintf(stderr, "%s: ", where);
+    if (c) fprintf(stderr, "\033[%sm%s:\033[m ", hue, kind);
+    else fprintf(stderr, "%s: ", kind);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+/* sl_error_format writes the location, when there is one, before
+ * ": KIND: MESSAGE": that is what is left of its line without them. */
+void cli_print_error(const sl_error *e)
+{
+    static const char *const kinds[] = {"error", "warning", "note"};
+    const char *kind = kinds[e->severity == SL_WARNING ? 1 : e->severity == SL_NOTE ? 2 : 0];
+    char line[4096];
+    size_t len = (size_t)sl_error_format(e, line, sizeof line);
+    size_t tail = strlen(kind) + 2 + strlen(e->message);
+    size_t where = len < sizeof line && len >= tail + 2 ? len - tail - 2 : 0;
+    line[where] = '\0';
+    cli_message(line, kind, "%s", e->message);
+}
+
+void cli_usage_error(const char *fmt, const char *arg)
+{
+    char msg[4096];
+    snprintf(msg, sizeof msg, fmt, arg);
+    cli_message("scanlit", "error", "%s", msg);
+    fprintf(stderr, "Try 'scanlit --help' for more information.\n");
+}
+
+/* Appends a copy of "PATH=VALUE", and of given, the option that carried
+ * it as written, which messages about the value name. Returns 0, or -1
+ * when out of memory. */
+static int add_set(cli *c, const char *path, const char *value, const char *given)
 {
     size_t n = strlen(path) + strlen(value) + 2;
     char **sets = realloc(c->sets, (c->nsets + 1) * sizeof *sets);
-    char *s = malloc(n);
+    char **names = sets ? realloc(c->set_names, (c->nsets + 1) * sizeof *names) : NULL;
+    char *s = malloc(n), *g = strdup(given);
     if (sets) c->sets = sets;
-    if (!sets || !s) {
+    if (names) c->set_names = names;
+    if (!names || !s || !g) {
         free(s);
+        free(g);
         cli_usage_error("%s", "out of memory");
         return -1;
     }
     snprintf(s, n, "%s=%s", path, value);
+    c->set_names[c->nsets] = g;
     c->sets[c->nsets++] = s;
     return 0;
 }
@@ -76,7 +131,7 @@ static int read_int(const char *s, const char *end, long lo, long hi, long *v)
 }
 
 /* -s WxH becomes two overrides, so the scene validates the numbers. */
-static int add_size(cli *c, const char *arg)
+static int add_size(cli *c, const char *arg, const char *given)
 {
     const char *x = strpbrk(arg, "xX");
     char w[32];
@@ -86,10 +141,11 @@ static int add_size(cli *c, const char *arg)
         return -1;
     }
     snprintf(w, sizeof w, "%.*s", (int)(x - arg), arg);
-    return add_set(c, "render.width", w) || add_set(c, "render.height", x + 1) ? -1 : 0;
+    return add_set(c, "render.width", w, given) || add_set(c, "render.height", x + 1, given)
+               ? -1 : 0;
 }
 
-static int add_assignment(cli *c, const char *arg)
+static int add_assignment(cli *c, const char *arg, const char *given)
 {
     const char *eq = strchr(arg, '=');
     char path[512];
@@ -98,7 +154,7 @@ static int add_assignment(cli *c, const char *arg)
         return -1;
     }
     snprintf(path, sizeof path, "%.*s", (int)(eq - arg), arg);
-    return add_set(c, path, eq + 1);
+    return add_set(c, path, eq + 1, given);
 }
 
 static int set_frames(cli *c, const char *arg)
@@ -164,6 +220,18 @@ static int set_threads(cli *c, const char *arg)
     return 0;
 }
 
+/* --format png|exr. */
+static int set_format(cli *c, const char *f)
+{
+    if (strcmp(f, "png") != 0 && strcmp(f, "exr") != 0) {
+        cli_usage_error("--format takes png or exr, not '%s'", f);
+        return -1;
+    }
+    c->format = strcmp(f, "png") == 0 ? SL_FORMAT_PNG : SL_FORMAT_EXR;
+    c->has_format = 1;
+    return 0;
+}
+
 /* The index of arg among the names name(0), name(1)... into *out; when
  * it is none of them, a message for option opt that lists them. */
 static int pick_name(const char *opt, const char *arg, const char *(*name)(int), int *out)
@@ -203,11 +271,13 @@ static int set_view(cli *c, const char *v)
 
 static const struct option longs[] = {
     {"output", required_argument, NULL, 'o'},
+    {"format", required_argument, NULL, OPT_FORMAT},
     {"size", required_argument, NULL, 's'},
     {"shading", required_argument, NULL, OPT_SHADING},
     {"samples", required_argument, NULL, OPT_SAMPLES},
     {"frames", required_argument, NULL, 'f'},
     {"set", required_argument, NULL, 'D'},
+    {"fit", no_argument, NULL, OPT_FIT},
     {"threads", required_argument, NULL, 'j'},
     {"shard", required_argument, NULL, OPT_SHARD},
     {"list", no_argument, NULL, OPT_LIST},
@@ -223,17 +293,33 @@ static const struct option longs[] = {
     {"version", no_argument, NULL, OPT_VERSION},
     {NULL, 0, NULL, 0}};
 
+/* The option getopt_long returned last, as the user wrote it: the word
+ * of argv it was, and its value when that was the next word. */
+static const char *option_given(char **argv, char *buf, size_t size)
+{
+    const char *last = argv[optind - 1];
+    if (optarg && last == optarg && optind >= 2)
+        snprintf(buf, size, "%s %s", argv[optind - 2], optarg);
+    else
+        snprintf(buf, size, "%s", last);
+    return buf;
+}
+
 /* Handles one option; returns 0 to go on, 1 when it answered (--help,
  * --version), -1 on a usage error (already reported). */
 static int take_option(cli *c, int ch, char **argv)
 {
+    char given[1024];
     switch (ch) {
     case 'o': c->output = optarg; return 0;
-    case 's': return add_size(c, optarg);
+    case OPT_FORMAT: return set_format(c, optarg);
+    case 's': return add_size(c, optarg, option_given(argv, given, sizeof given));
     case OPT_SHADING: return set_shading(c, optarg);
-    case OPT_SAMPLES: return add_set(c, "render.samples", optarg);
+    case OPT_SAMPLES:
+        return add_set(c, "render.samples", optarg, option_given(argv, given, sizeof given));
     case 'f': return set_frames(c, optarg);
-    case 'D': return add_assignment(c, optarg);
+    case 'D': return add_assignment(c, optarg, option_given(argv, given, sizeof given));
+    case OPT_FIT: return add_set(c, "camera.fit", "true", option_given(argv, given, sizeof given));
     case 'j': return set_threads(c, optarg);
     case OPT_SHARD: return set_shard(c, optarg);
     case OPT_LIST: c->list = 1; return 0;
@@ -256,6 +342,29 @@ static int take_option(cli *c, int ch, char **argv)
     }
 }
 
+int cli_to_stdout(const cli *c)
+{
+    return c->output && strcmp(c->output, "-") == 0;
+}
+
+/* -o - and what goes with it: --format only with it, and when the image
+ * is rendered, no terminal to receive it and no --stats lines to mix
+ * with it. Returns 0, or -1 (reported). */
+static int check_stdout(const cli *c)
+{
+    const char *why = NULL;
+    int renders = !c->check && !c->list && !c->deps;
+    if (c->has_format && !cli_to_stdout(c))
+        why = "--format is the format of -o -; a file's extension gives its own";
+    else if (cli_to_stdout(c) && renders && isatty(STDOUT_FILENO))
+        why = "-o - writes the image to standard output, which is a terminal: "
+              "redirect it to a file or a pipe";
+    else if (cli_to_stdout(c) && renders && c->stats)
+        why = "--stats prints on standard output, where -o - writes the image";
+    if (why) cli_usage_error("%s", why);
+    return why ? -1 : 0;
+}
+
 /* Fills c from argv. Returns 0 to go on, 1 when --help or --version was
  * answered, -1 on a usage error (already reported). */
 static int parse_args(cli *c, int argc, char **argv)
@@ -271,21 +380,131 @@ static int parse_args(cli *c, int argc, char **argv)
         cli_usage_error("%s", "no scene file given");
         return -1;
     }
-    return cli_check_probe(c);
+    return cli_check_probe(c) || check_stdout(c) ? -1 : 0;
 }
 
 static void print_diag(const sl_diag *d, int quiet)
 {
-    char line[4096];
     size_t i;
     int shown = 1;
     for (i = 0; i < d->count; i++) {
         /* a note goes with the entry before it */
         if (d->items[i].severity != SL_NOTE) shown = !quiet || d->items[i].severity != SL_WARNING;
-        if (!shown) continue;
-        sl_error_format(&d->items[i], line, sizeof line);
-        fprintf(stderr, "%s\n", line);
+        if (shown) cli_print_error(&d->items[i]);
     }
+}
+
+int cli_is_mesh_file(const char *path)
+{
+    size_t n = strlen(path);
+    return n > 4 && (strcasecmp(path + n - 4, ".obj") == 0 ||
+                     strcasecmp(path + n - 4, ".ply") == 0);
+}
+
+/* The scene of cli.md's "Rendering a mesh file" for the mesh file at
+ * path (as given: relative to the current directory, or absolute), its
+ * name a JSON string. Returns it malloc'd, or NULL when out of memory. */
+static char *implied_scene(const char *path)
+{
+    static const char head[] =
+        "{\"render\": {\"shading\": \"phong\"},\n"
+        " \"camera\": {\"position\": [0.45, 0.35, 1], \"target\": [0, 0, 0], \"fov\": 35, \"fit\": true},\n"
+        " \"ambient\": 0.12,\n"
+        " \"materials\": {\"default\": {\"diffuse\": 0.8, \"specular\": 0.3, \"shininess\": 40}},\n"
+        " \"meshes\": {\"model\": {\"file\": \"";
+    static const char tail[] =
+        "\"}},\n"
+        " \"lights\": [{\"type\": \"directional\", \"direction\": [-0.5, -0.7, -0.5]},\n"
+        "            {\"type\": \"directional\", \"direction\": [0.6, -0.2, 0.4], \"diffuse\": 0.25, \"specular\": 0}],\n"
+        " \"objects\": [{\"mesh\": \"model\", \"material\": \"default\"}]}\n";
+    char *text = malloc(sizeof head + 6 * strlen(path) + sizeof tail), *t;
+    if (!text) return NULL;
+    t = text + sprintf(text, "%s", head);
+    for (; *path; path++) {
+        unsigned char ch = (unsigned char)*path;
+        if (ch < 0x20) t += sprintf(t, "\\u%04x", ch);
+        else if (ch == '"' || ch == '\\') t += sprintf(t, "\\%c", ch);
+        else *t++ = (char)ch;
+    }
+    sprintf(t, "%s", tail);
+    return text;
+}
+
+/* The mesh file's own messages have no column: only the implied scene's
+ * have one. */
+int cli_unplace(sl_error *e, const char *file)
+{
+    if (!cli_is_mesh_file(file) || strcmp(e->file, file) != 0 || e->column == 0) return 0;
+    e->line = e->column = 0;
+    return 1;
+}
+
+/* Unplaces what loading file reported; a note that only pointed into
+ * the implied scene goes. */
+static void unplace_implied(sl_diag *d, const char *file)
+{
+    size_t i, k = 0;
+    for (i = 0; i < d->count; i++)
+        if (!cli_unplace(&d->items[i], file) || d->items[i].severity != SL_NOTE)
+            d->items[k++] = d->items[i];
+    d->count = k;
+}
+
+const char *cli_scene_name(const char *file)
+{
+    return strcmp(file, "-") == 0 ? "stdin" : file;
+}
+
+/* All of standard input, malloc'd, its length in *len; NULL when it
+ * cannot be read or memory runs out (reported). */
+static char *read_stdin(size_t *len)
+{
+    size_t cap = 0, n = 0;
+    char *buf = NULL, *b;
+    do {
+        if (n == cap) {
+            cap = cap ? 2 * cap : 65536;
+            if (!(b = realloc(buf, cap))) {
+                free(buf);
+                cli_usage_error("%s", "out of memory");
+                return NULL;
+            }
+            buf = b;
+        }
+        n += fread(buf + n, 1, cap - n, stdin);
+    } while (!feof(stdin) && !ferror(stdin));
+    if (ferror(stdin)) {
+        cli_message("scanlit", "error", "cannot read the scene from standard input: %s",
+                    strerror(errno));
+        free(buf);
+        return NULL;
+    }
+    *len = n;
+    return buf;
+}
+
+/* Loads file: a scene or job list, "-" for one from standard input (its
+ * relative paths from the current directory), or a mesh file with its
+ * implied scene. NULL when it is invalid (reported in diag, or here when
+ * it cannot be read or memory runs out). */
+static sl_scene *load_file(const char *file, const sl_load_options *opt,
+                           sl_diag *diag)
+{
+    int mesh = cli_is_mesh_file(file);
+    size_t len = 0;
+    sl_scene *s;
+    char *text;
+    if (!mesh && strcmp(file, "-") != 0) return sl_scene_load(file, opt, diag);
+    text = mesh ? implied_scene(file) : read_stdin(&len);
+    if (!text) {
+        if (mesh) cli_usage_error("%s", "out of memory");
+        return NULL;
+    }
+    s = sl_scene_load_string(cli_scene_name(file), text, mesh ? strlen(text) : len, NULL, opt,
+                             diag);
+    free(text);
+    unplace_implied(diag, file);
+    return s;
 }
 
 /* Loads every file, printing every error into diags[i]; all or nothing.
@@ -295,10 +514,11 @@ static int load_all(const cli *c, sl_scene **scenes, sl_diag *diags)
     sl_load_options opt = {0};
     int i, bad = 0;
     opt.sets = (const char *const *)c->sets;
+    opt.set_names = (const char *const *)c->set_names;
     opt.nsets = c->nsets;
     opt.shading = c->shading;
     for (i = 0; i < c->nfiles; i++) {
-        scenes[i] = sl_scene_load(c->files[i], &opt, &diags[i]);
+        scenes[i] = load_file(c->files[i], &opt, &diags[i]);
         print_diag(&diags[i], c->quiet);
         /* A mesh file that cannot be read fails only its jobs' frames,
          * but --check is there to find it. */
@@ -326,13 +546,17 @@ int main(int argc, char **argv)
         goto done;
     }
     if (load_all(&c, scenes, diags) != 0) goto done;
-    status = c.check ? 0 : cli_run(&c, scenes, diags);
+    status = cli_run(&c, scenes, diags);
 done:
     for (i = 0; scenes && i < c.nfiles; i++) sl_scene_free(scenes[i]);
     for (i = 0; diags && i < c.nfiles; i++) sl_diag_free(&diags[i]);
     free(scenes);
     free(diags);
-    for (i = 0; i < (int)c.nsets; i++) free(c.sets[i]);
+    for (i = 0; i < (int)c.nsets; i++) {
+        free(c.sets[i]);
+        free(c.set_names[i]);
+    }
     free(c.sets);
+    free(c.set_names);
     return status;
 }

@@ -1,5 +1,6 @@
 /* The run: every frame of every job of every file, listed, printed as make
  * rules or rendered with progress, stats and signals. */
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +25,12 @@ typedef struct seen_error {
     size_t repeats;
 } seen_error;
 
+/* A job one of whose frames drew nothing: warned about once. */
+typedef struct blank_job {
+    const sl_scene *scene;
+    size_t job;
+} blank_job;
+
 typedef struct progress {
     const cli *c;
     const plan *p;
@@ -32,6 +39,8 @@ typedef struct progress {
     struct timespec start;
     seen_error *seen;    /* printed once each, however many frames fail */
     size_t nseen;
+    blank_job *blank;    /* jobs warned about for drawing nothing */
+    size_t nblank;
 } progress;
 
 static volatile sig_atomic_t stop_signal;
@@ -56,7 +65,7 @@ static int plan_add(plan *p, const char *file, const sl_scene *s, size_t job,
 {
     char out[4096];
     if (sl_output_path(pattern, frame, out, sizeof out) != 0) {
-        fprintf(stderr, "%s: error: job %zu: output path too long\n", file, job + 1);
+        cli_message(file, "error", "job %zu: output path too long", job + 1);
         return -1;
     }
     if (p->n == p->cap) {
@@ -91,14 +100,44 @@ static int plan_job(plan *p, const cli *c, const char *file, const sl_scene *s,
     last = c->has_frames && c->last < info.last ? c->last : info.last;
     pattern = c->output ? c->output : info.output;
     if (last > first && !strchr(pattern, '#')) {
-        fprintf(stderr, "%s: error: job %zu renders frames %d to %d, but its "
-                "output '%s' has no '#' for the frame number\n",
-                file, job + 1, first, last, pattern);
+        cli_message(file, "error", "job %zu renders frames %d to %d, but its output '%s' "
+                    "has no '#' for the frame number", job + 1, first, last, pattern);
         return -1;
     }
     for (f = first; f <= last; f++)
         if (plan_add(p, file, s, job, pattern, f) != 0) return -1;
     return 0;
+}
+
+/* "A-B", or "A" when B is A, into buf. */
+static const char *range_text(char buf[32], int a, int b)
+{
+    if (a == b) snprintf(buf, 32, "%d", a);
+    else snprintf(buf, 32, "%d-%d", a, b);
+    return buf;
+}
+
+/* -f FIRST-LAST meets none of the jobs' frames: an error that lists the
+ * jobs' ranges (the first four). Returns -1. */
+static int frames_error(const cli *c, sl_scene *const *scenes)
+{
+    char list[1200] = "", frames[32], range[32];
+    size_t len = 0, shown = 0, j;
+    int k;
+    for (k = 0; k < c->nfiles && shown < 5; k++)
+        for (j = 0; j < sl_scene_job_count(scenes[k]) && shown < 5; j++, shown++) {
+            sl_job_info info;
+            sl_scene_job(scenes[k], j, &info);
+            if (shown == 4)
+                snprintf(list + len, sizeof list - len, ", ...");
+            else
+                len += (size_t)snprintf(list + len, sizeof list - len, "%s%.200s job %zu: %s",
+                                        shown ? ", " : "", cli_scene_name(c->files[k]), j + 1,
+                                        range_text(range, info.first, info.last));
+        }
+    cli_message("scanlit", "error", "-f %s: no job has these frames (%s)",
+                range_text(frames, c->first, c->last), list);
+    return -1;
 }
 
 /* The whole frame list, then only this shard's share of it: frame i
@@ -116,8 +155,9 @@ static int plan_build(plan *p, const cli *c, sl_scene *const *scenes)
     for (k = 0; k < c->nfiles; k++) {
         size_t j, n = sl_scene_job_count(scenes[k]);
         for (j = 0; j < n; j++)
-            if (plan_job(p, c, c->files[k], scenes[k], j) != 0) return -1;
+            if (plan_job(p, c, cli_scene_name(c->files[k]), scenes[k], j) != 0) return -1;
     }
+    if (c->has_frames && p->n == 0) return frames_error(c, scenes);
     if (!c->shard_n) return 0;
     for (i = 0; i < p->n; i++) {
         if (i % (size_t)c->shard_n == (size_t)(c->shard_k - 1)) {
@@ -181,13 +221,15 @@ static int seen_before(progress *g, const sl_error *e)
 static void report_failure(progress *g, const sl_task_result *r)
 {
     const sl_task *t = &g->p->tasks[r->index];
+    sl_error e = r->error;
     char msg[4096];
     g->failed++;
-    if (seen_before(g, &r->error)) return;
-    sl_error_format(&r->error, msg, sizeof msg);
+    cli_unplace(&e, g->p->files[r->index]);
+    if (seen_before(g, &e)) return;
+    sl_error_format(&e, msg, sizeof msg);
     if (g->live) fputc('\n', stderr);
-    fprintf(stderr, "%s: error: job %zu frame %d: %s\n", g->p->files[r->index],
-            t->job + 1, t->frame, msg);
+    cli_message(g->p->files[r->index], "error", "job %zu frame %d: %s", t->job + 1, t->frame,
+                msg);
 }
 
 /* One line for each error printed once that failed more frames. */
@@ -219,6 +261,58 @@ static void seen_free(progress *g)
     free(g->seen);
 }
 
+/* Whether task t's job was warned about for drawing nothing before,
+ * else remembers it. Returns 1 when it was. */
+static int blank_before(progress *g, const sl_task *t)
+{
+    blank_job *b;
+    size_t i;
+    for (i = 0; i < g->nblank; i++)
+        if (g->blank[i].scene == t->scene && g->blank[i].job == t->job) return 1;
+    if (!(b = realloc(g->blank, (g->nblank + 1) * sizeof *b))) return 0;
+    g->blank = b;
+    b[g->nblank].scene = t->scene;
+    b[g->nblank++].job = t->job;
+    return 0;
+}
+
+/* Appends "SEP N WHAT" to buf (len bytes used) when n is not 0: SEP is
+ * ':' for the first count, ',' after. */
+static size_t add_count(char *buf, size_t size, size_t len, long long n, const char *what)
+{
+    if (n == 0 || len >= size) return len;
+    return len + (size_t)snprintf(buf + len, size - len, "%s %lld %s",
+                                  strchr(buf, ':') ? "," : ":", n, what);
+}
+
+/* A frame that drew no pixel: why, from its figures, once per job. The
+ * polygons not left out for a reason were too small or thin to cover a
+ * pixel centre. */
+static void warn_blank(progress *g, const sl_task_result *r)
+{
+    const sl_task *t = &g->p->tasks[r->index];
+    const sl_stats *st = &r->stats;
+    long long small = st->triangles_in - st->outside - st->clipped - st->culled;
+    char why[512];
+    size_t len;
+    if (blank_before(g, t)) return;
+    if (g->live) fputc('\n', stderr);
+    if (st->triangles_in == 0) {
+        cli_message(g->p->files[r->index], "warning",
+                    "job %zu frame %d drew nothing: there are no polygons", t->job + 1, t->frame);
+        return;
+    }
+    len = (size_t)snprintf(why, sizeof why, "of its %lld polygons", st->triangles_in);
+    len = add_count(why, sizeof why, len, st->outside, "behind the camera or outside its view");
+    len = add_count(why, sizeof why, len, st->clipped,
+                    "nearer than camera.near or beyond camera.far");
+    len = add_count(why, sizeof why, len, st->culled, "culled by render.cull");
+    add_count(why, sizeof why, len, small, "too small to cover a pixel centre");
+    cli_message(g->p->files[r->index], "warning", "job %zu frame %d drew nothing: %s",
+                t->job + 1, t->frame, why);
+    cli_message(g->p->files[r->index], "note", "--fit (camera.fit) points the camera at everything");
+}
+
 /* Called by sl_run for each finished frame, one at a time. */
 static void on_done(void *ctx, const sl_task_result *r)
 {
@@ -228,7 +322,10 @@ static void on_done(void *ctx, const sl_task_result *r)
     if (r->probe) cli_print_probe(r->probe, t->output, t->frame);
     if (r->failed) {
         report_failure(g, r);
-    } else if (g->c->stats && !r->skipped) {
+    } else if (!r->skipped && r->stats.pixels == 0 && !g->c->quiet) {
+        warn_blank(g, r);
+    }
+    if (!r->failed && g->c->stats && !r->skipped) {
         printf("%s: triangles %lld, polygons %lld, spans %lld, pixels %lld, %.1f ms\n",
                t->output, r->stats.triangles_in, r->stats.polygons_drawn,
                r->stats.spans, r->stats.pixels, r->stats.ms);
@@ -246,6 +343,48 @@ static void catch_signals(void)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+}
+
+/* sl_write_fn over a FILE (ctx). */
+static int put_file(void *ctx, const void *data, size_t n)
+{
+    return fwrite(data, 1, n, ctx) == n ? 0 : -1;
+}
+
+/* -o -: the plan's one frame (if the shard kept it), rendered on every
+ * core unless -j says otherwise and encoded to standard output as
+ * --format says, then reported as sl_run would. Returns the number of
+ * frames that failed, or -1 when the run was cancelled. */
+static long render_to_stdout(progress *g, const plan *p)
+{
+    const sl_task *t = p->tasks;
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    sl_render_options ro;
+    sl_task_result r;
+    sl_image *im;
+    if (p->n == 0) return 0;
+    memset(&ro, 0, sizeof ro);
+    memset(&r, 0, sizeof r);
+    ro.threads = g->c->threads                ? g->c->threads
+                 : cpus < 1                     ? 1
+                 : cpus > SL_MAX_THREADS        ? SL_MAX_THREADS
+                                                : (int)cpus;
+    ro.cancel = &stop_signal;
+    im = sl_render(t->scene, t->job, t->frame, &ro, &r.stats, &r.error);
+    if (stop_signal) {
+        sl_image_free(im);
+        return -1;
+    }
+    if (!im || sl_image_encode(im, g->c->format, put_file, stdout, &r.error) != 0) {
+        r.failed = 1;
+    } else if (fflush(stdout) != 0) {
+        r.failed = 1;
+        snprintf(r.error.message, sizeof r.error.message, "cannot write to standard output: %s",
+                 strerror(errno));
+    }
+    sl_image_free(im);
+    on_done(g, &r);
+    return r.failed;
 }
 
 static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
@@ -272,9 +411,10 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     opt.done = on_done;
     opt.ctx = &g;
     catch_signals();
-    failed = sl_run(p->tasks, p->n, &opt);
+    failed = cli_to_stdout(c) ? render_to_stdout(&g, p) : sl_run(p->tasks, p->n, &opt);
     report_repeats(&g);
     seen_free(&g);
+    free(g.blank);
     if (c->stats) {
         struct rusage ru;
         getrusage(RUSAGE_SELF, &ru);
@@ -324,17 +464,40 @@ static void print_deps(const plan *p, const cli *c, sl_scene *const *scenes)
     }
 }
 
+/* Every output checked before anything is rendered (sl_output_check):
+ * the first bad one of each job is reported. Returns 0, or -1. */
+static int plan_check(const plan *p)
+{
+    const sl_task *bad = NULL;
+    size_t i;
+    for (i = 0; i < p->n; i++) {
+        const sl_task *t = &p->tasks[i];
+        sl_error e;
+        /* a job's frames are next to each other in the list; standard
+         * output was checked with the options */
+        if ((bad && bad->scene == t->scene && bad->job == t->job) ||
+            strcmp(t->output, "-") == 0 || sl_output_check(t->output, &e) == 0)
+            continue;
+        cli_message(p->files[i], "error", "job %zu: output '%s': %s", t->job + 1, t->output,
+                    e.message);
+        bad = t;
+    }
+    return bad ? -1 : 0;
+}
+
 int cli_run(const cli *c, sl_scene *const *scenes, const sl_diag *loaded)
 {
     plan p;
     size_t i;
     int status = 0;
     memset(&p, 0, sizeof p);
-    if (plan_build(&p, c, scenes) != 0) {
+    if (plan_build(&p, c, scenes) != 0 || plan_check(&p) != 0) {
         plan_free(&p);
         return EXIT_USAGE;
     }
-    if (c->deps)
+    if (c->check)
+        ;
+    else if (c->deps)
         print_deps(&p, c, scenes);
     else if (c->list)
         for (i = 0; i < p.n; i++) printf("%s\n", p.tasks[i].output);
