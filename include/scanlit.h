@@ -123,10 +123,11 @@ int sl_output_path(const char *pattern, int frame, char *buf, size_t size);
  * the polygons left out for each reason, so that a frame showing nothing
  * can say why. */
 typedef struct sl_stats {
-    long long triangles_in;   /* polygons submitted */
+    long long faces_in;       /* faces submitted (polygons of any size) */
     long long polygons_drawn; /* after culling and clipping */
     long long spans;
-    long long pixels;         /* pixels shaded (passed the depth test) */
+    long long samples;        /* samples shaded (passed the depth test):
+                               * pixels times render.samples squared */
     double ms;
     long long outside;        /* behind the camera or beside its view */
     long long clipped;        /* nearer than near or beyond far */
@@ -233,6 +234,11 @@ typedef struct sl_render_options {
     /* Non-NULL: explain pixel (probe->x, probe->y) by filling *probe. The
      * pixels rendered are the same either way. */
     sl_probe *probe;
+    /* Non-NULL: called after each band is filled with the bands done so
+     * far and their number, one call at a time, from the thread that
+     * filled it: progress within a long frame. */
+    void (*band_done)(void *ctx, int done, int total);
+    void *band_ctx;
 } sl_render_options;
 
 /* Renders frame of job. opt and stats may be NULL. Returns NULL and fills
@@ -314,6 +320,10 @@ typedef struct sl_run_options {
      * to done in sl_task_result.probe; a frame the pixel is outside of
      * fails with an error that names the image's size. */
     int probe, probe_x, probe_y;
+    /* Non-NULL: called as the bands of task index are filled (see
+     * sl_render_options.band_done), never two at a time and never while
+     * done runs. */
+    void (*frame_progress)(void *ctx, size_t index, int done, int total);
 } sl_run_options;
 
 /* Renders and writes every task, frames in parallel and each frame in

@@ -72,11 +72,33 @@ int job_render(const scn_doc *doc, size_t job, int frame,
     return r;
 }
 
-/* The run's render options for one task: with the run's probe aimed
- * into p when it asks for one. */
-static sl_render_options task_options(const job_run *r, sl_probe *p)
+/* A task's place in the run, for its frame's progress. */
+typedef struct task_ctx {
+    job_run *r;
+    size_t index;
+} task_ctx;
+
+/* band_done of a task's frame: the run's frame_progress, under the run's
+ * lock, so that the caller sees one call at a time. */
+static void task_band_done(void *ctx, int done, int total)
 {
+    task_ctx *tc = ctx;
+    pthread_mutex_lock(&tc->r->lock);
+    tc->r->opt->frame_progress(tc->r->opt->ctx, tc->index, done, total);
+    pthread_mutex_unlock(&tc->r->lock);
+}
+
+/* The run's render options for task tc: its frame's progress reported
+ * when the run asks, and the run's probe aimed into p when it asks for
+ * one. */
+static sl_render_options task_options(task_ctx *tc, sl_probe *p)
+{
+    const job_run *r = tc->r;
     sl_render_options o = r->render;
+    if (r->opt->frame_progress) {
+        o.band_done = task_band_done;
+        o.band_ctx = tc;
+    }
     if (!r->opt->probe) return o;
     p->x = r->opt->probe_x;
     p->y = r->opt->probe_y;
@@ -96,11 +118,15 @@ static void task_probed(const sl_task *t, sl_probe *p, sl_task_result *res)
 /* Renders and writes task i into res, probing its frame into probe when
  * the run asks. A run cancelled during the frame writes nothing and is
  * not reported as a failure. */
-static void job_task(const job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
+static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
                      sl_task_result *res)
 {
     const sl_task *t = &r->tasks[i];
-    sl_render_options o = task_options(r, probe);
+    task_ctx tc;
+    sl_render_options o;
+    tc.r = r;
+    tc.index = i;
+    o = task_options(&tc, probe);
     struct sl_image im;
     memset(res, 0, sizeof *res);
     res->index = i;

@@ -185,6 +185,9 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
 /* Bands handed out to the threads of one frame. */
 typedef struct band_pool {
     const frame_ctx *fc;
+    void (*band_done)(void *ctx, int done, int total);
+    void *band_ctx;
+    int bands_done;
     band_buf *kept;         /* buffers kept across frames, for one worker */
     const volatile sig_atomic_t *cancel;
     pthread_mutex_t lock;   /* guards next, the totals and failed */
@@ -204,6 +207,16 @@ static int pool_take(band_pool *p)
     return b;
 }
 
+/* Counts a band filled and tells the caller, one call at a time. */
+static void band_finished(band_pool *p)
+{
+    if (!p->band_done) return;
+    pthread_mutex_lock(&p->lock);
+    p->bands_done++;
+    p->band_done(p->band_ctx, p->bands_done, p->fc->table->nbands);
+    pthread_mutex_unlock(&p->lock);
+}
+
 /* A band filler: the kept buffers when it is the first to ask, else its
  * own; bands from the pool until none is left. */
 static void *band_worker(void *arg)
@@ -217,7 +230,8 @@ static void *band_worker(void *arg)
     p->kept = NULL;
     pthread_mutex_unlock(&p->lock);
     failed = band_reserve(bb, p->fc);
-    while (!failed && (b = pool_take(p)) >= 0) failed = render_band(p->fc, b, bb);
+    while (!failed && (b = pool_take(p)) >= 0)
+        if (!(failed = render_band(p->fc, b, bb))) band_finished(p);
     pthread_mutex_lock(&p->lock);
     if (failed) p->failed = 1;
     p->spans += bb->spans;
@@ -307,6 +321,8 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     fc.view = opt ? opt->view : SL_VIEW_LIT;
     pool.kept = &rs->band;
     pool.cancel = opt ? opt->cancel : NULL;
+    pool.band_done = opt ? opt->band_done : NULL;
+    pool.band_ctx = opt ? opt->band_ctx : NULL;
     if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
     if (opt && opt->probe) {
         if (probe_aim(opt->probe, &f->render, samples_of(&f->render), &probe, err)) {
@@ -321,10 +337,10 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     finish_view(fc.view, out);
     if (fc.probe) probe_report(opt->probe, fc.probe, f, &fc.setup, fc.geo, out);
     if (stats) {
-        stats->triangles_in = fc.geo->faces_in;
+        stats->faces_in = fc.geo->faces_in;
         stats->polygons_drawn = (long long)fc.geo->npolys;
         stats->spans = pool.spans;
-        stats->pixels = pool.pixels;
+        stats->samples = pool.pixels;
         stats->outside = fc.geo->outside;
         stats->clipped = fc.geo->clipped;
         stats->culled = fc.geo->culled;

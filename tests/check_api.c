@@ -335,6 +335,57 @@ START_TEST(fit_frames_it_with_an_orthographic_camera_too)
 }
 END_TEST
 
+/* What band_done saw: its calls, the last done and total. */
+typedef struct bands_seen {
+    int calls, last, total, in_order;
+} bands_seen;
+
+static void count_band(void *ctx, int done, int total)
+{
+    bands_seen *b = ctx;
+    b->in_order &= done == b->last + 1 && (b->total == 0 || total == b->total);
+    b->calls++;
+    b->last = done;
+    b->total = total;
+}
+
+/* A long frame says how far it is: band_done counts every band once, in
+ * order, up to their number, on one thread or three. */
+START_TEST(band_done_reports_every_band_of_a_frame)
+{
+    const char *sets[] = {"render.width=64", "render.height=256"};
+    sl_load_options lo;
+    sl_render_options ro;
+    sl_diag d;
+    sl_error e;
+    sl_scene *s;
+    int threads;
+    memset(&lo, 0, sizeof lo);
+    lo.sets = sets;
+    lo.nsets = 2;
+    sl_diag_init(&d);
+    s = sl_scene_load("tests/scenes/small.json", &lo, &d);
+    ck_assert_ptr_nonnull(s);
+    for (threads = 1; threads <= 3; threads += 2) {
+        bands_seen b = {0, 0, 0, 1};
+        sl_image *im;
+        memset(&ro, 0, sizeof ro);
+        ro.threads = threads;
+        ro.band_done = count_band;
+        ro.band_ctx = &b;
+        im = sl_render(s, 0, 1, &ro, NULL, &e);
+        ck_assert_ptr_nonnull(im);
+        ck_assert(b.in_order);
+        ck_assert_int_ge(b.calls, 2);
+        ck_assert_int_eq(b.calls, b.total);
+        ck_assert_int_eq(b.last, b.total);
+        sl_image_free(im);
+    }
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("api");
@@ -348,5 +399,6 @@ int main(void)
     ts_add(s, "encode_fails", encode_reports_a_failed_write, 0);
     ts_add(s, "fit", fit_frames_an_object_off_to_the_side, 0);
     ts_add(s, "fit_orthographic", fit_frames_it_with_an_orthographic_camera_too, 0);
+    ts_add(s, "band_done", band_done_reports_every_band_of_a_frame, 0);
     return ts_run(s);
 }

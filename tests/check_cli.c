@@ -470,6 +470,52 @@ END_TEST
 /* Seconds a test may take: each test runs $BUILD/scanlit. */
 #define TIMEOUT 60
 
+/* --stats: one line per frame in frame order, whatever order the two
+ * threads finish them in, with its figures named, then a summary. */
+START_TEST(stats_are_named_in_frame_order_with_a_summary)
+{
+    char out[16384], want[640], *at_line = out;
+    int f;
+    ck_assert_int_eq(scanlit("-q -j2 --stats -f 1-8 -o %s/st/f-###.png tests/scenes/spin.json", tmp), 0);
+    tp_slurp(at("stdout.txt"), out, sizeof out);
+    for (f = 1; f <= 8; f++) {
+        snprintf(want, sizeof want, "%s/st/f-%03d.png: faces ", tmp, f);
+        ck_assert_msg((at_line = strstr(at_line, want)) != NULL, "frame %d out of order:\n%s", f, out);
+        at_line += strlen(want);
+    }
+    ck_assert_ptr_nonnull(strstr(out, ", polygons drawn "));
+    ck_assert_ptr_nonnull(strstr(out, ", samples shaded "));
+    ck_assert_ptr_nonnull(strstr(at_line, "\ntotal: 8 frames rendered, faces "));
+}
+END_TEST
+
+/* --progress off a terminal: a line per frame saying rendered or skipped
+ * (--resume), then the totals. */
+START_TEST(progress_lines_say_rendered_or_skipped)
+{
+    ck_assert_int_eq(scanlit("-q -j1 -f 1-2 -o %s/pr/f-###.png tests/scenes/spin.json", tmp), 0);
+    ck_assert_int_eq(scanlit("-j1 --progress --resume -f 1-3 -o %s/pr/f-###.png "
+                             "tests/scenes/spin.json", tmp), 0);
+    ck_assert_ptr_nonnull(strstr(err, "scanlit: 1/3 skipped "));
+    ck_assert_ptr_nonnull(strstr(err, "scanlit: 2/3 skipped "));
+    ck_assert_ptr_nonnull(strstr(err, "scanlit: 3/3 rendered "));
+    ck_assert_ptr_nonnull(strstr(err, "scanlit: 1 rendered, 2 skipped, 0 failed in "));
+}
+END_TEST
+
+/* On a terminal the line counts rendered and skipped frames apart and
+ * ends with the totals and the time taken. */
+START_TEST(progress_on_a_terminal_counts_skipped_frames_apart)
+{
+    char args[1024], out[8192];
+    ck_assert_int_eq(scanlit("-q -j1 -f 1-2 -o %s/pt/f-###.png tests/scenes/spin.json", tmp), 0);
+    snprintf(args, sizeof args, "-j1 --resume -f 1-4 -o %s/pt/f-###.png tests/scenes/spin.json", tmp);
+    ck_assert_int_eq(scanlit_on_terminal("NO_COLOR=1", args, out, sizeof out), 0);
+    ck_assert_msg(strstr(out, "rendered, 2 skipped") != NULL, "%s", out);
+    ck_assert_msg(strstr(out, "scanlit: 2 rendered, 2 skipped, 0 failed in ") != NULL, "%s", out);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("cli");
@@ -505,14 +551,18 @@ int main(void)
     ts_add(s, "drew_nothing", frames_that_draw_nothing_warn_once_per_job, TIMEOUT);
     ts_add(s, "stdout", stdout_output_holds_the_file_s_bytes, TIMEOUT);
     ts_add(s, "stdin", stdin_scene_renders_like_the_file, TIMEOUT);
+    ts_add(s, "stats_order", stats_are_named_in_frame_order_with_a_summary, TIMEOUT);
+    ts_add(s, "progress_lines", progress_lines_say_rendered_or_skipped, TIMEOUT);
     /* without a pseudo terminal there is no terminal to refuse */
     if ((pty = posix_openpt(O_RDWR | O_NOCTTY)) >= 0) {
         close(pty);
         ts_add(s, "stdout_terminal", stdout_output_to_a_terminal_is_refused, TIMEOUT);
         ts_add(s, "colours", messages_on_a_terminal_are_coloured, TIMEOUT);
+        ts_add(s, "progress_terminal", progress_on_a_terminal_counts_skipped_frames_apart, TIMEOUT);
     } else {
         ts_skip("stdout_terminal", 1, "no pseudo terminal to stand for one");
         ts_skip("colours", 1, "no pseudo terminal to stand for one");
+        ts_skip("progress_terminal", 1, "no pseudo terminal to stand for one");
     }
     return ts_run(s);
 }

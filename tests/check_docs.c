@@ -8,7 +8,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <cJSON.h>
+#include "scanlit.h"
+#include "testpng.h"
 #include "testsuite.h"
 
 /* The page as `man -l` prints it 100 columns wide, overstrikes removed,
@@ -72,6 +75,76 @@ static int check_examples(const char *page)
     return n;
 }
 
+/* Renders the example scene text (len bytes) small, its paths resolved
+ * against base: it must load without error and render. */
+static void render_example(const char *where, const char *text, size_t len, const char *base)
+{
+    static const char *const small[] = {"render.width=32", "render.height=24",
+                                        "render.samples=1"};
+    sl_load_options opt;
+    char msg[2048] = "";
+    sl_diag d;
+    sl_error e;
+    sl_scene *s;
+    size_t j;
+    memset(&opt, 0, sizeof opt);
+    opt.sets = small;
+    opt.nsets = 3;
+    sl_diag_init(&d);
+    s = sl_scene_load_string(where, text, len, base, &opt, &d);
+    if (sl_diag_errors(&d)) sl_error_format(&d.items[0], msg, sizeof msg);
+    ck_assert_msg(s && sl_diag_errors(&d) == 0, "%s: %s\n%.*s", where, msg, (int)len, text);
+    for (j = 0; j < sl_scene_job_count(s); j++) {
+        sl_image *im = sl_render(s, j, 1, NULL, NULL, &e);
+        ck_assert_msg(im != NULL, "%s: job %zu: %s", where, j + 1, e.message);
+        sl_image_free(im);
+    }
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+
+/* Renders every example of text that is a whole scene (it has objects);
+ * returns how many there were. */
+static int render_examples(const char *where, const char *text, const char *base)
+{
+    const char *line;
+    int n = 0;
+    for (line = text; *line; line += strcspn(line, "\n"), line += *line == '\n') {
+        const char *start = line + strspn(line, " \t"), *end;
+        cJSON *v;
+        if (*start != '{') continue;
+        end = value_end(start);
+        v = cJSON_ParseWithLength(start, (size_t)(end - start));
+        if (v && cJSON_GetObjectItemCaseSensitive(v, "objects")) {
+            render_example(where, start, (size_t)(end - start), base);
+            n++;
+        }
+        cJSON_Delete(v);
+        line = end;
+    }
+    return n;
+}
+
+/* Whether ../shared, where the examples' models are, is there. */
+static int have_models(void)
+{
+    struct stat st;
+    return stat("../shared/models/stanford-bunny.obj", &st) == 0;
+}
+
+/* The whole scenes of the scene format's page (their models under
+ * ../shared) and of the README (paths from the project root) render. */
+START_TEST(example_scenes_render)
+{
+    static char text[1 << 18];
+    render("man/scanlit-scene.5", text, sizeof text);
+    ck_assert_int_ge(render_examples("man/scanlit-scene.5", text, "../shared/"), 2);
+    tp_slurp("README.md", text, sizeof text);
+    ck_assert_uint_lt(strlen(text), sizeof text - 1);
+    ck_assert_int_ge(render_examples("README.md", text, "."), 2);
+}
+END_TEST
+
 /* The primitives, files and inline meshes, a job list, keys, a job's
  * overrides, the meshes and objects example and the whole scene. */
 START_TEST(scene_format_examples_are_json)
@@ -96,6 +169,10 @@ int main(void)
     } else {
         ts_add(s, "scene_format_examples_are_json", scene_format_examples_are_json, 0);
         ts_add(s, "command_examples_are_json", command_examples_are_json, 0);
+        if (have_models())
+            ts_add(s, "example_scenes_render", example_scenes_render, 60);
+        else
+            ts_skip("example_scenes_render", 1, "../shared/models not found");
     }
     return ts_run(s);
 }

@@ -72,7 +72,7 @@ START_TEST(model_renders_every_face)
     ck_assert_msg(s != NULL, "%s: %s", name, d.count ? d.items[0].message : "?");
     im = sl_render(s, 0, 1, NULL, &st, &e);
     ck_assert_msg(im != NULL, "%s: %s", name, e.message);
-    ck_assert_int_eq(st.triangles_in, (long long)m.nfaces);
+    ck_assert_int_eq(st.faces_in, (long long)m.nfaces);
     px = sl_image_pixels(im);
     for (i = 0; i < 320 * 240; i++) covered += px[4 * i + 3] > 0.5f;
     /* a model framed by its bounding sphere covers well over 5% */

@@ -158,9 +158,9 @@ START_TEST(triangle_crossing_near_plane_covers_floor_only)
             float want = r >= 16 ? 1.0f : 0.0f;
             ck_assert_msg(v[3] == want && v[0] == want, "pixel (%d,%d): %g", c, r, v[3]);
         }
-    ck_assert_int_eq(x.st.triangles_in, 1);
+    ck_assert_int_eq(x.st.faces_in, 1);
     ck_assert_int_eq(x.st.polygons_drawn, 1);
-    ck_assert_int_eq(x.st.pixels, 16 * S);
+    ck_assert_int_eq(x.st.samples, 16 * S);
     fx_free(&x);
 }
 END_TEST
@@ -213,7 +213,7 @@ START_TEST(back_face_culling_modes)
         fx_render(&x);
         ck_assert_int_eq(covered(&x, 8, 16), left[k]);
         ck_assert_int_eq(covered(&x, 24, 16), right[k]);
-        ck_assert_int_eq(x.st.triangles_in, 2);
+        ck_assert_int_eq(x.st.faces_in, 2);
         ck_assert_int_eq(x.st.polygons_drawn, drawn[k]);
         fx_free(&x);
     }
@@ -238,8 +238,8 @@ static sl_stats left_out(float cx, float cy, float z, int flipped)
     fx_object(&x, m, 0, SHADE_FLAT);
     fx_render(&x);
     fx_free(&x);
-    ck_assert_int_eq(x.st.triangles_in, 1);
-    ck_assert_int_eq(x.st.pixels, 0);
+    ck_assert_int_eq(x.st.faces_in, 1);
+    ck_assert_int_eq(x.st.samples, 0);
     return x.st;
 }
 
@@ -578,7 +578,7 @@ START_TEST(bands_on_threads_give_identical_pixels)
     /* A Phong-lit sphere over several bands, on 1 and on 3 threads: the
      * bands are independent, so every float of the image is the same. */
     fixture x;
-    sl_render_options opt = {3, NULL, SL_VIEW_LIT, NULL};
+    sl_render_options opt = {3, NULL, SL_VIEW_LIT, NULL, NULL, NULL};
     sl_error e;
     img one;
     mesh *m;
@@ -611,7 +611,7 @@ START_TEST(cancel_flag_stops_the_frame)
 {
     fixture x;
     volatile sig_atomic_t stop = 1;
-    sl_render_options opt = {2, &stop, SL_VIEW_LIT, NULL};
+    sl_render_options opt = {2, &stop, SL_VIEW_LIT, NULL, NULL, NULL};
     sl_error e;
     fx_init(&x);
     fx_object(&x, fx_square(&x, 0, 0, 1, -2), 0, SHADE_FLAT);

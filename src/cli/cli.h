@@ -3,6 +3,7 @@
 #ifndef SL_CLI_H
 #define SL_CLI_H
 
+#include <time.h>
 #include "scanlit.h"
 
 enum { EXIT_FRAME_FAILED = 1, EXIT_USAGE = 2 };
@@ -58,6 +59,43 @@ void cli_message(const char *where, const char *kind, const char *fmt, ...)
 
 /* A diagnostic of the library, through cli_message. */
 void cli_print_error(const sl_error *e);
+
+/* ---- progress.c: progress and figures of a run (prog_) ---- */
+
+/* Frames in flight at once that the live line follows. */
+#define PROG_FLIGHT 64
+
+typedef struct prog_flight {
+    int busy;
+    size_t index;
+    double fraction;    /* of its bands done */
+} prog_flight;
+
+typedef struct prog {
+    size_t total, rendered, skipped, failed;
+    int live;           /* a live line on standard error, a terminal */
+    int lines;          /* one line per frame (--progress off a terminal) */
+    int stats;          /* --stats lines, in frame order, and a summary */
+    struct timespec start;
+    double drawn;       /* seconds since start when the line was drawn */
+    int dirty;          /* the live line is on the terminal, unended */
+    prog_flight flight[PROG_FLIGHT];
+    char **pending;     /* stats lines by task index, "" for none */
+    size_t next;        /* the next to print */
+    sl_stats sum;
+} prog;
+
+/* Starts g for total frames. Returns 0, or -1 when out of memory. */
+int prog_init(prog *g, size_t total, int live, int lines, int stats);
+/* Task index has done of its total bands. */
+void prog_band(prog *g, size_t index, int done, int total);
+/* Task r (output) finished: rendered, skipped or failed. */
+void prog_frame(prog *g, const char *output, const sl_task_result *r);
+/* Ends the live line before another message goes to standard error. */
+void prog_interrupt_line(prog *g);
+/* The last line, with the total time, and the --stats summary. */
+void prog_finish(prog *g);
+void prog_free(prog *g);
 
 /* Writes "scanlit: error: " and the message, and the hint to --help. */
 void cli_usage_error(const char *fmt, const char *arg);

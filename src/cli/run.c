@@ -34,9 +34,7 @@ typedef struct blank_job {
 typedef struct progress {
     const cli *c;
     const plan *p;
-    size_t done, failed;
-    int live;            /* a live line on a terminal */
-    struct timespec start;
+    prog bar;            /* the progress line and --stats */
     seen_error *seen;    /* printed once each, however many frames fail */
     size_t nseen;
     blank_job *blank;    /* jobs warned about for drawing nothing */
@@ -171,25 +169,6 @@ static int plan_build(plan *p, const cli *c, sl_scene *const *scenes)
     return 0;
 }
 
-static double seconds_since(const struct timespec *t0)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)(t.tv_sec - t0->tv_sec) + (double)(t.tv_nsec - t0->tv_nsec) / 1e9;
-}
-
-static void show_progress(progress *g, const sl_task *t)
-{
-    double s = seconds_since(&g->start), rate = s > 0 ? (double)g->done / s : 0;
-    double left = rate > 0 ? (double)(g->p->n - g->done) / rate : 0;
-    if (g->live) {
-        fprintf(stderr, "\r%zu/%zu frames, %.2f frames/s, %d:%02d left ", g->done,
-                g->p->n, rate, (int)left / 60, (int)left % 60);
-        if (g->done == g->p->n) fputc('\n', stderr);
-    } else {
-        fprintf(stderr, "scanlit: %zu/%zu %s\n", g->done, g->p->n, t->output);
-    }
-}
 
 /* Whether e was printed before (counting one more repeat), else
  * remembers it. Returns 1 when it was. */
@@ -223,11 +202,10 @@ static void report_failure(progress *g, const sl_task_result *r)
     const sl_task *t = &g->p->tasks[r->index];
     sl_error e = r->error;
     char msg[4096];
-    g->failed++;
     cli_unplace(&e, g->p->files[r->index]);
     if (seen_before(g, &e)) return;
     sl_error_format(&e, msg, sizeof msg);
-    if (g->live) fputc('\n', stderr);
+    prog_interrupt_line(&g->bar);
     cli_message(g->p->files[r->index], "error", "job %zu frame %d: %s", t->job + 1, t->frame,
                 msg);
 }
@@ -292,17 +270,17 @@ static void warn_blank(progress *g, const sl_task_result *r)
 {
     const sl_task *t = &g->p->tasks[r->index];
     const sl_stats *st = &r->stats;
-    long long small = st->triangles_in - st->outside - st->clipped - st->culled;
+    long long small = st->faces_in - st->outside - st->clipped - st->culled;
     char why[512];
     size_t len;
     if (blank_before(g, t)) return;
-    if (g->live) fputc('\n', stderr);
-    if (st->triangles_in == 0) {
+    prog_interrupt_line(&g->bar);
+    if (st->faces_in == 0) {
         cli_message(g->p->files[r->index], "warning",
                     "job %zu frame %d drew nothing: there are no polygons", t->job + 1, t->frame);
         return;
     }
-    len = (size_t)snprintf(why, sizeof why, "of its %lld polygons", st->triangles_in);
+    len = (size_t)snprintf(why, sizeof why, "of its %lld polygons", st->faces_in);
     len = add_count(why, sizeof why, len, st->outside, "behind the camera or outside its view");
     len = add_count(why, sizeof why, len, st->clipped,
                     "nearer than camera.near or beyond camera.far");
@@ -318,20 +296,26 @@ static void on_done(void *ctx, const sl_task_result *r)
 {
     progress *g = ctx;
     const sl_task *t = &g->p->tasks[r->index];
-    g->done++;
     if (r->probe) cli_print_probe(r->probe, t->output, t->frame);
     if (r->failed) {
         report_failure(g, r);
-    } else if (!r->skipped && r->stats.pixels == 0 && !g->c->quiet) {
+    } else if (!r->skipped && r->stats.samples == 0 && !g->c->quiet) {
         warn_blank(g, r);
     }
-    if (!r->failed && g->c->stats && !r->skipped) {
-        printf("%s: triangles %lld, polygons %lld, spans %lld, pixels %lld, %.1f ms\n",
-               t->output, r->stats.triangles_in, r->stats.polygons_drawn,
-               r->stats.spans, r->stats.pixels, r->stats.ms);
-        fflush(stdout);
-    }
-    if (g->c->progress) show_progress(g, t);
+    prog_frame(&g->bar, t->output, r);
+}
+
+/* Called by sl_run as a frame's bands are filled, one at a time. */
+static void on_bands(void *ctx, size_t index, int done, int total)
+{
+    progress *g = ctx;
+    prog_band(&g->bar, index, done, total);
+}
+
+/* band_done of the one frame -o - renders. */
+static void on_stdout_bands(void *ctx, int done, int total)
+{
+    on_bands(ctx, 0, done, total);
 }
 
 static void catch_signals(void)
@@ -370,6 +354,8 @@ static long render_to_stdout(progress *g, const plan *p)
                  : cpus > SL_MAX_THREADS        ? SL_MAX_THREADS
                                                 : (int)cpus;
     ro.cancel = &stop_signal;
+    ro.band_done = on_stdout_bands;
+    ro.band_ctx = g;
     im = sl_render(t->scene, t->job, t->frame, &ro, &r.stats, &r.error);
     if (stop_signal) {
         sl_image_free(im);
@@ -397,8 +383,10 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     if (pc.progress < 0) pc.progress = isatty(STDERR_FILENO) && !c->quiet;
     g.c = &pc;
     g.p = p;
-    g.live = pc.progress && isatty(STDERR_FILENO);
-    clock_gettime(CLOCK_MONOTONIC, &g.start);
+    if (prog_init(&g.bar, p->n, pc.progress && isatty(STDERR_FILENO), pc.progress, c->stats)) {
+        cli_usage_error("%s", "out of memory");
+        return EXIT_FRAME_FAILED;
+    }
     seed_seen(&g, loaded, c->nfiles);
     memset(&opt, 0, sizeof opt);
     opt.threads = c->threads;
@@ -409,19 +397,22 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     opt.probe_y = c->probe_y;
     opt.cancel = &stop_signal;
     opt.done = on_done;
+    opt.frame_progress = pc.progress ? on_bands : NULL;
     opt.ctx = &g;
     catch_signals();
     failed = cli_to_stdout(c) ? render_to_stdout(&g, p) : sl_run(p->tasks, p->n, &opt);
     report_repeats(&g);
     seen_free(&g);
     free(g.blank);
+    if (!(failed < 0 || stop_signal)) prog_finish(&g.bar);
+    prog_free(&g.bar);
     if (c->stats) {
         struct rusage ru;
         getrusage(RUSAGE_SELF, &ru);
         printf("peak memory: %.1f MiB\n", (double)ru.ru_maxrss / 1024.0);
     }
     if (failed < 0 || stop_signal) {
-        if (g.live) fputc('\n', stderr);
+        prog_interrupt_line(&g.bar);
         fprintf(stderr, "scanlit: interrupted by signal %d\n", (int)stop_signal);
         return 128 + (int)stop_signal;
     }
