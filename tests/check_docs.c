@@ -53,24 +53,33 @@ static const char *value_end(const char *s)
     return s;
 }
 
+/* The next example at or after line: a line whose first character that
+ * is not blank is '{'; its start, with *end after the value. NULL when
+ * there is none. */
+static const char *next_example(const char *line, const char **end)
+{
+    for (; *line; line += strcspn(line, "\n"), line += *line == '\n') {
+        const char *start = line + strspn(line, " \t");
+        if (*start != '{') continue;
+        *end = value_end(start);
+        return start;
+    }
+    return NULL;
+}
+
 /* Parses every example of the page; returns how many there are. */
 static int check_examples(const char *page)
 {
     static char text[1 << 18];
-    const char *line;
+    const char *start, *end = text;
     int n = 0;
     render(page, text, sizeof text);
-    for (line = text; *line; line += strcspn(line, "\n"), line += *line == '\n') {
-        const char *start = line + strspn(line, " \t"), *end;
-        cJSON *v;
-        if (*start != '{') continue;
-        end = value_end(start);
-        v = cJSON_ParseWithLength(start, (size_t)(end - start));
+    while ((start = next_example(end, &end))) {
+        cJSON *v = cJSON_ParseWithLength(start, (size_t)(end - start));
         ck_assert_msg(v != NULL, "%s: an example is not JSON:\n%.*s", page, (int)(end - start),
                       start);
         cJSON_Delete(v);
         n++;
-        line = end;
     }
     return n;
 }
@@ -107,20 +116,15 @@ static void render_example(const char *where, const char *text, size_t len, cons
  * returns how many there were. */
 static int render_examples(const char *where, const char *text, const char *base)
 {
-    const char *line;
+    const char *start, *end = text;
     int n = 0;
-    for (line = text; *line; line += strcspn(line, "\n"), line += *line == '\n') {
-        const char *start = line + strspn(line, " \t"), *end;
-        cJSON *v;
-        if (*start != '{') continue;
-        end = value_end(start);
-        v = cJSON_ParseWithLength(start, (size_t)(end - start));
+    while ((start = next_example(end, &end))) {
+        cJSON *v = cJSON_ParseWithLength(start, (size_t)(end - start));
         if (v && cJSON_GetObjectItemCaseSensitive(v, "objects")) {
             render_example(where, start, (size_t)(end - start), base);
             n++;
         }
         cJSON_Delete(v);
-        line = end;
     }
     return n;
 }
