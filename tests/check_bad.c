@@ -109,8 +109,8 @@ START_TEST(every_error_of_a_file_is_reported)
 {
     static const char *const want[] = {
         "tests/bad/three_errors.json:2:23: error: 'width' must be 1..16384, not 0",
-        "tests/bad/three_errors.json:2:37: error: unknown shading 'smooth'; "
-        "expected flat, gouraud or phong",
+        ("tests/bad/three_errors.json:2:37: error: unknown shading 'smooth'; "
+         "expected flat, gouraud or phong"),
         "tests/bad/three_errors.json:3:21: error: 'fov' must be > 0 and < 180, not -5"};
     char got[2048];
     sl_diag d;
