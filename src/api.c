@@ -6,13 +6,14 @@
 #include "error.h"
 #include "image.h"
 #include "job.h"
+#include "mem.h"
 #include "scene.h"
 
 /* The handle over a loaded model, or NULL (doc freed, or its failure
  * already in diag when doc is NULL). */
 static sl_scene *scene_of(scn_doc *doc, const char *name, sl_diag *diag)
 {
-    sl_scene *s = doc ? malloc(sizeof *s) : NULL;
+    sl_scene *s = doc ? mem_malloc(sizeof *s) : NULL;
     sl_error e;
     if (doc && !s) {
         scn_free(doc);
@@ -40,7 +41,7 @@ void sl_scene_free(sl_scene *s)
 {
     if (!s) return;
     scn_free(s->doc);
-    free(s);
+    mem_free(s);
 }
 
 size_t sl_scene_job_count(const sl_scene *s)
@@ -95,13 +96,13 @@ sl_image *sl_render(const sl_scene *s, size_t job, int frame,
                     const sl_render_options *opt, sl_stats *stats,
                     sl_error *err)
 {
-    sl_image *out = calloc(1, sizeof *out);
+    sl_image *out = mem_calloc(1, sizeof *out);
     if (!out) {
         err_set(err, NULL, 0, 0, NULL, "out of memory");
         return NULL;
     }
     if (job_render(s->doc, job, frame, opt, NULL, out, stats, err) == 0) return out;
-    free(out);
+    mem_free(out);
     return NULL;
 }
 
@@ -135,5 +136,5 @@ void sl_image_free(sl_image *im)
 {
     if (!im) return;
     img_free(&im->im);
-    free(im);
+    mem_free(im);
 }

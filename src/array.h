@@ -5,6 +5,7 @@
 
 #include <stdint.h>
 #include <stdlib.h>
+#include "mem.h"
 
 /* Returns p with room for need items of size bytes: p itself when *cap is
  * enough, else p reallocated to twice *cap or to need, whichever is more
@@ -23,7 +24,7 @@ static inline void *arr_grow(void *p, size_t *cap, size_t need, size_t size)
     if (n < need) n = need;
     if (n < 16) n = 16;
     if (n > SIZE_MAX / size) return NULL;
-    q = realloc(p, n * size);
+    q = mem_realloc(p, n * size);
     if (q) *cap = n;
     return q;
 }

@@ -5,6 +5,7 @@
 #include <string.h>
 #include "array.h"
 #include "asset.h"
+#include "mem.h"
 
 void ast_init(ast_registry *r, ast_free_fn free_data)
 {
@@ -16,16 +17,16 @@ static void entry_free(const ast_registry *r, ast_entry *e)
 {
     if (!e) return;
     if (e->data && r->free_data) r->free_data(e->kind, e->data);
-    free(e->path);
-    free(e->real);
-    free(e);
+    mem_free(e->path);
+    mem_free(e->real);
+    mem_free(e);
 }
 
 void ast_free(ast_registry *r)
 {
     size_t i;
     for (i = 0; i < r->n; i++) entry_free(r, r->items[i]);
-    free(r->items);
+    mem_free(r->items);
     r->items = NULL;
     r->n = r->cap = 0;
 }
@@ -39,17 +40,17 @@ static int same_options(const ast_options *a, const ast_options *b)
 static ast_entry *entry_new(ast_kind kind, const char *path,
                             const ast_options *opt)
 {
-    ast_entry *e = calloc(1, sizeof *e);
+    ast_entry *e = mem_calloc(1, sizeof *e);
     if (!e) return NULL;
     e->kind = kind;
     e->opt = *opt;
-    e->path = strdup(path);
-    e->real = realpath(path, NULL);
-    if (!e->real && e->path) e->real = strdup(path);
+    e->path = mem_strdup(path);
+    e->real = mem_realpath(path);
+    if (!e->real && e->path) e->real = mem_strdup(path);
     if (e->path && e->real) return e;
-    free(e->path);
-    free(e->real);
-    free(e);
+    mem_free(e->path);
+    mem_free(e->real);
+    mem_free(e);
     return NULL;
 }
 

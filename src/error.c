@@ -5,6 +5,7 @@
 #include <string.h>
 #include "array.h"
 #include "error.h"
+#include "mem.h"
 
 static void copy_str(char *dst, size_t size, const char *src)
 {
@@ -44,7 +45,7 @@ void sl_diag_init(sl_diag *d)
 
 void sl_diag_free(sl_diag *d)
 {
-    free(d->items);
+    mem_free(d->items);
     sl_diag_init(d);
 }
 

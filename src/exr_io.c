@@ -15,6 +15,7 @@
 #include "array.h"
 #include "exr_c99.h"
 #include "image_io.h"
+#include "mem.h"
 
 /* The most planes an image has: R G B A Z N.X N.Y N.Z. */
 #define EXR_MAX_PLANES 8
@@ -204,7 +205,7 @@ int img_exr_write(const img *im, const img_format *fmt, const img_sink *out,
     if (rv == EXR_ERR_SUCCESS) {
         errno = 0;
         if (out->write(out->ctx, sink.data, sink.len) == 0) {
-            free(sink.data);
+            mem_free(sink.data);
             return 0;
         }
         e = errno ? errno : EIO;
@@ -212,6 +213,6 @@ int img_exr_write(const img *im, const img_format *fmt, const img_sink *out,
     } else if (!msg[0]) {
         snprintf(msg, size, "%s", exr_get_default_error_message(rv));
     }
-    free(sink.data);
+    mem_free(sink.data);
     return -1;
 }

@@ -14,6 +14,7 @@
 #include <unistd.h>
 #include "error.h"
 #include "file.h"
+#include "mem.h"
 
 /* Maps the file with a NUL after it: a private mapping over a zero-filled
  * anonymous one a byte longer, so that the sentinel is there even when
@@ -38,7 +39,7 @@ static int map_file(int fd, file_buf *b)
 static int read_whole(int fd, file_buf *b)
 {
     size_t got = 0;
-    if (!(b->data = malloc(b->len + 1))) return ENOMEM;
+    if (!(b->data = mem_malloc(b->len + 1))) return ENOMEM;
     while (got < b->len) {
         ssize_t n = read(fd, b->data + got, b->len - got);
         if (n < 0 && errno == EINTR) continue;
@@ -82,7 +83,7 @@ int file_read(const char *path, file_buf *out, sl_error *err)
 void file_free(file_buf *b)
 {
     if (b->mapped) munmap(b->data, b->len + 1);
-    else free(b->data);
+    else mem_free(b->data);
     memset(b, 0, sizeof *b);
 }
 

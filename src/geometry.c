@@ -5,6 +5,7 @@
 #include "attr.h"
 #include "clip.h"
 #include "geometry.h"
+#include "mem.h"
 
 /* One mesh vertex of the object being set up; its world position is
  * obj_ctx.P, an array of its own for the face normals. */
@@ -439,14 +440,14 @@ int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s)
 
 void geo_free(geo_frame *g)
 {
-    free(g->verts);
-    free(g->index);
-    free(g->polys);
-    free(g->surfs);
-    free(g->origin);
-    free(g->P);
-    free(g->gv);
-    free(g->cbuf);
+    mem_free(g->verts);
+    mem_free(g->index);
+    mem_free(g->polys);
+    mem_free(g->surfs);
+    mem_free(g->origin);
+    mem_free(g->P);
+    mem_free(g->gv);
+    mem_free(g->cbuf);
     memset(g, 0, sizeof *g);
 }
 

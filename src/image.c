@@ -15,6 +15,7 @@
 #include "error.h"
 #include "image_io.h"
 #include "frame.h"
+#include "mem.h"
 
 /* Allocates the colour plane and the AOV planes asked for, all zeroed.
  * A size that is not positive or whose pixel count overflows is refused
@@ -27,14 +28,14 @@ int img_alloc(img *im, int width, int height, unsigned aovs)
         (size_t)width > SIZE_MAX / 4 / (size_t)height)
         return -1;
     n = (size_t)width * (size_t)height;
-    im->rgba = calloc(n * 4, sizeof(float));
+    im->rgba = mem_calloc(n * 4, sizeof(float));
     if (!im->rgba) goto fail;
     if (aovs & AOV_DEPTH) {
-        im->depth = calloc(n, sizeof(float));
+        im->depth = mem_calloc(n, sizeof(float));
         if (!im->depth) goto fail;
     }
     if (aovs & AOV_NORMAL) {
-        im->normal = calloc(n, sizeof(vec3));
+        im->normal = mem_calloc(n, sizeof(vec3));
         if (!im->normal) goto fail;
     }
     im->width = width;
@@ -48,9 +49,9 @@ fail:
 /* Frees the planes and leaves im empty; an empty im is fine. */
 void img_free(img *im)
 {
-    free(im->rgba);
-    free(im->depth);
-    free(im->normal);
+    mem_free(im->rgba);
+    mem_free(im->depth);
+    mem_free(im->normal);
     memset(im, 0, sizeof *im);
 }
 
@@ -277,7 +278,7 @@ static int img_open_temp(const char *path, char **tmp, sl_error *err)
     const char *slash = strrchr(path, '/');
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
     size_t size = strlen(path) + sizeof "..XXXXXX";
-    char *name = malloc(size);
+    char *name = mem_malloc(size);
     img_dirs d = {path, err, 0, 0};
     int fd = -1;
     if (!name) return err_set(err, path, 0, 0, NULL, "out of memory");
@@ -303,7 +304,7 @@ fail:
         close(fd);
         unlink(name);
     }
-    free(name);
+    mem_free(name);
     return -1;
 }
 
@@ -338,7 +339,7 @@ int img_check_path(const char *path, sl_error *err)
 {
     const char *slash = strrchr(path, '/');
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    char *dir = malloc(strlen(path) + sizeof "..XXXXXX");
+    char *dir = mem_malloc(strlen(path) + sizeof "..XXXXXX");
     img_dirs d = {path, err, 0, 0};
     struct stat st;
     img_kind kind;
@@ -352,7 +353,7 @@ int img_check_path(const char *path, sl_error *err)
         else if (img_walk(dir, img_find_step, &d) >= 0)
             rc = img_probe(dir, &d, err);
     }
-    free(dir);
+    mem_free(dir);
     return rc;
 }
 
@@ -412,6 +413,6 @@ int img_write(const img *im, const char *path, const img_format *fmt,
     if (rc == 0 && rename(tmp, path) != 0)
         rc = img_sys_error(err, path, "cannot rename '%s' into place", tmp);
     if (rc != 0) unlink(tmp);
-    free(tmp);
+    mem_free(tmp);
     return rc;
 }

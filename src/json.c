@@ -10,6 +10,7 @@
 #include "file.h"
 #include "json.h"
 #include "json_text.h"
+#include "mem.h"
 
 /* ---- scanning helpers (declared in json_text.h) ---- */
 
@@ -336,7 +337,7 @@ static int parse_owned(js_doc *d, const char *name, char *text, size_t len,
     size_t at;
     d->text = text;
     d->len = len;
-    d->file = strdup(name);
+    d->file = mem_strdup(name);
     if (!d->file) {
         js_free(d);
         return err_set(err, name, 0, 0, "", "out of memory");
@@ -368,7 +369,7 @@ static int parse_owned(js_doc *d, const char *name, char *text, size_t len,
 int js_parse(js_doc *d, const char *name, const char *text, size_t len,
              sl_error *err)
 {
-    char *copy = malloc(len + 1);
+    char *copy = mem_malloc(len + 1);
     memset(d, 0, sizeof *d);
     if (!copy) return err_set(err, name, 0, 0, "", "out of memory");
     if (len) memcpy(copy, text, len);
@@ -396,7 +397,7 @@ void js_free(js_doc *d)
     b.mapped = d->mapped;
     cJSON_Delete(d->root);
     file_free(&b);
-    free(d->file);
+    mem_free(d->file);
     memset(d, 0, sizeof *d);
 }
 
@@ -446,7 +447,7 @@ const char *js_suggest(const char *word, const char *const *candidates,
     for (i = 0; i < n; i++)
         if (candidates[i] && strlen(candidates[i]) > longest)
             longest = strlen(candidates[i]);
-    rows = malloc(3 * (longest + 1) * sizeof *rows);
+    rows = mem_malloc(3 * (longest + 1) * sizeof *rows);
     if (!rows) return NULL;
     for (i = 0; i < n; i++) {
         size_t cl = candidates[i] ? strlen(candidates[i]) : 0, d;
@@ -458,6 +459,6 @@ const char *js_suggest(const char *word, const char *const *candidates,
             best = candidates[i];
         }
     }
-    free(rows);
+    mem_free(rows);
     return best_d <= limit && best_d < m ? best : NULL;
 }

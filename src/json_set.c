@@ -6,6 +6,7 @@
 #include "error.h"
 #include "json.h"
 #include "json_text.h"
+#include "mem.h"
 
 /* Where an override goes: into parent, replacing the array element old,
  * appended to the array (old NULL), or under key, the first of nkeys
@@ -64,7 +65,7 @@ static int name_fault(const cJSON *array, const char *path, size_t at,
                       size_t end, const char *comp, sl_error *err)
 {
     size_t n = 0, size = (size_t)cJSON_GetArraySize(array);
-    const char **names = size ? malloc(size * sizeof *names) : NULL;
+    const char **names = size ? mem_malloc(size * sizeof *names) : NULL;
     const char *guess = NULL;
     const cJSON *e;
     char where[256], whole[256], hint[300] = "";
@@ -74,7 +75,7 @@ static int name_fault(const cJSON *array, const char *path, size_t at,
         guess = js_suggest(comp, names, n);
     }
     if (guess) snprintf(hint, sizeof hint, " (did you mean '%s'?)", guess);
-    free(names);
+    mem_free(names);
     prefix_name(where, sizeof where, path, at ? at - 1 : 0);
     prefix_name(whole, sizeof whole, path, end);
     return err_set(err, "--set", 0, 0, whole, "%s: no object named '%s' in %s%s",
@@ -244,13 +245,13 @@ static cJSON *parse_override(const char *s, sl_error *err)
         js_free(&d);
         return v;
     }
-    word = malloc(n + 1);
+    word = mem_malloc(n + 1);
     v = NULL;
     if (word) {
         memcpy(word, s, n);
         word[n] = '\0';
         v = cJSON_CreateString(word);
-        free(word);
+        mem_free(word);
     }
     if (!v) err_set(err, "--set", 0, 0, "", "out of memory");
     return v;
@@ -276,7 +277,7 @@ int js_set(cJSON *root, const char *assignment, sl_error *err)
         if ((i == plen || assignment[i] == '.') && (i == 0 || assignment[i - 1] == '.'))
             return err_set(err, "--set", 0, 0, "", "'%.*s': empty component in the path",
                            (int)plen, assignment);
-    if (!(comps = malloc(plen + 1)))
+    if (!(comps = mem_malloc(plen + 1)))
         return err_set(err, "--set", 0, 0, "", "out of memory");
     for (i = 0; i < plen; i++) {
         comps[i] = assignment[i] == '.' ? '\0' : assignment[i];
@@ -289,6 +290,6 @@ int js_set(cJSON *root, const char *assignment, sl_error *err)
                  ? 0
                  : err_set(err, "--set", 0, 0, "", "%.*s: out of memory",
                            (int)plen, assignment);
-    free(comps);
+    mem_free(comps);
     return rc;
 }

@@ -5,6 +5,7 @@
 #include <string.h>
 #include "error.h"
 #include "file.h"
+#include "mem.h"
 #include "mesh.h"
 #include "mesh_io.h"
 
@@ -13,11 +14,11 @@
 void mesh_free(mesh *m)
 {
     if (!m) return;
-    free(m->pos);
-    free(m->nrm);
-    free(m->uv);
-    free(m->face_start);
-    free(m->index);
+    mem_free(m->pos);
+    mem_free(m->nrm);
+    mem_free(m->uv);
+    mem_free(m->face_start);
+    mem_free(m->index);
     memset(m, 0, sizeof *m);
 }
 
@@ -26,7 +27,7 @@ void mesh_free(mesh *m)
 static void *alloc_n(size_t n, size_t size)
 {
     if (n > SIZE_MAX / size) return NULL;
-    return malloc((n ? n : 1) * size);
+    return mem_malloc((n ? n : 1) * size);
 }
 
 int mesh_alloc(mesh *m, uint32_t nverts, uint32_t nfaces, uint32_t ncorners,
@@ -132,16 +133,16 @@ typedef struct crease_work {
 
 static void crease_free(crease_work *w)
 {
-    free(w->fn);
-    free(w->flen);
-    free(w->start);
-    free(w->list);
-    free(w->face);
-    free(w->mark);
-    free(w->who);
-    free(w->parent);
-    free(w->label);
-    free(w->newindex);
+    mem_free(w->fn);
+    mem_free(w->flen);
+    mem_free(w->start);
+    mem_free(w->list);
+    mem_free(w->face);
+    mem_free(w->mark);
+    mem_free(w->who);
+    mem_free(w->parent);
+    mem_free(w->label);
+    mem_free(w->newindex);
 }
 
 /* Fills fn (and flen when asked) for every face, all scaled by one factor
@@ -183,10 +184,10 @@ static int crease_setup(const mesh *m, crease_work *w)
     uint32_t nc = m->face_start[m->nfaces], f, c, v, maxdeg = 0;
     w->fn = alloc_n(m->nfaces, sizeof *w->fn);
     w->flen = alloc_n(m->nfaces, sizeof *w->flen);
-    w->start = calloc((size_t)m->nverts + 1, sizeof *w->start);
+    w->start = mem_calloc((size_t)m->nverts + 1, sizeof *w->start);
     w->list = alloc_n(nc, sizeof *w->list);
     w->face = alloc_n(nc, sizeof *w->face);
-    w->mark = calloc((size_t)m->nverts + 1, sizeof *w->mark);
+    w->mark = mem_calloc((size_t)m->nverts + 1, sizeof *w->mark);
     w->who = alloc_n(m->nverts, sizeof *w->who);
     w->newindex = alloc_n(nc, sizeof *w->newindex);
     if (!w->fn || !w->flen || !w->start || !w->list || !w->face || !w->mark || !w->who ||
@@ -271,12 +272,12 @@ static void group_vertex(const mesh *m, crease_work *w, uint32_t v, uint32_t *ex
 static int grow_vertices(mesh *m, const crease_work *w, uint32_t n)
 {
     uint32_t c, nc = m->face_start[m->nfaces];
-    vec3 *pos = realloc(m->pos, (size_t)n * sizeof *pos);
+    vec3 *pos = mem_realloc(m->pos, (size_t)n * sizeof *pos);
     vec2 *uv;
     if (!pos) return -1;
     m->pos = pos;
     if (m->uv) {
-        uv = realloc(m->uv, (size_t)n * sizeof *uv);
+        uv = mem_realloc(m->uv, (size_t)n * sizeof *uv);
         if (!uv) return -1;
         m->uv = uv;
     }
@@ -310,7 +311,7 @@ static int crease_normals(mesh *m, float smooth_angle)
     crease_free(&w);
     return 0;
 fail:
-    free(nrm);
+    mem_free(nrm);
     crease_free(&w);
     return -1;
 }
@@ -324,14 +325,14 @@ int mesh_compute_normals(mesh *m, float smooth_angle)
     fn = alloc_n(m->nfaces, sizeof *fn);
     m->nrm = alloc_n(m->nverts, sizeof *m->nrm);
     if (!fn || !m->nrm) {
-        free(fn);
-        free(m->nrm);
+        mem_free(fn);
+        mem_free(m->nrm);
         m->nrm = NULL;
         return -1;
     }
     face_normals(m, fn, NULL);
     sum_normals(m, m->index, fn, m->nrm, m->nverts);
-    free(fn);
+    mem_free(fn);
     return 0;
 }
 

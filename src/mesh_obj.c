@@ -23,6 +23,7 @@
 #include <string.h>
 #include "array.h"
 #include "error.h"
+#include "mem.h"
 #include "mesh.h"
 #include "mesh_io.h"
 
@@ -229,9 +230,9 @@ static uint32_t hash3(const uint32_t *t)
  * Returns 0, or -1 (out of memory) with the old table kept. */
 static int rehash(obj_reader *r, uint32_t cap)
 {
-    uint32_t *t = calloc(cap, sizeof *t), i;
+    uint32_t *t = mem_calloc(cap, sizeof *t), i;
     if (!t) return -1;
-    free(r->table);
+    mem_free(r->table);
     r->table = t;
     r->mask = cap - 1;
     for (i = 0; i < r->nkeys; i++) {
@@ -340,9 +341,9 @@ static int reader_alloc(obj_reader *r, const obj_counts *n)
     uint32_t guess = (uint32_t)(n->v > n->vt ? n->v : n->vt), cap = 16;
     if (n->vn > guess) guess = (uint32_t)n->vn;
     while (cap < 2 * (uint64_t)guess) cap *= 2;
-    r->raw_v = malloc((n->v ? n->v : 1) * sizeof *r->raw_v);
-    r->raw_vt = r->use_vt ? malloc((n->vt ? n->vt : 1) * sizeof *r->raw_vt) : NULL;
-    r->raw_vn = r->use_vn ? malloc((n->vn ? n->vn : 1) * sizeof *r->raw_vn) : NULL;
+    r->raw_v = mem_malloc((n->v ? n->v : 1) * sizeof *r->raw_v);
+    r->raw_vt = r->use_vt ? mem_malloc((n->vt ? n->vt : 1) * sizeof *r->raw_vt) : NULL;
+    r->raw_vn = r->use_vn ? mem_malloc((n->vn ? n->vn : 1) * sizeof *r->raw_vn) : NULL;
     r->key = arr_grow(NULL, &r->cap_keys, guess, 3 * sizeof *r->key);
     return r->raw_v && (r->raw_vt || !r->use_vt) && (r->raw_vn || !r->use_vn) && r->key
                    ? rehash(r, cap)
@@ -352,11 +353,11 @@ static int reader_alloc(obj_reader *r, const obj_counts *n)
 /* Frees what the reader owns; raw_v belongs to the mesh in the direct case. */
 static void reader_free(obj_reader *r)
 {
-    if (r->raw_v != r->m->pos) free(r->raw_v);
-    free(r->raw_vt);
-    free(r->raw_vn);
-    free(r->key);
-    free(r->table);
+    if (r->raw_v != r->m->pos) mem_free(r->raw_v);
+    mem_free(r->raw_vt);
+    mem_free(r->raw_vn);
+    mem_free(r->key);
+    mem_free(r->table);
 }
 
 /* Gives the mesh one vertex per key, from the attributes as read; the
@@ -365,12 +366,12 @@ static int gather(obj_reader *r)
 {
     mesh *m = r->m;
     uint32_t i, n = r->nkeys;
-    free(r->table);
+    mem_free(r->table);
     r->table = NULL;
-    free(m->pos);
-    m->pos = malloc((n ? n : 1) * sizeof *m->pos);
-    m->uv = r->use_vt ? malloc((n ? n : 1) * sizeof *m->uv) : NULL;
-    m->nrm = r->use_vn ? malloc((n ? n : 1) * sizeof *m->nrm) : NULL;
+    mem_free(m->pos);
+    m->pos = mem_malloc((n ? n : 1) * sizeof *m->pos);
+    m->uv = r->use_vt ? mem_malloc((n ? n : 1) * sizeof *m->uv) : NULL;
+    m->nrm = r->use_vn ? mem_malloc((n ? n : 1) * sizeof *m->nrm) : NULL;
     if (!m->pos || (r->use_vt && !m->uv) || (r->use_vn && !m->nrm)) return -1;
     for (i = 0; i < n; i++) {
         const uint32_t *k = r->key + 3 * (size_t)i;

@@ -14,6 +14,7 @@
 #include <string.h>
 #include "array.h"
 #include "error.h"
+#include "mem.h"
 #include "mesh.h"
 #include "mesh_io.h"
 
@@ -482,10 +483,10 @@ static int read_element(ply_reader *r, const ply_element *e, uint32_t nverts, fa
 /* Hands the face arrays, shrunk to size, to the mesh. */
 static void fl_move(face_list *fl, mesh *m)
 {
-    uint32_t *s = realloc(fl->start, ((size_t)fl->nf + 1) * sizeof *s);
-    uint32_t *x = realloc(fl->index, (fl->nc ? fl->nc : 1) * sizeof *x);
-    free(m->face_start);
-    free(m->index);
+    uint32_t *s = mem_realloc(fl->start, ((size_t)fl->nf + 1) * sizeof *s);
+    uint32_t *x = mem_realloc(fl->index, (fl->nc ? fl->nc : 1) * sizeof *x);
+    mem_free(m->face_start);
+    mem_free(m->index);
     m->face_start = s ? s : fl->start;
     m->index = x ? x : fl->index;
     m->nfaces = fl->nf;
@@ -496,7 +497,7 @@ static void fl_move(face_list *fl, mesh *m)
 int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err)
 {
     ply_reader r;
-    ply_header *h = malloc(sizeof *h);
+    ply_header *h = mem_malloc(sizeof *h);
     face_list fl = {0};
     int k;
     memset(m, 0, sizeof *m);
@@ -526,12 +527,12 @@ int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err)
         if (rc < 0) goto fail;
     }
     fl_move(&fl, m);
-    free(h);
+    mem_free(h);
     return 0;
 fail:
-    free(fl.start);
-    free(fl.index);
-    free(h);
+    mem_free(fl.start);
+    mem_free(fl.index);
+    mem_free(h);
     mesh_free(m);
     return -1;
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 #include "array.h"
 #include "error.h"
+#include "mem.h"
 #include "model.h"
 
 const char *const scn_shadings[SHADE_COUNT] = {"flat", "gouraud", "phong"};
@@ -202,9 +203,9 @@ int scn_frame_build(const scn_doc *doc, size_t job, int frame, scn_frame *out,
     out->render = v->render;
     scn_camera_at(&v->camera, fr, &out->camera);
     out->ambient = vec_at(&v->ambient, fr);
-    out->materials = calloc((size_t)v->nmaterials, sizeof *out->materials);
-    out->lights = calloc(v->nlights ? (size_t)v->nlights : 1, sizeof *out->lights);
-    out->objects = calloc(v->nobjects ? (size_t)v->nobjects : 1, sizeof *out->objects);
+    out->materials = mem_calloc((size_t)v->nmaterials, sizeof *out->materials);
+    out->lights = mem_calloc(v->nlights ? (size_t)v->nlights : 1, sizeof *out->lights);
+    out->objects = mem_calloc(v->nobjects ? (size_t)v->nobjects : 1, sizeof *out->objects);
     if (!out->materials || !out->lights || !out->objects) {
         scn_frame_free(out);
         return err_set(err, NULL, 0, 0, NULL, "out of memory");
@@ -222,9 +223,9 @@ int scn_frame_build(const scn_doc *doc, size_t job, int frame, scn_frame *out,
 
 void scn_frame_free(scn_frame *f)
 {
-    free(f->materials);
-    free(f->lights);
-    free(f->objects);
+    mem_free(f->materials);
+    mem_free(f->lights);
+    mem_free(f->objects);
     memset(f, 0, sizeof *f);
 }
 
@@ -234,7 +235,7 @@ void *scn_keep(scn_doc *doc, void *p)
     if (!p) return NULL;
     kept = arr_grow(doc->kept, &doc->capkept, doc->nkept + 1, sizeof *kept);
     if (!kept) {
-        free(p);
+        mem_free(p);
         return NULL;
     }
     doc->kept = kept;
@@ -246,18 +247,18 @@ void scn_free(scn_doc *doc)
 {
     size_t i;
     if (!doc) return;
-    for (i = 0; i < doc->nkept; i++) free(doc->kept[i]);
+    for (i = 0; i < doc->nkept; i++) mem_free(doc->kept[i]);
     for (i = 0; i < doc->nmeshes; i++) {
         mesh_free(doc->meshes[i]);
-        free(doc->meshes[i]);
+        mem_free(doc->meshes[i]);
     }
-    for (i = 0; i < doc->nfiles; i++) free(doc->files[i]);
+    for (i = 0; i < doc->nfiles; i++) mem_free(doc->files[i]);
     ast_free(&doc->assets);
-    free(doc->kept);
-    free(doc->meshes);
-    free(doc->files);
-    free(doc->jobs);
-    free(doc);
+    mem_free(doc->kept);
+    mem_free(doc->meshes);
+    mem_free(doc->files);
+    mem_free(doc->jobs);
+    mem_free(doc);
 }
 
 size_t scn_job_count(const scn_doc *doc)

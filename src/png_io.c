@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "image_io.h"
+#include "mem.h"
 
 /* Where libpng writes and where its errors go. errnum is set by a failed
  * write so the message can be the system's rather than libpng's. */
@@ -133,7 +134,7 @@ int img_png_write(const img *im, const img_format *fmt, const img_sink *out,
     png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, png_fail,
                                   png_warn);
     if (png) info = png_create_info_struct(png);
-    row = malloc((size_t)im->width * 4 * (size_t)(fmt->png_bits / 8));
+    row = mem_malloc((size_t)im->width * 4 * (size_t)(fmt->png_bits / 8));
     if (!png || !info || !row) {
         snprintf(msg, size, "out of memory");
     } else {
@@ -141,6 +142,6 @@ int img_png_write(const img *im, const img_format *fmt, const img_sink *out,
         rc = png_encode(png, info, im, fmt, row);
     }
     png_destroy_write_struct(&png, &info);
-    free(row);
+    mem_free(row);
     return rc;
 }

@@ -10,6 +10,7 @@
  * for 32-bit indices fail like an allocation. */
 #include <stdlib.h>
 #include <string.h>
+#include "mem.h"
 #include "mesh.h"
 
 #define TAU (2.0 * SL_PI)
@@ -385,10 +386,10 @@ int mesh_icosphere(mesh *m, float radius, int subdivisions)
     memset(m, 0, sizeof *m);
     if (s > 12) return -1;
     while (cap < nt) cap *= 2; /* at least twice the edges of the last level subdivided */
-    g.pos = malloc(nv * sizeof *g.pos);
-    g.tri = malloc(nt * 3 * sizeof *g.tri);
-    g.edge = malloc((size_t)cap * 3 * sizeof *g.edge);
-    seam = malloc(nv * sizeof *seam);
+    g.pos = mem_malloc(nv * sizeof *g.pos);
+    g.tri = mem_malloc(nt * 3 * sizeof *g.tri);
+    g.edge = mem_malloc((size_t)cap * 3 * sizeof *g.edge);
+    seam = mem_malloc(nv * sizeof *seam);
     if (!g.pos || !g.tri || !g.edge || !seam) goto fail;
     g.mask = cap - 1;
     icosahedron(&g);
@@ -404,9 +405,9 @@ int mesh_icosphere(mesh *m, float radius, int subdivisions)
     ico_corners(&g, &b, radius, seam);
     rc = 0;
 fail:
-    free(g.pos);
-    free(g.tri);
-    free(g.edge);
-    free(seam);
+    mem_free(g.pos);
+    mem_free(g.tri);
+    mem_free(g.edge);
+    mem_free(seam);
     return rc;
 }

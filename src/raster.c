@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "array.h"
+#include "mem.h"
 #include "raster.h"
 
 /* An edge of an active polygon, from its upper to its lower end whichever
@@ -121,11 +122,11 @@ int ras_table_build(ras_table *t, const ras_input *in)
 
 void ras_table_free(ras_table *t)
 {
-    free(t->row_start);
-    free(t->row_polys);
-    free(t->carry_start);
-    free(t->carry_polys);
-    free(t->rows);
+    mem_free(t->row_start);
+    mem_free(t->row_polys);
+    mem_free(t->carry_start);
+    mem_free(t->carry_polys);
+    mem_free(t->rows);
     memset(t, 0, sizeof *t);
 }
 
@@ -133,9 +134,9 @@ void ras_work_init(ras_work *w) { memset(w, 0, sizeof *w); }
 
 void ras_work_free(ras_work *w)
 {
-    free(w->act);
-    free(w->edges);
-    free(w->order);
+    mem_free(w->act);
+    mem_free(w->edges);
+    mem_free(w->order);
     ras_work_init(w);
 }
 

@@ -11,6 +11,7 @@
 #include "array.h"
 #include "geometry.h"
 #include "lim.h"
+#include "mem.h"
 #include "pool.h"
 #include "probe.h"
 #include "raster.h"
@@ -61,9 +62,9 @@ static double now_ms(void)
 /* Releases bb's buffers, leaving it empty. */
 static void band_free(band_buf *bb)
 {
-    free(bb->rgba);
-    free(bb->depth);
-    free(bb->normal);
+    mem_free(bb->rgba);
+    mem_free(bb->depth);
+    mem_free(bb->normal);
     ras_work_free(&bb->work);
     memset(bb, 0, sizeof *bb);
 }
@@ -294,7 +295,7 @@ static void finish_view(sl_view view, img *out)
 
 render_scratch *render_scratch_new(void)
 {
-    return calloc(1, sizeof(render_scratch));
+    return mem_calloc(1, sizeof(render_scratch));
 }
 
 void render_scratch_free(render_scratch *rs)
@@ -303,7 +304,7 @@ void render_scratch_free(render_scratch *rs)
     geo_free(&rs->geo);
     ras_table_free(&rs->table);
     band_free(&rs->band);
-    free(rs);
+    mem_free(rs);
 }
 
 int render_frame_in(const scn_frame *f, const sl_render_options *opt,

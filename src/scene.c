@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "mem.h"
 #include "scene_int.h"
 
 /* opt->shading, checked like a shading key, into doc->shading. */
@@ -178,10 +179,10 @@ static int keep_files(scn_loader *doc)
 {
     scn_doc *model = doc->model;
     size_t i;
-    if (!(model->files = calloc(doc->nfiles ? doc->nfiles : 1, sizeof *model->files)))
+    if (!(model->files = mem_calloc(doc->nfiles ? doc->nfiles : 1, sizeof *model->files)))
         return -1;
     for (i = doc->text_dir ? 1 : 0; i < doc->nfiles; i++)
-        if (!(model->files[model->nfiles++] = strdup(doc->files[i].file))) return -1;
+        if (!(model->files[model->nfiles++] = mem_strdup(doc->files[i].file))) return -1;
     return 0;
 }
 
@@ -222,8 +223,8 @@ static int diag_before(const sl_diag *d, size_t from, size_t i, size_t j)
  * sort of the entries' starts: lists are short). */
 static void sort_diag(sl_diag *d, size_t from)
 {
-    size_t n = d->count - from, *start = malloc((n + 1) * sizeof *start);
-    sl_error *sorted = malloc((n ? n : 1) * sizeof *sorted);
+    size_t n = d->count - from, *start = mem_malloc((n + 1) * sizeof *start);
+    sl_error *sorted = mem_malloc((n ? n : 1) * sizeof *sorted);
     size_t i, j, k = 0, m = 0;
     /* nothing added is nothing to sort, and items may still be NULL,
      * which even a memcpy of 0 bytes must not be given */
@@ -241,8 +242,8 @@ static void sort_diag(sl_diag *d, size_t from)
                 sorted[m++] = d->items[j];
         if (m) memcpy(d->items + from, sorted, m * sizeof *sorted); /* items may be NULL */
     }
-    free(start);
-    free(sorted);
+    mem_free(start);
+    mem_free(sorted);
 }
 
 /* Frees what only loading needed: the trees and the files' text. */
@@ -252,9 +253,9 @@ static void loader_free(scn_loader *doc)
     scn_jobs_free(doc);
     scn_tree_free(&doc->base.tree);
     for (i = 0; i < doc->nfiles; i++) js_free(&doc->files[i]);
-    free(doc->files);
-    free(doc->specs);
-    free(doc->text_dir);
+    mem_free(doc->files);
+    mem_free(doc->specs);
+    mem_free(doc->text_dir);
 }
 
 /* dir as scn_file_dir gives it: "" for none, else with a trailing '/'
@@ -262,7 +263,7 @@ static void loader_free(scn_loader *doc)
 static char *as_dir(const char *dir)
 {
     size_t n = dir ? strlen(dir) : 0;
-    char *d = malloc(n + 2);
+    char *d = mem_malloc(n + 2);
     if (!d) return NULL;
     if (n) memcpy(d, dir, n);
     if (n && dir[n - 1] != '/') d[n++] = '/';
@@ -280,9 +281,9 @@ static scn_doc *load(const char *path, const char *text, size_t len,
     scn_loader doc;
     int failed;
     memset(&doc, 0, sizeof doc);
-    if (!(doc.model = calloc(1, sizeof *doc.model)) ||
+    if (!(doc.model = mem_calloc(1, sizeof *doc.model)) ||
         (text && !(doc.text_dir = as_dir(dir)))) {
-        free(doc.model);
+        mem_free(doc.model);
         scn_push_oom(diag, path);
         return NULL;
     }

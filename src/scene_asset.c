@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "mem.h"
 #include "scene_int.h"
 #include "texture.h"
 
@@ -15,7 +16,7 @@ void scn_free_asset(ast_kind kind, void *data)
         return;
     }
     mesh_free(data);
-    free(data);
+    mem_free(data);
 }
 
 /* The registry's loader of textures. Its failure is placed at the key
@@ -56,8 +57,8 @@ const ast_entry *scn_asset(scn_ctx *c, ast_kind kind, const char *keypath,
     int added = 0;
     size_t before = sl_diag_errors(c->diag);
     if (full) e = ast_get(&c->loading->model->assets, kind, full, opt, load, &added);
-    free(dir);
-    free(full);
+    mem_free(dir);
+    mem_free(full);
     if (!e || !added || e->data) return e;
     if (e->failure.file[0]) {
         /* the error is placed in the file itself: a note says which key

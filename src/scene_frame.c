@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "mem.h"
 #include "scene_int.h"
 
 #define COUNT(a) (sizeof(a) / sizeof(a)[0])
@@ -68,14 +69,14 @@ static const cJSON *find_named(scn_ctx *c, const cJSON *map, const char *name,
         i++;
     }
     if (!c->diag) return NULL;
-    names = malloc((size_t)(n ? n : 1) * sizeof *names);
+    names = mem_malloc((size_t)(n ? n : 1) * sizeof *names);
     if (!names) return NULL;
     i = 0;
     cJSON_ArrayForEach(e, map) names[i++] = e->string;
     near = js_suggest(name, names, (size_t)n);
     if (near) scn_err(c, path, 0, "no %s named '%s' (did you mean '%s'?)", what, name, near);
     else scn_err(c, path, 0, "no %s named '%s'", what, name);
-    free(names);
+    mem_free(names);
     return NULL;
 }
 
@@ -157,7 +158,7 @@ static const char *mesh_name(const cJSON *v)
 /* A copy of s kept by the model; NULL when out of memory. */
 static const char *keep_string(scn_ctx *c, const char *s)
 {
-    return scn_keep(c->loading->model, strdup(s));
+    return scn_keep(c->loading->model, mem_strdup(s));
 }
 
 /* One object: mesh, material, transform and shading into out. Returns 0
@@ -192,7 +193,7 @@ static int read_object(scn_ctx *c, const cJSON *root, const cJSON *v,
 /* An array of n entries of size bytes kept by the model (n may be 0). */
 static void *keep_array(scn_ctx *c, size_t n, size_t size)
 {
-    return scn_keep(c->loading->model, calloc(n ? n : 1, size));
+    return scn_keep(c->loading->model, mem_calloc(n ? n : 1, size));
 }
 
 /* The materials and objects of root into out: the material slots are the

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <strings.h>
 #include "array.h"
+#include "mem.h"
 #include "scene_int.h"
 
 #define COUNT(a) (sizeof(a) / sizeof(a)[0])
@@ -33,7 +34,7 @@ static char *default_output(const char *scene, int first, int last)
     dot = strrchr(base, '.');
     n = dot && dot != base ? (size_t)(dot - base) : strlen(base);
     if (w && w < 4) w = 4;
-    out = malloc(n + (size_t)w + 6);
+    out = mem_malloc(n + (size_t)w + 6);
     if (out)
         sprintf(out, "%.*s%s%.*s.png", (int)n, base, w ? "-" : "", w, "##########");
     return out;
@@ -87,7 +88,7 @@ static int read_output(scn_ctx *c, const cJSON *v, const char *path,
     if (job->first != job->last && !strchr(out, '#'))
         return scn_err(c, p, 0, "'output' needs a run of '#' for the frame "
                        "number: the job has %d frames", job->last - job->first + 1);
-    job->output = scn_keep(c->loading->model, strdup(out));
+    job->output = scn_keep(c->loading->model, mem_strdup(out));
     return job->output ? 0 : scn_err(c, path, 0, "out of memory");
 }
 
@@ -132,7 +133,7 @@ static int apply_job_sets(scn_ctx *c, scn_tree *t, const cJSON *v,
         char *val = cJSON_PrintUnformatted(m), *text;
         sl_error e;
         if (!val) return -1;
-        text = malloc(strlen(m->string) + strlen(val) + 2);
+        text = mem_malloc(strlen(m->string) + strlen(val) + 2);
         if (text) sprintf(text, "%s=%s", m->string, val);
         cJSON_free(val);
         if (!text) return -1;
@@ -142,7 +143,7 @@ static int apply_job_sets(scn_ctx *c, scn_tree *t, const cJSON *v,
             scn_push_unique(c->diag, &e);
             c->errors++;
         }
-        free(text);
+        mem_free(text);
     }
     return 0;
 }
@@ -159,7 +160,7 @@ static int job_tree(scn_ctx *c, scn_scene *scene, const cJSON *v,
     if (!scn_item(v, "render") && !scn_item(v, "camera") &&
         !scn_item(v, "ambient") && !scn_item(v, "set"))
         return 0;
-    if (!(t = calloc(1, sizeof *t))) return -1;
+    if (!(t = mem_calloc(1, sizeof *t))) return -1;
     job->tree = t;
     job->owns_tree = true;
     t->owns_root = true;
@@ -186,7 +187,7 @@ static int list_scene(scn_ctx *c, const char *file, const char *path,
                       const sl_load_options *opt, scn_scene **out)
 {
     scn_loader *doc = c->loading;
-    char *real = realpath(file, NULL);
+    char *real = mem_realpath(file);
     scn_scene *sc, **a;
     size_t i;
     *out = NULL;
@@ -200,15 +201,15 @@ static int list_scene(scn_ctx *c, const char *file, const char *path,
     for (i = 0; i < doc->nscenes; i++)
         if (strcmp(doc->scenes[i]->real, real) == 0) break;
     if (i < doc->nscenes) {
-        free(real);
+        mem_free(real);
         *out = doc->scenes[i]->usable ? doc->scenes[i] : NULL;
         return 0;
     }
     a = arr_grow(doc->scenes, &doc->capscenes, doc->nscenes + 1, sizeof *a);
-    sc = a ? calloc(1, sizeof *sc) : NULL;
+    sc = a ? mem_calloc(1, sizeof *sc) : NULL;
     if (a) doc->scenes = a;
     if (!sc) {
-        free(real);
+        mem_free(real);
         return scn_err(c, path, 0, "out of memory");
     }
     sc->real = real;
@@ -240,12 +241,12 @@ static int read_list_job(scn_ctx *c, const cJSON *v, const char *path,
     }
     dir = scn_file_dir(c->doc, 0); /* the job list is the file loaded */
     file = dir ? scn_path_join(dir, name) : NULL;
-    free(dir);
+    mem_free(dir);
     if (!file) return scn_err(c, path, 0, "out of memory");
     r = list_scene(c, file, scn_join(c, p, sizeof p, path, "scene"), opt, &scene);
     if (r == 0) read_output(c, v, path, file, job);
     if (r == 0 && scene) r = job_tree(c, scene, v, path, src);
-    free(file);
+    mem_free(file);
     return r;
 }
 
@@ -300,8 +301,8 @@ int scn_jobs_load(scn_loader *doc, const char *path, const sl_load_options *opt,
     }
     jobs = scn_section(&c, doc->base.tree.root, "jobs", false);
     n = jobs ? (size_t)cJSON_GetArraySize(jobs) : 0;
-    if (!(model->jobs = calloc(n ? n : 1, sizeof *model->jobs)) ||
-        !(doc->jobs = calloc(n ? n : 1, sizeof *doc->jobs)))
+    if (!(model->jobs = mem_calloc(n ? n : 1, sizeof *model->jobs)) ||
+        !(doc->jobs = mem_calloc(n ? n : 1, sizeof *doc->jobs)))
         goto oom;
     if (n == 0) {
         model->njobs = 1;
@@ -328,15 +329,15 @@ void scn_jobs_free(scn_loader *doc)
     for (i = 0; doc->jobs && i < doc->model->njobs; i++)
         if (doc->jobs[i].owns_tree) {
             scn_tree_free(doc->jobs[i].tree);
-            free(doc->jobs[i].tree);
+            mem_free(doc->jobs[i].tree);
         }
-    free(doc->jobs);
+    mem_free(doc->jobs);
     doc->jobs = NULL;
     for (i = 0; i < doc->nscenes; i++) {
         scn_tree_free(&doc->scenes[i]->tree);
-        free(doc->scenes[i]->real);
-        free(doc->scenes[i]);
+        mem_free(doc->scenes[i]->real);
+        mem_free(doc->scenes[i]);
     }
-    free(doc->scenes);
+    mem_free(doc->scenes);
     doc->scenes = NULL;
 }

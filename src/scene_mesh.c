@@ -31,6 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "array.h"
+#include "mem.h"
 #include "scene_int.h"
 
 #define MAX_POLYGONS 4000000.0
@@ -352,12 +353,12 @@ static void *load_mesh_file(ast_entry *e)
         return NULL;
     }
     fclose(f);
-    if (!(m = calloc(1, sizeof *m))) {
+    if (!(m = mem_calloc(1, sizeof *m))) {
         err_set(&e->failure, e->path, 0, 0, NULL, "out of memory");
         return NULL;
     }
     if (mesh_load_file(m, e->path, &e->failure)) {
-        free(m);
+        mem_free(m);
         return NULL;
     }
     if (!m->nrm && mesh_compute_normals(m, e->opt.smooth_angle)) {
@@ -392,13 +393,13 @@ static int file_mesh(scn_ctx *c, const mesh_params *p, const char *path,
 static int own_mesh(scn_ctx *c, const cJSON *spec, mesh_params *p, scn_spec *sp)
 {
     scn_doc *model = c->loading->model;
-    mesh *m = calloc(1, sizeof *m), **a;
+    mesh *m = mem_calloc(1, sizeof *m), **a;
     int r = !m || (p->kind == MK_PRIM ? build_primitive(p, m) : build_inline(c, spec, p, m));
     if (!r && !m->nrm) r = mesh_compute_normals(m, p->smooth);
     a = r ? NULL : arr_grow(model->meshes, &model->capmeshes, model->nmeshes + 1, sizeof *a);
     if (!a) {
         if (m && !r) mesh_free(m);
-        free(m);
+        mem_free(m);
         return -1;
     }
     model->meshes = a;

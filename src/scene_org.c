@@ -6,13 +6,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include "array.h"
+#include "mem.h"
 #include "scene_int.h"
 
 /* A malloc'd copy of s, or NULL. */
 static char *dup_str(const char *s)
 {
     size_t n = strlen(s) + 1;
-    char *d = malloc(n);
+    char *d = mem_malloc(n);
     if (d) memcpy(d, s, n);
     return d;
 }
@@ -42,8 +43,8 @@ int scn_tree_add_origin(scn_tree *t, const char *tree_path, scn_org_kind kind,
     t->org[t->norg++] = o;
     return 0;
 fail:
-    free(o.tree);
-    free(o.src);
+    mem_free(o.tree);
+    mem_free(o.src);
     return -1;
 }
 
@@ -65,10 +66,10 @@ void scn_tree_free(scn_tree *t)
 {
     size_t i;
     for (i = 0; i < t->norg; i++) {
-        free(t->org[i].tree);
-        free(t->org[i].src);
+        mem_free(t->org[i].tree);
+        mem_free(t->org[i].src);
     }
-    free(t->org);
+    mem_free(t->org);
     if (t->owns_root) cJSON_Delete(t->root);
     memset(t, 0, sizeof *t);
 }
@@ -229,8 +230,8 @@ static void drop_origins(scn_tree *t, const char *path)
     size_t i, j = 0;
     for (i = 0; i < t->norg; i++) {
         if (under(path, t->org[i].tree)) {
-            free(t->org[i].tree);
-            free(t->org[i].src);
+            mem_free(t->org[i].tree);
+            mem_free(t->org[i].src);
         } else {
             t->org[j++] = t->org[i];
         }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "image.h"
+#include "mem.h"
 #include "scene_int.h"
 
 const scn_kind SCN_NUMBER = {1, false, "a number", false};
@@ -209,7 +210,7 @@ static int rd_key(scn_ctx *c, const cJSON *key, const char *path,
 static scn_curve *new_curve(scn_ctx *c, int n, size_t nkeys)
 {
     size_t fb = nkeys * sizeof(double), vb = nkeys * (size_t)n * sizeof(float);
-    scn_curve *cv = scn_keep(c->loading->model, malloc(sizeof *cv + fb + vb));
+    scn_curve *cv = scn_keep(c->loading->model, mem_malloc(sizeof *cv + fb + vb));
     if (!cv) return NULL;
     cv->n = n;
     cv->nkeys = 0;

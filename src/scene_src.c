@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "array.h"
+#include "mem.h"
 #include "scene_int.h"
 
 static const char *const sections[] = {"materials", "meshes", "lights",
@@ -34,7 +35,7 @@ static char *dirname_of(const char *path)
 {
     const char *slash = strrchr(path, '/');
     size_t n = slash ? (size_t)(slash - path) + 1 : 0;
-    char *d = malloc(n + 1);
+    char *d = mem_malloc(n + 1);
     if (!d) return NULL;
     memcpy(d, path, n);
     d[n] = '\0';
@@ -58,7 +59,7 @@ static char **list_dir(const char *dir, size_t *n)
     *n = 0;
     while (d && (e = readdir(d)) != NULL) {
         if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-        if (!(a = arr_grow(names, &cap, *n + 1, sizeof *a)) || !(a[*n] = strdup(e->d_name))) {
+        if (!(a = arr_grow(names, &cap, *n + 1, sizeof *a)) || !(a[*n] = mem_strdup(e->d_name))) {
             if (a) names = a;
             break;
         }
@@ -73,23 +74,23 @@ const char *scn_missing_hint(const char *path, int err, char *buf, size_t size)
 {
     const char *slash = strrchr(path, '/'), *guess;
     size_t n = 0, i, dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    char *dir = err == ENOENT ? strdup(dirlen ? path : ".") : NULL, **names;
+    char *dir = err == ENOENT ? mem_strdup(dirlen ? path : ".") : NULL, **names;
     buf[0] = '\0';
     if (!dir) return buf;
     if (dirlen) dir[dirlen] = '\0';
     names = list_dir(dir, &n);
     guess = names ? js_suggest(path + dirlen, (const char *const *)names, n) : NULL;
     if (guess) snprintf(buf, size, " (did you mean '%.*s%s'?)", (int)dirlen, path, guess);
-    for (i = 0; i < n; i++) free(names[i]);
-    free(names);
-    free(dir);
+    for (i = 0; i < n; i++) mem_free(names[i]);
+    mem_free(names);
+    mem_free(dir);
     return buf;
 }
 
 char *scn_path_join(const char *dir, const char *rel)
 {
     size_t a = rel[0] == '/' ? 0 : strlen(dir), b = strlen(rel);
-    char *p = malloc(a + b + 1);
+    char *p = mem_malloc(a + b + 1);
     if (!p) return NULL;
     memcpy(p, dir, a);
     memcpy(p + a, rel, b + 1);
@@ -190,12 +191,12 @@ static int add_file(src_state *st, const char *path, const char *text,
     js_doc *d;
     int line, col;
     if (grow(st)) {
-        free(real);
+        mem_free(real);
         return scn_push_oom(st->diag, path);
     }
     d = &doc->files[doc->nfiles];
     if (text ? js_parse(d, path, text, len, &e) : js_load(d, path, &e)) {
-        free(real);
+        mem_free(real);
         err_push(st->diag, &e);
         return -1;
     }
@@ -238,7 +239,7 @@ static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
     size_t i, j;
     int r = 0;
     if (!dir || !(full = scn_path_join(dir, rel))) goto oom;
-    if (!(real = realpath(full, NULL))) {
+    if (!(real = mem_realpath(full))) {
         int e = errno;
         char hint[512];
         if (e == ENOMEM) goto oom;
@@ -250,20 +251,20 @@ static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
         if (strcmp(st->real[st->stack[i]], real) == 0) break;
     if (i < st->depth) {
         cycle_error(st, c, path, i);
-        free(real);
+        mem_free(real);
         goto done;
     }
     for (i = st->first; i < st->doc->nfiles; i++)
         if (strcmp(st->real[i], real) == 0) break;
-    if (i < st->doc->nfiles) free(real);  /* already merged: once is enough */
+    if (i < st->doc->nfiles) mem_free(real);  /* already merged: once is enough */
     else r = add_file(st, full, NULL, 0, real, &j) ? -1 : visit(st, j);
 done:
-    free(dir);
-    free(full);
+    mem_free(dir);
+    mem_free(full);
     return r;
 oom:
-    free(dir);
-    free(full);
+    mem_free(dir);
+    mem_free(full);
     return scn_push_oom(st->diag, st->doc->files[k].file);
 }
 
@@ -364,7 +365,7 @@ int scn_src_load(scn_loader *doc, const char *path, const char *text,
     size_t i;
     int r = -1;
     /* Text is no file: "" is the realpath of none, so no include is it. */
-    char *real = text ? NULL : realpath(path, NULL);
+    char *real = text ? NULL : mem_realpath(path);
     memset(&st, 0, sizeof st);
     st.doc = doc;
     st.diag = diag;
@@ -380,9 +381,9 @@ int scn_src_load(scn_loader *doc, const char *path, const char *text,
     }
     r = 0;
 done:
-    for (i = st.first; i < doc->nfiles; i++) free(st.real[i]);
-    free(st.real);
-    free(st.order);
-    free(st.stack);
+    for (i = st.first; i < doc->nfiles; i++) mem_free(st.real[i]);
+    mem_free(st.real);
+    mem_free(st.order);
+    mem_free(st.stack);
     return r;
 }

@@ -7,6 +7,7 @@
 #include <string.h>
 #include "error.h"
 #include "lim.h"
+#include "mem.h"
 #include "texture_io.h"
 
 /* A side of LIM_TEXTURE_MAX texels has at most TEX_LEVELS_MAX levels. */
@@ -32,7 +33,7 @@ int tex_check_size(const char *path, long long width, long long height,
  * level 0, far from overflowing size_t. */
 tex *tex_alloc(int width, int height)
 {
-    tex *t = calloc(1, sizeof *t);
+    tex *t = mem_calloc(1, sizeof *t);
     size_t total = 0, at = 0;
     float *block;
     int k;
@@ -44,8 +45,8 @@ tex *tex_alloc(int width, int height)
         t->level[k].height = height >> k > 1 ? height >> k : 1;
         total += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
-    if (!(block = calloc(total, sizeof *block))) {
-        free(t);
+    if (!(block = mem_calloc(total, sizeof *block))) {
+        mem_free(t);
         return NULL;
     }
     for (k = 0; k < t->levels; k++) {
@@ -58,8 +59,8 @@ tex *tex_alloc(int width, int height)
 void tex_free(tex *t)
 {
     if (!t) return;
-    free(t->level[0].rgb);
-    free(t);
+    mem_free(t->level[0].rgb);
+    mem_free(t);
 }
 
 /* The source texels that dest texel i of n covers along a side of w, and

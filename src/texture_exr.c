@@ -8,6 +8,7 @@
 #include <string.h>
 #include "error.h"
 #include "exr_c99.h"
+#include "mem.h"
 #include "texture_io.h"
 
 /* The file, and the first error message OpenEXRCore gives, which names
@@ -221,12 +222,12 @@ static exr_result_t exr_decode_all(exr_const_context_t ctxt, exr_storage_t stora
     if (unused) {
         size_t cols = w < (uint32_t)p->l->width ? w : (size_t)p->l->width;
         size_t rows = h < (uint32_t)p->l->height ? h : (size_t)p->l->height;
-        if (!(p->scratch = malloc(cols * rows * sizeof(float)))) return EXR_ERR_OUT_OF_MEMORY;
+        if (!(p->scratch = mem_malloc(cols * rows * sizeof(float)))) return EXR_ERR_OUT_OF_MEMORY;
     }
     rv = storage == EXR_STORAGE_TILED ? exr_tiles(ctxt, &dec, p, w, h)
                                       : exr_scanlines(ctxt, &dec, p, top, (int32_t)h);
     exr_decoding_destroy(ctxt, &dec);
-    free(p->scratch);
+    mem_free(p->scratch);
     p->scratch = NULL;
     return rv;
 }

@@ -9,6 +9,7 @@
 #include <string.h>
 #include "lim.h"
 #include "error.h"
+#include "mem.h"
 #include "texture_io.h"
 
 /* One decode: the file, where libpng has read to, the first error, and
@@ -77,7 +78,7 @@ static double srgb_decode(double e)
 static float *sample_values(int bits, int srgb)
 {
     size_t n = (size_t)1 << bits, v;
-    float *value = malloc(n * sizeof *value);
+    float *value = mem_malloc(n * sizeof *value);
     if (!value) return NULL;
     for (v = 0; v < n; v++) {
         double e = (double)v / (double)(n - 1);
@@ -119,8 +120,8 @@ static void png_read_all(png_structp png, png_infop info, png_job *j)
     height = png_get_image_height(png, info);
     rowbytes = png_get_rowbytes(png, info);
     bits = png_get_bit_depth(png, info);
-    j->pixels = malloc(rowbytes * height);
-    j->rows = malloc(height * sizeof *j->rows);
+    j->pixels = mem_malloc(rowbytes * height);
+    j->rows = mem_malloc(height * sizeof *j->rows);
     j->value = sample_values(bits, j->srgb);
     j->t = tex_alloc((int)width, (int)height);
     if (!j->pixels || !j->rows || !j->value || !j->t) png_error(png, "out of memory");
@@ -164,9 +165,9 @@ int tex_png_decode(const char *path, const file_buf *f, int srgb, tex **out,
         rc = png_decode(png, info, &j);
     }
     png_destroy_read_struct(&png, &info, NULL);
-    free(j.pixels);
-    free(j.rows);
-    free(j.value);
+    mem_free(j.pixels);
+    mem_free(j.rows);
+    mem_free(j.value);
     if (rc == 0) {
         *out = j.t;
         return 0;
