@@ -155,6 +155,24 @@ bench: deps
 	@$(MAKE) --no-print-directory all $(BUILD)/bench_load $(BUILD)/bench_gen_jobs $(BUILD)/bench_peak
 	@BUILD=$(BUILD) sh bench/run.sh
 
+# Allocation failures: the library built with SL_MEM_FAULTS and the
+# sanitizers into build-fail/, and tests/allocfail.c failing each of its
+# allocations in turn over every scene of scenes/ (see that file).
+# ALLOCFAIL_STEP=K runs every Kth allocation past the first 50 of each.
+ALLOCFAIL_BUILD = build-fail
+ALLOCFAIL_STEP ?= 1
+ifeq ($(MEM_FAULTS),1)
+SL_CPPFLAGS += -DSL_MEM_FAULTS
+endif
+.PHONY: allocfail
+$(BUILD)/allocfail: $(BUILD)/obj/tests/allocfail.o $(TEST_SUPPORT_OBJ) $(LIB)
+	$(call link,$^ $(CHECK_LIBS) $(LIBS))
+
+allocfail: deps
+	@$(MAKE) --no-print-directory SANITIZE=1 MEM_FAULTS=1 BUILD=$(ALLOCFAIL_BUILD) \
+	    $(ALLOCFAIL_BUILD)/allocfail
+	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) $(SCENES)
+
 install: all
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR) \
 	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
@@ -170,6 +188,6 @@ uninstall:
 	    $(DESTDIR)$(MANDIR)/man5/scanlit-scene.5
 
 clean:
-	rm -rf build build-san out
+	rm -rf build build-san $(ALLOCFAIL_BUILD) out
 
 -include $(patsubst %.o,%.d,$(LIB_OBJ) $(CLI_OBJ) $(TEST_OBJ) $(TEST_SUPPORT_OBJ) $(BENCH_OBJ))

@@ -38,22 +38,21 @@ typedef struct exr_plane {
     int32_t stride;
 } exr_plane;
 
-/* OpenEXR's error callback: keeps the first message, which names the root
- * cause; later ones are usually its consequences. */
-static void exr_on_error(exr_const_context_t ctxt, exr_result_t code,
-                         const char *what)
+/* OpenEXR's error callback, silent. It is called with the context's
+ * lock held where defining the file fails, and exr_get_user_data would
+ * wait for that lock for ever: the message is the write callback's own,
+ * or the result code's text. */
+static void exr_quiet(exr_const_context_t ctxt, exr_result_t code,
+                      const char *what)
 {
-    void *ud = NULL;
-    exr_sink *s;
+    (void)ctxt;
     (void)code;
-    if (exr_get_user_data(ctxt, &ud) != EXR_ERR_SUCCESS || !ud) return;
-    s = ud;
-    if (!s->msg[0]) snprintf(s->msg, s->size, "%s", what);
+    (void)what;
 }
 
 /* The write callback: buffer at offset in the file in memory, which
- * grows to hold it. Returns sz, or -1 after reporting through error_cb
- * when out of memory. */
+ * grows to hold it. Returns sz, or -1 with the message in the sink when
+ * out of memory. */
 static int64_t exr_put(exr_const_context_t ctxt, void *ud, const void *buffer,
                        uint64_t sz, uint64_t offset,
                        exr_stream_error_func_ptr_t error_cb)
@@ -62,8 +61,10 @@ static int64_t exr_put(exr_const_context_t ctxt, void *ud, const void *buffer,
     unsigned char *d = offset + sz <= SIZE_MAX
                            ? arr_grow(s->data, &s->cap, (size_t)(offset + sz), 1)
                            : NULL;
+    (void)ctxt;
+    (void)error_cb;
     if (!d) {
-        error_cb(ctxt, EXR_ERR_OUT_OF_MEMORY, "out of memory");
+        if (!s->msg[0]) snprintf(s->msg, s->size, "out of memory");
         return -1;
     }
     s->data = d;
@@ -190,9 +191,11 @@ int img_exr_write(const img *im, const img_format *fmt, const img_sink *out,
     sink.msg = msg;
     sink.size = size;
     msg[0] = '\0';
-    init.error_handler_fn = exr_on_error;
+    init.error_handler_fn = exr_quiet;
     init.user_data = &sink;
     init.write_fn = exr_put;
+    init.alloc_fn = mem_malloc;
+    init.free_fn = mem_free;
     /* OpenEXR wants a name even for a stream, where it names nothing */
     rv = exr_start_write(&ctxt, name[0] ? name : "image", EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv == EXR_ERR_SUCCESS) rv = exr_define(ctxt, im, planes, n);

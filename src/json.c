@@ -3,6 +3,7 @@
  * not JSON and json_set.c applies overrides. */
 #include <errno.h>
 #include <limits.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -363,6 +364,19 @@ static int parse_owned(js_doc *d, const char *name, char *text, size_t len,
     }
     if (js_escape_fault(text, len, &f) < 0) return doc_fail(d, f.at, f.msg, err);
     return 0;
+}
+
+static pthread_once_t hooks_once = PTHREAD_ONCE_INIT;
+
+static void use_mem(void)
+{
+    cJSON_Hooks hooks = {mem_plain_malloc, mem_plain_free};
+    cJSON_InitHooks(&hooks);
+}
+
+void js_init(void)
+{
+    pthread_once(&hooks_once, use_mem);
 }
 
 /* Works on a private copy with room for the NUL cJSON is given. */

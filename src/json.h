@@ -20,6 +20,12 @@ typedef struct js_doc {
     cJSON *root;
 } js_doc;
 
+/* Makes cJSON allocate through mem_ (once per process, whoever calls
+ * first): the loader calls it before it makes any tree. The hooks are
+ * malloc-compatible (mem_plain_malloc), so that trees of a program that
+ * uses cJSON itself stay valid across it. */
+void js_init(void);
+
 /* Reads and parses the file at path. Something that is not JSON at all
  * (empty, binary, truncated, a syntax error) gets one clear message at its
  * position. Returns 0, or -1 with err filled and d empty. */
@@ -67,6 +73,11 @@ const char *js_suggest(const char *word, const char *const *candidates,
  * missing is an error naming the first bad component. Returns 0, or -1
  * with err filled (file "--set") and root unchanged. */
 int js_set(cJSON *root, const char *assignment, sl_error *err);
+
+/* cJSON_ReplaceItemInObjectCaseSensitive, except that when the key
+ * cannot be copied it fails with obj unchanged (cJSON 1.7.15 would leave
+ * a member without a key) and value still the caller's. */
+int js_replace(cJSON *obj, const char *key, cJSON *value);
 
 /* A copy-on-write view of root (json_view.c): a new root whose members
  * refer to root's containers and copy its plain values. Change it only

@@ -199,12 +199,26 @@ static int apply(const set_target *tg, cJSON *value)
         ok = tg->old ? cJSON_ReplaceItemViaPointer(tg->parent, tg->old, value)
                      : cJSON_AddItemToArray(tg->parent, value);
     else if (tg->nkeys == 1 && cJSON_GetObjectItemCaseSensitive(tg->parent, tg->key))
-        ok = cJSON_ReplaceItemInObjectCaseSensitive(tg->parent, tg->key, value);
+        ok = js_replace(tg->parent, tg->key, value);
     else
         ok = (value = wrap(tg->key, tg->nkeys, value)) != NULL &&
              cJSON_AddItemToObject(tg->parent, tg->key, value);
     if (!ok) cJSON_Delete(value);
     return ok ? 0 : -1;
+}
+
+/* The key is cJSON's block, as cJSON_Delete frees it. */
+int js_replace(cJSON *obj, const char *key, cJSON *value)
+{
+    cJSON *old = cJSON_GetObjectItemCaseSensitive(obj, key);
+    size_t n = strlen(key) + 1;
+    char *k = old ? cJSON_malloc(n) : NULL;
+    if (!k) return 0;
+    memcpy(k, key, n);
+    if (!(value->type & cJSON_StringIsConst)) cJSON_free(value->string);
+    value->string = k;
+    value->type &= ~cJSON_StringIsConst;
+    return cJSON_ReplaceItemViaPointer(obj, old, value) ? 1 : 0;
 }
 
 /* Whether the n bytes of s start the way only JSON does: an array, an

@@ -55,7 +55,7 @@ static cJSON *own(cJSON *parent, cJSON *child, const char *comp, size_t index)
     cJSON_bool ok;
     if (!copy) return NULL;
     ok = cJSON_IsArray(parent) ? cJSON_ReplaceItemInArray(parent, (int)index, copy)
-                               : cJSON_ReplaceItemInObjectCaseSensitive(parent, comp, copy);
+                               : js_replace(parent, comp, copy);
     if (!ok) {
         cJSON_Delete(copy);
         return NULL;

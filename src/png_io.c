@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "image_io.h"
-#include "mem.h"
+#include "mem_png.h"
 
 /* Where libpng writes and where its errors go. errnum is set by a failed
  * write so the message can be the system's rather than libpng's. */
@@ -131,8 +131,8 @@ int img_png_write(const img *im, const img_format *fmt, const img_sink *out,
                  fmt->png_bits);
         return -1;
     }
-    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, png_fail,
-                                  png_warn);
+    png = png_create_write_struct_2(PNG_LIBPNG_VER_STRING, &sink, png_fail,
+                                    png_warn, NULL, mem_png_malloc, mem_png_free);
     if (png) info = png_create_info_struct(png);
     row = mem_malloc((size_t)im->width * 4 * (size_t)(fmt->png_bits / 8));
     if (!png || !info || !row) {

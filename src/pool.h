@@ -9,7 +9,8 @@
 /* Runs worker(arg) on up to threads threads (1..POOL_MAX_THREADS), the
  * calling thread among them, and returns when all have returned. The
  * workers share arg and take their work from it. A thread that cannot be
- * started only makes the run slower: the caller always works. */
+ * started only makes the run slower: the caller always works. The
+ * threads charge the caller's memory budget (mem_current). */
 void pool_run(int threads, void *(*worker)(void *), void *arg);
 
 #endif

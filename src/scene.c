@@ -280,6 +280,7 @@ static scn_doc *load(const char *path, const char *text, size_t len,
     size_t before = sl_diag_errors(diag), start = diag->count;
     scn_loader doc;
     int failed;
+    js_init();
     memset(&doc, 0, sizeof doc);
     if (!(doc.model = mem_calloc(1, sizeof *doc.model)) ||
         (text && !(doc.text_dir = as_dir(dir)))) {

@@ -292,6 +292,8 @@ int tex_exr_decode(const char *path, const file_buf *f, tex **out,
     init.user_data = &src;
     init.read_fn = exr_take;
     init.size_fn = exr_size;
+    init.alloc_fn = mem_malloc;
+    init.free_fn = mem_free;
     rv = exr_start_read(&ctxt, path, &init);
     if (rv == EXR_ERR_SUCCESS)
         rc = exr_read_part(path, ctxt, &src, out, err);

@@ -9,7 +9,7 @@
 #include <string.h>
 #include "lim.h"
 #include "error.h"
-#include "mem.h"
+#include "mem_png.h"
 #include "texture_io.h"
 
 /* One decode: the file, where libpng has read to, the first error, and
@@ -155,7 +155,8 @@ int tex_png_decode(const char *path, const file_buf *f, int srgb, tex **out,
     j.len = f->len;
     j.srgb = srgb;
     if (png_check_header(path, &j, err) != 0) return -1;
-    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &j, png_fail, png_quiet);
+    png = png_create_read_struct_2(PNG_LIBPNG_VER_STRING, &j, png_fail, png_quiet,
+                                   NULL, mem_png_malloc, mem_png_free);
     if (png) info = png_create_info_struct(png);
     if (!png || !info) {
         snprintf(j.msg, sizeof j.msg, "out of memory");

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "mem.h"
 #include "mesh.h"
 #include "testsuite.h"
 
@@ -146,7 +147,7 @@ START_TEST(validate_rejects_non_finite)
     ck_assert_int_eq(mesh_validate(&m, "f", &err), -1);
     ck_assert_str_eq(err.message, "vertex 2: position is not finite");
     m.pos[2].y = 1;
-    m.uv = calloc(3, sizeof *m.uv);
+    m.uv = mem_calloc(3, sizeof *m.uv);
     m.uv[1].v = NAN;
     ck_assert_int_eq(mesh_validate(&m, "f", &err), -1);
     ck_assert_str_eq(err.message, "vertex 1: uv is not finite");
@@ -314,7 +315,7 @@ START_TEST(normals_split_keeps_uvs_and_existing_normals)
     mesh m;
     uint32_t f, c, v;
     shared_cube(&m);
-    m.uv = malloc(8 * sizeof *m.uv);
+    m.uv = mem_malloc(8 * sizeof *m.uv);
     for (v = 0; v < 8; v++) m.uv[v] = (vec2){(float)v, 10.0f + v};
     ck_assert_int_eq(mesh_compute_normals(&m, 45), 0);
     /* every corner still sees the uv of the cube vertex at its position */

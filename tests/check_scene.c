@@ -11,6 +11,8 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <cJSON.h>
+#include "json.h"
+#include "mem.h"
 #include "scene.h"
 #include "testpng.h"
 #include "testsuite.h"
@@ -830,13 +832,13 @@ static long json_blocks;
 static void *counting_malloc(size_t n)
 {
     json_blocks++;
-    return malloc(n);
+    return mem_plain_malloc(n);
 }
 
 static void counting_free(void *p)
 {
     if (p) json_blocks--;
-    free(p);
+    mem_plain_free(p);
 }
 
 /* Loading compiles the trees into the model and frees them: with an
@@ -844,7 +846,7 @@ static void counting_free(void *p)
  * and an inline mesh, no cJSON block is alive once scn_load returns. */
 START_TEST(no_json_tree_outlives_loading)
 {
-    cJSON_Hooks hooks = {counting_malloc, counting_free};
+    cJSON_Hooks hooks = {counting_malloc, counting_free}, mem = {mem_plain_malloc, mem_plain_free};
     char buf[512];
     scn_doc *doc;
     sl_diag d;
@@ -860,6 +862,7 @@ START_TEST(no_json_tree_outlives_loading)
         "   \"rotate\": {\"keys\": [[1, [0, 0, 0]], [4, [0, 90, 0]]]}}],"
         " \"jobs\": [{\"frames\": 4, \"output\": \"a-#.png\","
         "   \"set\": {\"render.samples\": 2, \"lights.0.intensity\": 2}}]}");
+    js_init(); /* before the counting hooks, so that they stay */
     cJSON_InitHooks(&hooks);
     before = json_blocks;
     sl_diag_init(&d);
@@ -872,7 +875,7 @@ START_TEST(no_json_tree_outlives_loading)
     scn_frame_free(&f);
     scn_free(doc);
     sl_diag_free(&d);
-    cJSON_InitHooks(NULL);
+    cJSON_InitHooks(&mem);
     ck_assert_int_eq(json_blocks, before);
 }
 END_TEST
