@@ -157,7 +157,8 @@ bench: deps
 
 # Allocation failures: the library built with SL_MEM_FAULTS and the
 # sanitizers into build-fail/, and tests/allocfail.c failing each of its
-# allocations in turn over every scene of scenes/ (see that file).
+# allocations in turn over every scene of scenes/ and the mesh files,
+# include and OpenEXR texture of tests/scenes/faults.json (see that file).
 # ALLOCFAIL_STEP=K runs every Kth allocation past the first 50 of each.
 ALLOCFAIL_BUILD = build-fail
 ALLOCFAIL_STEP ?= 1
@@ -172,6 +173,7 @@ allocfail: deps
 	@$(MAKE) --no-print-directory SANITIZE=1 MEM_FAULTS=1 BUILD=$(ALLOCFAIL_BUILD) \
 	    $(ALLOCFAIL_BUILD)/allocfail
 	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) $(SCENES)
+	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) -e film tests/scenes/faults.json
 
 install: all
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR) \

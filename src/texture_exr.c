@@ -40,10 +40,13 @@ static void exr_on_error(exr_const_context_t ctxt, exr_result_t code,
 }
 
 /* Fills err with OpenEXRCore's first message, or the text of rv when it
- * gave none; returns -1. */
+ * gave none (its message for running out of memory names only a size);
+ * returns -1. */
 static int exr_fail(const char *path, const exr_src *src, exr_result_t rv,
                     sl_error *err)
 {
+    if (rv == EXR_ERR_OUT_OF_MEMORY)
+        return err_set(err, path, 0, 0, "", "cannot decode OpenEXR: out of memory");
     return err_set(err, path, 0, 0, "", "cannot decode OpenEXR: %s",
                    src->msg[0] ? src->msg : exr_get_default_error_message(rv));
 }

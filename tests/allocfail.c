@@ -2,7 +2,7 @@
  * a scene fails in turn, as SQLite and Lua test theirs. Built only into
  * the SL_MEM_FAULTS build (make allocfail), with the sanitizers.
  *
- *   allocfail [-k K] [-n N] [-v] SCENE...
+ *   allocfail [-k K] [-n N] [-v] [-e MATERIAL] SCENE...
  *
  * For each scene, shrunk to a few pixels by overrides, one run loads it,
  * renders the first frame of every job, encodes it as PNG and OpenEXR
@@ -14,8 +14,11 @@
  * a crash, a use after free or a leak of the C library's blocks stops the
  * sanitizers. -k K runs every Kth N only (the first 50 always), -n N that
  * one run alone, -v names each run
- * before it starts and the step that failed. Exits 1 when any run
+ * before it starts and the step that failed, -e MATERIAL renders
+ * scenes/textured.json small into an OpenEXR file and makes it that
+ * material's texture in every scene. Exits 1 when any run
  * went wrong. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,9 +27,10 @@
 #include "scanlit.h"
 #include "testsuite.h"
 
-/* The overrides that make one run cheap. */
-static const char *const shrink[] = {"render.width=24", "render.height=16",
-                                     "render.samples=2"};
+/* The overrides that make one run cheap, and room for -e's. */
+static const char *sets[4] = {"render.width=24", "render.height=16", "render.samples=2"};
+static size_t nsets = 3;
+static char exr_set[1200];
 
 /* What a run made: a hash of every byte it encoded or wrote, and how it
  * ended. */
@@ -167,8 +171,8 @@ static void run(const char *scene, long nth, outcome *o)
     memset(o, 0, sizeof *o);
     o->hash = 14695981039346656037ull;
     memset(&lopt, 0, sizeof lopt);
-    lopt.sets = shrink;
-    lopt.nsets = sizeof shrink / sizeof *shrink;
+    lopt.sets = sets;
+    lopt.nsets = nsets;
     sl_diag_init(&diag);
     mem_fault_at(nth);
     s = sl_scene_load(scene, &lopt, &diag);
@@ -240,21 +244,53 @@ static int sweep(const char *scene, long k, long only)
     return bad;
 }
 
+/* Writes an OpenEXR texture into the sweep's folder, the first frame of
+ * scene rendered small, and makes it material's texture. */
+static void exr_texture(const char *scene, const char *material)
+{
+    sl_load_options lopt;
+    sl_diag diag;
+    sl_scene *s;
+    sl_image *im = NULL;
+    sl_error err;
+    char path[600], *real;
+    memset(&lopt, 0, sizeof lopt);
+    lopt.sets = sets;
+    lopt.nsets = nsets;
+    sl_diag_init(&diag);
+    snprintf(path, sizeof path, "%s/texture.exr", dir);
+    if (!(s = sl_scene_load(scene, &lopt, &diag)) || !(im = sl_render(s, 0, 1, NULL, NULL, &err)) ||
+        sl_image_write(im, path, &err) != 0) {
+        fprintf(stderr, "allocfail: cannot make %s from %s\n", path, scene);
+        exit(2);
+    }
+    sl_image_free(im);
+    sl_scene_free(s);
+    sl_diag_free(&diag);
+    if (!(real = realpath(path, NULL))) exit(2);
+    snprintf(exr_set, sizeof exr_set, "materials.%s.texture=\"%s\"", material, real);
+    free(real);
+    sets[nsets++] = exr_set;
+}
+
 int main(int argc, char **argv)
 {
     long k = 1, only = 0;
     int i, bad = 0;
+    const char *exr = NULL;
+    ts_dir("allocfail", dir, sizeof dir);
     for (i = 1; i < argc && argv[i][0] == '-'; i++) {
         if (!strcmp(argv[i], "-k") && i + 1 < argc) k = atol(argv[++i]);
         else if (!strcmp(argv[i], "-n") && i + 1 < argc) only = atol(argv[++i]);
         else if (!strcmp(argv[i], "-v")) verbose = 1;
+        else if (!strcmp(argv[i], "-e") && i + 1 < argc) exr = argv[++i];
         else break;
     }
     if (i == argc || k < 1 || only < 0) {
-        fprintf(stderr, "usage: allocfail [-k K] [-n N] [-v] SCENE...\n");
+        fprintf(stderr, "usage: allocfail [-k K] [-n N] [-v] [-e MATERIAL] SCENE...\n");
         return 2;
     }
-    ts_dir("allocfail", dir, sizeof dir);
+    if (exr) exr_texture("scenes/textured.json", exr);
     for (; i < argc; i++) bad += sweep(argv[i], k, only);
     return bad ? 1 : 0;
 }
