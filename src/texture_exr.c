@@ -8,6 +8,7 @@
 #include <string.h>
 #include "error.h"
 #include "exr_c99.h"
+#include "mem.h"
 #include "texture_io.h"
 
 /* The file, and the first error message OpenEXRCore gives, which names
@@ -39,10 +40,13 @@ static void exr_on_error(exr_const_context_t ctxt, exr_result_t code,
 }
 
 /* Fills err with OpenEXRCore's first message, or the text of rv when it
- * gave none; returns -1. */
+ * gave none (its message for running out of memory names only a size);
+ * returns -1. */
 static int exr_fail(const char *path, const exr_src *src, exr_result_t rv,
                     sl_error *err)
 {
+    if (rv == EXR_ERR_OUT_OF_MEMORY)
+        return err_set(err, path, 0, 0, "", "cannot decode OpenEXR: out of memory");
     return err_set(err, path, 0, 0, "", "cannot decode OpenEXR: %s",
                    src->msg[0] ? src->msg : exr_get_default_error_message(rv));
 }
@@ -221,12 +225,12 @@ static exr_result_t exr_decode_all(exr_const_context_t ctxt, exr_storage_t stora
     if (unused) {
         size_t cols = w < (uint32_t)p->l->width ? w : (size_t)p->l->width;
         size_t rows = h < (uint32_t)p->l->height ? h : (size_t)p->l->height;
-        if (!(p->scratch = malloc(cols * rows * sizeof(float)))) return EXR_ERR_OUT_OF_MEMORY;
+        if (!(p->scratch = mem_malloc(cols * rows * sizeof(float)))) return EXR_ERR_OUT_OF_MEMORY;
     }
     rv = storage == EXR_STORAGE_TILED ? exr_tiles(ctxt, &dec, p, w, h)
                                       : exr_scanlines(ctxt, &dec, p, top, (int32_t)h);
     exr_decoding_destroy(ctxt, &dec);
-    free(p->scratch);
+    mem_free(p->scratch);
     p->scratch = NULL;
     return rv;
 }
@@ -291,6 +295,8 @@ int tex_exr_decode(const char *path, const file_buf *f, tex **out,
     init.user_data = &src;
     init.read_fn = exr_take;
     init.size_fn = exr_size;
+    init.alloc_fn = mem_malloc;
+    init.free_fn = mem_free;
     rv = exr_start_read(&ctxt, path, &init);
     if (rv == EXR_ERR_SUCCESS)
         rc = exr_read_part(path, ctxt, &src, out, err);
