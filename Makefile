@@ -7,6 +7,8 @@ BINDIR   = $(PREFIX)/bin
 LIBDIR   = $(PREFIX)/lib
 INCDIR   = $(PREFIX)/include
 MANDIR   = $(PREFIX)/share/man
+PCDIR    = $(LIBDIR)/pkgconfig
+COMPDIR  = $(PREFIX)/share/bash-completion/completions
 
 ifeq ($(SANITIZE),1)
 BUILD   ?= build-san
@@ -41,6 +43,9 @@ CHECK_CFLAGS = $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS   = $(shell pkg-config --libs check 2>/dev/null)
 # The library and what uses its internal headers (tests, bench_load).
 LIB_CPPFLAGS = $(SL_CPPFLAGS) -Isrc $(PKG_CFLAGS)
+# The library's objects serve the shared library too; only what
+# scanlit.h marks SL_API is visible outside it.
+LIB_CODEFLAGS = -fPIC -fvisibility=hidden
 LIBS     = $(PKG_LIBS) -lpthread -lm
 
 # $(call compile,PREPROCESSOR FLAGS): $< into $@, with its .d file.
@@ -52,7 +57,13 @@ LIB_SRC  = $(wildcard src/*.c)
 CLI_SRC  = $(wildcard src/cli/*.c)
 CLI_OBJ  = $(CLI_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
+# libscanlit.a and libscanlit.so define only sl_ names; the tests and
+# bench_load, which call the internals, link every object as it is.
 LIB      = $(BUILD)/libscanlit.a
+LIB_INT  = $(BUILD)/libscanlit-internal.a
+VERSION  = $(shell sed -n 's/^\#define SL_VERSION "\(.*\)"/\1/p' include/scanlit.h)
+SONAME   = libscanlit.so.$(firstword $(subst ., ,$(VERSION)))
+SO       = $(BUILD)/libscanlit.so.$(VERSION)
 BIN      = $(BUILD)/scanlit
 TEST_SRC = $(wildcard tests/check_*.c)
 TEST_OBJ = $(TEST_SRC:tests/%.c=$(BUILD)/obj/tests/%.o)
@@ -63,11 +74,11 @@ SCENES   = $(wildcard scenes/*.json)
 
 .PHONY: all demo check tests deps install uninstall clean bench golden memcheck textures
 
-all: $(BIN) $(LIB)
+all: $(BIN) $(LIB) $(SO) $(BUILD)/scanlit.pc
 
 $(BUILD)/obj/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(call compile,$(LIB_CPPFLAGS))
+	$(call compile,$(LIB_CPPFLAGS) $(LIB_CODEFLAGS))
 
 # The tool sees only the public header.
 $(BUILD)/obj/cli/%.o: src/cli/%.c
@@ -82,14 +93,14 @@ $(BUILD)/obj/bench/%.o: bench/%.c
 	@mkdir -p $(dir $@)
 	$(call compile,$(LIB_CPPFLAGS))
 
-$(LIB): $(LIB_OBJ)
+$(LIB_INT): $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
 $(BIN): $(CLI_OBJ) $(LIB)
 	$(call link,$^ $(LIBS))
 
-$(TEST_BIN): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
+$(TEST_BIN): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB_INT)
 	@mkdir -p $(dir $@)
 	$(call link,$^ $(CHECK_LIBS) $(LIBS))
 
@@ -127,7 +138,7 @@ memcheck: deps
 	        { cat $(BUILD)/tests/memcheck.log; exit 1; }; \
 	done
 
-$(BUILD)/bench_load: $(BENCH_OBJ) $(LIB)
+$(BUILD)/bench_load: $(BENCH_OBJ) $(LIB_INT)
 	$(call link,$^ $(LIBS))
 
 # $(call tool,LIBRARIES): the one-file program $< into $@.
@@ -155,19 +166,61 @@ bench: deps
 	@$(MAKE) --no-print-directory all $(BUILD)/bench_load $(BUILD)/bench_gen_jobs $(BUILD)/bench_peak
 	@BUILD=$(BUILD) sh bench/run.sh
 
+# ---- The library as others link it, and installing ----
+
+# The static library is one relocatable object in which every name that
+# is not SL_API has been made local: a program's own mesh_free cannot
+# meet the library's.
+$(BUILD)/libscanlit.o: $(LIB_OBJ)
+	$(LD) -r -o $@.tmp $^
+	$(OBJCOPY) --localize-hidden $@.tmp $@
+	@rm -f $@.tmp
+
+$(LIB): $(BUILD)/libscanlit.o
+	@rm -f $@
+	ar rcs $@ $^
+
+# The shared library exports what src/scanlit.map lets through: sl_ names.
+SO_LDFLAGS = -shared -Wl,-soname,$(SONAME) -Wl,--version-script=src/scanlit.map
+$(SO): $(LIB_OBJ) src/scanlit.map
+	$(call link,$(SO_LDFLAGS) $(LIB_OBJ) $(LIBS))
+	ln -sf $(notdir $@) $(BUILD)/$(SONAME)
+	ln -sf $(SONAME) $(BUILD)/libscanlit.so
+
+# pkg-config's file for PREFIX. OpenEXRCore is a requirement when it has
+# a .pc of its own, else its flags (EXR_LIBS above) go in Libs.private.
+$(BUILD)/scanlit.pc: src/scanlit.pc.in include/scanlit.h Makefile
+	@mkdir -p $(dir $@)
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCDIR@|$(INCDIR)|' \
+	    -e 's|@VERSION@|$(VERSION)|' -e 's|@EXR_REQUIRES@|$(EXR_CORE)|' \
+	    -e 's|@EXR_LIBS@|$(if $(EXR_CORE),,$(EXR_LIBS))|' src/scanlit.pc.in > $@
+
+LD      ?= ld
+OBJCOPY ?= objcopy
+# Every file install writes, as installed (uninstall removes these).
+INSTALLED = $(BINDIR)/scanlit $(LIBDIR)/libscanlit.a $(LIBDIR)/libscanlit.so.$(VERSION) \
+    $(LIBDIR)/$(SONAME) $(LIBDIR)/libscanlit.so $(INCDIR)/scanlit.h $(PCDIR)/scanlit.pc \
+    $(MANDIR)/man1/scanlit.1 $(MANDIR)/man3/scanlit.3 $(MANDIR)/man5/scanlit-scene.5 \
+    $(COMPDIR)/scanlit
+
 install: all
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR) \
-	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR) $(DESTDIR)$(PCDIR) \
+	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man3 $(DESTDIR)$(MANDIR)/man5 \
+	    $(DESTDIR)$(COMPDIR)
 	install -m 755 $(BIN) $(DESTDIR)$(BINDIR)/scanlit
 	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/libscanlit.a
+	install -m 755 $(SO) $(DESTDIR)$(LIBDIR)/libscanlit.so.$(VERSION)
+	ln -sf libscanlit.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libscanlit.so
 	install -m 644 include/scanlit.h $(DESTDIR)$(INCDIR)/scanlit.h
+	install -m 644 $(BUILD)/scanlit.pc $(DESTDIR)$(PCDIR)/scanlit.pc
 	install -m 644 man/scanlit.1 $(DESTDIR)$(MANDIR)/man1/scanlit.1
+	install -m 644 man/scanlit.3 $(DESTDIR)$(MANDIR)/man3/scanlit.3
 	install -m 644 man/scanlit-scene.5 $(DESTDIR)$(MANDIR)/man5/scanlit-scene.5
+	install -m 644 completion/scanlit $(DESTDIR)$(COMPDIR)/scanlit
 
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/scanlit $(DESTDIR)$(LIBDIR)/libscanlit.a \
-	    $(DESTDIR)$(INCDIR)/scanlit.h $(DESTDIR)$(MANDIR)/man1/scanlit.1 \
-	    $(DESTDIR)$(MANDIR)/man5/scanlit-scene.5
+	rm -f $(addprefix $(DESTDIR),$(INSTALLED))
 
 clean:
 	rm -rf build build-san out

@@ -7,6 +7,23 @@
  * by the caller and released with the matching *_free. Errors are values:
  * functions report through an sl_error or an sl_diag passed by the caller,
  * never through globals, and never exit the process.
+ *
+ * Threads: the library keeps no state of its own between calls. Different
+ * scenes may be loaded, rendered and written from different threads at
+ * once, and one loaded scene may be rendered from many threads at once (it
+ * is never modified after loading); an sl_diag or an sl_image is used by
+ * one thread at a time.
+ *
+ * Structs the caller fills (sl_load_options, sl_render_options,
+ * sl_run_options, sl_task, sl_cancel): initialise them whole, to zero
+ * (`sl_render_options o = {0};`) or with designated initialisers, and then
+ * set what you need. Fields are only ever added at the end, and a zero
+ * field always means what the library did before that field existed, so
+ * such code compiles and behaves the same against later headers. The
+ * sizes of these structs are part of the binary interface: a release that
+ * changes one changes the shared library's soname.
+ *
+ * Only sl_ and SL_ names are defined here and exported by the library.
  */
 #ifndef SCANLIT_H
 #define SCANLIT_H
@@ -16,6 +33,14 @@
 
 #ifdef __cplusplus
 extern "C" {
+#endif
+
+/* Marks what the shared library exports; everything else in it is
+ * hidden. */
+#if defined(__GNUC__) && __GNUC__ >= 4
+#define SL_API __attribute__((visibility("default")))
+#else
+#define SL_API
 #endif
 
 #define SL_VERSION "0.1.0"
@@ -49,14 +74,14 @@ typedef struct sl_diag {
     size_t cap;
 } sl_diag;
 
-void sl_diag_init(sl_diag *d);
-void sl_diag_free(sl_diag *d);
+SL_API void sl_diag_init(sl_diag *d);
+SL_API void sl_diag_free(sl_diag *d);
 /* Number of entries of severity SL_ERROR. */
-size_t sl_diag_errors(const sl_diag *d);
+SL_API size_t sl_diag_errors(const sl_diag *d);
 
 /* Writes "FILE:LINE:COLUMN: error: MESSAGE" (parts that are unknown are
  * left out) into buf; returns what snprintf returns. */
-int sl_error_format(const sl_error *e, char *buf, size_t size);
+SL_API int sl_error_format(const sl_error *e, char *buf, size_t size);
 
 /* How to load a scene. Zero-initialised means "as the file says". */
 typedef struct sl_load_options {
@@ -72,52 +97,53 @@ typedef struct sl_load_options {
 typedef struct sl_scene sl_scene;
 
 /* Reads, overrides and validates the scene file at path and loads its
- * meshes. Load scenes one at a time: cJSON, the parser underneath, keeps
- * its last error in a global. Everything after loading may run on many
- * threads at once. Returns NULL when anything is wrong; every error found is added
+ * meshes. Scenes may be loaded on several threads at once. Returns NULL
+ * when anything is wrong; every error found is added
  * to diag (warnings may be added on success too). One kind of error does
  * not stop the load: a mesh file that cannot be loaded fails only the
  * frames of the jobs that need it, so the scene is returned with that
  * error in diag, and sl_render fails for those jobs with it. */
-sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
-                        sl_diag *diag);
+SL_API sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
+                               sl_diag *diag);
 /* The same for a scene held in memory: len bytes of text (copied; the
  * caller keeps it). name stands for the file in messages and gives the
  * default output name (its base name + ".png"); relative paths in the
  * text resolve against base_dir (NULL or "": the current directory). The
  * text is not among sl_scene_dep's files; what it includes is. */
-sl_scene *sl_scene_load_string(const char *name, const char *text, size_t len,
-                               const char *base_dir, const sl_load_options *opt,
-                               sl_diag *diag);
-void sl_scene_free(sl_scene *s);
+SL_API sl_scene *sl_scene_load_string(const char *name, const char *text, size_t len,
+                                      const char *base_dir, const sl_load_options *opt,
+                                      sl_diag *diag);
+SL_API void sl_scene_free(sl_scene *s);
 
-/* One job of a scene: where its frames go and which frames it has. */
+/* One job of a scene: where its frames go, which frames it has and how
+ * large they are. */
 typedef struct sl_job_info {
     const char *output; /* may hold a run of '#' for the frame number */
     int first;
     int last;
+    int width, height;  /* render.width and render.height of every frame */
 } sl_job_info;
 
-size_t sl_scene_job_count(const sl_scene *s);
+SL_API size_t sl_scene_job_count(const sl_scene *s);
 /* Fills info for job i; returns 0, or -1 when i is out of range. */
-int sl_scene_job(const sl_scene *s, size_t i, sl_job_info *info);
+SL_API int sl_scene_job(const sl_scene *s, size_t i, sl_job_info *info);
 
 /* The i-th file the scene was made from (the file itself, its includes,
  * the scenes of a job list, the mesh files), as make should know it; NULL
  * past the end. Owned by the scene. */
-const char *sl_scene_dep(const sl_scene *s, size_t i);
+SL_API const char *sl_scene_dep(const sl_scene *s, size_t i);
 
 /* The name of shading mode i (0 flat, 1 gouraud, 2 phong), as scene
  * files and --shading write it; NULL past the last. */
-const char *sl_shading_name(int i);
+SL_API const char *sl_shading_name(int i);
 
 /* The name of light type i (0 point, 1 directional, 2 spot), as scene
  * files write it; NULL past the last. */
-const char *sl_light_name(int i);
+SL_API const char *sl_light_name(int i);
 
 /* Expands the '#' run of pattern with frame, zero-padded to its length,
  * into buf. Returns 0, or -1 when buf is too small. */
-int sl_output_path(const char *pattern, int frame, char *buf, size_t size);
+SL_API int sl_output_path(const char *pattern, int frame, char *buf, size_t size);
 
 /* Figures about one rendered frame. outside, clipped and culled count
  * the polygons left out for each reason, so that a frame showing nothing
@@ -149,7 +175,7 @@ typedef enum sl_view {
 
 /* The name of view i as --view writes it ("lit", "normal", ...); NULL past
  * the last. */
-const char *sl_view_name(int i);
+SL_API const char *sl_view_name(int i);
 
 /* The most lights a probe reports one by one. */
 #define SL_PROBE_LIGHTS 16
@@ -225,11 +251,30 @@ typedef struct sl_probe {
     int output_exr;       /* sl_run: 1 when the task's output is OpenEXR */
 } sl_probe;
 
+/* A request to stop rendering, shared by the caller and the renders it
+ * is given to. Zero-initialised (`sl_cancel c = {0};`) it asks nothing;
+ * after sl_cancel_request the renders that watch it stop soon. Set from
+ * any thread, or from a signal handler: sl_cancel_request is
+ * async-signal-safe (one lock-free atomic store). Read only through
+ * sl_cancel_reason. */
+typedef struct sl_cancel {
+    volatile sig_atomic_t reason;
+} sl_cancel;
+
+/* Asks the renders watching c to stop, for reason (non-zero, a signal
+ * number for instance; 0 is taken as 1). Async-signal-safe. */
+SL_API void sl_cancel_request(sl_cancel *c, int reason);
+/* The reason given to sl_cancel_request, or 0 when none was asked (or
+ * since sl_cancel_clear). */
+SL_API int sl_cancel_reason(const sl_cancel *c);
+/* Withdraws the request, so that c can be given to new renders. */
+SL_API void sl_cancel_clear(sl_cancel *c);
+
 /* How to render one frame. Zero-initialised: one thread, no cancelling,
  * the lit image, no probe. */
 typedef struct sl_render_options {
     int threads;                           /* bands rendered at once */
-    const volatile sig_atomic_t *cancel;   /* stop soon once it is non-zero */
+    const sl_cancel *cancel;               /* non-NULL: stop soon once requested */
     sl_view view;
     /* Non-NULL: explain pixel (probe->x, probe->y) by filling *probe. The
      * pixels rendered are the same either way. */
@@ -246,15 +291,35 @@ typedef struct sl_render_options {
  * image: nothing is rendered then); the scene is never modified,
  * so several frames may be rendered at once from one scene. The pixels do
  * not depend on the number of threads. */
-sl_image *sl_render(const sl_scene *s, size_t job, int frame,
-                    const sl_render_options *opt, sl_stats *stats,
-                    sl_error *err);
+SL_API sl_image *sl_render(const sl_scene *s, size_t job, int frame,
+                           const sl_render_options *opt, sl_stats *stats,
+                           sl_error *err);
+
+/* The layouts sl_render_into writes. SL_PIXELS_RGBA8: 4 bytes a pixel,
+ * R, G, B, A, the levels an 8-bit RGBA PNG of the frame holds (sRGB for
+ * the lit image unless render.encoding is "linear"; views are linear;
+ * alpha linear). SL_PIXELS_RGBA_FLOAT: 4 floats a pixel, the linear
+ * values sl_image_pixels gives. Colours are premultiplied by coverage, as
+ * in the files. */
+enum sl_pixel_format { SL_PIXELS_RGBA8 = 0, SL_PIXELS_RGBA_FLOAT = 1 };
+
+/* Renders frame of job, as sl_render does, into the caller's pixels:
+ * width x height pixels of format (enum sl_pixel_format), row 0 at the
+ * top, row y at pixels + y * stride bytes (stride at least width times
+ * the pixel's size; float rows must stay float-aligned). width and height
+ * must be the frame's (sl_job_info). Returns 0, or -1 with err filled
+ * (as sl_render, or a buffer that does not fit the frame); on failure the
+ * pixels may be unchanged or partly written. */
+SL_API int sl_render_into(const sl_scene *s, size_t job, int frame,
+                          const sl_render_options *opt, int format, void *pixels,
+                          int width, int height, size_t stride, sl_stats *stats,
+                          sl_error *err);
 
 /* Writes the image to path: PNG or OpenEXR by the extension, with the
  * encoding the job's render settings asked for. The file is written to a
  * temporary name in the same directory and renamed into place; missing
  * directories are created. Returns 0, or -1 with err filled. */
-int sl_image_write(const sl_image *img, const char *path, sl_error *err);
+SL_API int sl_image_write(const sl_image *img, const char *path, sl_error *err);
 
 /* The formats sl_image_encode writes. */
 enum sl_format { SL_FORMAT_PNG = 0, SL_FORMAT_EXR = 1 };
@@ -270,8 +335,8 @@ typedef int (*sl_write_fn)(void *ctx, const void *data, size_t n);
  * PNG goes out as it is made; OpenEXR is made whole in memory first (its
  * chunk offset table goes before the chunks but is known last). Returns
  * 0, or -1 with err filled. */
-int sl_image_encode(const sl_image *img, int format, sl_write_fn write,
-                    void *ctx, sl_error *err);
+SL_API int sl_image_encode(const sl_image *img, int format, sl_write_fn write,
+                           void *ctx, sl_error *err);
 
 /* Checks, before any rendering, that sl_image_write could write an image
  * to path: its extension names a format, it is not a directory, and its
@@ -279,13 +344,13 @@ int sl_image_encode(const sl_image *img, int format, sl_write_fn write,
  * is made in the deepest directory that exists, and removed). Nothing it
  * makes stays. Returns 0, or -1 with err filled, naming the directory at
  * fault. */
-int sl_output_check(const char *path, sl_error *err);
+SL_API int sl_output_check(const char *path, sl_error *err);
 
-int sl_image_width(const sl_image *img);
-int sl_image_height(const sl_image *img);
+SL_API int sl_image_width(const sl_image *img);
+SL_API int sl_image_height(const sl_image *img);
 /* Linear RGBA floats, row 0 at the top, width*height*4 of them. */
-const float *sl_image_pixels(const sl_image *img);
-void sl_image_free(sl_image *img);
+SL_API const float *sl_image_pixels(const sl_image *img);
+SL_API void sl_image_free(sl_image *img);
 
 /* One frame of a batch: what to render and where it goes (output is
  * owned by the caller). */
@@ -311,7 +376,7 @@ typedef struct sl_task_result {
 typedef struct sl_run_options {
     int threads;        /* 0: the number of online CPUs */
     int resume;         /* skip tasks whose output file exists */
-    const volatile sig_atomic_t *cancel; /* stop soon once it is non-zero */
+    const sl_cancel *cancel; /* non-NULL: stop soon once requested */
     sl_view view;       /* what every frame shows */
     /* Called once for each finished task, never two at a time. */
     void (*done)(void *ctx, const sl_task_result *r);
@@ -332,7 +397,7 @@ typedef struct sl_run_options {
  * A task that fails does not stop the others. Returns the number of tasks
  * that failed, or -1 when the run was cancelled (tasks not started then
  * are not reported). The bytes written do not depend on threads. */
-long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt);
+SL_API long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt);
 
 #ifdef __cplusplus
 }

@@ -105,6 +105,62 @@ sl_image *sl_render(const sl_scene *s, size_t job, int frame,
     return NULL;
 }
 
+/* The size of a pixel of format, 0 for a format that is none. */
+static size_t pixel_size(int format)
+{
+    return format == SL_PIXELS_RGBA8 ? 4 : format == SL_PIXELS_RGBA_FLOAT ? 4 * sizeof(float) : 0;
+}
+
+/* Copies im into the caller's rows as format: floats as they are, bytes
+ * as an 8-bit RGBA PNG with im's encoding stores them. */
+static void copy_pixels(const sl_image *im, int format, unsigned char *pixels, size_t stride)
+{
+    img_format fmt = im->fmt;
+    img_srgb8 table;
+    const img_srgb8 *srgb8;
+    size_t w = (size_t)im->im.width, x, y, c;
+    fmt.png_bits = 8;
+    srgb8 = img_srgb8_for(&fmt, &table);
+    for (y = 0; y < (size_t)im->im.height; y++) {
+        const float *src = im->im.rgba + y * w * 4;
+        unsigned char *row = pixels + y * stride;
+        if (format == SL_PIXELS_RGBA_FLOAT) {
+            memcpy(row, src, w * 4 * sizeof *src);
+            continue;
+        }
+        for (x = 0; x < 4 * w; x += 4)
+            for (c = 0; c < 4; c++)
+                row[x + c] = (unsigned char)(c < 3 ? img_png_level(src[x + c], &fmt, srgb8)
+                                                   : img_quantise(src[x + c], 255.0f));
+    }
+}
+
+/* Checks the buffer against the frame before rendering: a mistake in it
+ * costs no render. */
+int sl_render_into(const sl_scene *s, size_t job, int frame,
+                   const sl_render_options *opt, int format, void *pixels,
+                   int width, int height, size_t stride, sl_stats *stats,
+                   sl_error *err)
+{
+    size_t px = pixel_size(format);
+    sl_job_info info;
+    sl_image *im;
+    if (!px) return err_set(err, NULL, 0, 0, NULL, "unknown pixel format %d", format);
+    if (scn_job(s->doc, job, &info) != 0)
+        return err_set(err, NULL, 0, 0, NULL, "no job %zu", job + 1);
+    if (width != info.width || height != info.height)
+        return err_set(err, NULL, 0, 0, NULL, "the buffer is %dx%d, the frame %dx%d", width,
+                       height, info.width, info.height);
+    if (stride < (size_t)width * px)
+        return err_set(err, NULL, 0, 0, NULL, "a row of %d pixels needs %zu bytes, not %zu",
+                       width, (size_t)width * px, stride);
+    if (!pixels) return err_set(err, NULL, 0, 0, NULL, "no buffer to render into");
+    if (!(im = sl_render(s, job, frame, opt, stats, err))) return -1;
+    copy_pixels(im, format, pixels, stride);
+    sl_image_free(im);
+    return 0;
+}
+
 int sl_image_write(const sl_image *im, const char *path, sl_error *err)
 {
     return img_write(&im->im, path, &im->fmt, err);

@@ -50,8 +50,7 @@ static int read_whole(int fd, file_buf *b)
     return 0;
 }
 
-/* The reason e, as strerror_r gives it, into buf. */
-static const char *reason(int e, char *buf, size_t size)
+const char *file_reason(int e, char *buf, size_t size)
 {
     if (strerror_r(e, buf, size) != 0) snprintf(buf, size, "error %d", e);
     return buf;
@@ -63,7 +62,7 @@ int file_read(const char *path, file_buf *out, sl_error *err)
     char why[256];
     int fd = open(path, O_RDONLY), e = 0;
     memset(out, 0, sizeof *out);
-    if (fd < 0) return err_set(err, path, 0, 0, "", "cannot read: %s", reason(errno, why, sizeof why));
+    if (fd < 0) return err_set(err, path, 0, 0, "", "cannot read: %s", file_reason(errno, why, sizeof why));
     if (fstat(fd, &st) != 0) e = errno;
     else if (S_ISDIR(st.st_mode)) e = EISDIR;
     else if (!S_ISREG(st.st_mode)) e = EINVAL;
@@ -76,7 +75,7 @@ int file_read(const char *path, file_buf *out, sl_error *err)
     if (!e) return 0;
     file_free(out);
     if (e == EINVAL) return err_set(err, path, 0, 0, "", "cannot read: not a regular file");
-    return err_set(err, path, 0, 0, "", "cannot read: %s", reason(e, why, sizeof why));
+    return err_set(err, path, 0, 0, "", "cannot read: %s", file_reason(e, why, sizeof why));
 }
 
 void file_free(file_buf *b)

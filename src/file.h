@@ -22,6 +22,11 @@ typedef struct file_buf {
  * REASON" at path) and out empty. */
 int file_read(const char *path, file_buf *out, sl_error *err);
 
+/* The system's message for errno value e, as strerror_r gives it, into
+ * buf ("error E" when it has none); returns buf. Unlike strerror, safe
+ * on any thread. */
+const char *file_reason(int e, char *buf, size_t size);
+
 /* Frees what file_read made (an empty buffer is fine). */
 void file_free(file_buf *b);
 

@@ -28,7 +28,7 @@ typedef struct job_run {
 
 static int cancelled(const job_run *r)
 {
-    return r->opt->cancel && *r->opt->cancel;
+    return r->opt->cancel && sl_cancel_reason(r->opt->cancel);
 }
 
 /* The number of threads to use when the caller leaves it to us. */

@@ -3,6 +3,7 @@
  * not JSON and json_set.c applies overrides. */
 #include <errno.h>
 #include <limits.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -325,6 +326,21 @@ static int doc_fail(js_doc *d, size_t at, const char *msg, sl_error *err)
     return -1;
 }
 
+/* cJSON_ParseWithLengthOpts writes cJSON's one global error record (the
+ * position it also returns through end, which is what is read here):
+ * parses on different threads take turns, so that the library's state
+ * stays its callers'. */
+static pthread_mutex_t parse_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static cJSON *parse_tree(const char *text, size_t len, const char **end)
+{
+    cJSON *root;
+    pthread_mutex_lock(&parse_lock);
+    root = cJSON_ParseWithLengthOpts(text, len, end, 0);
+    pthread_mutex_unlock(&parse_lock);
+    return root;
+}
+
 /* Parses text (len bytes and a NUL, taken over by d, which says whether
  * it is mapped). Each kind of text
  * that is not JSON is caught by the first check that can name it. */
@@ -351,7 +367,7 @@ static int parse_owned(js_doc *d, const char *name, char *text, size_t len,
         return doc_fail(d, 0, "empty file", err);
     /* The NUL is passed as part of the text so that cJSON reports an
      * error at the end of the file as offset len, never len - 1. */
-    d->root = cJSON_ParseWithLengthOpts(text, len + 1, &end, 0);
+    d->root = parse_tree(text, len + 1, &end);
     if (!d->root) {
         js_syntax_fault(text, len, (size_t)(end - text), &f);
         return doc_fail(d, f.at, f.msg, err);

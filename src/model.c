@@ -271,6 +271,8 @@ int scn_job(const scn_doc *doc, size_t i, sl_job_info *info)
     info->output = doc->jobs[i].output;
     info->first = doc->jobs[i].first;
     info->last = doc->jobs[i].last;
+    info->width = doc->jobs[i].view.render.width;
+    info->height = doc->jobs[i].view.render.height;
     return 0;
 }
 

@@ -189,7 +189,7 @@ typedef struct band_pool {
     void *band_ctx;
     int bands_done;
     band_buf *kept;         /* buffers kept across frames, for one worker */
-    const volatile sig_atomic_t *cancel;
+    const sl_cancel *cancel;
     pthread_mutex_t lock;   /* guards next, the totals and failed */
     int next;
     int failed;             /* 1 out of memory, 2 cancelled */
@@ -201,7 +201,7 @@ static int pool_take(band_pool *p)
 {
     int b = -1;
     pthread_mutex_lock(&p->lock);
-    if (!p->failed && p->cancel && *p->cancel) p->failed = 2;
+    if (!p->failed && p->cancel && sl_cancel_reason(p->cancel)) p->failed = 2;
     if (!p->failed && p->next < p->fc->table->nbands) b = p->next++;
     pthread_mutex_unlock(&p->lock);
     return b;

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <strings.h>
 #include "array.h"
+#include "file.h"
 #include "scene_int.h"
 
 #define COUNT(a) (sizeof(a) / sizeof(a)[0])
@@ -192,8 +193,8 @@ static int list_scene(scn_ctx *c, const char *file, const char *path,
     *out = NULL;
     if (!real) {
         int e = errno;
-        char hint[512];
-        scn_err(c, path, 0, "cannot read scene '%s': %s%s", file, strerror(e),
+        char hint[512], msg[256];
+        scn_err(c, path, 0, "cannot read scene '%s': %s%s", file, file_reason(e, msg, sizeof msg),
                 scn_missing_hint(file, e, hint, sizeof hint));
         return 0;
     }

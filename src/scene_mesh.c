@@ -31,6 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "array.h"
+#include "file.h"
 #include "scene_int.h"
 
 #define MAX_POLYGONS 4000000.0
@@ -343,12 +344,13 @@ static int build_inline(scn_ctx *c, const cJSON *spec, mesh_params *p, mesh *m)
 static void *load_mesh_file(ast_entry *e)
 {
     FILE *f = fopen(e->path, "rb");
-    char hint[512];
+    char hint[512], msg[256];
     mesh *m;
     int why = errno;
     if (!f) {
         err_set(&e->failure, NULL, 0, 0, NULL, "cannot read mesh file '%s': %s%s", e->path,
-                strerror(why), scn_missing_hint(e->path, why, hint, sizeof hint));
+                file_reason(why, msg, sizeof msg),
+                scn_missing_hint(e->path, why, hint, sizeof hint));
         return NULL;
     }
     fclose(f);

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "array.h"
+#include "file.h"
 #include "scene_int.h"
 
 static const char *const sections[] = {"materials", "meshes", "lights",
@@ -240,9 +241,10 @@ static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
     if (!dir || !(full = scn_path_join(dir, rel))) goto oom;
     if (!(real = realpath(full, NULL))) {
         int e = errno;
-        char hint[512];
+        char hint[512], msg[256];
         if (e == ENOMEM) goto oom;
-        scn_err(c, path, 0, "cannot read included file '%s': %s%s", full, strerror(e),
+        scn_err(c, path, 0, "cannot read included file '%s': %s%s", full,
+                file_reason(e, msg, sizeof msg),
                 scn_missing_hint(full, e, hint, sizeof hint));
         goto done;
     }

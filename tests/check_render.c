@@ -610,8 +610,9 @@ END_TEST
 START_TEST(cancel_flag_stops_the_frame)
 {
     fixture x;
-    volatile sig_atomic_t stop = 1;
+    sl_cancel stop = {0};
     sl_render_options opt = {2, &stop, SL_VIEW_LIT, NULL, NULL, NULL};
+    sl_cancel_request(&stop, 1);
     sl_error e;
     fx_init(&x);
     fx_object(&x, fx_square(&x, 0, 0, 1, -2), 0, SHADE_FLAT);

@@ -41,11 +41,12 @@ typedef struct progress {
     size_t nblank;
 } progress;
 
-static volatile sig_atomic_t stop_signal;
+/* Requested by SIGINT and SIGTERM, with the signal as the reason. */
+static sl_cancel stop;
 
 static void on_signal(int sig)
 {
-    stop_signal = sig;
+    sl_cancel_request(&stop, sig);
 }
 
 static void plan_free(plan *p)
@@ -353,11 +354,11 @@ static long render_to_stdout(progress *g, const plan *p)
                  : cpus < 1                     ? 1
                  : cpus > SL_MAX_THREADS        ? SL_MAX_THREADS
                                                 : (int)cpus;
-    ro.cancel = &stop_signal;
+    ro.cancel = &stop;
     ro.band_done = on_stdout_bands;
     ro.band_ctx = g;
     im = sl_render(t->scene, t->job, t->frame, &ro, &r.stats, &r.error);
-    if (stop_signal) {
+    if (sl_cancel_reason(&stop)) {
         sl_image_free(im);
         return -1;
     }
@@ -395,7 +396,7 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     opt.probe = c->probe;
     opt.probe_x = c->probe_x;
     opt.probe_y = c->probe_y;
-    opt.cancel = &stop_signal;
+    opt.cancel = &stop;
     opt.done = on_done;
     opt.frame_progress = pc.progress ? on_bands : NULL;
     opt.ctx = &g;
@@ -404,17 +405,17 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     report_repeats(&g);
     seen_free(&g);
     free(g.blank);
-    if (!(failed < 0 || stop_signal)) prog_finish(&g.bar);
+    if (!(failed < 0 || sl_cancel_reason(&stop))) prog_finish(&g.bar);
     prog_free(&g.bar);
     if (c->stats) {
         struct rusage ru;
         getrusage(RUSAGE_SELF, &ru);
         printf("peak memory: %.1f MiB\n", (double)ru.ru_maxrss / 1024.0);
     }
-    if (failed < 0 || stop_signal) {
+    if (failed < 0 || sl_cancel_reason(&stop)) {
         prog_interrupt_line(&g.bar);
-        fprintf(stderr, "scanlit: interrupted by signal %d\n", (int)stop_signal);
-        return 128 + (int)stop_signal;
+        fprintf(stderr, "scanlit: interrupted by signal %d\n", sl_cancel_reason(&stop));
+        return 128 + sl_cancel_reason(&stop);
     }
     return failed ? EXIT_FRAME_FAILED : 0;
 }
