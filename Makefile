@@ -74,7 +74,7 @@ SCENES   = $(wildcard scenes/*.json)
 
 .PHONY: all demo check tests deps install uninstall clean bench golden memcheck textures
 
-all: $(BIN) $(LIB) $(SO) $(BUILD)/scanlit.pc
+all: $(BIN) $(LIB) $(SO)
 
 $(BUILD)/obj/%.o: src/%.c
 	@mkdir -p $(dir $@)
@@ -126,14 +126,14 @@ golden: all
 
 check: deps
 	@$(MAKE) --no-print-directory tests
-	@BUILD=$(BUILD) sh tests/run.sh $(TEST_BIN)
+	@BUILD=$(BUILD) SANFLAGS='$(SANFLAGS)' sh tests/run.sh $(TEST_BIN)
 
 # Every suite in one process under valgrind: no invalid access, no leak.
 memcheck: deps
 	@$(MAKE) --no-print-directory tests
 	@for t in $(TEST_BIN); do \
 	    echo "  memcheck $$t"; \
-	    BUILD=$(BUILD) CK_FORK=no valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect \
+	    BUILD=$(BUILD) SANFLAGS='$(SANFLAGS)' CK_FORK=no valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect \
 	        --error-exitcode=9 $$t > $(BUILD)/tests/memcheck.log 2>&1 || \
 	        { cat $(BUILD)/tests/memcheck.log; exit 1; }; \
 	done
@@ -187,13 +187,12 @@ $(SO): $(LIB_OBJ) src/scanlit.map
 	ln -sf $(notdir $@) $(BUILD)/$(SONAME)
 	ln -sf $(SONAME) $(BUILD)/libscanlit.so
 
-# pkg-config's file for PREFIX. OpenEXRCore is a requirement when it has
-# a .pc of its own, else its flags (EXR_LIBS above) go in Libs.private.
-$(BUILD)/scanlit.pc: src/scanlit.pc.in include/scanlit.h Makefile
-	@mkdir -p $(dir $@)
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCDIR@|$(INCDIR)|' \
-	    -e 's|@VERSION@|$(VERSION)|' -e 's|@EXR_REQUIRES@|$(EXR_CORE)|' \
-	    -e 's|@EXR_LIBS@|$(if $(EXR_CORE),,$(EXR_LIBS))|' src/scanlit.pc.in > $@
+# pkg-config's file, made for PREFIX as it is installed. OpenEXRCore is a
+# requirement when it has a .pc of its own, else its flags (EXR_LIBS
+# above) go in Libs.private.
+PC_SED = -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCDIR@|$(INCDIR)|' \
+    -e 's|@VERSION@|$(VERSION)|' -e 's|@EXR_REQUIRES@|$(EXR_CORE)|' \
+    -e 's|@EXR_LIBS@|$(strip $(if $(EXR_CORE),,$(EXR_LIBS)))|'
 
 LD      ?= ld
 OBJCOPY ?= objcopy
@@ -213,7 +212,7 @@ install: all
 	ln -sf libscanlit.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
 	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libscanlit.so
 	install -m 644 include/scanlit.h $(DESTDIR)$(INCDIR)/scanlit.h
-	install -m 644 $(BUILD)/scanlit.pc $(DESTDIR)$(PCDIR)/scanlit.pc
+	sed $(PC_SED) src/scanlit.pc.in > $(DESTDIR)$(PCDIR)/scanlit.pc
 	install -m 644 man/scanlit.1 $(DESTDIR)$(MANDIR)/man1/scanlit.1
 	install -m 644 man/scanlit.3 $(DESTDIR)$(MANDIR)/man3/scanlit.3
 	install -m 644 man/scanlit-scene.5 $(DESTDIR)$(MANDIR)/man5/scanlit-scene.5

@@ -133,6 +133,19 @@ SL_API int sl_scene_job(const sl_scene *s, size_t i, sl_job_info *info);
  * past the end. Owned by the scene. */
 SL_API const char *sl_scene_dep(const sl_scene *s, size_t i);
 
+/* Called by sl_scene_paths with each path in turn. */
+typedef void (*sl_path_fn)(void *ctx, const char *path);
+
+/* Reads the scene file at path alone (not what it includes; nothing is
+ * validated or loaded) and calls fn with ctx and the path of every value
+ * it holds, as sl_load_options.sets and -D name them: object keys joined
+ * by '.', array elements that are objects by their "name" when they have
+ * one, else their index ("objects.ball.rotate", "lights.0.color"); other
+ * arrays are one value. Containers come before what they hold, in the
+ * file's order. Returns 0, or -1 with err filled when the file cannot be
+ * read or is not JSON. */
+SL_API int sl_scene_paths(const char *path, sl_path_fn fn, void *ctx, sl_error *err);
+
 /* The name of shading mode i (0 flat, 1 gouraud, 2 phong), as scene
  * files and --shading write it; NULL past the last. */
 SL_API const char *sl_shading_name(int i);

@@ -6,6 +6,7 @@
 #include "error.h"
 #include "image.h"
 #include "job.h"
+#include "json.h"
 #include "scene.h"
 
 /* The handle over a loaded model, or NULL (doc freed, or its failure
@@ -56,6 +57,15 @@ int sl_scene_job(const sl_scene *s, size_t i, sl_job_info *info)
 const char *sl_scene_dep(const sl_scene *s, size_t i)
 {
     return scn_dep(s->doc, i);
+}
+
+int sl_scene_paths(const char *path, sl_path_fn fn, void *ctx, sl_error *err)
+{
+    js_doc d;
+    if (js_load(&d, path, err) != 0) return -1;
+    js_paths(d.root, fn, ctx);
+    js_free(&d);
+    return 0;
 }
 
 const char *sl_view_name(int i)

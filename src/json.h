@@ -68,6 +68,12 @@ const char *js_suggest(const char *word, const char *const *candidates,
  * with err filled (file "--set") and root unchanged. */
 int js_set(cJSON *root, const char *assignment, sl_error *err);
 
+/* Calls fn with the path of every value under root that js_set could
+ * set (json_paths.c), containers before what they hold, in the tree's
+ * order: object keys, and array elements that are objects by their
+ * "name" when they have one, else their index; other arrays are values. */
+void js_paths(const cJSON *root, void (*fn)(void *ctx, const char *path), void *ctx);
+
 /* A copy-on-write view of root (json_view.c): a new root whose members
  * refer to root's containers and copy its plain values. Change it only
  * through paths made its own with js_own_path: root must stay unchanged

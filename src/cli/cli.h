@@ -23,6 +23,7 @@ typedef struct cli {
     int probe, probe_x, probe_y; /* --probe */
     int format, has_format; /* --format: an sl_format, for -o - */
     int progress;       /* 1 on, 0 off, -1 when standard error is a terminal */
+    const char *values; /* --values WHAT */
     char **files;
     int nfiles;
 } cli;

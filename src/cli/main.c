@@ -11,7 +11,8 @@
 
 enum {
     OPT_SHADING = 256, OPT_SAMPLES, OPT_SHARD, OPT_LIST, OPT_CHECK, OPT_STATS,
-    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_VIEW, OPT_PROBE, OPT_FIT, OPT_FORMAT
+    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_VIEW, OPT_PROBE, OPT_FIT, OPT_FORMAT,
+    OPT_VALUES
 };
 
 static const char usage_text[] =
@@ -44,6 +45,9 @@ static const char usage_text[] =
     "  -q, --quiet           errors only\n"
     "  -h, --help            this help\n"
     "      --version         the version\n"
+    "      --values WHAT     the words an option takes, one a line, for shell\n"
+    "                        completion: options, shading, view, format, or set\n"
+    "                        (the -D paths of each FILE)\n"
     "\n"
     "Exit status: 0 success, 1 a frame failed, 2 usage error or invalid file,\n"
     "130 or 143 interrupted. See scanlit(1) and scanlit-scene(5).\n";
@@ -220,18 +224,6 @@ static int set_threads(cli *c, const char *arg)
     return 0;
 }
 
-/* --format png|exr. */
-static int set_format(cli *c, const char *f)
-{
-    if (strcmp(f, "png") != 0 && strcmp(f, "exr") != 0) {
-        cli_usage_error("--format takes png or exr, not '%s'", f);
-        return -1;
-    }
-    c->format = strcmp(f, "png") == 0 ? SL_FORMAT_PNG : SL_FORMAT_EXR;
-    c->has_format = 1;
-    return 0;
-}
-
 /* The index of arg among the names name(0), name(1)... into *out; when
  * it is none of them, a message for option opt that lists them. */
 static int pick_name(const char *opt, const char *arg, const char *(*name)(int), int *out)
@@ -251,6 +243,21 @@ static int pick_name(const char *opt, const char *arg, const char *(*name)(int),
     if (len < sizeof fmt) snprintf(fmt + len, sizeof fmt - len, ", not '%%s'");
     cli_usage_error(fmt, arg);
     return -1;
+}
+
+/* The name of sl_format i as --format writes it; NULL past the last. */
+static const char *format_name(int i)
+{
+    static const char *const names[] = {"png", "exr"};
+    return i == SL_FORMAT_PNG || i == SL_FORMAT_EXR ? names[i] : NULL;
+}
+
+/* --format png|exr. */
+static int set_format(cli *c, const char *f)
+{
+    if (pick_name("--format", f, format_name, &c->format)) return -1;
+    c->has_format = 1;
+    return 0;
 }
 
 static int set_shading(cli *c, const char *m)
@@ -291,7 +298,49 @@ static const struct option longs[] = {
     {"quiet", no_argument, NULL, 'q'},
     {"help", no_argument, NULL, 'h'},
     {"version", no_argument, NULL, OPT_VERSION},
+    {"values", required_argument, NULL, OPT_VALUES},
     {NULL, 0, NULL, 0}};
+
+/* sl_path_fn of --values set: one path a line. */
+static void print_path(void *ctx, const char *path)
+{
+    (void)ctx;
+    printf("%s\n", path);
+}
+
+/* --values WHAT: what a shell completes, one word a line: every option
+ * (short ones from longs, which is the one list of them), the names an
+ * option takes, or the -D paths of the scene files given. Returns the
+ * exit status. */
+static int print_values(const cli *c)
+{
+    static const char *const lists[] = {"shading", "view", "format"};
+    const char *(*const names[])(int) = {sl_shading_name, sl_view_name, format_name};
+    size_t k;
+    int i, status = 0;
+    sl_error e;
+    if (strcmp(c->values, "options") == 0) {
+        for (i = 0; longs[i].name; i++)
+            if (longs[i].val < 256) printf("-%c\n", longs[i].val);
+        for (i = 0; longs[i].name; i++) printf("--%s\n", longs[i].name);
+        return 0;
+    }
+    if (strcmp(c->values, "set") == 0) {
+        for (i = 0; i < c->nfiles; i++)
+            if (sl_scene_paths(c->files[i], print_path, NULL, &e) != 0) {
+                cli_print_error(&e);
+                status = EXIT_USAGE;
+            }
+        return status;
+    }
+    for (k = 0; k < sizeof lists / sizeof *lists; k++)
+        if (strcmp(c->values, lists[k]) == 0) {
+            for (i = 0; names[k](i); i++) printf("%s\n", names[k](i));
+            return 0;
+        }
+    cli_usage_error("--values takes options, shading, view, format or set, not '%s'", c->values);
+    return EXIT_USAGE;
+}
 
 /* The option getopt_long returned last, as the user wrote it: the word
  * of argv it was, and its value when that was the next word. */
@@ -333,6 +382,7 @@ static int take_option(cli *c, int ch, char **argv)
     case 'q': c->quiet = 1; c->progress = 0; return 0;
     case 'h': fputs(usage_text, stdout); return 1;
     case OPT_VERSION: printf("scanlit %s\n", SL_VERSION); return 1;
+    case OPT_VALUES: c->values = optarg; return 0;
     case ':':
         cli_usage_error("option '%s' needs a value", argv[optind - 1]);
         return -1;
@@ -366,7 +416,8 @@ static int check_stdout(const cli *c)
 }
 
 /* Fills c from argv. Returns 0 to go on, 1 when --help or --version was
- * answered, -1 on a usage error (already reported). */
+ * answered, 2 for --values (which needs no file), -1 on a usage error
+ * (already reported). */
 static int parse_args(cli *c, int argc, char **argv)
 {
     int ch, r;
@@ -376,6 +427,7 @@ static int parse_args(cli *c, int argc, char **argv)
         if ((r = take_option(c, ch, argv)) != 0) return r;
     c->files = argv + optind;
     c->nfiles = argc - optind;
+    if (c->values) return 2;
     if (c->nfiles == 0) {
         cli_usage_error("%s", "no scene file given");
         return -1;
@@ -535,6 +587,10 @@ int main(int argc, char **argv)
     int i, status = EXIT_USAGE, r;
     memset(&c, 0, sizeof c);
     r = parse_args(&c, argc, argv);
+    if (r == 2) {
+        status = print_values(&c);
+        goto done;
+    }
     if (r != 0) {
         status = r > 0 ? 0 : EXIT_USAGE;
         goto done;
