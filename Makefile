@@ -104,7 +104,7 @@ $(TEST_BIN): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB_
 	@mkdir -p $(dir $@)
 	$(call link,$^ $(CHECK_LIBS) $(LIBS))
 
-tests: $(TEST_BIN) $(BIN)
+tests: $(TEST_BIN) $(BIN) $(SO)
 
 # Installs the build dependencies that pkg-config cannot find.
 deps:

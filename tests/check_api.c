@@ -10,6 +10,7 @@
 #include "image.h"
 #include "scanlit.h"
 #include "testexr.h"
+#include "testpng.h"
 #include "testsuite.h"
 
 #define W 64
@@ -386,6 +387,171 @@ START_TEST(band_done_reports_every_band_of_a_frame)
 }
 END_TEST
 
+/* A 5x3 frame, partly covered, with alpha written. */
+static const char small_scene[] =
+    "{\"render\": {\"width\": 5, \"height\": 3, \"alpha\": true, \"samples\": 2,"
+    "            \"background\": [0, 0, 0, 0]},"
+    " \"camera\": {\"position\": [0, 0, 4], \"target\": [0, 0, 0], \"fov\": 30},"
+    " \"lights\": [{\"type\": \"point\", \"position\": [2, 3, 4]}],"
+    " \"objects\": [{\"mesh\": {\"primitive\": \"sphere\", \"radius\": 1}}]}";
+
+static sl_scene *load_small(void)
+{
+    sl_diag d;
+    sl_scene *s;
+    sl_diag_init(&d);
+    s = sl_scene_load_string("small.json", small_scene, sizeof small_scene - 1, NULL, NULL, &d);
+    sl_diag_free(&d);
+    ck_assert_ptr_nonnull(s);
+    return s;
+}
+
+/* RGBA8 rows, 3 bytes of padding after each left as they were, hold the
+ * samples of the PNG the same frame writes. */
+START_TEST(render_into_rgba8_holds_the_png_s_samples)
+{
+    enum { STRIDE = 5 * 4 + 3 };
+    unsigned char px[3 * STRIDE];
+    sl_scene *s = load_small();
+    sl_image *im;
+    sl_error e;
+    tp_image png;
+    char tmp[512], path[600];
+    int x, y, c, covered = 0;
+    memset(px, 0xab, sizeof px);
+    ck_assert_int_eq(sl_render_into(s, 0, 1, NULL, SL_PIXELS_RGBA8, px, 5, 3, STRIDE, NULL, &e),
+                     0);
+    im = sl_render(s, 0, 1, NULL, NULL, &e);
+    ck_assert_ptr_nonnull(im);
+    snprintf(path, sizeof path, "%s/into.png", ts_dir("tmp", tmp, sizeof tmp));
+    ck_assert_int_eq(sl_image_write(im, path, &e), 0);
+    ck_assert_int_eq(tp_read(path, &png), 0);
+    ck_assert_int_eq(png.channels, 4);
+    for (y = 0; y < 3; y++) {
+        for (x = 0; x < 5; x++)
+            for (c = 0; c < 4; c++)
+                ck_assert_uint_eq(px[y * STRIDE + x * 4 + c], png.data[(y * 5 + x) * 4 + c]);
+        for (c = 0; c < 3; c++) ck_assert_uint_eq(px[y * STRIDE + 20 + c], 0xab);
+    }
+    for (x = 0; x < 15; x++) covered += png.data[x * 4 + 3] > 0;
+    ck_assert_int_gt(covered, 0);
+    tp_free(&png);
+    sl_image_free(im);
+    sl_scene_free(s);
+}
+END_TEST
+
+START_TEST(render_into_floats_are_the_image_s_pixels)
+{
+    float px[3 * 6 * 4];
+    sl_scene *s = load_small();
+    sl_image *im = NULL;
+    sl_error e;
+    int y;
+    ck_assert_int_eq(sl_render_into(s, 0, 1, NULL, SL_PIXELS_RGBA_FLOAT, px, 5, 3,
+                                    6 * 4 * sizeof(float), NULL, &e), 0);
+    im = sl_render(s, 0, 1, NULL, NULL, &e);
+    ck_assert_ptr_nonnull(im);
+    for (y = 0; y < 3; y++)
+        ck_assert(memcmp(px + y * 24, sl_image_pixels(im) + y * 20, 20 * sizeof(float)) == 0);
+    sl_image_free(im);
+    sl_scene_free(s);
+}
+END_TEST
+
+/* A buffer of the wrong size, a short stride or an unknown format fails
+ * before anything is rendered, and says what is wrong. */
+START_TEST(render_into_refuses_a_buffer_that_does_not_fit)
+{
+    unsigned char px[64 * 4];
+    sl_scene *s = load_small();
+    sl_error e;
+    ck_assert_int_eq(sl_render_into(s, 0, 1, NULL, SL_PIXELS_RGBA8, px, 4, 3, 64, NULL, &e), -1);
+    ck_assert_str_eq(e.message, "the buffer is 4x3, the frame 5x3");
+    ck_assert_int_eq(sl_render_into(s, 0, 1, NULL, SL_PIXELS_RGBA8, px, 5, 3, 19, NULL, &e), -1);
+    ck_assert_str_eq(e.message, "a row of 5 pixels needs 20 bytes, not 19");
+    ck_assert_int_eq(sl_render_into(s, 0, 1, NULL, 7, px, 5, 3, 64, NULL, &e), -1);
+    ck_assert_str_eq(e.message, "unknown pixel format 7");
+    ck_assert_int_eq(sl_render_into(s, 1, 1, NULL, SL_PIXELS_RGBA8, px, 5, 3, 64, NULL, &e), -1);
+    ck_assert_str_eq(e.message, "no job 2");
+    sl_scene_free(s);
+}
+END_TEST
+
+START_TEST(job_info_gives_the_frame_size)
+{
+    sl_scene *s = load_small();
+    sl_job_info info;
+    ck_assert_int_eq(sl_scene_job(s, 0, &info), 0);
+    ck_assert_int_eq(info.width, 5);
+    ck_assert_int_eq(info.height, 3);
+    sl_scene_free(s);
+}
+END_TEST
+
+/* Collects sl_scene_paths' paths, one a line. */
+static void add_path(void *ctx, const char *path)
+{
+    strcat(ctx, path);
+    strcat(ctx, "\n");
+}
+
+/* Keys joined by '.', named objects of an array by name, others by
+ * index, vectors as one value, in the file's order. */
+START_TEST(scene_paths_name_every_value_as_overrides_do)
+{
+    static const char text[] =
+        "// comment\n"
+        "{\"camera\": {\"fov\": 30, \"position\": [0, 0, 4]},\n"
+        " \"lights\": [{\"type\": \"point\"}],\n"
+        " \"objects\": [{\"name\": \"ball\", \"mesh\": \"m\"}]}\n";
+    char tmp[512], path[600], got[1024] = "";
+    sl_error e;
+    snprintf(path, sizeof path, "%s/paths.json", ts_dir("tmp", tmp, sizeof tmp));
+    ck_assert_int_eq(tp_write(path, text), 0);
+    ck_assert_int_eq(sl_scene_paths(path, add_path, got, &e), 0);
+    ck_assert_str_eq(got, "camera\ncamera.fov\ncamera.position\nlights\nlights.0\n"
+                          "lights.0.type\nobjects\nobjects.ball\nobjects.ball.name\n"
+                          "objects.ball.mesh\n");
+    ck_assert_int_eq(tp_write(path, "{\"camera\": "), 0);
+    ck_assert_int_eq(sl_scene_paths(path, add_path, got, &e), -1);
+    ck_assert_str_eq(e.file, path);
+}
+END_TEST
+
+/* Zeroed, NULL or set: the request reads back as asked. */
+START_TEST(cancel_reads_back_its_reason)
+{
+    sl_cancel c = {0};
+    ck_assert_int_eq(sl_cancel_reason(&c), 0);
+    sl_cancel_request(&c, 15);
+    ck_assert_int_eq(sl_cancel_reason(&c), 15);
+    sl_cancel_request(&c, 0);
+    ck_assert_int_eq(sl_cancel_reason(&c), 1);
+    sl_cancel_clear(&c);
+    ck_assert_int_eq(sl_cancel_reason(&c), 0);
+}
+END_TEST
+
+/* NULL options: every CPU, no resume, no callback. */
+START_TEST(run_takes_null_options)
+{
+    sl_scene *s = load_small();
+    char tmp[512], path[600];
+    sl_task t;
+    struct stat st;
+    snprintf(path, sizeof path, "%s/null-options.png", ts_dir("tmp", tmp, sizeof tmp));
+    remove(path);
+    t.scene = s;
+    t.job = 0;
+    t.frame = 1;
+    t.output = path;
+    ck_assert_int_eq(sl_run(&t, 1, NULL), 0);
+    ck_assert_int_eq(stat(path, &st), 0);
+    sl_scene_free(s);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("api");
@@ -400,5 +566,12 @@ int main(void)
     ts_add(s, "fit", fit_frames_an_object_off_to_the_side, 0);
     ts_add(s, "fit_orthographic", fit_frames_it_with_an_orthographic_camera_too, 0);
     ts_add(s, "band_done", band_done_reports_every_band_of_a_frame, 0);
+    ts_add(s, "render_into_rgba8", render_into_rgba8_holds_the_png_s_samples, 0);
+    ts_add(s, "render_into_float", render_into_floats_are_the_image_s_pixels, 0);
+    ts_add(s, "render_into_bad_buffer", render_into_refuses_a_buffer_that_does_not_fit, 0);
+    ts_add(s, "job_size", job_info_gives_the_frame_size, 0);
+    ts_add(s, "scene_paths", scene_paths_name_every_value_as_overrides_do, 0);
+    ts_add(s, "cancel_reason", cancel_reads_back_its_reason, 0);
+    ts_add(s, "run_null_options", run_takes_null_options, 0);
     return ts_run(s);
 }

@@ -1,6 +1,7 @@
 /* Batch work through $BUILD/scanlit: jobs and frames, threads and shards
  * giving the same bytes, --list, --resume, failures that do not stop the
- * others, signals, and the make and xargs recipes of the manual. */
+ * others, signals, and the xargs recipe of the manual (its make recipe is
+ * examples/turntable, run by check_examples.c). */
 #include <check.h>
 #include <dirent.h>
 #include <signal.h>
@@ -296,43 +297,6 @@ START_TEST(xargs_runs_the_shards_in_parallel)
 }
 END_TEST
 
-/* The manual's Makefile: the outputs from --list, their inputs from -M,
- * one recipe per job's output pattern. */
-static const char makefile[] =
-    "SCENES = tetra.json spin.json\n"
-    "FRAMES := $(shell $(SCANLIT) --list $(SCENES))\n"
-    "all: $(FRAMES)\n"
-    "tetra/f-%.png:\n\t$(SCANLIT) -q -j1 -f $* tetra.json\n"
-    "spin/f-%.png:\n\t$(SCANLIT) -q -j1 -f $* spin.json\n"
-    "deps.mk: $(SCENES)\n\t$(SCANLIT) -M $(SCENES) > $@\n"
-    "include deps.mk\n";
-
-START_TEST(make_rerenders_only_the_frames_whose_inputs_changed)
-{
-    char log[16384];
-    FILE *f;
-    ck_assert_int_eq(sh("mkdir -p make && cp %s/tetra.json %s/tetra.obj %s/spin.json make/",
-                        scenes, scenes, scenes), 0);
-    f = fopen(at("make/Makefile"), "w");
-    ck_assert_ptr_nonnull(f);
-    fputs(makefile, f);
-    fclose(f);
-    ck_assert_int_eq(sh("cd make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -s -j2 SCANLIT=%s > log.txt 2>&1",
-                        bin), 0);
-    ck_assert_int_eq(sh("ls make/tetra/*.png make/spin/*.png | wc -l | grep -qx 27"), 0);
-    /* Up to date now; then the mesh file changes: only tetra's frames. */
-    ck_assert_int_eq(sh("cd make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -q SCANLIT=%s", bin), 0);
-    ck_assert_int_eq(sh("sleep 0.05 && echo '# changed' >> make/tetra.obj"), 0);
-    ck_assert_int_eq(sh("cd make && unset MAKEFLAGS MFLAGS MAKELEVEL && make -j2 SCANLIT=%s 2>&1 | grep scanlit > log.txt",
-                        bin), 0);
-    tp_slurp(at("make/log.txt"), log, sizeof log);
-    ck_assert_int_eq(count_lines(log), 3);
-    ck_assert_ptr_nonnull(strstr(log, "-f 1 tetra.json"));
-    ck_assert_ptr_nonnull(strstr(log, "-f 3 tetra.json"));
-    ck_assert_ptr_null(strstr(log, "spin.json"));
-}
-END_TEST
-
 /* Seconds a test may take: each test runs $BUILD/scanlit many times. */
 #define TIMEOUT 120
 
@@ -361,7 +325,5 @@ int main(void)
     ts_add(s, "sigterm",
            sigterm_stops_the_run_with_143_leaving_no_partial_file, TIMEOUT);
     ts_add(s, "xargs", xargs_runs_the_shards_in_parallel, TIMEOUT);
-    ts_add(s, "make",
-           make_rerenders_only_the_frames_whose_inputs_changed, TIMEOUT);
     return ts_run(s);
 }
