@@ -397,13 +397,7 @@ static const char small_scene[] =
 
 static sl_scene *load_small(void)
 {
-    sl_diag d;
-    sl_scene *s;
-    sl_diag_init(&d);
-    s = sl_scene_load_string("small.json", small_scene, sizeof small_scene - 1, NULL, NULL, &d);
-    sl_diag_free(&d);
-    ck_assert_ptr_nonnull(s);
-    return s;
+    return ts_scene("small.json", small_scene);
 }
 
 /* RGBA8 rows, 3 bytes of padding after each left as they were, hold the

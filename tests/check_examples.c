@@ -4,11 +4,9 @@
  * shares that together write the bytes one process writes. (embed.c and
  * offscreen.c are built against an installation: check_install.c.) */
 #include <check.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include "testpng.h"
 #include "testsuite.h"
@@ -18,25 +16,9 @@
 static char root[1024], bin[1536], tmp[1600];
 static char out[16384];
 
-/* Runs the shell command that fmt and its values make in tmp with
- * `set -e` and SCANLIT naming the program; its standard output and
- * error go to out. Returns its exit status. */
-static int run(const char *fmt, ...)
-{
-    char cmd[16384], script[8192], log[1700];
-    va_list ap;
-    int st;
-    va_start(ap, fmt);
-    vsnprintf(script, sizeof script, fmt, ap);
-    va_end(ap);
-    snprintf(log, sizeof log, "%s/log.txt", tmp);
-    snprintf(cmd, sizeof cmd, "cd '%s' && ( set -e; export SCANLIT='%s'; %s ) >'%s' 2>&1", tmp,
-             bin, script, log);
-    st = system(cmd);
-    tp_slurp(log, out, sizeof out);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
+/* The script that fmt and its values make, run in tmp (tp_sh); its
+ * output in out. $SCANLIT, which the examples read, names the program. */
+#define run(...) tp_sh(tmp, out, sizeof out, __VA_ARGS__)
 #define RUN_OK(...) ck_assert_msg(run(__VA_ARGS__) == 0, "%s", out)
 
 /* make without the make check runs in: its jobserver is not ours. */
@@ -103,6 +85,7 @@ int main(void)
     char dir[512];
     if (!getcwd(root, sizeof root)) return 1;
     snprintf(bin, sizeof bin, "%s/%s/scanlit", root, ts_build());
+    if (setenv("SCANLIT", bin, 1) != 0) return 1;
     snprintf(tmp, sizeof tmp, "%s/%s", root, ts_dir("tmp/examples", dir, sizeof dir));
     ts_add(s, "turntable", turntable_make_renders_again_only_the_frames_whose_inputs_changed,
            TIMEOUT);

@@ -4,11 +4,9 @@
  * shared and static. Compilers run with $CC (default cc) and $SANFLAGS,
  * the flags the library was built with (make check passes them). */
 #include <check.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include "testpng.h"
 #include "testsuite.h"
@@ -18,25 +16,10 @@
 static char root[1024], tmp[512], dest[1600];
 static char out[16384];
 
-/* Runs the shell command that fmt and its values make, from the root,
- * with `set -e`; its standard output and error go to out. Returns its
- * exit status. */
-static int run(const char *fmt, ...)
-{
-    char cmd[10240], script[8192], log[600];
-    va_list ap;
-    int st;
-    va_start(ap, fmt);
-    vsnprintf(script, sizeof script, fmt, ap);
-    va_end(ap);
-    snprintf(log, sizeof log, "%s/log.txt", tmp);
-    snprintf(cmd, sizeof cmd, "cd '%s' && ( set -e; %s ) >'%s' 2>&1", root, script, log);
-    st = system(cmd);
-    tp_slurp(log, out, sizeof out);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-/* run, failing the test with the command's output when it fails. */
+/* The script that fmt and its values make, run from the root (tp_sh);
+ * its output in out. */
+#define run(...) tp_sh(root, out, sizeof out, __VA_ARGS__)
+/* run, failing the test with the script's output when it fails. */
 #define RUN_OK(...) ck_assert_msg(run(__VA_ARGS__) == 0, "%s", out)
 
 /* The environment that makes pkg-config find the installed scanlit.pc

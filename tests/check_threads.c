@@ -119,14 +119,11 @@ START_TEST(one_scene_renders_on_threads_at_once)
     char text[2048];
     pthread_t t[NTHREADS];
     shared_work w[NTHREADS];
-    sl_diag d;
     sl_error e;
     sl_scene *s;
     int i;
     scene_text(1, text, sizeof text);
-    sl_diag_init(&d);
-    s = sl_scene_load_string("shared.json", text, strlen(text), NULL, NULL, &d);
-    ck_assert_ptr_nonnull(s);
+    s = ts_scene("shared.json", text);
     for (i = 0; i < NTHREADS; i++) {
         w[i].s = s;
         w[i].frame = 2 * i + 1;
@@ -144,7 +141,6 @@ START_TEST(one_scene_renders_on_threads_at_once)
         sl_image_free(w[i].im);
     }
     sl_scene_free(s);
-    sl_diag_free(&d);
 }
 END_TEST
 
@@ -155,13 +151,7 @@ static sl_scene *load_large(void)
         "{\"render\": {\"width\": 256, \"height\": 512},"
         " \"lights\": [{\"type\": \"point\", \"position\": [2, 3, 4]}],"
         " \"objects\": [{\"mesh\": {\"primitive\": \"sphere\"}}]}";
-    sl_diag d;
-    sl_scene *s;
-    sl_diag_init(&d);
-    s = sl_scene_load_string("large.json", text, sizeof text - 1, NULL, NULL, &d);
-    sl_diag_free(&d);
-    ck_assert_ptr_nonnull(s);
-    return s;
+    return ts_scene("large.json", text);
 }
 
 /* The rendering thread and the one that cancels it, in step: the first

@@ -1,5 +1,6 @@
 #include <errno.h>
 #include <png.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -156,6 +157,22 @@ int tp_run(const char *cmd, char *err, size_t size)
     snprintf(full, sizeof full, "(%s) 2>%s", cmd, path);
     st = system(full);
     tp_slurp(path, err, size);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* The output goes through a file in $BUILD/tests/tmp, as tp_run's does. */
+int tp_sh(const char *dir, char *out, size_t size, const char *fmt, ...)
+{
+    char cmd[16384], script[8192], tmp[512], log[600];
+    va_list ap;
+    int st;
+    va_start(ap, fmt);
+    vsnprintf(script, sizeof script, fmt, ap);
+    va_end(ap);
+    snprintf(log, sizeof log, "%s/sh.txt", ts_dir("tmp", tmp, sizeof tmp));
+    snprintf(cmd, sizeof cmd, "( cd '%s' || exit; set -e; %s ) >'%s' 2>&1", dir, script, log);
+    st = system(cmd);
+    tp_slurp(log, out, size);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 

@@ -50,6 +50,12 @@ int tp_write(const char *path, const char *text);
  * with its standard error in err (NUL-terminated, truncated to size). */
 int tp_run(const char *cmd, char *err, size_t size);
 
+/* Runs the shell script that fmt and its values make, in the folder dir,
+ * under `set -e`; its standard output and error, together, go to out
+ * (NUL-terminated, truncated to size). Returns its exit status (-1 when
+ * it did not exit). */
+int tp_sh(const char *dir, char *out, size_t size, const char *fmt, ...);
+
 /* The number of times needle occurs in hay (overlapping ones too). */
 int tp_count(const char *hay, const char *needle);
 

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include "scanlit.h"
 #include "testsuite.h"
 
 /* Creates the TCase name in s, with timeout seconds unless 0; returns it
@@ -65,6 +66,18 @@ const char *ts_dir(const char *sub, char *buf, size_t size)
         *p = saved;
     } while (*p);
     return buf;
+}
+
+/* The diagnostics go: a scene that fails to load fails the test. */
+struct sl_scene *ts_scene(const char *name, const char *text)
+{
+    sl_diag d;
+    sl_scene *s;
+    sl_diag_init(&d);
+    s = sl_scene_load_string(name, text, strlen(text), NULL, NULL, &d);
+    ck_assert_msg(s != NULL, "%s: %s", name, d.count ? d.items[0].message : "");
+    sl_diag_free(&d);
+    return s;
 }
 
 /* Runs s (the runner takes and frees it); returns main()'s exit status. */

@@ -32,6 +32,10 @@ const char *ts_build(void);
  * the same time, share none. Exits when the folder cannot be made. */
 const char *ts_dir(const char *sub, char *buf, size_t size);
 
+/* The scene of text, loaded from memory under name (relative paths from
+ * the current directory), or the test fails. */
+struct sl_scene *ts_scene(const char *name, const char *text);
+
 /* Runs every test of s with CK_NORMAL output and frees s; returns the
  * exit status for main(): EXIT_SUCCESS, or EXIT_FAILURE when any test
  * failed. */
