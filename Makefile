@@ -170,7 +170,8 @@ bench: deps
 
 # The static library is one relocatable object in which every name that
 # is not SL_API has been made local: a program's own mesh_free cannot
-# meet the library's.
+# meet the library's. ($(LD) is make's, ld by default.)
+OBJCOPY ?= objcopy
 $(BUILD)/libscanlit.o: $(LIB_OBJ)
 	$(LD) -r -o $@.tmp $^
 	$(OBJCOPY) --localize-hidden $@.tmp $@
@@ -191,11 +192,9 @@ $(SO): $(LIB_OBJ) src/scanlit.map
 # requirement when it has a .pc of its own, else its flags (EXR_LIBS
 # above) go in Libs.private.
 PC_SED = -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCDIR@|$(INCDIR)|' \
-    -e 's|@VERSION@|$(VERSION)|' -e 's|@EXR_REQUIRES@|$(EXR_CORE)|' \
+    -e 's|@VERSION@|$(VERSION)|' -e 's|@EXR_REQUIRES@|$(if $(EXR_CORE), $(EXR_CORE))|' \
     -e 's|@EXR_LIBS@|$(strip $(if $(EXR_CORE),,$(EXR_LIBS)))|'
 
-LD      ?= ld
-OBJCOPY ?= objcopy
 # Every file install writes, as installed (uninstall removes these).
 INSTALLED = $(BINDIR)/scanlit $(LIBDIR)/libscanlit.a $(LIBDIR)/libscanlit.so.$(VERSION) \
     $(LIBDIR)/$(SONAME) $(LIBDIR)/libscanlit.so $(INCDIR)/scanlit.h $(PCDIR)/scanlit.pc \
