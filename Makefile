@@ -7,6 +7,8 @@ BINDIR   = $(PREFIX)/bin
 LIBDIR   = $(PREFIX)/lib
 INCDIR   = $(PREFIX)/include
 MANDIR   = $(PREFIX)/share/man
+PCDIR    = $(LIBDIR)/pkgconfig
+COMPDIR  = $(PREFIX)/share/bash-completion/completions
 
 ifeq ($(SANITIZE),1)
 BUILD   ?= build-san
@@ -41,6 +43,9 @@ CHECK_CFLAGS = $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS   = $(shell pkg-config --libs check 2>/dev/null)
 # The library and what uses its internal headers (tests, bench_load).
 LIB_CPPFLAGS = $(SL_CPPFLAGS) -Isrc $(PKG_CFLAGS)
+# The library's objects serve the shared library too; only what
+# scanlit.h marks SL_API is visible outside it.
+LIB_CODEFLAGS = -fPIC -fvisibility=hidden
 LIBS     = $(PKG_LIBS) -lpthread -lm
 
 # $(call compile,PREPROCESSOR FLAGS): $< into $@, with its .d file.
@@ -52,7 +57,13 @@ LIB_SRC  = $(wildcard src/*.c)
 CLI_SRC  = $(wildcard src/cli/*.c)
 CLI_OBJ  = $(CLI_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
+# libscanlit.a and libscanlit.so define only sl_ names; the tests and
+# bench_load, which call the internals, link every object as it is.
 LIB      = $(BUILD)/libscanlit.a
+LIB_INT  = $(BUILD)/libscanlit-internal.a
+VERSION  = $(shell sed -n 's/^\#define SL_VERSION "\(.*\)"/\1/p' include/scanlit.h)
+SONAME   = libscanlit.so.$(firstword $(subst ., ,$(VERSION)))
+SO       = $(BUILD)/libscanlit.so.$(VERSION)
 BIN      = $(BUILD)/scanlit
 TEST_SRC = $(wildcard tests/check_*.c)
 TEST_OBJ = $(TEST_SRC:tests/%.c=$(BUILD)/obj/tests/%.o)
@@ -63,11 +74,11 @@ SCENES   = $(wildcard scenes/*.json)
 
 .PHONY: all demo check tests deps install uninstall clean bench golden memcheck textures
 
-all: $(BIN) $(LIB)
+all: $(BIN) $(LIB) $(SO)
 
 $(BUILD)/obj/%.o: src/%.c
 	@mkdir -p $(dir $@)
-	$(call compile,$(LIB_CPPFLAGS))
+	$(call compile,$(LIB_CPPFLAGS) $(LIB_CODEFLAGS))
 
 # The tool sees only the public header.
 $(BUILD)/obj/cli/%.o: src/cli/%.c
@@ -82,18 +93,18 @@ $(BUILD)/obj/bench/%.o: bench/%.c
 	@mkdir -p $(dir $@)
 	$(call compile,$(LIB_CPPFLAGS))
 
-$(LIB): $(LIB_OBJ)
+$(LIB_INT): $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
 $(BIN): $(CLI_OBJ) $(LIB)
 	$(call link,$^ $(LIBS))
 
-$(TEST_BIN): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB)
+$(TEST_BIN): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_SUPPORT_OBJ) $(LIB_INT)
 	@mkdir -p $(dir $@)
 	$(call link,$^ $(CHECK_LIBS) $(LIBS))
 
-tests: $(TEST_BIN) $(BIN)
+tests: $(TEST_BIN) $(BIN) $(SO)
 
 # Installs the build dependencies that pkg-config cannot find.
 deps:
@@ -115,19 +126,19 @@ golden: all
 
 check: deps
 	@$(MAKE) --no-print-directory tests
-	@BUILD=$(BUILD) sh tests/run.sh $(TEST_BIN)
+	@BUILD=$(BUILD) SANFLAGS='$(SANFLAGS)' sh tests/run.sh $(TEST_BIN)
 
 # Every suite in one process under valgrind: no invalid access, no leak.
 memcheck: deps
 	@$(MAKE) --no-print-directory tests
 	@for t in $(TEST_BIN); do \
 	    echo "  memcheck $$t"; \
-	    BUILD=$(BUILD) CK_FORK=no valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect \
+	    BUILD=$(BUILD) SANFLAGS='$(SANFLAGS)' CK_FORK=no valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect \
 	        --error-exitcode=9 $$t > $(BUILD)/tests/memcheck.log 2>&1 || \
 	        { cat $(BUILD)/tests/memcheck.log; exit 1; }; \
 	done
 
-$(BUILD)/bench_load: $(BENCH_OBJ) $(LIB)
+$(BUILD)/bench_load: $(BENCH_OBJ) $(LIB_INT)
 	$(call link,$^ $(LIBS))
 
 # $(call tool,LIBRARIES): the one-file program $< into $@.
@@ -166,7 +177,7 @@ ifeq ($(MEM_FAULTS),1)
 SL_CPPFLAGS += -DSL_MEM_FAULTS
 endif
 .PHONY: allocfail
-$(BUILD)/allocfail: $(BUILD)/obj/tests/allocfail.o $(TEST_SUPPORT_OBJ) $(LIB)
+$(BUILD)/allocfail: $(BUILD)/obj/tests/allocfail.o $(TEST_SUPPORT_OBJ) $(LIB_INT)
 	$(call link,$^ $(CHECK_LIBS) $(LIBS))
 
 allocfail: deps
@@ -174,20 +185,59 @@ allocfail: deps
 	    $(ALLOCFAIL_BUILD)/allocfail
 	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) $(SCENES)
 	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) -e film tests/scenes/faults.json
+# ---- The library as others link it, and installing ----
+
+# The static library is one relocatable object in which every name that
+# is not SL_API has been made local: a program's own mesh_free cannot
+# meet the library's. ($(LD) is make's, ld by default.)
+OBJCOPY ?= objcopy
+$(BUILD)/libscanlit.o: $(LIB_OBJ)
+	$(LD) -r -o $@.tmp $^
+	$(OBJCOPY) --localize-hidden $@.tmp $@
+	@rm -f $@.tmp
+
+$(LIB): $(BUILD)/libscanlit.o
+	@rm -f $@
+	ar rcs $@ $^
+
+# The shared library exports what src/scanlit.map lets through: sl_ names.
+SO_LDFLAGS = -shared -Wl,-soname,$(SONAME) -Wl,--version-script=src/scanlit.map
+$(SO): $(LIB_OBJ) src/scanlit.map
+	$(call link,$(SO_LDFLAGS) $(LIB_OBJ) $(LIBS))
+	ln -sf $(notdir $@) $(BUILD)/$(SONAME)
+	ln -sf $(SONAME) $(BUILD)/libscanlit.so
+
+# pkg-config's file, made for PREFIX as it is installed. OpenEXRCore is a
+# requirement when it has a .pc of its own, else its flags (EXR_LIBS
+# above) go in Libs.private.
+PC_SED = -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCDIR@|$(INCDIR)|' \
+    -e 's|@VERSION@|$(VERSION)|' -e 's|@EXR_REQUIRES@|$(if $(EXR_CORE), $(EXR_CORE))|' \
+    -e 's|@EXR_LIBS@|$(strip $(if $(EXR_CORE),,$(EXR_LIBS)))|'
+
+# Every file install writes, as installed (uninstall removes these).
+INSTALLED = $(BINDIR)/scanlit $(LIBDIR)/libscanlit.a $(LIBDIR)/libscanlit.so.$(VERSION) \
+    $(LIBDIR)/$(SONAME) $(LIBDIR)/libscanlit.so $(INCDIR)/scanlit.h $(PCDIR)/scanlit.pc \
+    $(MANDIR)/man1/scanlit.1 $(MANDIR)/man3/scanlit.3 $(MANDIR)/man5/scanlit-scene.5 \
+    $(COMPDIR)/scanlit
 
 install: all
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR) \
-	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR) $(DESTDIR)$(PCDIR) \
+	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man3 $(DESTDIR)$(MANDIR)/man5 \
+	    $(DESTDIR)$(COMPDIR)
 	install -m 755 $(BIN) $(DESTDIR)$(BINDIR)/scanlit
 	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/libscanlit.a
+	install -m 755 $(SO) $(DESTDIR)$(LIBDIR)/libscanlit.so.$(VERSION)
+	ln -sf libscanlit.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libscanlit.so
 	install -m 644 include/scanlit.h $(DESTDIR)$(INCDIR)/scanlit.h
+	sed $(PC_SED) src/scanlit.pc.in > $(DESTDIR)$(PCDIR)/scanlit.pc
 	install -m 644 man/scanlit.1 $(DESTDIR)$(MANDIR)/man1/scanlit.1
+	install -m 644 man/scanlit.3 $(DESTDIR)$(MANDIR)/man3/scanlit.3
 	install -m 644 man/scanlit-scene.5 $(DESTDIR)$(MANDIR)/man5/scanlit-scene.5
+	install -m 644 completion/scanlit $(DESTDIR)$(COMPDIR)/scanlit
 
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/scanlit $(DESTDIR)$(LIBDIR)/libscanlit.a \
-	    $(DESTDIR)$(INCDIR)/scanlit.h $(DESTDIR)$(MANDIR)/man1/scanlit.1 \
-	    $(DESTDIR)$(MANDIR)/man5/scanlit-scene.5
+	rm -f $(addprefix $(DESTDIR),$(INSTALLED))
 
 clean:
 	rm -rf build build-san $(ALLOCFAIL_BUILD) out

@@ -12,6 +12,7 @@
 #include <string.h>
 #include "array.h"
 #include "mem.h"
+#include "file.h"
 #include "scene_int.h"
 
 static const char *const sections[] = {"materials", "meshes", "lights",
@@ -241,9 +242,10 @@ static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
     if (!dir || !(full = scn_path_join(dir, rel))) goto oom;
     if (!(real = mem_realpath(full))) {
         int e = errno;
-        char hint[512];
+        char hint[512], msg[256];
         if (e == ENOMEM) goto oom;
-        scn_err(c, path, 0, "cannot read included file '%s': %s%s", full, strerror(e),
+        scn_err(c, path, 0, "cannot read included file '%s': %s%s", full,
+                file_reason(e, msg, sizeof msg),
                 scn_missing_hint(full, e, hint, sizeof hint));
         goto done;
     }
