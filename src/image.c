@@ -2,8 +2,12 @@
  * format and the safe way onto disk (missing directories created, a
  * temporary file in the target's directory renamed into place, nothing
  * left behind on failure). The encoders are in png_io.c and exr_io.c. */
+#include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdint.h>
@@ -15,6 +19,10 @@
 #include "error.h"
 #include "image_io.h"
 #include "frame.h"
+
+/* Room for a host name in a temporary file's name (POSIX promises 255
+ * at most; Linux has 64), with its terminating NUL. */
+#define IMG_HOST_MAX 65
 
 /* Allocates the colour plane and the AOV planes asked for, all zeroed.
  * A size that is not positive or whose pixel count overflows is refused
@@ -269,22 +277,87 @@ static int img_find_step(const char *dir, img_dirs *d)
     return 0;
 }
 
-/* Creates the temporary file ".NAME.XXXXXX" next to path, making missing
- * directories first. Returns its descriptor with the name in *tmp (to be
- * freed), or -1 with err filled and no file created. */
+/* This machine's name, cut to fit buf ("" when it has none): a pid in a
+ * temporary file's name means something only on the machine that made it. */
+static void img_host(char *buf, size_t size)
+{
+    if (gethostname(buf, size) != 0) buf[0] = '\0';
+    buf[size - 1] = '\0';
+}
+
+char *img_temp_name(const char *dir, size_t dirlen, const char *base, long pid)
+{
+    char host[IMG_HOST_MAX], *name;
+    size_t size;
+    img_host(host, sizeof host);
+    size = dirlen + strlen(base) + strlen(host) + sizeof "..tmp---XXXXXX" + 3 * sizeof pid;
+    if (!(name = malloc(size))) return NULL;
+    memcpy(name, dir, dirlen);
+    snprintf(name + dirlen, size - dirlen, ".%s.tmp-%s-%ld-XXXXXX", base, host, pid);
+    return name;
+}
+
+/* The pid in name when it is a temporary file's name that this machine
+ * made (marker is ".tmp-HOST-"), else 0. The last marker counts: the
+ * image's own name may hold one. */
+static long img_temp_pid(const char *name, const char *marker)
+{
+    const char *s, *last = NULL, *digits;
+    char *end;
+    long pid;
+    if (name[0] != '.') return 0;
+    for (s = strstr(name, marker); s; s = strstr(s + 1, marker)) last = s;
+    if (!last) return 0;
+    digits = last + strlen(marker);
+    if (*digits < '0' || *digits > '9') return 0;
+    errno = 0;
+    pid = strtol(digits, &end, 10);
+    if (errno != 0 || *end != '-' || strlen(end + 1) != 6) return 0;
+    return pid;
+}
+
+int img_remove_leftovers(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+    char host[IMG_HOST_MAX], marker[IMG_HOST_MAX + 8], *dir = malloc(dirlen + 2);
+    struct dirent *e;
+    DIR *d;
+    int removed = 0;
+    if (!dir) return 0;
+    memcpy(dir, path, dirlen);
+    strcpy(dir + dirlen, ".");
+    img_host(host, sizeof host);
+    snprintf(marker, sizeof marker, ".tmp-%s-", host);
+    if ((d = opendir(dir))) {
+        while ((e = readdir(d))) {
+            long pid = img_temp_pid(e->d_name, marker);
+            if (pid <= 0 || pid > INT_MAX || pid == (long)getpid()) continue;
+            if (kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;
+            removed += unlinkat(dirfd(d), e->d_name, 0) == 0;
+        }
+        closedir(d);
+    }
+    free(dir);
+    return removed;
+}
+
+/* Creates the temporary file of img_temp_name next to path, making
+ * missing directories first. Returns its descriptor with the name in *tmp
+ * (to be freed), or -1 with err filled and no file created. */
 static int img_open_temp(const char *path, char **tmp, sl_error *err)
 {
     const char *slash = strrchr(path, '/');
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    size_t size = strlen(path) + sizeof "..XXXXXX";
-    char *name = malloc(size);
+    char *name = img_temp_name(path, dirlen, path + dirlen, (long)getpid());
     img_dirs d = {path, err, 0, 0};
     int fd = -1;
+    char saved;
     if (!name) return err_set(err, path, 0, 0, NULL, "out of memory");
-    memcpy(name, path, dirlen);
+    saved = name[dirlen];
     name[dirlen] = '\0';
     if (img_walk(name, img_make_step, &d) != 0) goto fail;
-    snprintf(name + dirlen, size - dirlen, ".%s.XXXXXX", path + dirlen);
+    name[dirlen] = saved;
     fd = img_refused(name) ? -1 : mkstemp(name);
     if (fd < 0) {
         img_sys_error(err, path, "cannot create a temporary file");
@@ -308,24 +381,26 @@ fail:
 }
 
 /* Makes and removes the temporary file img_write would make, but in
- * dir[0..d->found) (the current directory, or "/", when d->found is 0),
+ * path[0..d->found) (the current directory, or "/", when d->found is 0),
  * the deepest directory that exists, after which a file or directory can
- * be made there; dir has room for it. Only trying says so: permissions do
- * not bind root, a read-only mount has any, and the name may be too long.
- * 0, or -1 with err naming the directory that could not be written, or
- * made. */
-static int img_probe(char *dir, const img_dirs *d, sl_error *err)
+ * be made there. Only trying says so: permissions do not bind root, a
+ * read-only mount has any, and the name may be too long. 0, or -1 with
+ * err naming the directory that could not be written, or made. */
+static int img_probe(const img_dirs *d, sl_error *err)
 {
     const char *slash = strrchr(d->path, '/');
-    size_t at = d->found ? d->found + 1 : dir[0] == '/';
+    size_t at = d->found ? d->found + 1 : d->path[0] == '/';
+    char *name = img_temp_name(d->path, at, slash ? slash + 1 : d->path, (long)getpid());
     int fd;
-    sprintf(dir + at, ".%s.XXXXXX", slash ? slash + 1 : d->path);
-    fd = img_refused(dir) ? -1 : mkstemp(dir);
+    if (!name) return err_set(err, d->path, 0, 0, NULL, "out of memory");
+    fd = img_refused(name) ? -1 : mkstemp(name);
     if (fd >= 0) {
         close(fd);
-        unlink(dir);
+        unlink(name);
+        free(name);
         return 0;
     }
+    free(name);
     if (d->missing)
         return img_sys_error(err, d->path, "cannot create directory '%.*s'",
                              (int)d->missing, d->path);
@@ -338,7 +413,7 @@ int img_check_path(const char *path, sl_error *err)
 {
     const char *slash = strrchr(path, '/');
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    char *dir = malloc(strlen(path) + sizeof "..XXXXXX");
+    char *dir = malloc(dirlen + 1);
     img_dirs d = {path, err, 0, 0};
     struct stat st;
     img_kind kind;
@@ -350,7 +425,7 @@ int img_check_path(const char *path, sl_error *err)
         if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
             err_set(err, path, 0, 0, NULL, "is a directory: the output must be an image file's path");
         else if (img_walk(dir, img_find_step, &d) >= 0)
-            rc = img_probe(dir, &d, err);
+            rc = img_probe(&d, err);
     }
     free(dir);
     return rc;
@@ -390,8 +465,49 @@ static int img_fd_put(void *ctx, const void *data, size_t n)
     return 0;
 }
 
+int (*img_sync_hook)(const char *path);
+
+/* fsync(fd) of path, which the tests' img_sync_hook may make fail: 0, or
+ * -1 with errno set. */
+static int img_sync(int fd, const char *path)
+{
+    int rc;
+    if (img_sync_hook && img_sync_hook(path) != 0) return -1;
+    do rc = fsync(fd);
+    while (rc != 0 && errno == EINTR);
+    return rc;
+}
+
+/* Flushes the directory entry of path (just renamed into place) to disk:
+ * 0, or -1 with err filled. A file system that cannot sync a directory
+ * (EINVAL) keeps its entries as it does, and that is no error. */
+static int img_sync_dir(const char *path, sl_error *err)
+{
+    const char *slash = strrchr(path, '/');
+    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+    char *dir = malloc(dirlen + 2);
+    int fd, rc = -1;
+    if (!dir) return err_set(err, path, 0, 0, NULL, "out of memory");
+    memcpy(dir, path, dirlen);
+    strcpy(dir + dirlen, ".");
+    fd = open(dir, O_RDONLY | O_DIRECTORY);
+    if (fd >= 0) {
+        rc = img_sync(fd, dir);
+        if (rc != 0 && errno == EINVAL) rc = 0;
+        close(fd);
+    }
+    if (rc != 0)
+        img_sys_error(err, path, "written, but cannot flush directory '%s' to disk", dir);
+    free(dir);
+    return rc;
+}
+
 /* The temporary file is the only thing created besides directories, and
- * it is either renamed onto path or unlinked before returning. */
+ * it is either renamed onto path or unlinked before returning. Its data
+ * reaches the disk before the rename, and the rename before it counts as
+ * written: after a crash path holds the old file or the new one, whole.
+ * When only the directory cannot be flushed, the new file stays (it is
+ * complete) and the write is an error. */
 int img_write(const img *im, const char *path, const img_format *fmt,
               sl_error *err)
 {
@@ -407,11 +523,13 @@ int img_write(const img *im, const char *path, const img_format *fmt,
     out.write = img_fd_put;
     out.ctx = &fd;
     rc = img_encode(im, kind, fmt, &out, path, err);
+    if (rc == 0 && img_sync(fd, tmp) != 0)
+        rc = img_sys_error(err, path, "cannot flush '%s' to disk", tmp);
     /* close can be the first to report a failed write (NFS, quotas) */
     if (close(fd) != 0 && rc == 0) rc = img_sys_error(err, path, "cannot write");
     if (rc == 0 && rename(tmp, path) != 0)
         rc = img_sys_error(err, path, "cannot rename '%s' into place", tmp);
     if (rc != 0) unlink(tmp);
     free(tmp);
-    return rc;
+    return rc == 0 ? img_sync_dir(path, err) : rc;
 }

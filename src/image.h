@@ -95,8 +95,9 @@ float img_half_value(float v);
 int img_kind_of(const char *path, img_kind *kind, sl_error *err);
 
 /* Writes im to path as PNG or EXR, chosen by the extension (.png, .exr,
- * case-insensitive). Writes a temporary file in path's directory, creating
- * missing directories, and renames it into place; on failure nothing is
+ * case-insensitive). Writes a temporary file (img_temp_name) in path's
+ * directory, creating missing directories, flushes it to disk, renames it
+ * into place and flushes the directory; on failure nothing partial is
  * left behind. Returns 0, or -1 with err filled. */
 int img_write(const img *im, const char *path, const img_format *fmt,
               sl_error *err);
@@ -121,5 +122,27 @@ int img_check_path(const char *path, sl_error *err);
  * tests' directory that refuses new files, whoever runs them (permissions
  * do not stop root). */
 extern int (*img_create_hook)(const char *path);
+
+/* A seam for the tests, NULL otherwise: img_write calls it with the
+ * temporary file and then the directory it is about to fsync, and a
+ * non-zero return (errno set) makes that fsync fail, as a full disk or a
+ * failing one does. */
+extern int (*img_sync_hook)(const char *path);
+
+/* The name of the temporary file that process pid writes path's image to:
+ * dir[0..dirlen) (path's directory, with its '/'), then
+ * ".BASE.tmp-HOST-PID-XXXXXX" (HOST this machine's name, XXXXXX for
+ * mkstemp): hidden and without an image's extension, so that --resume,
+ * --list, make and globs never take it for an output. Returns a string
+ * to be freed, or NULL when out of memory. */
+char *img_temp_name(const char *dir, size_t dirlen, const char *base, long pid);
+
+/* Removes from path's directory the temporary files that processes of
+ * this machine left there and that are gone (killed, or the machine
+ * stopped): those whose pid no longer exists (kill(pid, 0) fails with
+ * ESRCH). A live run's files, this process's and other machines' are
+ * left alone; so is anything that cannot be read. Returns how many were
+ * removed. */
+int img_remove_leftovers(const char *path);
 
 #endif

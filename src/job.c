@@ -177,6 +177,28 @@ static void *job_worker(void *arg)
     return NULL;
 }
 
+/* The length of path's directory, with its '/' (0 for none). */
+static size_t dir_len(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    return slash ? (size_t)(slash - path) + 1 : 0;
+}
+
+/* Removes what killed runs left in the tasks' output directories, once
+ * for each stretch of tasks writing to one directory (a job's frames). */
+static void job_remove_leftovers(const sl_task *tasks, size_t n)
+{
+    size_t i, prev = 0;
+    for (i = 0; i < n; i++) {
+        size_t len = dir_len(tasks[i].output);
+        if (i > 0 && len == dir_len(tasks[prev].output) &&
+            memcmp(tasks[i].output, tasks[prev].output, len) == 0)
+            continue;
+        img_remove_leftovers(tasks[i].output);
+        prev = i;
+    }
+}
+
 long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
 {
     static const sl_run_options defaults;
@@ -194,6 +216,7 @@ long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
     r.render.cancel = opt->cancel;
     r.render.view = opt->view;
     if (pthread_mutex_init(&r.lock, NULL) != 0) return (long)n;
+    job_remove_leftovers(tasks, n);
     pool_run(frames, job_worker, &r);
     pthread_mutex_destroy(&r.lock);
     return cancelled(&r) ? -1 : r.failed;

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+#include "image.h"
 #include "testpng.h"
 #include "testsuite.h"
 
@@ -217,16 +218,40 @@ static int images_in(const char *dir)
     return n;
 }
 
-/* Starts scanlit on the slow scene, sends sig once the first frame is
- * written (however long that takes with this build on this machine), and
- * checks the exit status and that only complete images are left. */
-static void interrupt_with(int sig, int want)
+/* Every image in dir/slow (the hidden temporary files aside) is a whole
+ * PNG, and some frames were written, not all. */
+static void assert_whole_images(const char *dir)
+{
+    char slow[700];
+    DIR *d;
+    struct dirent *e;
+    int n = 0;
+    snprintf(slow, sizeof slow, "%s/slow", dir);
+    d = opendir(slow);
+    ck_assert_ptr_nonnull(d);
+    while ((e = readdir(d))) {
+        char path[1024];
+        tp_image im;
+        if (e->d_name[0] == '.') continue;
+        snprintf(path, sizeof path, "%s/%s", slow, e->d_name);
+        ck_assert_msg(tp_read(path, &im) == 0, "%s is not a whole PNG", path);
+        tp_free(&im);
+        n++;
+    }
+    closedir(d);
+    ck_assert_int_gt(n, 0);
+    ck_assert_int_lt(n, 400);
+}
+
+/* Starts scanlit on the slow scene in tmp/NAME, sends sig once the first
+ * frame is written (however long that takes with this build on this
+ * machine), and returns the pid with its wait status in *st. */
+static pid_t interrupt_slow(const char *name, int sig, int *st)
 {
     char dir[600], slow[700], scene[1200];
     pid_t pid;
-    int st;
     struct timespec pause = {0, 10000000};
-    snprintf(dir, sizeof dir, "%s/sig%d", tmp, sig);
+    snprintf(dir, sizeof dir, "%s/%s", tmp, name);
     snprintf(slow, sizeof slow, "%s/slow", dir);
     snprintf(scene, sizeof scene, "%s/slow.json", scenes);
     mkdir(dir, 0777);
@@ -239,35 +264,61 @@ static void interrupt_with(int sig, int want)
         _exit(98);
     }
     while (images_in(slow) == 0) {
-        ck_assert_int_eq(waitpid(pid, &st, WNOHANG), 0);
+        ck_assert_int_eq(waitpid(pid, st, WNOHANG), 0);
         nanosleep(&pause, NULL);
     }
     kill(pid, sig);
-    ck_assert_int_eq(waitpid(pid, &st, 0), pid);
+    ck_assert_int_eq(waitpid(pid, st, 0), pid);
+    return pid;
+}
+
+/* Interrupts the slow scene with sig and checks the exit status, that
+ * only complete images are left and no temporary file. */
+static void interrupt_with(int sig, int want)
+{
+    char name[32];
+    int st;
+    snprintf(name, sizeof name, "sig%d", sig);
+    interrupt_slow(name, sig, &st);
     ck_assert(WIFEXITED(st));
     ck_assert_int_eq(WEXITSTATUS(st), want);
-    {
-        /* some frames were written, not all, and no temporary file is left */
-        ck_assert_int_eq(sh("n=$(ls sig%d/slow | wc -l); test $n -gt 0 && test $n -lt 400", sig), 0);
-        ck_assert_int_eq(sh("test -z \"$(find sig%d -name '.*' -type f)\"", sig), 0);
-        /* each image that is there is complete */
-        {
-            DIR *d;
-            struct dirent *e;
-            d = opendir(slow);
-            ck_assert_ptr_nonnull(d);
-            while ((e = readdir(d))) {
-                char path[1024];
-                tp_image im;
-                if (e->d_name[0] == '.') continue;
-                snprintf(path, sizeof path, "%s/slow/%s", dir, e->d_name);
-                ck_assert_msg(tp_read(path, &im) == 0, "%s is not a whole PNG", path);
-                tp_free(&im);
-            }
-            closedir(d);
-        }
-    }
+    ck_assert_int_eq(sh("test -z \"$(find %s -name '.*' -type f)\"", name), 0);
+    assert_whole_images(at("%s", name));
 }
+
+/* SIGKILL cannot be caught: what is left is whole images and, at most,
+ * the killed run's temporary files, which a later run in the directory
+ * removes (one is made in case the kill came between two writes). */
+START_TEST(sigkill_leaves_whole_images_and_temporaries_the_next_run_removes)
+{
+    char slow[700], left[800], *tmpl, *mark;
+    pid_t pid;
+    int st, fd;
+    pid = interrupt_slow("sigkill", SIGKILL, &st);
+    ck_assert(WIFSIGNALED(st));
+    ck_assert_int_eq(WTERMSIG(st), SIGKILL);
+    assert_whole_images(at("sigkill"));
+    /* each hidden file is the killed run's temporary: ".NAME.tmp-HOST-PID-" */
+    tmpl = img_temp_name("", 0, "", (long)pid);
+    ck_assert_ptr_nonnull(tmpl);
+    mark = tmpl + 1;
+    mark[strlen(mark) - 6] = '\0';
+    ck_assert_int_eq(sh("test -z \"$(find sigkill/slow -name '.*' ! -name '.f-*.png%s*')\"", mark),
+                     0);
+    free(tmpl);
+    snprintf(slow, sizeof slow, "%s/", at("sigkill/slow"));
+    tmpl = img_temp_name(slow, strlen(slow), "f-400.png", (long)pid);
+    ck_assert_ptr_nonnull(tmpl);
+    snprintf(left, sizeof left, "%s", tmpl);
+    free(tmpl);
+    fd = mkstemp(left);
+    ck_assert_int_ge(fd, 0);
+    close(fd);
+    ck_assert_int_eq(run_in("sigkill", "-q --resume -f 1 %s/slow.json", scenes), 0);
+    ck_assert_int_eq(sh("test -z \"$(find sigkill -name '.*' -type f)\""), 0);
+    assert_whole_images(at("sigkill"));
+}
+END_TEST
 
 START_TEST(sigint_stops_the_run_with_130_leaving_no_partial_file)
 {
@@ -360,6 +411,8 @@ int main(void)
            sigint_stops_the_run_with_130_leaving_no_partial_file, TIMEOUT);
     ts_add(s, "sigterm",
            sigterm_stops_the_run_with_143_leaving_no_partial_file, TIMEOUT);
+    ts_add(s, "sigkill",
+           sigkill_leaves_whole_images_and_temporaries_the_next_run_removes, TIMEOUT);
     ts_add(s, "xargs", xargs_runs_the_shards_in_parallel, TIMEOUT);
     ts_add(s, "make",
            make_rerenders_only_the_frames_whose_inputs_changed, TIMEOUT);

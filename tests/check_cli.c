@@ -2,6 +2,7 @@
  * $BUILD/scanlit, run as a user would run it. */
 #define _XOPEN_SOURCE 600 /* posix_openpt */
 #include <check.h>
+#include <errno.h>
 #include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -227,6 +228,41 @@ START_TEST(bad_output_paths_exit_2_before_rendering)
     ck_assert(!file_exists(at("out.jpg")));
     tp_slurp(at("stdout.txt"), err, sizeof err);
     ck_assert_str_eq(err, "");
+}
+END_TEST
+
+/* Two jobs with one output would overwrite each other: known before
+ * anything renders, and an invalid run however it is asked for. */
+START_TEST(two_jobs_writing_one_output_exit_2_before_rendering)
+{
+    static const char *const modes[] = {"", "--check", "--list"};
+    char scene[1100], text[4096];
+    int i;
+    snprintf(scene, sizeof scene, "%s", at("twice.json"));
+    snprintf(text, sizeof text,
+             "{\"objects\": [{\"mesh\": {\"primitive\": \"cube\"}}],\n"
+             " \"jobs\": [{\"output\": \"%s/one.png\"}, {\"output\": \"%s/two.png\"},\n"
+             "          {\"output\": \"%s/one.png\", \"set\": {\"ambient\": 1}}]}\n",
+             tmp, tmp, tmp);
+    ck_assert_int_eq(tp_write(scene, text), 0);
+    for (i = 0; i < 3; i++) {
+        ck_assert_int_eq(scanlit("%s -q %s", modes[i], scene), 2);
+        snprintf(text, sizeof text, "%s: error: job 3 frame 1 writes '%s/one.png', which job 1 "
+                 "frame 1 of %s writes too\n", scene, tmp, scene);
+        ck_assert_str_eq(err, text);
+    }
+    ck_assert(!file_exists(at("one.png")));
+    ck_assert(!file_exists(at("two.png")));
+}
+END_TEST
+
+/* A full disk under -o - is a clean failure of the frame, with the reason. */
+START_TEST(full_disk_on_stdout_fails_the_frame)
+{
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "%s/scanlit -o - tests/scenes/small.json >/dev/full", ts_build());
+    ck_assert_int_eq(tp_run(cmd, err, sizeof err), 1);
+    ck_assert_ptr_nonnull(strstr(err, strerror(ENOSPC)));
 }
 END_TEST
 
@@ -540,6 +576,8 @@ int main(void)
     ts_add(s, "exr", exr_extension_writes_openexr, TIMEOUT);
     ts_add(s, "unwritable_output", unwritable_output_directory_exits_2_naming_it, TIMEOUT);
     ts_add(s, "bad_output_paths", bad_output_paths_exit_2_before_rendering, TIMEOUT);
+    ts_add(s, "same_output", two_jobs_writing_one_output_exit_2_before_rendering, TIMEOUT);
+    ts_add(s, "full_disk_stdout", full_disk_on_stdout_fails_the_frame, TIMEOUT);
     ts_add(s, "frames_outside", frames_outside_every_job_exit_2_naming_their_ranges, TIMEOUT);
     ts_add(s, "option_named", bad_option_value_names_the_option, TIMEOUT);
     ts_add(s, "mkdir", missing_output_directories_are_created, TIMEOUT);

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include "image.h"
 #include "scene.h"
@@ -850,6 +851,187 @@ START_TEST(failed_write_leaves_nothing)
 }
 END_TEST
 
+/* What img_sync_hook saw: the paths flushed, in order, and which flush
+ * fails (1 the first, 0 none) with fail_errno. */
+static char synced[4][700];
+static int nsynced, fail_sync, fail_errno;
+
+/* img_sync_hook: records path; fails flush number fail_sync. */
+static int record_sync(const char *path)
+{
+    if (nsynced < 4) snprintf(synced[nsynced], sizeof synced[0], "%s", path);
+    if (++nsynced == fail_sync) {
+        errno = fail_errno;
+        return -1;
+    }
+    return 0;
+}
+
+/* Writes the probe image to dir/out.png through record_sync, failing
+ * flush number fail (0: none) with errno e. */
+static int write_synced(const char *dir, int fail, int e, sl_error *err)
+{
+    char path[700];
+    img im;
+    img_format fmt = format(true, 8, false, false);
+    int rc;
+    nsynced = 0;
+    fail_sync = fail;
+    fail_errno = e;
+    img_sync_hook = record_sync;
+    make_probe(&im);
+    snprintf(path, sizeof path, "%s/out.png", dir);
+    rc = img_write(&im, path, &fmt, err);
+    img_sync_hook = NULL;
+    img_free(&im);
+    return rc;
+}
+
+/* The temporary file is flushed, then, once renamed, its directory; the
+ * file is hidden, named with the pid, and ends in no image extension. */
+START_TEST(file_then_directory_are_flushed)
+{
+    char dir[512], want[700], *tmpl;
+    const char *base;
+    sl_error err;
+    size_t n;
+    scratch("sync", dir, sizeof dir);
+    ck_assert_msg(write_synced(dir, 0, 0, &err) == 0, "%s", err.message);
+    ck_assert_int_eq(nsynced, 2);
+    tmpl = img_temp_name("", 0, "out.png", (long)getpid());
+    ck_assert_ptr_nonnull(tmpl);
+    n = strlen(tmpl) - 6; /* without XXXXXX */
+    base = strrchr(synced[0], '/') + 1;
+    ck_assert_msg(strncmp(base, tmpl, n) == 0 && strlen(base) == n + 6, "%s", base);
+    ck_assert_ptr_nonnull(strstr(tmpl, "-XXXXXX"));
+    ck_assert_int_eq(base[0], '.');
+    snprintf(want, sizeof want, "%s/.", dir);
+    ck_assert_str_eq(synced[1], want);
+    assert_only(dir, "out.png");
+    free(tmpl);
+    rm_rf(dir);
+}
+END_TEST
+
+/* A flush that fails (a full disk reports it there) is an error naming
+ * the reason, and nothing is left. */
+START_TEST(failed_flush_leaves_nothing)
+{
+    char dir[512];
+    sl_error err;
+    scratch("sync-fail", dir, sizeof dir);
+    ck_assert_int_eq(write_synced(dir, 1, ENOSPC, &err), -1);
+    ck_assert_int_eq(nsynced, 1);
+    ck_assert_ptr_nonnull(strstr(err.message, "cannot flush"));
+    ck_assert_ptr_nonnull(strstr(err.message, strerror(ENOSPC)));
+    ck_assert_int_eq(entries(dir, NULL, 0), 0);
+    rm_rf(dir);
+}
+END_TEST
+
+/* When only the directory cannot be flushed, the write is an error, and
+ * the file in place is the whole image. */
+START_TEST(failed_directory_flush_is_an_error_over_a_whole_image)
+{
+    char dir[512], path[700];
+    sl_error err;
+    tp_image b;
+    scratch("syncdir-fail", dir, sizeof dir);
+    ck_assert_int_eq(write_synced(dir, 2, EIO, &err), -1);
+    ck_assert_int_eq(nsynced, 2);
+    ck_assert_ptr_nonnull(strstr(err.message, "written, but cannot flush directory"));
+    ck_assert_ptr_nonnull(strstr(err.message, strerror(EIO)));
+    assert_only(dir, "out.png");
+    snprintf(path, sizeof path, "%s/out.png", dir);
+    ck_assert_int_eq(tp_read(path, &b), 0);
+    ck_assert_int_eq(b.width, 3);
+    tp_free(&b);
+    rm_rf(dir);
+}
+END_TEST
+
+/* An output path that is a directory: an error, and the directory, the
+ * only thing there, is left as it was. */
+START_TEST(output_that_is_a_directory_fails_cleanly)
+{
+    char dir[512], path[600];
+    img im;
+    img_format fmt = format(true, 8, false, false);
+    sl_error err;
+    scratch("isdir", dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/out.png", dir);
+    ck_assert_int_eq(mkdir(path, 0777), 0);
+    make_probe(&im);
+    ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_str_eq(err.file, path);
+    ck_assert_ptr_nonnull(strstr(err.message, strerror(EISDIR)));
+    assert_only(dir, "out.png");
+    ck_assert_int_eq(entries(path, NULL, 0), 0);
+    img_free(&im);
+    rm_rf(dir);
+}
+END_TEST
+
+/* Makes dir/NAME's temporary file for process pid, as img_write would. */
+static void make_leftover(const char *dir, const char *name, long pid, char *made, size_t size)
+{
+    char prefix[600];
+    char *tmpl;
+    int fd;
+    snprintf(prefix, sizeof prefix, "%s/", dir);
+    tmpl = img_temp_name(prefix, strlen(prefix), name, pid);
+    ck_assert_ptr_nonnull(tmpl);
+    fd = mkstemp(tmpl);
+    ck_assert_int_ge(fd, 0);
+    close(fd);
+    snprintf(made, size, "%s", tmpl);
+    free(tmpl);
+}
+
+/* A child that has exited and been reaped: a pid no process has. */
+static pid_t dead_pid(void)
+{
+    int st;
+    pid_t pid = fork();
+    ck_assert_int_ge(pid, 0);
+    if (pid == 0) _exit(0);
+    ck_assert_int_eq(waitpid(pid, &st, 0), pid);
+    return pid;
+}
+
+/* Only the temporary files of processes that are gone are removed: not a
+ * running process's (a shard beside this one), not this process's, not
+ * another machine's or a hidden file of another shape. */
+START_TEST(leftovers_of_dead_processes_only_are_removed)
+{
+    char dir[512], dead[700], live[700], own[700], other[700];
+    struct stat st;
+    pid_t child;
+    scratch("leftover", dir, sizeof dir);
+    child = fork();
+    ck_assert_int_ge(child, 0);
+    if (child == 0) {
+        pause();
+        _exit(0);
+    }
+    make_leftover(dir, "f-0001.png", (long)dead_pid(), dead, sizeof dead);
+    make_leftover(dir, "f-0002.png", (long)child, live, sizeof live);
+    make_leftover(dir, "f-0003.png", (long)getpid(), own, sizeof own);
+    snprintf(other, sizeof other, "%s/.f-0004.png.tmp-elsewhere-%ld-abcdef", dir,
+             (long)dead_pid());
+    ck_assert_int_eq(tp_write(other, "x"), 0);
+    ck_assert_int_eq(img_remove_leftovers(own), 1);
+    kill(child, SIGKILL);
+    waitpid(child, NULL, 0);
+    ck_assert_int_ne(stat(dead, &st), 0);
+    ck_assert_int_eq(stat(live, &st), 0);
+    ck_assert_int_eq(stat(own, &st), 0);
+    ck_assert_int_eq(stat(other, &st), 0);
+    ck_assert_int_eq(entries(dir, NULL, 0), 3);
+    rm_rf(dir);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("image");
@@ -880,5 +1062,13 @@ int main(void)
     ts_add(s, "failed_write_leaves_nothing", failed_write_leaves_nothing, 0);
     ts_add(s, "check_path_tries_the_directory", check_path_tries_the_directory, 0);
     ts_add(s, "check_path_creates_nothing", check_path_creates_nothing, 0);
+    ts_add(s, "file_then_directory_are_flushed", file_then_directory_are_flushed, 0);
+    ts_add(s, "failed_flush_leaves_nothing", failed_flush_leaves_nothing, 0);
+    ts_add(s, "failed_directory_flush_is_an_error_over_a_whole_image",
+           failed_directory_flush_is_an_error_over_a_whole_image, 0);
+    ts_add(s, "output_that_is_a_directory_fails_cleanly",
+           output_that_is_a_directory_fails_cleanly, 0);
+    ts_add(s, "leftovers_of_dead_processes_only_are_removed",
+           leftovers_of_dead_processes_only_are_removed, 0);
     return ts_run(s);
 }

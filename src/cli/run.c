@@ -138,9 +138,46 @@ static int frames_error(const cli *c, sl_scene *const *scenes)
     return -1;
 }
 
-/* The whole frame list, then only this shard's share of it: frame i
- * belongs to share i mod N + 1, so shares differ in size by one at most and
- * each gets its part of every job. */
+/* Orders frames by output, then by their place in the list. */
+static int by_output(const void *a, const void *b)
+{
+    const sl_task *x = *(const sl_task *const *)a, *y = *(const sl_task *const *)b;
+    int c = strcmp(x->output, y->output);
+    return c ? c : x < y ? -1 : x > y;
+}
+
+/* Two frames that write one output would overwrite each other, and
+ * shards would race for it: the first such frame of the list is reported
+ * with the one before it. Outputs are compared as written ("a/x.png" and
+ * "./a/x.png" are not seen to be one). Returns 0, or -1. */
+static int plan_unique(const plan *p)
+{
+    const sl_task **order = malloc((p->n ? p->n : 1) * sizeof *order);
+    const sl_task *first = NULL, *again = NULL;
+    size_t i;
+    if (!order) {
+        cli_usage_error("%s", "out of memory");
+        return -1;
+    }
+    for (i = 0; i < p->n; i++) order[i] = &p->tasks[i];
+    qsort(order, p->n, sizeof *order, by_output);
+    for (i = 1; i < p->n; i++)
+        if (strcmp(order[i - 1]->output, order[i]->output) == 0 && (!again || order[i] < again)) {
+            first = order[i - 1];
+            again = order[i];
+        }
+    free(order);
+    if (!again) return 0;
+    cli_message(p->files[again - p->tasks], "error",
+                "job %zu frame %d writes '%s', which job %zu frame %d of %s writes too",
+                again->job + 1, again->frame, again->output, first->job + 1, first->frame,
+                p->files[first - p->tasks]);
+    return -1;
+}
+
+/* The whole frame list, each output written by one frame, then only this
+ * shard's share of it: frame i belongs to share i mod N + 1, so shares
+ * differ in size by one at most and each gets its part of every job. */
 static int plan_build(plan *p, const cli *c, sl_scene *const *scenes)
 {
     size_t jobs = 0, i, kept = 0;
@@ -156,6 +193,7 @@ static int plan_build(plan *p, const cli *c, sl_scene *const *scenes)
             if (plan_job(p, c, cli_scene_name(c->files[k]), scenes[k], j) != 0) return -1;
     }
     if (c->has_frames && p->n == 0) return frames_error(c, scenes);
+    if (plan_unique(p) != 0) return -1;
     if (!c->shard_n) return 0;
     for (i = 0; i < p->n; i++) {
         if (i % (size_t)c->shard_n == (size_t)(c->shard_k - 1)) {
