@@ -15,6 +15,21 @@
 #define LIM_THREADS_MAX SL_MAX_THREADS
 #define LIM_TEXTURE_MAX 16384 /* the largest texture side, in texels */
 
+/* The most polygons a primitive mesh may have, and its counts
+ * (segments, rings, divisions) at most. */
+#define LIM_MESH_POLYGONS 4000000
+/* The most polygons a frame may draw: its objects' meshes' polygons added
+ * up, each object counting its mesh again. */
+#define LIM_FRAME_POLYGONS 67108864
+/* The most lights a scene may have: each is evaluated at every pixel. */
+#define LIM_LIGHTS_MAX 1024
+/* How deep includes may nest (a file, the file it includes, ...). */
+#define LIM_INCLUDE_DEPTH 32
+/* The most bytes deflate makes of one compressed byte (RFC 1951: a
+ * 258-byte match in at most two bits, rounded up): a PNG's image data
+ * can be no larger than its file times this. */
+#define LIM_DEFLATE_RATIO 1032
+
 /* The raster snaps vertices to a grid of 2^LIM_SUB_BITS steps per sample. */
 #define LIM_SUB_BITS 8
 #define LIM_SUB (1 << LIM_SUB_BITS)

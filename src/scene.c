@@ -254,6 +254,7 @@ static void loader_free(scn_loader *doc)
     for (i = 0; i < doc->nfiles; i++) js_free(&doc->files[i]);
     free(doc->files);
     free(doc->specs);
+    free(doc->spec_slots);
     free(doc->text_dir);
 }
 

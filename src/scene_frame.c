@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "lim.h"
 #include "scene_int.h"
 
 #define COUNT(a) (sizeof(a) / sizeof(a)[0])
@@ -196,8 +197,9 @@ static void *keep_array(scn_ctx *c, size_t n, size_t size)
 }
 
 /* The materials and objects of root into out: the material slots are the
- * named ones, one per inline material, and the default. Returns 0 or -1
- * (out of memory). */
+ * named ones, one per inline material, and the default. Objects that
+ * would draw more than LIM_FRAME_POLYGONS polygons in all are reported.
+ * Returns 0 or -1 (out of memory). */
 static int read_objects(scn_ctx *c, const cJSON *root, scn_view *out)
 {
     char p[256];
@@ -205,6 +207,7 @@ static int read_objects(scn_ctx *c, const cJSON *root, scn_view *out)
     const cJSON *objs = scn_section(c, root, "objects", false);
     mat_slots ms;
     scn_object_def *od;
+    double polygons = 0;
     int i = 0, nobj = objs ? cJSON_GetArraySize(objs) : 0;
     ms.n = mats ? cJSON_GetArraySize(mats) : 0;
     ms.next_inline = ms.n;
@@ -224,8 +227,13 @@ static int read_objects(scn_ctx *c, const cJSON *root, scn_view *out)
     i = 0;
     cJSON_ArrayForEach(e, objs) {
         scn_joini(c, p, sizeof p, "objects", i);
-        read_object(c, root, e, p, &ms, &od[i++]);
+        read_object(c, root, e, p, &ms, &od[i]);
+        if (od[i].mesh) polygons += od[i].mesh->nfaces;
+        i++;
     }
+    if (polygons > LIM_FRAME_POLYGONS)
+        scn_err(c, "objects", 0, "the objects would draw %.0f polygons in all; the limit "
+                "is %d", polygons, LIM_FRAME_POLYGONS);
     out->materials = ms.defs;
     out->nmaterials = ms.n;
     out->objects = od;
@@ -233,13 +241,19 @@ static int read_objects(scn_ctx *c, const cJSON *root, scn_view *out)
     return 0;
 }
 
-/* The lights of root into out. Returns 0 or -1 (out of memory). */
+/* The lights of root into out; more than LIM_LIGHTS_MAX are reported and
+ * none read. Returns 0 or -1 (out of memory). */
 static int read_lights(scn_ctx *c, const cJSON *root, scn_view *out)
 {
     char p[256];
     const cJSON *lights = scn_section(c, root, "lights", false), *e;
     scn_light_def *ld;
     int n = lights ? cJSON_GetArraySize(lights) : 0, i = 0;
+    if (n > LIM_LIGHTS_MAX) {
+        scn_err(c, "lights", 0, "the scene has %d lights; the limit is %d", n, LIM_LIGHTS_MAX);
+        n = 0;
+        lights = NULL;
+    }
     if (!(ld = keep_array(c, (size_t)n, sizeof *ld))) return -1;
     cJSON_ArrayForEach(e, lights) {
         scn_joini(c, p, sizeof p, "lights", i);

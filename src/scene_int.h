@@ -80,6 +80,9 @@ typedef struct scn_loader {
     scn_jobsrc *jobs; /* parallel to model->jobs */
     scn_spec *specs;
     size_t nspecs, capspecs;
+    size_t *spec_slots; /* specs by content: an open-addressed hash of
+                           nslots (0 or a power of two), index + 1 or 0 */
+    size_t nslots;
     size_t deferred;  /* errors in diag that fail only the jobs needing them */
     char *text_dir;   /* files[0] is text, not a file: where its relative
                          paths resolve ("" or ending in '/'); NULL for a file */
@@ -228,8 +231,15 @@ int scn_need_object(scn_ctx *c, const cJSON *v, const char *path,
  * an array of N values, an empty array, an object, true, false or null. */
 #define SCN_DESCRIBE 64
 const char *scn_describe(char *buf, const cJSON *v);
+/* s for a message into buf (size bytes): cut at a character boundary
+ * after about keep bytes, with "..." then, and any control character
+ * (which would break the message's line) a space. */
+const char *scn_shorten(char *buf, size_t size, const char *s, size_t keep);
 /* A number for messages: integers without a fraction. */
 const char *scn_fmt_num(char buf[32], double v);
+/* Whether v is a number that a float holds: finite, at most FLT_MAX in
+ * size (1e300 is a finite double, but no float). */
+bool scn_is_float(const cJSON *v);
 /* "a, b or c" into buf. */
 const char *scn_fmt_list(char *buf, size_t size, const char *const *names,
                          size_t n);

@@ -22,19 +22,19 @@
  *              segments      48        3 .. 4000000
  *              rings         24        3 .. 4000000
  *
- * A primitive of more than MAX_POLYGONS polygons is refused before any
+ * A primitive of more than LIM_MESH_POLYGONS polygons is refused before any
  * work is done. */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "array.h"
+#include "lim.h"
 #include "scene_int.h"
 
-#define MAX_POLYGONS 4000000.0
-#define MAX_COUNT 4000000
 #define COUNT(a) (sizeof(a) / sizeof(a)[0])
 
 enum { P_SPHERE, P_ICOSPHERE, P_CUBE, P_PLANE, P_CYLINDER, P_CONE, P_TORUS };
@@ -93,9 +93,9 @@ static int read_divisions(scn_ctx *c, const cJSON *spec, const char *path,
     if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 2)
         return scn_err(c, p, 0, "'divisions' must be [nx, nz]");
     bad |= scn_rd_int(c, v->child, scn_joini(c, ep, sizeof ep, p, 0),
-                      "divisions", 1, MAX_COUNT, &d[0]);
+                      "divisions", 1, LIM_MESH_POLYGONS, &d[0]);
     bad |= scn_rd_int(c, v->child->next, scn_joini(c, ep, sizeof ep, p, 1),
-                      "divisions", 1, MAX_COUNT, &d[1]);
+                      "divisions", 1, LIM_MESH_POLYGONS, &d[1]);
     if (!bad) memcpy(div, d, sizeof d);
     return bad;
 }
@@ -135,18 +135,19 @@ static int read_primitive(scn_ctx *c, const cJSON *spec, const char *path,
     bad |= scn_get_const(c, spec, path, "height", &SCN_NUMBER, &positive, &p->height);
     bad |= scn_get_const(c, spec, path, "major", &SCN_NUMBER, &positive, &p->major);
     bad |= scn_get_const(c, spec, path, "minor", &SCN_NUMBER, &positive, &p->minor);
-    bad |= scn_get_int(c, spec, path, "segments", 3, MAX_COUNT, &p->segments);
+    bad |= scn_get_int(c, spec, path, "segments", 3, LIM_MESH_POLYGONS, &p->segments);
     if (prim == P_TORUS) rmin = 3;
-    bad |= scn_get_int(c, spec, path, "rings", rmin, MAX_COUNT, &p->rings);
+    bad |= scn_get_int(c, spec, path, "rings", rmin, LIM_MESH_POLYGONS, &p->rings);
     bad |= scn_get_int(c, spec, path, "subdivisions", 0, 10, &p->subdiv);
     bad |= scn_get_bool(c, spec, path, "caps", &p->caps);
     bad |= scn_get_const(c, spec, path, "size",
                          prim == P_PLANE ? &pair_kind : &SCN_SCALE, &positive,
                          p->size);
     bad |= read_divisions(c, spec, path, p->div);
-    if (!bad && polygons(p) > MAX_POLYGONS)
+    if (!bad && polygons(p) > LIM_MESH_POLYGONS)
         return scn_err(c, path, 0, "this %s would have %s polygons; the limit "
-                       "is 4000000", prim_names[prim], scn_fmt_num(ns, polygons(p)));
+                       "is %d", prim_names[prim], scn_fmt_num(ns, polygons(p)),
+                       LIM_MESH_POLYGONS);
     return bad;
 }
 
@@ -165,16 +166,17 @@ static long walk_attr(scn_ctx *c, const cJSON *a, const char *path,
     bool flat = a->child && cJSON_IsNumber(a->child);
     for (e = a->child; e; e = e->next, i++) {
         if (flat) {
-            if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble))
+            if (!scn_is_float(e))
                 return scn_err(c, scn_joini(c, ep, sizeof ep, path, (int)i), 0,
-                               "'%s' entry %ld must be a finite number", key, i);
+                               "'%s' entry %ld must be a finite number, at most %g in size",
+                               key, i, FLT_MAX);
             t[j++] = (float)e->valuedouble;
             if (j < n) continue;
             j = 0;
         } else {
             if (!cJSON_IsArray(e) || cJSON_GetArraySize(e) != n) x = NULL;
             else for (x = e->child, j = 0; x; x = x->next) {
-                if (!cJSON_IsNumber(x) || !isfinite(x->valuedouble)) break;
+                if (!scn_is_float(x)) break;
                 t[j++] = (float)x->valuedouble;
             }
             if (j != n || x)
@@ -407,13 +409,45 @@ static int own_mesh(scn_ctx *c, const cJSON *spec, mesh_params *p, scn_spec *sp)
     return 0;
 }
 
-/* The spec already seen with this content, or NULL. */
+/* The slot of content in ld's spec index (nslots > 0): the one holding
+ * its spec, or the empty one where it goes. */
+static size_t spec_slot(const scn_loader *ld, const cJSON *content)
+{
+    size_t mask = ld->nslots - 1;
+    size_t i = (size_t)(((uintptr_t)content >> 4) * 2654435761u) & mask;
+    while (ld->spec_slots[i] && ld->specs[ld->spec_slots[i] - 1].content != content)
+        i = (i + 1) & mask;
+    return i;
+}
+
+/* The spec already seen with this content, or NULL: a hash lookup, so
+ * that a scene of many inline meshes loads in linear time. */
 static const scn_spec *find_spec(const scn_loader *ld, const cJSON *content)
 {
     size_t i;
-    for (i = 0; i < ld->nspecs; i++)
-        if (ld->specs[i].content == content) return &ld->specs[i];
-    return NULL;
+    if (!ld->nslots) return NULL;
+    i = spec_slot(ld, content);
+    return ld->spec_slots[i] ? &ld->specs[ld->spec_slots[i] - 1] : NULL;
+}
+
+/* Indexes the last spec, doubling the index first when it would be more
+ * than half full. Returns 0, or -1 when out of memory (the spec is then
+ * not found again, only built again). */
+static int index_spec(scn_loader *ld)
+{
+    size_t k;
+    if (2 * ld->nspecs > ld->nslots) {
+        size_t n = ld->nslots ? 2 * ld->nslots : 64;
+        size_t *slots = calloc(n, sizeof *slots);
+        if (!slots) return -1;
+        free(ld->spec_slots);
+        ld->spec_slots = slots;
+        ld->nslots = n;
+        for (k = 0; k + 1 < ld->nspecs; k++)
+            ld->spec_slots[spec_slot(ld, ld->specs[k].content)] = k + 1;
+    }
+    ld->spec_slots[spec_slot(ld, ld->specs[ld->nspecs - 1].content)] = ld->nspecs;
+    return 0;
 }
 
 int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path,
@@ -435,6 +469,7 @@ int scn_mesh_spec(scn_ctx *c, const cJSON *spec, const char *path,
         ld->specs = a;
         ld->specs[ld->nspecs] = sp;
         seen = &ld->specs[ld->nspecs++];
+        if (index_spec(ld)) return scn_err(c, path, 0, "out of memory");
     }
     *m = seen->m;
     *failure = seen->failure;

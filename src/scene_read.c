@@ -1,6 +1,7 @@
 /* Typed values of a scene tree: numbers, colours, vectors (maybe
  * animated: read into curves), integers, flags, strings, enums and key
  * checks. Each reader validates and compiles in one pass. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,6 +57,11 @@ const char *scn_fmt_num(char buf[32], double v)
     return buf;
 }
 
+bool scn_is_float(const cJSON *v)
+{
+    return cJSON_IsNumber(v) && fabs(v->valuedouble) <= FLT_MAX;
+}
+
 const char *scn_fmt_list(char *buf, size_t size, const char *const *names,
                          size_t n)
 {
@@ -72,21 +78,29 @@ const char *scn_fmt_list(char *buf, size_t size, const char *const *names,
 
 /* A string is quoted up to about this many bytes, then cut with "...". */
 #define DESCRIBE_STRING 20
+/* A name (a key, an enum's value) is shown up to about this many bytes. */
+#define NAME_SHOWN 40
+
+const char *scn_shorten(char *buf, size_t size, const char *s, size_t keep)
+{
+    size_t n = 0;
+    char *q;
+    /* cut at a character boundary */
+    while (s[n] && (n < keep || ((unsigned char)s[n] & 0xC0) == 0x80)) n++;
+    snprintf(buf, size, "%.*s%s", (int)n, s, s[n] ? "..." : "");
+    /* a control character would break the message's line */
+    for (q = buf; *q; q++)
+        if ((unsigned char)*q < ' ') *q = ' ';
+    return buf;
+}
 
 const char *scn_describe(char *buf, const cJSON *v)
 {
-    char ns[32];
-    size_t n = 0;
+    char ns[32], cut[DESCRIBE_STRING + 8];
     int size = cJSON_GetArraySize(v);
     if (cJSON_IsString(v)) {
-        const char *t = v->valuestring;
-        char *q;
-        /* cut at a character boundary */
-        while (t[n] && (n < DESCRIBE_STRING || ((unsigned char)t[n] & 0xC0) == 0x80)) n++;
-        snprintf(buf, SCN_DESCRIBE, "the string \"%.*s%s\"", (int)n, t, t[n] ? "..." : "");
-        /* a control character would break the message's line */
-        for (q = buf; *q; q++)
-            if ((unsigned char)*q < ' ') *q = ' ';
+        snprintf(buf, SCN_DESCRIBE, "the string \"%s\"",
+                 scn_shorten(cut, sizeof cut, v->valuestring, DESCRIBE_STRING));
         return buf;
     }
     if (cJSON_IsNumber(v)) snprintf(buf, SCN_DESCRIBE, "%s", scn_fmt_num(ns, v->valuedouble));
@@ -132,6 +146,9 @@ static int rd_number(scn_ctx *c, const cJSON *v, const char *path,
     if (!isfinite(v->valuedouble))
         return scn_err(c, path, 0, "'%s' must be a finite number, not %s", name,
                        scn_fmt_num(ns, v->valuedouble));
+    if (!scn_is_float(v))
+        return scn_err(c, path, 0, "'%s'%s must be at most %g in size, not %s", name,
+                       component ? " values" : "", FLT_MAX, scn_fmt_num(ns, v->valuedouble));
     if (!in_range(r, v->valuedouble))
         return scn_err(c, path, 0, "'%s'%s must be %s, not %s", name,
                        component ? " values" : "", fmt_range(rs, sizeof rs, r),
@@ -389,7 +406,7 @@ int scn_rd_enum(scn_ctx *c, const cJSON *v, const char *path,
                 const char *name, const char *noun, const char *const *names,
                 size_t n, int *out)
 {
-    char list[256], what[SCN_DESCRIBE];
+    char list[256], what[SCN_DESCRIBE], shown[NAME_SHOWN + 8];
     const char *near;
     size_t i;
     if (animated_here(c, v, path, name)) return -1;
@@ -403,11 +420,11 @@ int scn_rd_enum(scn_ctx *c, const cJSON *v, const char *path,
         }
     near = js_suggest(v->valuestring, names, n);
     scn_fmt_list(list, sizeof list, names, n);
+    scn_shorten(shown, sizeof shown, v->valuestring, NAME_SHOWN);
     if (near)
         return scn_err(c, path, 0, "unknown %s '%s' (did you mean '%s'?); "
-                       "expected %s", noun, v->valuestring, near, list);
-    return scn_err(c, path, 0, "unknown %s '%s'; expected %s", noun,
-                   v->valuestring, list);
+                       "expected %s", noun, shown, near, list);
+    return scn_err(c, path, 0, "unknown %s '%s'; expected %s", noun, shown, list);
 }
 
 int scn_get_enum(scn_ctx *c, const cJSON *obj, const char *path,
@@ -424,7 +441,7 @@ int scn_get_enum(scn_ctx *c, const cJSON *obj, const char *path,
 int scn_check_keys(scn_ctx *c, const cJSON *obj, const char *path,
                    const char *noun, const char *const *keys, size_t n)
 {
-    char p[256];
+    char p[256], shown[NAME_SHOWN + 8];
     const cJSON *m;
     int unknown = 0;
     size_t i;
@@ -436,11 +453,11 @@ int scn_check_keys(scn_ctx *c, const cJSON *obj, const char *path,
         unknown++;
         scn_join(c, p, sizeof p, path, m->string);
         near = js_suggest(m->string, keys, n);
+        scn_shorten(shown, sizeof shown, m->string, NAME_SHOWN);
         if (near)
-            scn_err(c, p, 1, "unknown key '%s' in %s (did you mean '%s'?)",
-                    m->string, noun, near);
+            scn_err(c, p, 1, "unknown key '%s' in %s (did you mean '%s'?)", shown, noun, near);
         else
-            scn_err(c, p, 1, "unknown key '%s' in %s", m->string, noun);
+            scn_err(c, p, 1, "unknown key '%s' in %s", shown, noun);
     }
     return unknown;
 }

@@ -1,8 +1,8 @@
-/* The files of a scene: the scene file, the files it includes (nested,
- * each once, cycles refused), duplicate keys in any of them, and the one
- * tree they merge into. Included materials, meshes, lights and objects
- * come first; a name defined later (in the including file, or in a later
- * include) replaces an earlier one. */
+/* The files of a scene: the scene file, the files it includes (nested
+ * at most LIM_INCLUDE_DEPTH deep, each once, cycles refused), duplicate
+ * keys in any of them, and the one tree they merge into. Included
+ * materials, meshes, lights and objects come first; a name defined later
+ * (in the including file, or in a later include) replaces an earlier one. */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <dirent.h>
 #include <errno.h>
@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "array.h"
+#include "lim.h"
 #include "scene_int.h"
 
 static const char *const sections[] = {"materials", "meshes", "lights",
@@ -255,8 +256,14 @@ static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
     }
     for (i = st->first; i < st->doc->nfiles; i++)
         if (strcmp(st->real[i], real) == 0) break;
-    if (i < st->doc->nfiles) free(real);  /* already merged: once is enough */
-    else r = add_file(st, full, NULL, 0, real, &j) ? -1 : visit(st, j);
+    if (i < st->doc->nfiles) {
+        free(real);  /* already merged: once is enough */
+    } else if (st->depth >= LIM_INCLUDE_DEPTH) {
+        scn_err(c, path, 0, "includes nest more than %d files deep", LIM_INCLUDE_DEPTH);
+        free(real);
+    } else {
+        r = add_file(st, full, NULL, 0, real, &j) ? -1 : visit(st, j);
+    }
 done:
     free(dir);
     free(full);
@@ -303,7 +310,7 @@ static int merge_section(scn_loader *doc, const src_state *st, size_t k, int s,
 {
     cJSON *sec = scn_item(doc->files[k].root, sections[s]), *e;
     char tp[256], sp[256];
-    int i = 0;
+    int i = 0, at = cJSON_GetArraySize(merged); /* counted once: it walks the list */
     if (!sec || (s < 2 ? !cJSON_IsObject(sec) : !cJSON_IsArray(sec))) return 0;
     while ((e = sec->child)) {
         cJSON_DetachItemViaPointer(sec, e);
@@ -313,7 +320,7 @@ static int merge_section(scn_loader *doc, const src_state *st, size_t k, int s,
             cJSON_DeleteItemFromObjectCaseSensitive(merged, e->string);
             if (!cJSON_AddItemToObject(merged, e->string, e)) goto fail;
         } else {
-            snprintf(tp, sizeof tp, "%s.%d", sections[s], cJSON_GetArraySize(merged));
+            snprintf(tp, sizeof tp, "%s.%d", sections[s], at++);
             snprintf(sp, sizeof sp, "%s.%d", sections[s], i++);
             if (!cJSON_AddItemToArray(merged, e)) goto fail;
         }

@@ -56,14 +56,38 @@ static unsigned long be32(const unsigned char *p)
            (unsigned long)p[2] << 8 | p[3];
 }
 
+/* The samples of each pixel of an IHDR colour type (0 for an unknown one,
+ * which libpng refuses). */
+static unsigned png_channels(unsigned colour_type)
+{
+    switch (colour_type) {
+    case 0: case 3: return 1;
+    case 4: return 2;
+    case 2: return 3;
+    case 6: return 4;
+    default: return 0;
+    }
+}
+
 /* The size the header declares, checked before libpng allocates anything,
- * so the message is ours and says what the size is. A file whose first
- * chunk is not IHDR is left to libpng, which refuses it. */
+ * so the message is ours and says what the size is: within the limits,
+ * and no more image data than the file can hold (the data is deflated,
+ * which makes at most LIM_DEFLATE_RATIO bytes of each). A file whose
+ * first chunk is not IHDR is left to libpng, which refuses it. */
 static int png_check_header(const char *path, const png_job *j, sl_error *err)
 {
-    if (j->len < 24 || memcmp(j->data + 12, "IHDR", 4) != 0) return 0;
-    return tex_check_size(path, (long long)be32(j->data + 16),
-                          (long long)be32(j->data + 20), err);
+    unsigned long w, h;
+    unsigned long long bits;
+    if (j->len < 26 || memcmp(j->data + 12, "IHDR", 4) != 0) return 0;
+    w = be32(j->data + 16);
+    h = be32(j->data + 20);
+    if (tex_check_size(path, (long long)w, (long long)h, err) != 0) return -1;
+    bits = (unsigned long long)w * h * j->data[24] * png_channels(j->data[25]);
+    if (bits / 8 > (unsigned long long)LIM_DEFLATE_RATIO * j->len)
+        return err_set(err, path, 0, 0, "",
+                       "texture is %lu x %lu texels, %llu bytes of image data, more than a "
+                       "PNG file of %zu bytes can hold", w, h, bits / 8, j->len);
+    return 0;
 }
 
 /* IEC 61966-2-1, in double: exact to well below a float's precision. */

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <cJSON.h>
+#include "lim.h"
 #include "scene.h"
 #include "testpng.h"
 #include "testsuite.h"
@@ -546,6 +547,70 @@ START_TEST(include_cycle_refused)
 }
 END_TEST
 
+/* Writes the chain deep/N-0.json -> deep/N-1.json -> ... of n files, the
+ * last with an object; path gets the first. */
+static void write_include_chain(char *path, size_t size, int n)
+{
+    char name[64], text[128];
+    int i;
+    for (i = n - 1; i >= 0; i--) {
+        snprintf(name, sizeof name, "deep/%d-%d.json", n, i);
+        if (i == n - 1) snprintf(text, sizeof text, "%s", minimal);
+        else snprintf(text, sizeof text, "{\"include\": [\"%d-%d.json\"]}", n, i + 1);
+        write_file(path, size, name, text);
+    }
+}
+
+/* Includes nest LIM_INCLUDE_DEPTH files deep, the scene file counting;
+ * the include that would go one deeper is refused at its place. */
+START_TEST(includes_nest_at_most_the_limit_deep)
+{
+    char path[512], name[64], msg[2048], want[1024];
+    scn_doc *doc;
+    sl_diag d;
+    snprintf(path, sizeof path, "%s/deep", tmp);
+    ck_assert_int_eq(mkdir(path, 0777) == 0 || errno == EEXIST, 1);
+    write_include_chain(path, sizeof path, LIM_INCLUDE_DEPTH);
+    snprintf(name, sizeof name, "deep/%d-0.json", LIM_INCLUDE_DEPTH);
+    sl_diag_init(&d);
+    doc = load_with(name, NULL, &d);
+    ck_assert_ptr_nonnull(doc);
+    ck_assert_uint_eq(sl_diag_errors(&d), 0);
+    scn_free(doc);
+    sl_diag_free(&d);
+    write_include_chain(path, sizeof path, LIM_INCLUDE_DEPTH + 1);
+    snprintf(name, sizeof name, "deep/%d-0.json", LIM_INCLUDE_DEPTH + 1);
+    first_error(name, NULL, msg, sizeof msg);
+    snprintf(want, sizeof want, "%s/deep/%d-%d.json:1:14: error: includes nest more than %d "
+             "files deep", tmp, LIM_INCLUDE_DEPTH + 1, LIM_INCLUDE_DEPTH - 1, LIM_INCLUDE_DEPTH);
+    ck_assert_str_eq(msg, want);
+}
+END_TEST
+
+/* A line of megabytes is read in one go, and what the messages quote of
+ * it is short: a syntax error at its end, a key megabytes long. */
+START_TEST(a_line_of_megabytes_is_reported_briefly)
+{
+    size_t n = 4u << 20, i;
+    char *text = malloc(n + 128), path[512], msg[2048], want[1024];
+    ck_assert_ptr_nonnull(text);
+    i = (size_t)sprintf(text, "{\"objects\": [], \"");
+    memset(text + i, 'k', n);
+    i += n;
+    sprintf(text + i, "\": 1 2}");
+    write_file(path, sizeof path, "long_line.json", text);
+    first_error("long_line.json", NULL, msg, sizeof msg);
+    snprintf(want, sizeof want, "%s:1:%zu: error: syntax error: missing ',' before '2'", path,
+             i + 6);
+    ck_assert_str_eq(msg, want);
+    sprintf(text + i, "\": 1}");
+    write_file(path, sizeof path, "long_line.json", text);
+    first_error("long_line.json", NULL, msg, sizeof msg);
+    ck_assert_msg(strstr(msg, "error: unknown key 'kkkkkkkkkk") && strlen(msg) < 200, "%s", msg);
+    free(text);
+}
+END_TEST
+
 /* A mistake in an included file is reported at its place in that file,
  * also when the including file uses it. */
 START_TEST(include_error_at_its_own_position)
@@ -904,6 +969,9 @@ int main(void)
     ts_add(s, "shading_override", shading_override, 0);
     ts_add(s, "includes_merge_in_order", includes_merge_in_order, 0);
     ts_add(s, "include_cycle_refused", include_cycle_refused, 0);
+    ts_add(s, "includes_nest_at_most_the_limit_deep", includes_nest_at_most_the_limit_deep, 0);
+    ts_add(s, "a_line_of_megabytes_is_reported_briefly",
+           a_line_of_megabytes_is_reported_briefly, 0);
     ts_add(s, "include_error_at_its_own_position",
            include_error_at_its_own_position, 0);
     ts_add(s, "duplicate_key_after_byte_order_mark_at_its_key",

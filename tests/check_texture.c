@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include "testexr.h"
 #include "testpng.h"
@@ -771,6 +772,27 @@ START_TEST(png_over_the_limit_is_refused)
 }
 END_TEST
 
+/* A header whose size needs more data than deflate can make of the file
+ * is refused before anything is allocated for it. */
+START_TEST(png_header_promising_more_than_the_file_holds_is_refused)
+{
+    char path[600], want[256];
+    sl_error err;
+    tex *t;
+    struct stat st;
+    ck_assert_int_eq(tp_write_png_header(scratch("promise.png", path, sizeof path), 16384,
+                                         16384), 0);
+    ck_assert_int_eq(stat(path, &st), 0);
+    snprintf(want, sizeof want, "texture is 16384 x 16384 texels, 805306368 bytes of image "
+             "data, more than a PNG file of %lld bytes can hold", (long long)st.st_size);
+    expect_error(path, want);
+    /* the most a file of its size can hold is left to libpng */
+    ck_assert_int_eq(tp_write_png_header(path, 100, 100), 0);
+    ck_assert_int_eq(tex_load(path, 1, &t, &err), -1);
+    ck_assert_msg(strstr(err.message, "cannot decode PNG: "), "%s", err.message);
+}
+END_TEST
+
 START_TEST(exr_over_the_limit_is_refused)
 {
     static float row[16385];
@@ -874,6 +896,8 @@ int main(void)
     ts_add(s, "truncated_png_is_an_error", truncated_png_is_an_error, 0);
     ts_add(s, "corrupt_png_is_an_error", corrupt_png_is_an_error, 0);
     ts_add(s, "png_over_the_limit_is_refused", png_over_the_limit_is_refused, 0);
+    ts_add(s, "png_header_promising_more_than_the_file_holds_is_refused",
+           png_header_promising_more_than_the_file_holds_is_refused, 0);
     ts_add(s, "exr_over_the_limit_is_refused", exr_over_the_limit_is_refused, 0);
     ts_add(s, "text_file_is_not_an_image", text_file_is_not_an_image, 0);
     ts_add(s, "missing_file_is_an_error", missing_file_is_an_error, 0);
