@@ -8,6 +8,7 @@
 #include <string.h>
 #include "error.h"
 #include "exr_c99.h"
+#include "lim.h"
 #include "texture_io.h"
 
 /* The file, and the first error message OpenEXRCore gives, which names
@@ -238,7 +239,49 @@ static void exr_spread_grey(const tex_level *l)
     for (i = 0; i < n; i++) l->rgb[3 * i + 1] = l->rgb[3 * i + 2] = l->rgb[3 * i];
 }
 
-/* Checks part 0 (storage, size, channels) before allocating, then decodes
+/* The most bytes of image data one byte of a part compressed as c gives
+ * (RLE makes at most 128 of 2), or 0 when no bound is known here (PIZ,
+ * PXR24, B44, DWA: left to the decoder, which stops at the file's end). */
+static unsigned exr_ratio(exr_compression_t c)
+{
+    switch (c) {
+    case EXR_COMPRESSION_NONE: return 1;
+    case EXR_COMPRESSION_RLE:
+    case EXR_COMPRESSION_ZIPS:
+    case EXR_COMPRESSION_ZIP: return LIM_DEFLATE_RATIO;
+    default: return 0;
+    }
+}
+
+/* Refuses a header whose level 0 of w x h, with every channel it lists,
+ * needs more data than len bytes compressed as it says can hold, before
+ * anything is allocated for it. 0, or -1 with err filled. */
+static int exr_check_data(const char *path, exr_const_context_t ctxt, long long w,
+                          long long h, size_t len, sl_error *err)
+{
+    const exr_attr_chlist_t *list = NULL;
+    exr_compression_t comp;
+    unsigned long long bytes = 0;
+    unsigned ratio;
+    int i;
+    if (exr_get_compression(ctxt, 0, &comp) != EXR_ERR_SUCCESS || !(ratio = exr_ratio(comp)) ||
+        exr_get_channels(ctxt, 0, &list) != EXR_ERR_SUCCESS || !list)
+        return 0;
+    for (i = 0; i < list->num_channels; i++) {
+        const exr_attr_chlist_entry_t *e = &list->entries[i];
+        if (e->x_sampling > 0 && e->y_sampling > 0)
+            bytes += (unsigned long long)(w / e->x_sampling) * (unsigned long long)(h / e->y_sampling) *
+                     (e->pixel_type == EXR_PIXEL_HALF ? 2u : 4u);
+    }
+    if (bytes > (unsigned long long)ratio * len)
+        return err_set(err, path, 0, 0, "",
+                       "texture is %lld x %lld texels, %llu bytes of image data, more than an "
+                       "OpenEXR file of %zu bytes can hold", w, h, bytes, len);
+    return 0;
+}
+
+/* Checks part 0 (storage, size, channels, data enough for its size)
+ * before allocating, then decodes
  * it into a new chain. Returns 0 with *out set, or -1 with err filled and
  * nothing allocated. */
 static int exr_read_part(const char *path, exr_const_context_t ctxt,
@@ -257,7 +300,9 @@ static int exr_read_part(const char *path, exr_const_context_t ctxt,
         return err_set(err, path, 0, 0, "", "deep OpenEXR images are not textures");
     if (tex_check_size(path, (long long)dw.max.x - dw.min.x + 1,
                        (long long)dw.max.y - dw.min.y + 1, err) != 0 ||
-        exr_survey(path, ctxt, &plan, &unused, err) != 0)
+        exr_survey(path, ctxt, &plan, &unused, err) != 0 ||
+        exr_check_data(path, ctxt, (long long)dw.max.x - dw.min.x + 1,
+                       (long long)dw.max.y - dw.min.y + 1, src->len, err) != 0)
         return -1;
     if (!(t = tex_alloc(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1)))
         return err_set(err, path, 0, 0, "", "out of memory");

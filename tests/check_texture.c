@@ -832,6 +832,24 @@ START_TEST(exr_without_colour_channels_is_an_error)
 }
 END_TEST
 
+/* An OpenEXR whose data window needs more data than its file, ZIP
+ * compressed, can hold is refused before anything is allocated for it. */
+START_TEST(exr_header_promising_more_than_the_file_holds_is_refused)
+{
+    float *zero = calloc(2048 * 2048, sizeof *zero);
+    tx_plane plane = {"R", EXR_PIXEL_HALF, NULL};
+    char path[600], want[256];
+    ck_assert_ptr_nonnull(zero);
+    plane.data = zero;
+    tx_write(scratch("promise.exr", path, sizeof path), 2048, 2048, &plane, 1, 0);
+    free(zero);
+    cut(path, 2000);
+    snprintf(want, sizeof want, "texture is 2048 x 2048 texels, 8388608 bytes of image data, "
+             "more than an OpenEXR file of 2000 bytes can hold");
+    expect_error(path, want);
+}
+END_TEST
+
 START_TEST(truncated_exr_is_an_error)
 {
     float rgb[40 * 40 * 3];
@@ -904,5 +922,7 @@ int main(void)
     ts_add(s, "exr_without_colour_channels_is_an_error",
            exr_without_colour_channels_is_an_error, 0);
     ts_add(s, "truncated_exr_is_an_error", truncated_exr_is_an_error, 0);
+    ts_add(s, "exr_header_promising_more_than_the_file_holds_is_refused",
+           exr_header_promising_more_than_the_file_holds_is_refused, 0);
     return ts_run(s);
 }
