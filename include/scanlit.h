@@ -252,7 +252,8 @@ sl_image *sl_render(const sl_scene *s, size_t job, int frame,
 
 /* Writes the image to path: PNG or OpenEXR by the extension, with the
  * encoding the job's render settings asked for. The file is written to a
- * temporary name in the same directory and renamed into place; missing
+ * temporary name in the same directory (".NAME.tmp-HOST-PID-XXXXXX"),
+ * flushed to disk, renamed into place, and the directory flushed; missing
  * directories are created. Returns 0, or -1 with err filled. */
 int sl_image_write(const sl_image *img, const char *path, sl_error *err);
 
@@ -331,7 +332,9 @@ typedef struct sl_run_options {
  * opt may be NULL (every CPU, no resume, no cancelling, no callback).
  * A task that fails does not stop the others. Returns the number of tasks
  * that failed, or -1 when the run was cancelled (tasks not started then
- * are not reported). The bytes written do not depend on threads. */
+ * are not reported). The bytes written do not depend on threads. First
+ * it removes from the tasks' output directories the temporary files of
+ * runs on this machine whose process is gone (see sl_image_write). */
 long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt);
 
 #ifdef __cplusplus
