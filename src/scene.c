@@ -255,6 +255,7 @@ static void loader_free(scn_loader *doc)
     for (i = 0; i < doc->nfiles; i++) js_free(&doc->files[i]);
     mem_free(doc->files);
     mem_free(doc->specs);
+    mem_free(doc->spec_slots);
     mem_free(doc->text_dir);
 }
 

@@ -1,8 +1,8 @@
-/* The files of a scene: the scene file, the files it includes (nested,
- * each once, cycles refused), duplicate keys in any of them, and the one
- * tree they merge into. Included materials, meshes, lights and objects
- * come first; a name defined later (in the including file, or in a later
- * include) replaces an earlier one. */
+/* The files of a scene: the scene file, the files it includes (nested
+ * at most LIM_INCLUDE_DEPTH deep, each once, cycles refused), duplicate
+ * keys in any of them, and the one tree they merge into. Included
+ * materials, meshes, lights and objects come first; a name defined later
+ * (in the including file, or in a later include) replaces an earlier one. */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <dirent.h>
 #include <errno.h>
@@ -13,6 +13,7 @@
 #include "array.h"
 #include "mem.h"
 #include "file.h"
+#include "lim.h"
 #include "scene_int.h"
 
 static const char *const sections[] = {"materials", "meshes", "lights",
@@ -258,8 +259,14 @@ static int follow(src_state *st, scn_ctx *c, size_t k, const char *rel,
     }
     for (i = st->first; i < st->doc->nfiles; i++)
         if (strcmp(st->real[i], real) == 0) break;
-    if (i < st->doc->nfiles) mem_free(real);  /* already merged: once is enough */
-    else r = add_file(st, full, NULL, 0, real, &j) ? -1 : visit(st, j);
+    if (i < st->doc->nfiles) {
+        mem_free(real);  /* already merged: once is enough */
+    } else if (st->depth >= LIM_INCLUDE_DEPTH) {
+        scn_err(c, path, 0, "includes nest more than %d files deep", LIM_INCLUDE_DEPTH);
+        mem_free(real);
+    } else {
+        r = add_file(st, full, NULL, 0, real, &j) ? -1 : visit(st, j);
+    }
 done:
     mem_free(dir);
     mem_free(full);
@@ -306,7 +313,7 @@ static int merge_section(scn_loader *doc, const src_state *st, size_t k, int s,
 {
     cJSON *sec = scn_item(doc->files[k].root, sections[s]), *e;
     char tp[256], sp[256];
-    int i = 0;
+    int i = 0, at = cJSON_GetArraySize(merged); /* counted once: it walks the list */
     if (!sec || (s < 2 ? !cJSON_IsObject(sec) : !cJSON_IsArray(sec))) return 0;
     while ((e = sec->child)) {
         cJSON_DetachItemViaPointer(sec, e);
@@ -316,7 +323,7 @@ static int merge_section(scn_loader *doc, const src_state *st, size_t k, int s,
             cJSON_DeleteItemFromObjectCaseSensitive(merged, e->string);
             if (!cJSON_AddItemToObject(merged, e->string, e)) goto fail;
         } else {
-            snprintf(tp, sizeof tp, "%s.%d", sections[s], cJSON_GetArraySize(merged));
+            snprintf(tp, sizeof tp, "%s.%d", sections[s], at++);
             snprintf(sp, sizeof sp, "%s.%d", sections[s], i++);
             if (!cJSON_AddItemToArray(merged, e)) goto fail;
         }
