@@ -67,6 +67,12 @@ typedef struct sl_load_options {
      * name in the messages about its value; NULL (or a NULL entry) for
      * "--set PATH=VALUE". */
     const char *const *set_names;
+    /* Memory. Non-zero: the most the load may hold at once, in bytes,
+     * memory_held (what the caller counts as taken already, other
+     * scenes say) included; past it the load fails, a big allocation
+     * with an error that names what needed the memory. */
+    size_t max_memory;
+    size_t memory_held;
 } sl_load_options;
 
 typedef struct sl_scene sl_scene;
@@ -90,6 +96,9 @@ sl_scene *sl_scene_load_string(const char *name, const char *text, size_t len,
                                const char *base_dir, const sl_load_options *opt,
                                sl_diag *diag);
 void sl_scene_free(sl_scene *s);
+
+/* The bytes the scene holds: what its load allocated and kept. */
+size_t sl_scene_memory(const sl_scene *s);
 
 /* One job of a scene: where its frames go and which frames it has. */
 typedef struct sl_job_info {
@@ -239,6 +248,10 @@ typedef struct sl_render_options {
      * filled it: progress within a long frame. */
     void (*band_done)(void *ctx, int done, int total);
     void *band_ctx;
+    /* Memory. Non-zero: the most the frame may hold at once, in bytes,
+     * the scene's own (sl_scene_memory) included (see
+     * sl_load_options.max_memory). */
+    size_t max_memory;
 } sl_render_options;
 
 /* Renders frame of job. opt and stats may be NULL. Returns NULL and fills
@@ -324,6 +337,10 @@ typedef struct sl_run_options {
      * sl_render_options.band_done), never two at a time and never while
      * done runs. */
     void (*frame_progress)(void *ctx, size_t index, int done, int total);
+    /* Memory. Non-zero: the most the run may hold at once, in bytes,
+     * the memory of the tasks' scenes included; a task that needs more
+     * fails (see sl_load_options.max_memory). */
+    size_t max_memory;
 } sl_run_options;
 
 /* Renders and writes every task, frames in parallel and each frame in

@@ -9,32 +9,60 @@
 #include "mem.h"
 #include "scene.h"
 
+/* A load's own budget, counting what it keeps. */
+static void load_begin(mem_scope *sc, const sl_load_options *opt)
+{
+    mem_scope_begin(sc, opt ? opt->max_memory : 0, opt ? opt->memory_held : 0, 1);
+}
+
 /* The handle over a loaded model, or NULL (doc freed, or its failure
- * already in diag when doc is NULL). */
-static sl_scene *scene_of(scn_doc *doc, const char *name, sl_diag *diag)
+ * already in diag when doc is NULL); ends the load's budget sc, saying
+ * in the messages added since diag held from entries that the limit
+ * was reached, if it was. */
+static sl_scene *scene_of(scn_doc *doc, const char *name, mem_scope *sc, sl_diag *diag,
+                          size_t from)
 {
     sl_scene *s = doc ? mem_malloc(sizeof *s) : NULL;
     sl_error e;
+    size_t i;
     if (doc && !s) {
         scn_free(doc);
         err_set(&e, name, 0, 0, NULL, "out of memory");
         err_push(diag, &e);
     }
-    if (s) s->doc = doc;
+    if (s) {
+        s->doc = doc;
+        s->bytes = mem_scope_bytes(sc);
+    }
+    for (i = from; i < diag->count; i++)
+        mem_scope_explain(sc, diag->items[i].message, sizeof diag->items[i].message);
+    mem_scope_end(sc);
     return s;
 }
 
 sl_scene *sl_scene_load(const char *path, const sl_load_options *opt,
                         sl_diag *diag)
 {
-    return scene_of(scn_load(path, opt, diag), path, diag);
+    mem_scope sc;
+    size_t from = diag->count;
+    load_begin(&sc, opt);
+    return scene_of(scn_load(path, opt, diag), path, &sc, diag, from);
 }
 
 sl_scene *sl_scene_load_string(const char *name, const char *text, size_t len,
                                const char *base_dir, const sl_load_options *opt,
                                sl_diag *diag)
 {
-    return scene_of(scn_load_text(name, text, len, base_dir, opt, diag), name, diag);
+    mem_scope sc;
+    size_t from = diag->count;
+    load_begin(&sc, opt);
+    return scene_of(scn_load_text(name, text, len, base_dir, opt, diag), name, &sc, diag,
+                    from);
+}
+
+size_t sl_scene_memory(const sl_scene *s)
+{
+    return s->bytes;
 }
 
 void sl_scene_free(sl_scene *s)
@@ -96,14 +124,18 @@ sl_image *sl_render(const sl_scene *s, size_t job, int frame,
                     const sl_render_options *opt, sl_stats *stats,
                     sl_error *err)
 {
-    sl_image *out = mem_calloc(1, sizeof *out);
-    if (!out) {
+    mem_scope sc;
+    sl_image *out;
+    mem_scope_begin(&sc, opt ? opt->max_memory : 0, s->bytes, 0);
+    if (!(out = mem_calloc(1, sizeof *out)))
         err_set(err, NULL, 0, 0, NULL, "out of memory");
-        return NULL;
+    else if (job_render(s->doc, job, frame, opt, NULL, out, stats, err) != 0) {
+        mem_free(out);
+        out = NULL;
     }
-    if (job_render(s->doc, job, frame, opt, NULL, out, stats, err) == 0) return out;
-    mem_free(out);
-    return NULL;
+    if (!out && err) mem_scope_explain(&sc, err->message, sizeof err->message);
+    mem_scope_end(&sc);
+    return out;
 }
 
 int sl_image_write(const sl_image *im, const char *path, sl_error *err)

@@ -28,9 +28,13 @@ int err_set(sl_error *e, const char *file, int line, int column,
     return -1;
 }
 
+/* The list is the caller's, outside every memory budget: a message is
+ * never lost to the limit it reports. */
 int err_push(sl_diag *d, const sl_error *e)
 {
+    mem_budget *b = mem_enter(NULL);
     sl_error *items = arr_grow(d->items, &d->cap, d->count + 1, sizeof *items);
+    mem_leave(b);
     if (!items) return -1;
     d->items = items;
     d->items[d->count++] = *e;

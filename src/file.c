@@ -71,11 +71,15 @@ int file_read(const char *path, file_buf *out, sl_error *err)
     else if ((uintmax_t)st.st_size >= SIZE_MAX) e = EFBIG;
     if (!e) {
         out->len = (size_t)st.st_size;
-        if (map_file(fd, out) != 0) e = read_whole(fd, out);
+        /* a mapping's pages are the page cache's, a read's are ours */
+        if (map_file(fd, out) != 0)
+            e = mem_afford((double)out->len + 1, err, path, "reading the file") ? -1
+                                                                                 : read_whole(fd, out);
     }
     close(fd);
     if (!e) return 0;
     file_free(out);
+    if (e < 0) return -1;
     if (e == EINVAL) return err_set(err, path, 0, 0, "", "cannot read: not a regular file");
     return err_set(err, path, 0, 0, "", "cannot read: %s", reason(e, why, sizeof why));
 }

@@ -11,6 +11,7 @@
 #include <unistd.h>
 #include "error.h"
 #include "job.h"
+#include "mem.h"
 #include "pool.h"
 #include "probe.h"
 #include "render.h"
@@ -24,6 +25,7 @@ typedef struct job_run {
     pthread_mutex_t lock;   /* guards next, failed and the done callback */
     size_t next;
     long failed;
+    mem_scope memory;       /* the run's budget */
 } job_run;
 
 static int cancelled(const job_run *r)
@@ -168,6 +170,7 @@ static void *job_worker(void *arg)
         sl_task_result res;
         job_task(r, i, rs, &probe, &res);
         if (cancelled(r)) break;
+        if (res.failed) mem_scope_explain(&r->memory, res.error.message, sizeof res.error.message);
         pthread_mutex_lock(&r->lock);
         r->failed += res.failed;
         if (r->opt->done) r->opt->done(r->opt->ctx, &res);
@@ -175,6 +178,17 @@ static void *job_worker(void *arg)
     }
     render_scratch_free(rs);
     return NULL;
+}
+
+/* The memory of the distinct scenes of tasks. */
+static size_t scenes_bytes(const sl_task *tasks, size_t n)
+{
+    size_t i, k, sum = 0;
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < i && tasks[k].scene != tasks[i].scene; k++) continue;
+        if (k == i) sum += tasks[i].scene->bytes;
+    }
+    return sum;
 }
 
 long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
@@ -194,7 +208,9 @@ long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
     r.render.cancel = opt->cancel;
     r.render.view = opt->view;
     if (pthread_mutex_init(&r.lock, NULL) != 0) return (long)n;
+    mem_scope_begin(&r.memory, opt->max_memory, scenes_bytes(tasks, n), 0);
     pool_run(frames, job_worker, &r);
+    mem_scope_end(&r.memory);
     pthread_mutex_destroy(&r.lock);
     return cancelled(&r) ? -1 : r.failed;
 }

@@ -13,6 +13,7 @@
 /* What the public handles are. */
 struct sl_scene {
     scn_doc *doc;
+    size_t bytes;   /* sl_scene_memory */
 };
 
 struct sl_image {

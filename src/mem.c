@@ -243,7 +243,7 @@ void mem_size_text(double n, char *buf, size_t size)
 
 /* The budget is read under its lock; the answer may be stale by the time
  * the allocation is made, which then fails as any other would. */
-int mem_afford(size_t n, sl_error *err, const char *file, const char *what, ...)
+int mem_afford(double n, sl_error *err, const char *file, const char *what, ...)
 {
     mem_budget *b = mem_current();
     char desc[400], need[32], limit[32], used[32];
@@ -253,16 +253,57 @@ int mem_afford(size_t n, sl_error *err, const char *file, const char *what, ...)
     pthread_mutex_lock(&b->lock);
     in_use = b->used;
     pthread_mutex_unlock(&b->lock);
-    if (n <= b->limit && in_use + (long long)n <= (long long)b->limit) return 0;
+    if (n <= (double)b->limit - (double)in_use) return 0;
     va_start(ap, what);
     vsnprintf(desc, sizeof desc, what, ap);
     va_end(ap);
-    mem_size_text((double)n, need, sizeof need);
+    mem_size_text(n, need, sizeof need);
     mem_size_text((double)b->limit, limit, sizeof limit);
-    if (in_use <= 0 || n > b->limit)
+    if (in_use <= 0 || n > (double)b->limit)
         return err_set(err, file, 0, 0, "", "%s needs %s, more than the memory limit of %s allows",
                        desc, need, limit);
     mem_size_text((double)in_use, used, sizeof used);
     return err_set(err, file, 0, 0, "", "%s needs %s, more than the memory limit of %s allows "
                    "with %s of it in use", desc, need, limit, used);
+}
+
+void mem_scope_begin(mem_scope *s, size_t limit, size_t held, int count)
+{
+    s->prev = NULL;
+    s->held = held;
+    s->entered = (limit || count) && mem_budget_init(&s->budget, limit) == 0;
+    if (!s->entered) return;
+    s->budget.used = (long long)held;
+    s->prev = mem_enter(&s->budget);
+}
+
+size_t mem_scope_bytes(mem_scope *s)
+{
+    long long used;
+    if (!s->entered) return 0;
+    pthread_mutex_lock(&s->budget.lock);
+    used = s->budget.used - (long long)s->held;
+    pthread_mutex_unlock(&s->budget.lock);
+    return used > 0 ? (size_t)used : 0;
+}
+
+void mem_scope_explain(mem_scope *s, char *msg, size_t size)
+{
+    char limit[32];
+    size_t len = strlen(msg), refused;
+    if (!s->entered || !s->budget.limit || !strstr(msg, "out of memory")) return;
+    pthread_mutex_lock(&s->budget.lock);
+    refused = s->budget.refused;
+    pthread_mutex_unlock(&s->budget.lock);
+    if (!refused) return;
+    mem_size_text((double)s->budget.limit, limit, sizeof limit);
+    snprintf(msg + len, size - len, " (the memory limit of %s was reached)", limit);
+}
+
+void mem_scope_end(mem_scope *s)
+{
+    if (!s->entered) return;
+    mem_leave(s->prev);
+    mem_budget_destroy(&s->budget);
+    s->entered = 0;
 }

@@ -58,11 +58,35 @@ void mem_leave(mem_budget *prev);
 /* The calling thread's budget, or NULL. */
 mem_budget *mem_current(void);
 
+/* One call of the public API under a budget of its own (mem_scope_begin
+ * to mem_scope_end, on the calling thread). */
+typedef struct mem_scope {
+    mem_budget budget;
+    mem_budget *prev;
+    size_t held;
+    int entered;          /* 0: the call runs under its caller's budget */
+} mem_scope;
+
+/* Gives the call a budget of limit bytes of which held (what it works
+ * on, loaded before) count as used, when limit is non-zero or count
+ * asks for the bytes to be counted anyway; otherwise, or when no budget
+ * can be made, the call goes on under the thread's budget, if any. */
+void mem_scope_begin(mem_scope *s, size_t limit, size_t held, int count);
+/* The bytes the call allocated less those it released, held not
+ * included; 0 when it counted nothing. */
+size_t mem_scope_bytes(mem_scope *s);
+/* When the budget has refused an allocation and msg says that memory
+ * ran out, adds to it (size bytes, a NUL-terminated message) that the limit
+ * was reached. */
+void mem_scope_explain(mem_scope *s, char *msg, size_t size);
+void mem_scope_end(mem_scope *s);
+
 /* Checks, before a big allocation, that the calling thread's budget has
- * room for n bytes more. Returns 0, or -1 with err filled (for file)
+ * room for n bytes more (a double, so that a caller's product of counts
+ * cannot overflow first). Returns 0, or -1 with err filled (for file)
  * naming what needs the memory, which the printf-style what describes
  * ("the frame buffer of 640x480 at 4x4 samples"). */
-int mem_afford(size_t n, sl_error *err, const char *file,
+int mem_afford(double n, sl_error *err, const char *file,
                const char *what, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))

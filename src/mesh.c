@@ -30,6 +30,16 @@ static void *alloc_n(size_t n, size_t size)
     return mem_malloc((n ? n : 1) * size);
 }
 
+/* A vertex's position, normal and uv, a face's start and a corner's
+ * index, and as much again for the reader's own arrays. */
+int mesh_afford(const char *path, double nverts, double nfaces, double ncorners,
+                sl_error *err)
+{
+    double bytes = 2 * (nverts * 8 * sizeof(float) + (nfaces + ncorners) * sizeof(uint32_t));
+    return mem_afford(bytes, err, path, "the mesh of %.0f vertices and %.0f faces", nverts,
+                      nfaces);
+}
+
 int mesh_alloc(mesh *m, uint32_t nverts, uint32_t nfaces, uint32_t ncorners,
                int with_normals, int with_uvs)
 {

@@ -23,6 +23,13 @@ typedef struct mesh {
 
 void mesh_free(mesh *m);
 
+/* Checks before a mesh file's arrays are made that the memory budget has
+ * room for nverts vertices and nfaces faces of ncorners corners, with
+ * what a reader needs besides (mem_afford). Returns 0, or -1 with err
+ * filled for path. */
+int mesh_afford(const char *path, double nverts, double nfaces, double ncorners,
+                sl_error *err);
+
 /* Allocates a mesh of nverts vertices (with normal and uv arrays when asked)
  * and nfaces faces of ncorners corners in all; face_start[nfaces] is set to
  * ncorners. Returns 0, or -1 leaving m empty. */

@@ -393,7 +393,10 @@ int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, sl_error *err)
     r.path = path;
     r.err = err;
     r.m = m;
-    if (count_file(src, &n, path, err) < 0) return -1;
+    if (count_file(src, &n, path, err) < 0 ||
+        mesh_afford(path, (double)(n.v > n.vt ? n.v : n.vt), (double)n.f, (double)n.corners,
+                    err) < 0)
+        return -1;
     r.use_vt = n.with_vt > 0;
     r.use_vn = n.corners > 0 && n.with_vn == n.corners;
     r.tv = (uint32_t)n.v;

@@ -494,6 +494,16 @@ static void fl_move(face_list *fl, mesh *m)
     memset(fl, 0, sizeof *fl);
 }
 
+/* The faces the header promises, strips counted as one each. */
+static double faces_of(const ply_header *h)
+{
+    double n = 0;
+    int k;
+    for (k = 0; k < h->nelements; k++)
+        if (h->el[k].kind == EL_FACE || h->el[k].kind == EL_STRIPS) n += h->el[k].count;
+    return n;
+}
+
 int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err)
 {
     ply_reader r;
@@ -512,7 +522,9 @@ int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err)
         err_set(err, path, 0, 0, NULL, "out of memory");
         goto fail;
     }
-    if (read_header(&r, h) < 0) goto fail;
+    if (read_header(&r, h) < 0 || mesh_afford(path, h->nverts, faces_of(h), 3 * faces_of(h),
+                                              err) < 0)
+        goto fail;
     if (mesh_alloc(m, h->nverts, 0, 0, h->has_role[R_NX] && h->has_role[R_NY] && h->has_role[R_NZ],
                    h->has_role[R_U] && h->has_role[R_V]) < 0 ||
         fl_reserve(&fl, 0, 0) < 0) {

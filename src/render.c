@@ -293,6 +293,20 @@ static void finish_view(sl_view view, img *out)
     }
 }
 
+/* What frame f's buffers take before its first polygon: the image's
+ * planes and, for each of threads, a band of sample rows. Returns 0, or
+ * -1 with err filled when the memory budget has no room for them. */
+static int afford_frame(const scn_frame *f, int threads, sl_error *err)
+{
+    const render_settings *r = &f->render;
+    double n = samples_of(r), planes = 4 + (r->aovs & AOV_DEPTH ? 1 : 0) +
+                                       (r->aovs & AOV_NORMAL ? 3 : 0);
+    double image = (double)r->width * r->height * planes;
+    double band = (double)r->width * n * (BAND_SAMPLES + n) * (planes + 1);
+    return mem_afford((image + threads * band) * sizeof(float), err, NULL,
+                      "the frame buffer of %dx%d at %gx%g samples", r->width, r->height, n, n);
+}
+
 render_scratch *render_scratch_new(void)
 {
     return mem_calloc(1, sizeof(render_scratch));
@@ -324,6 +338,8 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     pool.cancel = opt ? opt->cancel : NULL;
     pool.band_done = opt ? opt->band_done : NULL;
     pool.band_ctx = opt ? opt->band_ctx : NULL;
+    memset(out, 0, sizeof *out);
+    if (afford_frame(f, opt && opt->threads > 1 ? opt->threads : 1, err)) return -1;
     if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
     if (opt && opt->probe) {
         if (probe_aim(opt->probe, &f->render, samples_of(&f->render), &probe, err)) {

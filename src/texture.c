@@ -25,7 +25,11 @@ int tex_check_size(const char *path, long long width, long long height,
         return err_set(err, path, 0, 0, "",
                        "texture is %lld x %lld texels; the limit is %d per side",
                        width, height, LIM_TEXTURE_MAX);
-    return 0;
+    /* the chain, 4/3 of level 0 in RGB floats, and the decoder's rows,
+     * 16-bit RGBA at most */
+    return mem_afford((double)width * (double)height * (4.0 / 3 * 3 * sizeof(float) + 8), err,
+                      path, "the texture of %lld x %lld texels with its mip levels", width,
+                      height);
 }
 
 /* Level sizes halve, rounding down, to 1 x 1: one level more than there

@@ -7,7 +7,8 @@
 #include "texture.h"
 
 /* Returns 0 when a width x height image is a texture we take, else -1
- * with err saying why (no texels, or a side over LIM_TEXTURE_MAX). The
+ * with err saying why (no texels, a side over LIM_TEXTURE_MAX, or more
+ * memory than the budget has room for: mem_afford). The
  * decoders call it before they allocate anything for the texels. */
 int tex_check_size(const char *path, long long width, long long height,
                    sl_error *err);

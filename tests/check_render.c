@@ -578,7 +578,7 @@ START_TEST(bands_on_threads_give_identical_pixels)
     /* A Phong-lit sphere over several bands, on 1 and on 3 threads: the
      * bands are independent, so every float of the image is the same. */
     fixture x;
-    sl_render_options opt = {3, NULL, SL_VIEW_LIT, NULL, NULL, NULL};
+    sl_render_options opt = {3, NULL, SL_VIEW_LIT, NULL, NULL, NULL, 0};
     sl_error e;
     img one;
     mesh *m;
@@ -611,7 +611,7 @@ START_TEST(cancel_flag_stops_the_frame)
 {
     fixture x;
     volatile sig_atomic_t stop = 1;
-    sl_render_options opt = {2, &stop, SL_VIEW_LIT, NULL, NULL, NULL};
+    sl_render_options opt = {2, &stop, SL_VIEW_LIT, NULL, NULL, NULL, 0};
     sl_error e;
     fx_init(&x);
     fx_object(&x, fx_square(&x, 0, 0, 1, -2), 0, SHADE_FLAT);

@@ -16,6 +16,8 @@ typedef struct cli {
     char **set_names;   /* owned: the option that gave each, as written */
     size_t nsets;
     int threads;        /* 0: online CPUs */
+    size_t max_memory;  /* --max-memory, or half the physical memory; 0: none */
+    int has_max_memory;
     int has_frames, first, last; /* --frames */
     int shard_k, shard_n;
     int check, list, deps, stats, quiet, resume;

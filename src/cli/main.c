@@ -11,7 +11,8 @@
 
 enum {
     OPT_SHADING = 256, OPT_SAMPLES, OPT_SHARD, OPT_LIST, OPT_CHECK, OPT_STATS,
-    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_VIEW, OPT_PROBE, OPT_FIT, OPT_FORMAT
+    OPT_PROGRESS, OPT_RESUME, OPT_VERSION, OPT_VIEW, OPT_PROBE, OPT_FIT, OPT_FORMAT,
+    OPT_MAX_MEMORY
 };
 
 static const char usage_text[] =
@@ -31,6 +32,8 @@ static const char usage_text[] =
     "      --fit             frame every object: -D camera.fit=true\n"
     "  -j, --threads N       worker threads (default: online CPUs)\n"
     "      --shard K/N       render only share K of N of the frame list\n"
+    "      --max-memory SIZE the most memory a run may take, e.g. 512M or 4G\n"
+    "                        (default: half the physical memory; 0: no limit)\n"
     "      --list            print the output paths and exit\n"
     "  -M, --deps            print make rules for every output and exit\n"
     "      --check           validate every file, report every error, render nothing\n"
@@ -220,6 +223,40 @@ static int set_threads(cli *c, const char *arg)
     return 0;
 }
 
+/* --max-memory SIZE: bytes, or a number with K, M, G or T (powers of
+ * 1024, "KiB" and "KB" alike), a fraction allowed: "1.5G". */
+static int set_max_memory(cli *c, const char *arg)
+{
+    static const char units[] = "KMGT";
+    const char *u;
+    char *end;
+    double v = strtod(arg, &end), scale = 1;
+    if (end != arg && *end && (u = strchr(units, *end & ~0x20)) != NULL) {
+        scale = (double)(1ull << (10 * (u - units + 1)));
+        end++;
+        if ((*end == 'i' || *end == 'I') && (end[1] == 'B' || end[1] == 'b')) end += 2;
+        else if (*end == 'B' || *end == 'b') end++;
+    }
+    if (end == arg || *end || !(v >= 0) || arg[0] < '0' || arg[0] > '9' ||
+        v * scale >= 18446744073709551616.0) {
+        cli_usage_error("--max-memory takes a size, e.g. 512M or 4G, not '%s'", arg);
+        return -1;
+    }
+    c->max_memory = (size_t)(v * scale);
+    c->has_max_memory = 1;
+    return 0;
+}
+
+/* Half the physical memory, or no limit when it is not known. */
+static size_t default_max_memory(void)
+{
+#ifdef _SC_PHYS_PAGES
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+    if (pages > 0 && size > 0) return (size_t)((double)pages * (double)size / 2);
+#endif
+    return 0;
+}
+
 /* --format png|exr. */
 static int set_format(cli *c, const char *f)
 {
@@ -280,6 +317,7 @@ static const struct option longs[] = {
     {"fit", no_argument, NULL, OPT_FIT},
     {"threads", required_argument, NULL, 'j'},
     {"shard", required_argument, NULL, OPT_SHARD},
+    {"max-memory", required_argument, NULL, OPT_MAX_MEMORY},
     {"list", no_argument, NULL, OPT_LIST},
     {"deps", no_argument, NULL, 'M'},
     {"check", no_argument, NULL, OPT_CHECK},
@@ -322,6 +360,7 @@ static int take_option(cli *c, int ch, char **argv)
     case OPT_FIT: return add_set(c, "camera.fit", "true", option_given(argv, given, sizeof given));
     case 'j': return set_threads(c, optarg);
     case OPT_SHARD: return set_shard(c, optarg);
+    case OPT_MAX_MEMORY: return set_max_memory(c, optarg);
     case OPT_LIST: c->list = 1; return 0;
     case 'M': c->deps = 1; return 0;
     case OPT_CHECK: c->check = 1; return 0;
@@ -374,6 +413,7 @@ static int parse_args(cli *c, int argc, char **argv)
     opterr = 0;
     while ((ch = getopt_long(argc, argv, ":o:s:f:D:j:Mqh", longs, NULL)) != -1)
         if ((r = take_option(c, ch, argv)) != 0) return r;
+    if (!c->has_max_memory) c->max_memory = default_max_memory();
     c->files = argv + optind;
     c->nfiles = argc - optind;
     if (c->nfiles == 0) {
@@ -517,8 +557,11 @@ static int load_all(const cli *c, sl_scene **scenes, sl_diag *diags)
     opt.set_names = (const char *const *)c->set_names;
     opt.nsets = c->nsets;
     opt.shading = c->shading;
+    opt.max_memory = c->max_memory;
     for (i = 0; i < c->nfiles; i++) {
+        /* the scenes loaded before count against --max-memory */
         scenes[i] = load_file(c->files[i], &opt, &diags[i]);
+        if (scenes[i]) opt.memory_held += sl_scene_memory(scenes[i]);
         print_diag(&diags[i], c->quiet);
         /* A mesh file that cannot be read fails only its jobs' frames,
          * but --check is there to find it. */

@@ -354,6 +354,7 @@ static long render_to_stdout(progress *g, const plan *p)
                  : cpus > SL_MAX_THREADS        ? SL_MAX_THREADS
                                                 : (int)cpus;
     ro.cancel = &stop_signal;
+    ro.max_memory = g->c->max_memory;
     ro.band_done = on_stdout_bands;
     ro.band_ctx = g;
     im = sl_render(t->scene, t->job, t->frame, &ro, &r.stats, &r.error);
@@ -390,6 +391,7 @@ static int render_plan(const cli *c, const plan *p, const sl_diag *loaded)
     seed_seen(&g, loaded, c->nfiles);
     memset(&opt, 0, sizeof opt);
     opt.threads = c->threads;
+    opt.max_memory = c->max_memory;
     opt.resume = c->resume;
     opt.view = c->view;
     opt.probe = c->probe;

@@ -1,0 +1,225 @@
+/* Memory budgets: max_memory of the load, render and run options, and
+ * --max-memory, refuse what needs more with an error that names it. */
+#include <check.h>
+#include <stdio.h>
+#include <string.h>
+#include "mem.h"
+#include "scanlit.h"
+#include "testpng.h"
+#include "testsuite.h"
+
+#define MiB (1024 * 1024)
+
+static char err[16384];
+
+static sl_scene *load(const char *path, size_t max_memory, size_t held, sl_diag *d)
+{
+    sl_load_options opt;
+    memset(&opt, 0, sizeof opt);
+    opt.max_memory = max_memory;
+    opt.memory_held = held;
+    sl_diag_init(d);
+    return sl_scene_load(path, &opt, d);
+}
+
+/* The first error of d, or "". */
+static const char *first_error(const sl_diag *d)
+{
+    size_t i;
+    for (i = 0; i < d->count; i++)
+        if (d->items[i].severity == SL_ERROR) return d->items[i].message;
+    return "";
+}
+
+START_TEST(a_scene_counts_what_its_load_kept)
+{
+    sl_diag d;
+    sl_scene *s = load("scenes/textured.json", 0, 0, &d);
+    ck_assert_ptr_nonnull(s);
+    /* the 512 x 256 texture's chain alone is 2 MiB of floats */
+    ck_assert_uint_gt(sl_scene_memory(s), 2 * MiB);
+    ck_assert_uint_lt(sl_scene_memory(s), 8 * MiB);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
+/* A texture that cannot be loaded fails the frames that need it: the
+ * scene is there, with the error. */
+START_TEST(a_texture_past_the_load_limit_is_named)
+{
+    sl_diag d;
+    sl_scene *s = load("scenes/textured.json", 1 * MiB, 0, &d);
+    sl_scene_free(s);
+    ck_assert_msg(strstr(first_error(&d), "the texture of 512 x 256 texels with its mip levels "
+                                          "needs 3.0 MiB, more than the memory limit of 1.0 MiB "
+                                          "allows"),
+                  "%s", first_error(&d));
+    sl_diag_free(&d);
+}
+END_TEST
+
+START_TEST(memory_held_counts_against_the_load_limit)
+{
+    sl_diag d;
+    sl_scene *s = load("scenes/textured.json", 64 * MiB, 63 * MiB, &d);
+    sl_scene_free(s);
+    ck_assert_msg(strstr(first_error(&d), "with 63 MiB of it in use"), "%s", first_error(&d));
+    sl_diag_free(&d);
+}
+END_TEST
+
+START_TEST(a_small_load_limit_is_out_of_memory_saying_so)
+{
+    sl_diag d;
+    sl_scene *s = load("scenes/shading.json", 200, 0, &d);
+    ck_assert_ptr_null(s);
+    ck_assert_msg(strstr(first_error(&d), "out of memory (the memory limit of 200 bytes was "
+                                          "reached)"),
+                  "%s", first_error(&d));
+    sl_diag_free(&d);
+}
+END_TEST
+
+START_TEST(a_frame_past_the_render_limit_is_named_with_its_size)
+{
+    sl_render_options ro;
+    sl_diag d;
+    sl_error e;
+    sl_scene *s = load("scenes/shading.json", 0, 0, &d);
+    ck_assert_ptr_nonnull(s);
+    memset(&ro, 0, sizeof ro);
+    ro.max_memory = 2 * MiB;
+    ck_assert_ptr_null(sl_render(s, 0, 1, &ro, NULL, &e));
+    ck_assert_msg(strstr(e.message, "the frame buffer of 960x360 at 1x1 samples needs "),
+                  "%s", e.message);
+    ck_assert_msg(strstr(e.message, "more than the memory limit of 2.0 MiB allows"), "%s",
+                  e.message);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
+START_TEST(a_frame_within_the_render_limit_renders)
+{
+    sl_render_options ro;
+    sl_diag d;
+    sl_error e;
+    sl_image *im;
+    sl_scene *s = load("scenes/shading.json", 0, 0, &d);
+    ck_assert_ptr_nonnull(s);
+    memset(&ro, 0, sizeof ro);
+    ro.threads = 2;
+    ro.max_memory = 64 * MiB;
+    im = sl_render(s, 0, 1, &ro, NULL, &e);
+    ck_assert_msg(im != NULL, "%s", e.message);
+    sl_image_free(im);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
+static void keep_error(void *ctx, const sl_task_result *r)
+{
+    if (r->failed) snprintf(ctx, sizeof r->error.message, "%s", r->error.message);
+}
+
+/* The scene's own memory counts too: 3 MiB of texture and a 3 MiB frame
+ * do not fit in 5 MiB, though each would. */
+START_TEST(a_run_counts_its_scenes_against_its_limit)
+{
+    sl_run_options opt;
+    sl_task t;
+    sl_diag d;
+    char msg[768] = "", out[600], tmp[512];
+    sl_scene *s = load("scenes/textured.json", 0, 0, &d);
+    ck_assert_ptr_nonnull(s);
+    snprintf(out, sizeof out, "%s/textured.png", ts_dir("memory", tmp, sizeof tmp));
+    t.scene = s;
+    t.job = 0;
+    t.frame = 1;
+    t.output = out;
+    memset(&opt, 0, sizeof opt);
+    opt.threads = 1;
+    opt.max_memory = 5 * MiB;
+    opt.done = keep_error;
+    opt.ctx = msg;
+    ck_assert_int_eq(sl_run(&t, 1, &opt), 1);
+    ck_assert_msg(strstr(msg, "the frame buffer of 480x360 at 1x1 samples needs") &&
+                      strstr(msg, "of it in use"),
+                  "%s", msg);
+    opt.max_memory = 64 * MiB;
+    ck_assert_int_eq(sl_run(&t, 1, &opt), 0);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
+/* The budget of one thread is not another's: the pool's workers charge
+ * their caller's, and a thread outside it none. */
+START_TEST(budgets_are_per_call)
+{
+    mem_scope a;
+    void *p;
+    mem_scope_begin(&a, 100, 0, 0);
+    ck_assert_ptr_null(mem_malloc(101));
+    p = mem_malloc(60);
+    ck_assert_ptr_nonnull(p);
+    ck_assert_ptr_null(mem_malloc(60));
+    ck_assert_uint_eq(mem_scope_bytes(&a), 60);
+    mem_free(p);
+    ck_assert_uint_eq(mem_scope_bytes(&a), 0);
+    mem_scope_end(&a);
+    p = mem_malloc(1000);
+    ck_assert_ptr_nonnull(p);
+    mem_free(p);
+}
+END_TEST
+
+static int scanlit(const char *args)
+{
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "%s/scanlit %s >/dev/null", ts_build(), args);
+    return tp_run(cmd, err, sizeof err);
+}
+
+START_TEST(max_memory_option_fails_the_frame_naming_the_buffer)
+{
+    char cmd[1024], tmp[512];
+    snprintf(cmd, sizeof cmd, "--max-memory 10M -s 1920x1080 --samples 4 -o %s/big.png "
+             "scenes/shading.json", ts_dir("memory", tmp, sizeof tmp));
+    ck_assert_int_eq(scanlit(cmd), 1);
+    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 42 MiB, "
+                              "more than the memory limit of 10 MiB allows"),
+                  "%s", err);
+}
+END_TEST
+
+START_TEST(max_memory_option_takes_sizes_with_units)
+{
+    char cmd[1024], tmp[512];
+    snprintf(cmd, sizeof cmd, "--max-memory 1.5GiB -s 64x48 -o %s/small.png scenes/shading.json",
+             ts_dir("memory", tmp, sizeof tmp));
+    ck_assert_msg(scanlit(cmd) == 0, "%s", err);
+    ck_assert_int_eq(scanlit("--max-memory 12Q scenes/shading.json"), 2);
+    ck_assert_msg(strstr(err, "--max-memory takes a size, e.g. 512M or 4G, not '12Q'"), "%s",
+                  err);
+    ck_assert_int_eq(scanlit("--max-memory -1 scenes/shading.json"), 2);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("memory");
+    ts_add(s, "scene_memory", a_scene_counts_what_its_load_kept, 0);
+    ts_add(s, "texture_named", a_texture_past_the_load_limit_is_named, 0);
+    ts_add(s, "memory_held", memory_held_counts_against_the_load_limit, 0);
+    ts_add(s, "small_load_limit", a_small_load_limit_is_out_of_memory_saying_so, 0);
+    ts_add(s, "frame_named", a_frame_past_the_render_limit_is_named_with_its_size, 0);
+    ts_add(s, "frame_fits", a_frame_within_the_render_limit_renders, 0);
+    ts_add(s, "run_counts_scenes", a_run_counts_its_scenes_against_its_limit, 0);
+    ts_add(s, "per_call", budgets_are_per_call, 0);
+    ts_add(s, "cli_frame_named", max_memory_option_fails_the_frame_naming_the_buffer, 0);
+    ts_add(s, "cli_units", max_memory_option_takes_sizes_with_units, 0);
+    return ts_run(s);
+}
