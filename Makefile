@@ -11,6 +11,9 @@ MANDIR   = $(PREFIX)/share/man
 ifeq ($(SANITIZE),1)
 BUILD   ?= build-san
 SANFLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+else ifeq ($(TSAN),1)
+BUILD   ?= build-tsan
+SANFLAGS = -fsanitize=thread
 else
 BUILD   ?= build
 SANFLAGS =
@@ -170,6 +173,46 @@ uninstall:
 	    $(DESTDIR)$(MANDIR)/man5/scanlit-scene.5
 
 clean:
-	rm -rf build build-san out
+	rm -rf build build-san build-tsan build-fuzz out
 
+# ---- fuzzing, ThreadSanitizer, lint ----
+
+# libFuzzer targets of tests/fuzz, built by clang with ASan and UBSan into
+# build-fuzz, each run for FUZZ_SECONDS (see tests/fuzz/run.sh).
+FUZZ_SECONDS ?= 60
+FUZZ_CC       = clang
+FUZZ_SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+FUZZ_TARGETS  = scene render obj ply png exr
+FUZZ_BIN      = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)
+FUZZ_OBJ      = $(patsubst tests/fuzz/%.c,$(BUILD)/obj/fuzz/%.o,$(wildcard tests/fuzz/*.c))
+
+.PHONY: fuzz fuzz-bin tsan
+
+fuzz: deps
+	@$(MAKE) --no-print-directory BUILD=build-fuzz CC=$(FUZZ_CC) \
+	    SANFLAGS='$(FUZZ_SAN) -fsanitize=fuzzer-no-link' fuzz-bin
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) sh tests/fuzz/run.sh build-fuzz $(FUZZ_TARGETS)
+
+fuzz-bin: $(FUZZ_BIN) $(BUILD)/fuzz/scene.dict
+
+$(BUILD)/obj/fuzz/%.o: tests/fuzz/%.c
+	@mkdir -p $(dir $@)
+	$(call compile,$(LIB_CPPFLAGS))
+
+$(FUZZ_BIN): $(BUILD)/fuzz/%: $(BUILD)/obj/fuzz/%.o $(BUILD)/obj/fuzz/fuzz_files.o $(LIB)
+	@mkdir -p $(dir $@)
+	$(call link,$^ $(LIBS)) -fsanitize=fuzzer
+
+# The scene format's keys, from the loader's own lists.
+$(BUILD)/fuzz/scene.dict: tests/fuzz/scene_dict.sh $(wildcard src/scene*.c) src/model.c
+	@mkdir -p $(dir $@)
+	sh tests/fuzz/scene_dict.sh src > $@
+
+# Every Check suite under ThreadSanitizer, in build-tsan; a race report
+# fails the suite (or the tool a suite runs) with status 66.
+tsan: deps
+	@TSAN_OPTIONS="suppressions=$(CURDIR)/tests/tsan.supp $$TSAN_OPTIONS" \
+	    $(MAKE) --no-print-directory TSAN=1 check
+
+-include $(patsubst %.o,%.d,$(FUZZ_OBJ))
 -include $(patsubst %.o,%.d,$(LIB_OBJ) $(CLI_OBJ) $(TEST_OBJ) $(TEST_SUPPORT_OBJ) $(BENCH_OBJ))

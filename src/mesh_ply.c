@@ -317,14 +317,19 @@ static int read_value(ply_reader *r, ply_type t, double *out)
     return r->format == FMT_ASCII ? read_ascii(r, t, out) : read_binary(r, t, out);
 }
 
-/* Reads a list's item count. Returns the count, or -1. */
-static long read_count(ply_reader *r, ply_type t)
+/* Reads the item count of list pr, refusing one that the rest of the file
+ * cannot hold before anything is sized by it. Returns the count, or -1. */
+static long read_count(ply_reader *r, const ply_prop *pr)
 {
     const unsigned char *at = r->p;
+    /* the least bytes an item takes: its size, or one digit */
+    long item = r->format == FMT_ASCII ? 1 : (long)type_info[pr->type].size;
     double n;
-    if (read_value(r, t, &n) < 0) return -1;
+    if (read_value(r, pr->count_type, &n) < 0) return -1;
     if (!(n >= 0 && n <= 0x7fffffff) || n != (long)n)
         return fail_at(r, at, "bad list count %g", n);
+    if ((long)n > (r->end - r->p) / item)
+        return fail_at(r, at, "list of %ld items: more than the file holds", (long)n);
     return (long)n;
 }
 
@@ -332,7 +337,7 @@ static long read_count(ply_reader *r, ply_type t)
 static int skip_prop(ply_reader *r, const ply_prop *pr)
 {
     double x;
-    long n = pr->count_type == T_NONE ? 1 : read_count(r, pr->count_type);
+    long n = pr->count_type == T_NONE ? 1 : read_count(r, pr);
     if (n < 0) return -1;
     if (r->format != FMT_ASCII) {
         if (r->end - r->p < (ptrdiff_t)n * type_info[pr->type].size)
@@ -417,7 +422,7 @@ static int read_index(ply_reader *r, ply_type t, uint32_t nverts, int allow_rest
  * dropped, but still counts for the alternation. */
 static int read_strip(ply_reader *r, const ply_prop *pr, uint32_t nverts, face_list *fl)
 {
-    long n = read_count(r, pr->count_type), i, k = 0, a = 0, b = 0, c;
+    long n = read_count(r, pr), i, k = 0, a = 0, b = 0, c;
     if (n < 0) return -1;
     if (fl_reserve(fl, (uint64_t)n, 3 * (uint64_t)n) < 0)
         return fail_at(r, r->p, "out of memory");
@@ -446,7 +451,7 @@ static int read_strip(ply_reader *r, const ply_prop *pr, uint32_t nverts, face_l
 static int read_polygon(ply_reader *r, const ply_prop *pr, uint32_t nverts, face_list *fl)
 {
     const unsigned char *at = r->p;
-    long n = read_count(r, pr->count_type), i, c;
+    long n = read_count(r, pr), i, c;
     if (n < 0) return -1;
     if (n < 3) return fail_at(r, at, "face %u: %ld corners (a face needs at least 3)", fl->nf, n);
     if (fl_reserve(fl, 1, (uint64_t)n) < 0) return fail_at(r, at, "out of memory");

@@ -786,11 +786,22 @@ START_TEST(ply_errors_name_line_or_byte)
     snprintf(want, sizeof want, "in element 'face' declared here, at byte %ld: index 9 out of "
              "range (mesh has 4 vertices)", h + 184);
     load_fails(path, 16, want);
+    /* cut short: the triangle's three indices no longer fit after its
+     * count (a uchar at 140+18+17) */
     snprintf(path, sizeof path, "%s/short.ply", tmp);
     h = write_binary_ply(path, 1, 3, 2);
-    snprintf(want, sizeof want, "in element 'face' declared here, at byte %ld: data ends early",
-             h + 184);
+    snprintf(want, sizeof want, "in element 'face' declared here, at byte %ld: list of 3 items: "
+             "more than the file holds", h + 175);
     load_fails(path, 16, want);
+}
+END_TEST
+
+START_TEST(ply_list_count_beyond_file_fails_before_sizing)
+{
+    /* a strip of 10^9 indices in a file of a few bytes: refused at its
+     * count, before room for them is made */
+    load_fails("tests/data/bad_list_count.ply", 14,
+               "list of 1000000000 items: more than the file holds");
 }
 END_TEST
 
@@ -966,6 +977,7 @@ int main(void)
     add(s, "ply_tristrips_keep_orientation", ply_tristrips_keep_orientation);
     add(s, "ply_binary_both_byte_orders", ply_binary_both_byte_orders);
     add(s, "ply_errors_name_line_or_byte", ply_errors_name_line_or_byte);
+    add(s, "ply_list_count_beyond_file_fails_before_sizing", ply_list_count_beyond_file_fails_before_sizing);
     add(s, "load_file_picks_format_by_content", load_file_picks_format_by_content);
     add(s, "load_file_without_faces_fails", load_file_without_faces_fails);
     add(s, "load_file_of_a_whole_page", load_file_of_a_whole_page);

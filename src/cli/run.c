@@ -43,9 +43,12 @@ typedef struct progress {
 
 static volatile sig_atomic_t stop_signal;
 
+/* Keeps errno as the interrupted code had it. */
 static void on_signal(int sig)
 {
+    int saved = errno;
     stop_signal = sig;
+    errno = saved;
 }
 
 static void plan_free(plan *p)
