@@ -186,7 +186,7 @@ FUZZ_TARGETS  = scene render obj ply png exr
 FUZZ_BIN      = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)
 FUZZ_OBJ      = $(patsubst tests/fuzz/%.c,$(BUILD)/obj/fuzz/%.o,$(wildcard tests/fuzz/*.c))
 
-.PHONY: fuzz fuzz-bin tsan
+.PHONY: fuzz fuzz-bin tsan memcheck-demo lint
 
 fuzz: deps
 	@$(MAKE) --no-print-directory BUILD=build-fuzz CC=$(FUZZ_CC) \
@@ -213,6 +213,19 @@ $(BUILD)/fuzz/scene.dict: tests/fuzz/scene_dict.sh $(wildcard src/scene*.c) src/
 tsan: deps
 	@TSAN_OPTIONS="suppressions=$(CURDIR)/tests/tsan.supp $$TSAN_OPTIONS" \
 	    $(MAKE) --no-print-directory TSAN=1 check
+
+# make demo's renders under valgrind, into $(BUILD)/memcheck-demo: no
+# invalid access and no leak of any kind, reachable ones included.
+memcheck-demo: deps
+	@$(MAKE) --no-print-directory all
+	@rm -rf $(BUILD)/memcheck-demo && mkdir -p $(BUILD)/memcheck-demo
+	cd $(BUILD)/memcheck-demo && valgrind -q --leak-check=full --show-leak-kinds=all \
+	    --errors-for-leak-kinds=all --error-exitcode=9 $(CURDIR)/$(BIN) $(SCENES:%=$(CURDIR)/%)
+
+# cppcheck and clang-tidy; see tests/lint.sh for what they may not say.
+lint: deps
+	@LINT_CFLAGS="$(PKG_CFLAGS) $(CHECK_CFLAGS)" \
+	    LINT_CJSON="$$(pkg-config --cflags-only-I libcjson)" sh tests/lint.sh
 
 -include $(patsubst %.o,%.d,$(FUZZ_OBJ))
 -include $(patsubst %.o,%.d,$(LIB_OBJ) $(CLI_OBJ) $(TEST_OBJ) $(TEST_SUPPORT_OBJ) $(BENCH_OBJ))

@@ -124,7 +124,7 @@ static int add_set(cli *c, const char *path, const char *value, const char *give
 static int read_int(const char *s, const char *end, long lo, long hi, long *v)
 {
     char *stop;
-    if (!*s || s == end || (*s != '-' && (*s < '0' || *s > '9'))) return -1;
+    if (s == end || !*s || (*s != '-' && (*s < '0' || *s > '9'))) return -1;
     *v = strtol(s, &stop, 10);
     if (stop != (end ? end : s + strlen(s))) return -1;
     return *v < lo || *v > hi ? -1 : 0;
