@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "file.h"
+#include "mesh_io.h"
 #include "scene.h"
 
 /* The entry point libFuzzer calls with each input. */
@@ -28,5 +29,16 @@ file_buf fuzz_buf(const uint8_t *data, size_t size);
  * returns, diag getting the messages; NULL with nothing in diag when an
  * input asks for primitives finer than the fuzzer takes (fuzz_files.c). */
 scn_doc *fuzz_scene(const uint8_t *data, size_t size, sl_diag *diag);
+
+/* Loads a scene input as fuzz_scene does and builds the first frame of
+ * each of its first max_jobs jobs, handing each frame built to each (NULL:
+ * none) before freeing it. */
+void fuzz_frames(const uint8_t *data, size_t size, size_t max_jobs,
+                 void (*each)(scn_frame *f));
+
+/* Loads the input with load (mesh_io.h) as the file name, and gives what
+ * it loads normals when it has none. */
+void fuzz_mesh(const uint8_t *data, size_t size, const char *name,
+               int (*load)(mesh *, const char *, const mesh_src *, sl_error *));
 
 #endif

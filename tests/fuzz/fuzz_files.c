@@ -222,3 +222,41 @@ scn_doc *fuzz_scene(const uint8_t *data, size_t size, sl_diag *diag)
     free(sets_text);
     return doc;
 }
+
+void fuzz_frames(const uint8_t *data, size_t size, size_t max_jobs,
+                 void (*each)(scn_frame *f))
+{
+    sl_diag diag;
+    scn_doc *doc;
+    sl_diag_init(&diag);
+    doc = fuzz_scene(data, size, &diag);
+    if (doc) {
+        size_t j, n = scn_job_count(doc);
+        for (j = 0; j < n && j < max_jobs; j++) {
+            sl_job_info info;
+            scn_frame f;
+            sl_error err;
+            if (scn_job(doc, j, &info) != 0 ||
+                scn_frame_build(doc, j, info.first, &f, &err) != 0)
+                continue;
+            if (each) each(&f);
+            scn_frame_free(&f);
+        }
+    }
+    scn_free(doc);
+    sl_diag_free(&diag);
+}
+
+void fuzz_mesh(const uint8_t *data, size_t size, const char *name,
+               int (*load)(mesh *, const char *, const mesh_src *, sl_error *))
+{
+    file_buf b = fuzz_buf(data, size);
+    sl_error err;
+    mesh m;
+    if (!b.data) return;
+    if (load(&m, name, &b, &err) == 0) {
+        if (!m.nrm) mesh_compute_normals(&m, 30.0f);
+        mesh_free(&m);
+    }
+    file_free(&b);
+}

@@ -21,30 +21,27 @@ static int discard(void *ctx, const void *data, size_t n)
     return 0;
 }
 
-/* Whether f is small enough to render, after its image is clamped. */
-static int small_enough(scn_frame *f)
+/* Renders f, its image clamped, when its meshes and lights are few
+ * enough, and encodes it both ways. */
+static void render_small(scn_frame *f)
 {
-    long long faces = 0;
-    int i;
+    const img_sink sink = {discard, NULL};
     render_settings *r = &f->render;
+    long long faces = 0;
+    img_format fmt;
+    sl_error err;
+    img im;
+    int i;
     if (r->width > FUZZ_SIDE) r->width = FUZZ_SIDE;
     if (r->height > FUZZ_SIDE) r->height = FUZZ_SIDE;
     if (r->samples > FUZZ_SAMPLES) r->samples = FUZZ_SAMPLES;
     for (i = 0; i < f->nobjects; i++) faces += f->objects[i].mesh->nfaces;
-    return faces <= FUZZ_FACES && f->nlights <= FUZZ_LIGHTS;
-}
-
-static void render_one(const scn_frame *f)
-{
-    const img_sink sink = {discard, NULL};
-    img_format fmt;
-    sl_error err;
-    img im;
+    if (faces > FUZZ_FACES || f->nlights > FUZZ_LIGHTS) return;
     if (render_frame(f, NULL, &im, NULL, &err) != 0) return;
-    fmt.srgb = f->render.srgb;
-    fmt.png_bits = f->render.png_bits;
-    fmt.alpha = f->render.alpha;
-    fmt.exr_float = f->render.exr_float;
+    fmt.srgb = r->srgb;
+    fmt.png_bits = r->png_bits;
+    fmt.alpha = r->alpha;
+    fmt.exr_float = r->exr_float;
     img_encode(&im, IMG_PNG, &fmt, &sink, "fuzz.png", &err);
     img_encode(&im, IMG_EXR, &fmt, &sink, "fuzz.exr", &err);
     img_free(&im);
@@ -52,24 +49,6 @@ static void render_one(const scn_frame *f)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    sl_diag diag;
-    scn_doc *doc;
-    sl_diag_init(&diag);
-    doc = fuzz_scene(data, size, &diag);
-    if (doc) {
-        size_t j, n = scn_job_count(doc);
-        for (j = 0; j < n && j < FUZZ_JOBS; j++) {
-            sl_job_info info;
-            scn_frame f;
-            sl_error err;
-            if (scn_job(doc, j, &info) != 0 ||
-                scn_frame_build(doc, j, info.first, &f, &err) != 0)
-                continue;
-            if (small_enough(&f)) render_one(&f);
-            scn_frame_free(&f);
-        }
-    }
-    scn_free(doc);
-    sl_diag_free(&diag);
+    fuzz_frames(data, size, FUZZ_JOBS, render_small);
     return 0;
 }
