@@ -13,6 +13,9 @@ COMPDIR  = $(PREFIX)/share/bash-completion/completions
 ifeq ($(SANITIZE),1)
 BUILD   ?= build-san
 SANFLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+else ifeq ($(TSAN),1)
+BUILD   ?= build-tsan
+SANFLAGS = -fsanitize=thread
 else
 BUILD   ?= build
 SANFLAGS =
@@ -185,6 +188,7 @@ allocfail: deps
 	    $(ALLOCFAIL_BUILD)/allocfail
 	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) $(SCENES)
 	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) -e film tests/scenes/faults.json
+
 # ---- The library as others link it, and installing ----
 
 # The static library is one relocatable object in which every name that
@@ -240,6 +244,59 @@ uninstall:
 	rm -f $(addprefix $(DESTDIR),$(INSTALLED))
 
 clean:
-	rm -rf build build-san $(ALLOCFAIL_BUILD) out
+	rm -rf build build-san build-tsan build-fuzz $(ALLOCFAIL_BUILD) out
 
+# ---- fuzzing, ThreadSanitizer, lint ----
+
+# libFuzzer targets of tests/fuzz, built by clang with ASan and UBSan into
+# build-fuzz, each run for FUZZ_SECONDS (see tests/fuzz/run.sh).
+FUZZ_SECONDS ?= 60
+FUZZ_CC       = clang
+FUZZ_SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+FUZZ_TARGETS  = scene render obj ply png exr
+FUZZ_BIN      = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)
+FUZZ_OBJ      = $(patsubst tests/fuzz/%.c,$(BUILD)/obj/fuzz/%.o,$(wildcard tests/fuzz/*.c))
+
+.PHONY: fuzz fuzz-bin tsan memcheck-demo lint
+
+fuzz: deps
+	@$(MAKE) --no-print-directory BUILD=build-fuzz CC=$(FUZZ_CC) \
+	    SANFLAGS='$(FUZZ_SAN) -fsanitize=fuzzer-no-link' fuzz-bin
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) sh tests/fuzz/run.sh build-fuzz $(FUZZ_TARGETS)
+
+fuzz-bin: $(FUZZ_BIN) $(BUILD)/fuzz/scene.dict
+
+$(BUILD)/obj/fuzz/%.o: tests/fuzz/%.c
+	@mkdir -p $(dir $@)
+	$(call compile,$(LIB_CPPFLAGS))
+
+$(FUZZ_BIN): $(BUILD)/fuzz/%: $(BUILD)/obj/fuzz/%.o $(BUILD)/obj/fuzz/fuzz_files.o $(LIB_INT)
+	@mkdir -p $(dir $@)
+	$(call link,$^ $(LIBS)) -fsanitize=fuzzer
+
+# The scene format's keys, from the loader's own lists.
+$(BUILD)/fuzz/scene.dict: tests/fuzz/scene_dict.sh $(wildcard src/scene*.c) src/model.c
+	@mkdir -p $(dir $@)
+	sh tests/fuzz/scene_dict.sh src > $@
+
+# Every Check suite under ThreadSanitizer, in build-tsan; a race report
+# fails the suite (or the tool a suite runs) with status 66.
+tsan: deps
+	@TSAN_OPTIONS="suppressions=$(CURDIR)/tests/tsan.supp $$TSAN_OPTIONS" \
+	    $(MAKE) --no-print-directory TSAN=1 check
+
+# make demo's renders under valgrind, into $(BUILD)/memcheck-demo: no
+# invalid access and no leak of any kind, reachable ones included.
+memcheck-demo: deps
+	@$(MAKE) --no-print-directory all
+	@rm -rf $(BUILD)/memcheck-demo && mkdir -p $(BUILD)/memcheck-demo
+	cd $(BUILD)/memcheck-demo && valgrind -q --leak-check=full --show-leak-kinds=all \
+	    --errors-for-leak-kinds=all --error-exitcode=9 $(CURDIR)/$(BIN) $(SCENES:%=$(CURDIR)/%)
+
+# cppcheck and clang-tidy; see tests/lint.sh for what they may not say.
+lint: deps
+	@LINT_CFLAGS="$(PKG_CFLAGS) $(CHECK_CFLAGS)" \
+	    LINT_CJSON="$$(pkg-config --cflags-only-I libcjson)" sh tests/lint.sh
+
+-include $(patsubst %.o,%.d,$(FUZZ_OBJ))
 -include $(patsubst %.o,%.d,$(LIB_OBJ) $(CLI_OBJ) $(TEST_OBJ) $(TEST_SUPPORT_OBJ) $(BENCH_OBJ))

@@ -44,9 +44,12 @@ typedef struct progress {
 /* Requested by SIGINT and SIGTERM, with the signal as the reason. */
 static sl_cancel stop;
 
+/* Keeps errno as the interrupted code had it. */
 static void on_signal(int sig)
 {
+    int saved = errno;
     sl_cancel_request(&stop, sig);
+    errno = saved;
 }
 
 static void plan_free(plan *p)
