@@ -2,6 +2,7 @@
  * from memory: part 0, scanlines or level 0 of tiles, chunk by chunk with
  * one reused pipeline, the colour channels decoded as float straight into
  * level 0. */
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -239,6 +240,21 @@ static void exr_spread_grey(const tex_level *l)
     for (i = 0; i < n; i++) l->rgb[3 * i + 1] = l->rgb[3 * i + 2] = l->rgb[3 * i];
 }
 
+/* A texel that is not finite (OpenEXR holds NaN and infinity) would make
+ * every pixel it is sampled into, and the mip levels above it, NaN:
+ * refused, naming the first, counted from the top-left. 0, or -1 with
+ * err filled. */
+static int exr_check_finite(const char *path, const tex_level *l, sl_error *err)
+{
+    size_t i, n = (size_t)l->width * (size_t)l->height * 3;
+    for (i = 0; i < n; i++)
+        if (!isfinite(l->rgb[i]))
+            return err_set(err, path, 0, 0, "", "texel (%zu, %zu) is %s: a texture must be finite",
+                           i / 3 % (size_t)l->width, i / 3 / (size_t)l->width,
+                           isnan(l->rgb[i]) ? "NaN" : "infinite");
+    return 0;
+}
+
 /* The most bytes of image data one byte of a part compressed as c gives
  * (RLE makes at most 128 of 2), or 0 when no bound is known here (PIZ,
  * PXR24, B44, DWA: left to the decoder, which stops at the file's end). */
@@ -281,9 +297,9 @@ static int exr_check_data(const char *path, exr_const_context_t ctxt, long long 
 }
 
 /* Checks part 0 (storage, size, channels, data enough for its size)
- * before allocating, then decodes
- * it into a new chain. Returns 0 with *out set, or -1 with err filled and
- * nothing allocated. */
+ * before allocating, then decodes it into a new chain, every texel
+ * finite. Returns 0 with *out set, or -1 with err filled and nothing
+ * allocated. */
 static int exr_read_part(const char *path, exr_const_context_t ctxt,
                          const exr_src *src, tex **out, sl_error *err)
 {
@@ -312,6 +328,10 @@ static int exr_read_part(const char *path, exr_const_context_t ctxt,
     if (rv != EXR_ERR_SUCCESS) {
         tex_free(t);
         return exr_fail(path, src, rv, err);
+    }
+    if (exr_check_finite(path, plan.l, err) != 0) {
+        tex_free(t);
+        return -1;
     }
     if (plan.grey) exr_spread_grey(plan.l);
     *out = t;

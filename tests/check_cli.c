@@ -266,6 +266,34 @@ START_TEST(full_disk_on_stdout_fails_the_frame)
 }
 END_TEST
 
+/* "unshare -rm sh -c '...'": the commands, run as root of a mount
+ * namespace of their own, after a 4 KiB tmpfs is mounted on tmp/full. */
+static int in_tiny_tmpfs(const char *commands)
+{
+    char cmd[4096];
+    mkdir(at("full"), 0777);
+    snprintf(cmd, sizeof cmd, "unshare -rm sh -c 'mount -t tmpfs -o size=4k tmpfs %s/full && %s'",
+             tmp, commands);
+    return tp_run(cmd, err, sizeof err);
+}
+
+/* A file system that fills up during the write: the frame fails with
+ * the reason, and nothing is left in the directory. */
+START_TEST(full_file_system_fails_the_frame_leaving_nothing)
+{
+    char cmd[3000], list[256];
+    snprintf(cmd, sizeof cmd, "%s/scanlit -q -s 1024x768 -o %s/full/x.png tests/scenes/small.json; "
+             "echo $? > %s/full-status.txt; ls -A %s/full > %s/full-list.txt", ts_build(), tmp,
+             tmp, tmp, tmp);
+    ck_assert_int_eq(in_tiny_tmpfs(cmd), 0);
+    ck_assert_ptr_nonnull(strstr(err, "cannot write PNG: No space left on device"));
+    tp_slurp(at("full-status.txt"), list, sizeof list);
+    ck_assert_str_eq(list, "1\n");
+    tp_slurp(at("full-list.txt"), list, sizeof list);
+    ck_assert_str_eq(list, "");
+}
+END_TEST
+
 /* -f that meets no job's frames is an error listing what the jobs have;
  * one that meets some job's frames is not. */
 START_TEST(frames_outside_every_job_exit_2_naming_their_ranges)
@@ -578,6 +606,13 @@ int main(void)
     ts_add(s, "bad_output_paths", bad_output_paths_exit_2_before_rendering, TIMEOUT);
     ts_add(s, "same_output", two_jobs_writing_one_output_exit_2_before_rendering, TIMEOUT);
     ts_add(s, "full_disk_stdout", full_disk_on_stdout_fails_the_frame, TIMEOUT);
+    /* a tmpfs to fill takes a mount namespace, which not every machine
+     * lets a user make */
+    if (in_tiny_tmpfs("true") == 0)
+        ts_add(s, "full_file_system", full_file_system_fails_the_frame_leaving_nothing,
+               TIMEOUT);
+    else
+        ts_skip("full_file_system", 1, "cannot mount a tmpfs here (unshare -rm)");
     ts_add(s, "frames_outside", frames_outside_every_job_exit_2_naming_their_ranges, TIMEOUT);
     ts_add(s, "option_named", bad_option_value_names_the_option, TIMEOUT);
     ts_add(s, "mkdir", missing_output_directories_are_created, TIMEOUT);

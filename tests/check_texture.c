@@ -620,6 +620,23 @@ START_TEST(exr_y_alone_is_grey)
 }
 END_TEST
 
+/* NaN and infinity, which OpenEXR holds, are no texels: the first is
+ * named, counted from the top-left. */
+START_TEST(exr_texel_not_finite_is_refused)
+{
+    float g[4] = {0.5f, 0.5f, 0.5f, 0.5f};
+    tx_plane planes[2] = {{"R", EXR_PIXEL_FLOAT, g}, {"G", EXR_PIXEL_HALF, g}};
+    char path[600];
+    g[3] = NAN;
+    tx_write(scratch("nan.exr", path, sizeof path), 2, 2, planes, 2, 0);
+    expect_error(path, "texel (1, 1) is NaN: a texture must be finite");
+    g[3] = 0.5f;
+    g[2] = INFINITY;
+    tx_write(path, 2, 2, planes, 2, 0);
+    expect_error(path, "texel (0, 1) is infinite: a texture must be finite");
+}
+END_TEST
+
 START_TEST(exr_half_and_float_channels_and_a_missing_one)
 {
     /* R half (values a half holds exactly), G float (0.1f is not a half),
@@ -905,6 +922,7 @@ int main(void)
     ts_add(s, "interlaced_png_reads_like_a_plain_one",
            interlaced_png_reads_like_a_plain_one, 0);
     ts_add(s, "exr_y_alone_is_grey", exr_y_alone_is_grey, 0);
+    ts_add(s, "exr_texel_not_finite_is_refused", exr_texel_not_finite_is_refused, 0);
     ts_add(s, "exr_half_and_float_channels_and_a_missing_one",
            exr_half_and_float_channels_and_a_missing_one, 0);
     ts_add(s, "exr_other_channels_are_skipped", exr_other_channels_are_skipped, 0);
