@@ -57,18 +57,20 @@ static inline int clip_finite4(vec4 p)
     return isfinite(p.x) && isfinite(p.y) && isfinite(p.z) && isfinite(p.w);
 }
 
-/* Bit k of the outcode of p. */
-#define CLIP_OUT(p, k) ((unsigned)(clip_plane_dist((p), (k)) < 0.0f) << (k))
-
-/* The outcode of p; a non-finite p is outside every plane. Inline, the
- * planes spelt out so that each folds to one comparison: every vertex of
- * every frame goes through it. */
+/* The outcode of p; a non-finite p is outside every plane. Inline and
+ * spelt out plane by plane (x < -w is w + x < 0 exactly, for finite
+ * floats): every vertex of every frame goes through it. A sum of the
+ * coordinates times zero is zero exactly when all four are finite. */
 static inline unsigned clip_outcode(vec4 p)
 {
-    if (!clip_finite4(p)) return (1u << CLIP_NPLANES) - 1;
-    return CLIP_OUT(p, 0) | CLIP_OUT(p, 1) | CLIP_OUT(p, 2) | CLIP_OUT(p, 3) |
-           CLIP_OUT(p, 4) | CLIP_OUT(p, 5) | CLIP_OUT(p, 6) | CLIP_OUT(p, 7) |
-           CLIP_OUT(p, 8) | CLIP_OUT(p, 9);
+    float g = CLIP_GUARD * p.w;
+    if (!(p.x * 0.0f + p.y * 0.0f + p.z * 0.0f + p.w * 0.0f == 0.0f))
+        return (1u << CLIP_NPLANES) - 1;
+    return (unsigned)(p.x < -p.w) | (unsigned)(p.x > p.w) << 1 |
+           (unsigned)(p.y < -p.w) << 2 | (unsigned)(p.y > p.w) << 3 |
+           (unsigned)(p.z < -p.w) << 4 | (unsigned)(p.z > p.w) << 5 |
+           (unsigned)(p.x < -g) << 6 | (unsigned)(p.x > g) << 7 |
+           (unsigned)(p.y < -g) << 8 | (unsigned)(p.y > g) << 9;
 }
 
 /* Clips the simple polygon in[0..n-1] against the near, far and guard

@@ -6,17 +6,26 @@
 #include "clip.h"
 #include "geometry.h"
 
-/* One mesh vertex of the object being set up; its world position is
- * obj_ctx.P, an array of its own for the face normals. */
+/* What every face reads of each of its corners before it is drawn or
+ * rejected, in an array of its own so that the rejection of a face reads
+ * only these 12 bytes per corner. */
+struct ghot {
+    uint32_t out;       /* clip outcode */
+    int32_t cx, cy;     /* its first sample centre at or right of (below)
+                         * its snapped screen position, clamped to the grid
+                         * (ras_centre_in); 0 when out has a CLIP_CUT bit */
+};
+typedef struct ghot ghot;
+
+/* The rest of one mesh vertex of the object being set up; its world
+ * position is obj_ctx.P, an array of its own for the face normals. */
 struct gvert {
     vec4 clip;
-    int32_t x, y;       /* snapped screen position, when out has no CLIP_CUT bit */
     vec3 N;             /* world space, unit */
     vec3 C[2];          /* Gouraud colour lit with N / -N; textured, the
                          * part the texture multiplies, and R[] the rest */
     vec3 R[2];
     uint32_t rv[2];     /* its raster vertex per variant, NO_VERT until made */
-    unsigned short out; /* clip outcode */
     unsigned char lit;  /* bit v: C[v] computed; NORMAL_MADE: N */
 };
 typedef struct gvert gvert;
@@ -35,9 +44,11 @@ typedef struct obj_ctx {
     bool textured;      /* its material has a texture and its mesh uvs */
     attr_layout lay;    /* what its polygons carry */
     int64_t surf[2];    /* smooth surface per facing, -1 until made */
-    vec3 *P;            /* g->P and g->gv while the object is set up */
+    vec3 *P;            /* g->P, g->gv and g->hot while the object is set up */
     gvert *gv;
+    ghot *hot;
     geo_frame *g;
+    double half_w, half_h; /* half the sample grid's size */
 } obj_ctx;
 
 /* Reserves the upper bounds a frame can reach without clipping: one
@@ -62,37 +73,49 @@ static int reserve_frame(geo_frame *g, const scn_frame *f)
 }
 
 /* Perspective divide and viewport mapping of c (pixel centres at +0.5,
- * NDC y = +1 on row 0), snapped to the raster's grid. */
-static void screen_xy(const geo_setup *s, vec4 c, int32_t *x, int32_t *y)
+ * NDC y = +1 on row 0), snapped to the raster's grid. Halving is exact,
+ * so (t * 0.5) * width is t * half_w. */
+static inline void screen_xy(const obj_ctx *oc, vec4 c, int32_t *x, int32_t *y)
 {
     double iw = 1.0 / c.w;
-    *x = ras_snap((c.x * iw + 1.0) * 0.5 * s->width);
-    *y = ras_snap((1.0 - c.y * iw) * 0.5 * s->height);
+    *x = ras_snap((c.x * iw + 1.0) * oc->half_w);
+    *y = ras_snap((1.0 - c.y * iw) * oc->half_h);
 }
 
-/* Transforms every vertex of the object once: world position and unit
- * normal, clip position and outcode, and screen position when it needs
+/* Transforms every vertex of the object once: world and clip position,
+ * outcode, and the sample centres of its screen position when it needs
  * no clipping. */
 static int transform_object(obj_ctx *oc)
 {
     const mesh *m = oc->o->mesh;
+    const geo_setup *s = oc->s;
+    const mat4 *model = &oc->o->model, *vp = &s->cam->view_proj;
     geo_frame *g = oc->g;
     vec3 *P;
     void *tmp;
     uint32_t i;
     if (ARR_RESERVE(g->gv, g->cap_gv, (size_t)m->nverts + 1, tmp) ||
+        ARR_RESERVE(g->hot, g->cap_hot, (size_t)m->nverts + 1, tmp) ||
         ARR_RESERVE(g->P, g->cap_P, (size_t)m->nverts + 1, tmp))
         return -1;
     oc->gv = g->gv;
+    oc->hot = g->hot;
     oc->P = P = g->P;
     for (i = 0; i < m->nverts; i++) {
         gvert *v = &oc->gv[i];
+        ghot *h = &oc->hot[i];
         vec4 p;
-        P[i] = m4_point(&oc->o->model, m->pos[i]);
+        P[i] = m4_point(model, m->pos[i]);
         p.x = P[i].x; p.y = P[i].y; p.z = P[i].z; p.w = 1.0f;
-        v->clip = m4_apply(&oc->s->cam->view_proj, p);
-        v->out = (unsigned short)clip_outcode(v->clip);
-        if (!(v->out & CLIP_CUT)) screen_xy(oc->s, v->clip, &v->x, &v->y);
+        v->clip = m4_apply(vp, p);
+        h->out = clip_outcode(v->clip);
+        h->cx = h->cy = 0;
+        if (!(h->out & CLIP_CUT)) {
+            int32_t x, y;
+            screen_xy(oc, v->clip, &x, &y);
+            h->cx = ras_centre_in(x, s->width);
+            h->cy = ras_centre_in(y, s->height);
+        }
         v->rv[0] = v->rv[1] = NO_VERT;
         v->lit = 0;
     }
@@ -168,7 +191,7 @@ static ras_vert project(const obj_ctx *oc, vec4 c, const float *a)
     ras_vert r;
     int k;
     memset(&r, 0, sizeof r);
-    screen_xy(s, c, &r.x, &r.y);
+    screen_xy(oc, c, &r.x, &r.y);
     r.a[ATTR_DEPTH] = cam_depth_key(s->cam, c);
     r.a[ATTR_WEIGHT] = q;
     for (k = ATTR_CARRIED; k < oc->lay.count; k++) r.a[k] = a[k - ATTR_CARRIED] * q;
@@ -316,23 +339,6 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     return push_poly(g, oc, first, (size_t)m, tag);
 }
 
-/* Whether the screen box of a polygon needing no clipping holds a sample
- * centre: at small sizes most faces of a fine mesh hold none, and cost
- * nothing further once rejected here. */
-static int holds_centre(const obj_ctx *oc, const uint32_t *idx, uint32_t n)
-{
-    int32_t xlo = INT32_MAX, xhi = INT32_MIN, ylo = INT32_MAX, yhi = INT32_MIN;
-    uint32_t i;
-    for (i = 0; i < n; i++) {
-        const gvert *v = &oc->gv[idx[i]];
-        if (v->x < xlo) xlo = v->x;
-        if (v->x > xhi) xhi = v->x;
-        if (v->y < ylo) ylo = v->y;
-        if (v->y > yhi) yhi = v->y;
-    }
-    return ras_box_holds_centre(xlo, xhi, ylo, yhi, oc->s->width, oc->s->height);
-}
-
 /* Counts a face wholly outside one plane of the view (its corners'
  * common outcode bits all) under the reason a frame that shows nothing
  * gives: beside the view, or behind a perspective camera (every corner at
@@ -361,21 +367,37 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
     const mesh *m = oc->o->mesh;
     const uint32_t *idx = m->index + m->face_start[f];
     uint32_t n = m->face_start[f + 1] - m->face_start[f], i;
+    const ghot *h;
     vec3 nrm, cen = v3(0, 0, 0);
-    unsigned all = CLIP_VIEW, any = 0;
+    unsigned all, any;
+    int32_t x0, x1, y0, y1;
     int front, flip;
     int64_t tag;
     if (n < 3) return 0;
     oc->origin.face = f;
-    for (i = 0; i < n; i++) {
-        all &= oc->gv[idx[i]].out;
-        any |= oc->gv[idx[i]].out;
+    /* The outcodes, and the box of the corners' sample centres: the box
+     * of the corners holds a centre when this one is not empty, which at
+     * small sizes most faces of a fine mesh are not, costing nothing more
+     * once rejected here (the box of a face needing clipping is not
+     * looked at). */
+    h = &oc->hot[idx[0]];
+    all = any = h->out;
+    x0 = x1 = h->cx;
+    y0 = y1 = h->cy;
+    for (i = 1; i < n; i++) {
+        h = &oc->hot[idx[i]];
+        all &= h->out;
+        any |= h->out;
+        x0 = h->cx < x0 ? h->cx : x0;
+        x1 = h->cx > x1 ? h->cx : x1;
+        y0 = h->cy < y0 ? h->cy : y0;
+        y1 = h->cy > y1 ? h->cy : y1;
     }
     if (all & CLIP_VIEW) { /* wholly outside one side of the view */
         count_outside(g, oc, idx, n, all);
         return 0;
     }
-    if (!(any & CLIP_CUT) && !holds_centre(oc, idx, n)) return 0;
+    if (!(any & CLIP_CUT) && !(x0 < x1 && y0 < y1)) return 0;
     for (i = 0; i < n; i++) cen = v3_add(cen, oc->P[idx[i]]);
     nrm = mesh_newell(oc->P, idx, n);
     cen = v3_scale(cen, 1.0f / (float)n);
@@ -417,6 +439,8 @@ int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
     memset(&oc, 0, sizeof oc);
     oc.s = s;
     oc.g = g;
+    oc.half_w = 0.5 * s->width;
+    oc.half_h = 0.5 * s->height;
     if (reserve_frame(g, f)) goto fail;
     for (i = 0; i < f->nobjects; i++) {
         const scn_object *o = &f->objects[i];
@@ -446,6 +470,7 @@ void geo_free(geo_frame *g)
     free(g->origin);
     free(g->P);
     free(g->gv);
+    free(g->hot);
     free(g->cbuf);
     memset(g, 0, sizeof *g);
 }

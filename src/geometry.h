@@ -52,8 +52,10 @@ typedef struct geo_frame {
     /* scratch of the object being set up, kept for the next */
     vec3 *P;                   /* world position of each mesh vertex */
     size_t cap_P;
-    struct gvert *gv;          /* per mesh vertex: clip position, outcode... */
+    struct gvert *gv;          /* per mesh vertex: clip position, colours... */
     size_t cap_gv;
+    struct ghot *hot;          /* per mesh vertex: outcode, sample centres */
+    size_t cap_hot;
     clip_vert *cbuf;           /* a polygon being clipped */
     size_t cap_cbuf;
     long long outside, clipped, culled; /* faces left out, by reason (sl_stats) */

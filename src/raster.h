@@ -106,10 +106,15 @@ typedef struct ras_work {
  * Inline: every vertex of every frame goes through it. */
 static inline int32_t ras_snap(double p)
 {
-    double s = floor((p - 0.5) * RAS_SUB + 0.5);
-    if (!(s > -RAS_LIMIT)) return -RAS_LIMIT; /* NaN too */
-    if (s > RAS_LIMIT) return RAS_LIMIT;
-    return (int32_t)s;
+    double t = (p - 0.5) * RAS_SUB + 0.5;
+    int32_t s;
+    /* floor(t) <= -RAS_LIMIT exactly when t < 1 - RAS_LIMIT, and floor(t)
+     * > RAS_LIMIT when t >= RAS_LIMIT + 1; between them the truncation
+     * fits, and is the floor less one below a negative non-integer. */
+    if (!(t >= 1.0 - RAS_LIMIT)) return -RAS_LIMIT; /* NaN too */
+    if (t >= RAS_LIMIT + 1.0) return RAS_LIMIT;
+    s = (int32_t)t;
+    return s - ((double)s > t);
 }
 
 /* The first pixel centre at or after grid coordinate a: ceil(a / RAS_SUB)
@@ -121,13 +126,22 @@ static inline int32_t ras_ceil_centre(int32_t a)
     return a >= 0 ? (a + RAS_SUB - 1) / RAS_SUB : -(-a / RAS_SUB);
 }
 
+/* The first pixel centre at or after grid coordinate a, clamped to
+ * [0, n]. Monotonic in a, so the clamped centre of the least (greatest)
+ * of several coordinates is the least (greatest) of their clamped
+ * centres: a polygon's box can be tested from its corners' centres. */
+static inline int ras_centre_in(int32_t a, int n)
+{
+    int32_t r = ras_ceil_centre(a);
+    return r < 0 ? 0 : r > n ? n : (int)r;
+}
+
 /* The centres c * RAS_SUB with lo <= c * RAS_SUB < hi, clamped to
  * [0, n): the half-open fill rule, so [*c0, *c1) is empty when none is. */
 static inline void ras_centres(int32_t lo, int32_t hi, int n, int *c0, int *c1)
 {
-    int32_t r0 = ras_ceil_centre(lo), r1 = ras_ceil_centre(hi);
-    *c0 = r0 < 0 ? 0 : r0 > n ? n : (int)r0;
-    *c1 = r1 < 0 ? 0 : r1 > n ? n : (int)r1;
+    *c0 = ras_centre_in(lo, n);
+    *c1 = ras_centre_in(hi, n);
 }
 
 /* Whether the box of snapped corners [xlo, xhi] x [ylo, yhi] holds a
