@@ -1,7 +1,13 @@
 #!/bin/sh
 # make bench: figures in two parts; asserts nothing.
-#   shared: loading speed and frame times on the shared workloads
-#           (../shared/bench W1-W3, ../shared/models); skipped with a
+#   shared: the speed workloads of ../shared/bench (W1g, W1p, W2, W4, W1s,
+#           W3; their meshes and textures generated into WORK): per
+#           workload the whole process's wall time, ms per frame, Mtri/s,
+#           Mpix/s and peak memory, the time split into phases (load;
+#           per frame, summed: evaluate, vertices, faces, edge table,
+#           fill, write), and when ../shared/tools/glref builds (Debian's
+#           libosmesa6-dev) the same for glref, run alternating with
+#           scanlit, and the ratios scanlit / glref; skipped with a
 #           message when ../shared/bench is missing.
 #   jobs:   job scaling: a scene of one inline 90,000-quad mesh (about 6 MB)
 #           with 1 job and with 40 jobs that each set only render.samples
@@ -14,14 +20,14 @@
 #   BENCH=part shared, jobs or all (default): `make bench BENCH=jobs` runs
 #              the job-scaling part alone
 #   WORK=dir   writable copy of the shared workloads and their generated
-#              meshes (default /tmp/scanlit-bench)
+#              inputs (default $BUILD/bench/shared)
 #   RUNS=n     runs per figure, the median is printed (default 3)
-#   JOBS=n     render threads (default 2)
+#   JOBS=n     render threads, and glref's llvmpipe threads (default 2)
 set -eu
 BUILD=${BUILD:-build}
 case $BUILD in /*) ;; *) BUILD=$(pwd)/$BUILD ;; esac
 SHARED=${SHARED:-../shared}
-WORK=${WORK:-/tmp/scanlit-bench}
+WORK=${WORK:-$BUILD/bench/shared}
 RUNS=${RUNS:-3}
 JOBS=${JOBS:-2}
 BENCH=${BENCH:-all}
@@ -35,16 +41,6 @@ median() {
     sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'
 }
 
-# Prints the median wall-clock milliseconds of RUNS runs of scanlit ARGS.
-median_ms() {
-    for _ in $(seq "$RUNS"); do
-        s=$(date +%s%N)
-        "$SCANLIT" -q "$@" >/dev/null
-        e=$(date +%s%N)
-        echo $(( (e - s) / 1000000 ))
-    done | median
-}
-
 # Builds ../shared's OpenGL reference renderer into $WORK/glref when its
 # libraries are there (Debian's libosmesa6-dev), and prints its path;
 # nothing when it cannot be built.
@@ -55,41 +51,60 @@ build_glref() {
     make -s -C "$WORK/glref" glref >/dev/null 2>&1 && echo "$WORK/glref/glref"
 }
 
-# Prints the median wall-clock milliseconds of RUNS whole runs of glref
-# ARGS (llvmpipe, 2 threads), start to PNG written, as a user runs it.
-glref_ms() {
-    g=$1
-    shift
+# Runs one workload: RUNS whole processes of scanlit and, when glref was
+# built, of glref, alternating, each under bench_peak (start to last PNG
+# written), and prints its row: medians of wall time and peak memory,
+# ms per frame, Mtri/s and Mpix/s (submitted triangles and output pixels
+# over the whole wall time), scanlit/glref ratios; then the phase line of
+# the last scanlit run (--stats: each frame's phases summed over frames;
+# fill is summed over band threads) and load, the median --check time.
+#   workload NAME FRAMES TRIANGLES PIXELS "SCANLIT ARGS" "GLREF ARGS"
+workload() {
+    name=$1 frames=$2 tris=$3 pix=$4 sargs=$5 gargs=$6
+    : > "$name.sl" ; : > "$name.gl" ; : > "$name.load"
     for _ in $(seq "$RUNS"); do
-        s=$(date +%s%N)
-        GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=2 "$g" -q "$@" >/dev/null 2>&1
-        e=$(date +%s%N)
-        echo $(( (e - s) / 1000000 ))
-    done | median
-}
-
-# W4, 25 textured cows on a textured floor, scanlit beside glref.
-bench_w4() {
-    g=$(build_glref)
-    s=$(median_ms -j "$JOBS" -o out/w4.png w4_textured.json)
-    if [ -z "$g" ]; then
-        printf '%-28s %10s   (glref: not built, needs libosmesa6-dev)\n' "W4 textured" "$s"
-        return 0
+        # shellcheck disable=SC2086
+        "$PEAK" "$SCANLIT" -q --stats -j "$JOBS" $sargs >> "$name.sl" 2> "$name.stats" ||
+            { echo "bench: scanlit $sargs failed" >&2; exit 1; }
+        if [ -n "$GLREF" ]; then
+            # shellcheck disable=SC2086
+            GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=$JOBS "$PEAK" "$GLREF" -q $gargs \
+                >> "$name.gl" 2>/dev/null || { echo "bench: glref $gargs failed" >&2; exit 1; }
+        fi
+        # shellcheck disable=SC2086
+        "$PEAK" "$SCANLIT" -q --check $sargs >> "$name.load" 2>/dev/null
+    done
+    sl_t=$(cut -d' ' -f1 "$name.sl" | median); sl_m=$(cut -d' ' -f2 "$name.sl" | median)
+    load=$(cut -d' ' -f1 "$name.load" | median)
+    gl_t=-; gl_m=-
+    if [ -n "$GLREF" ]; then
+        gl_t=$(cut -d' ' -f1 "$name.gl" | median); gl_m=$(cut -d' ' -f2 "$name.gl" | median)
     fi
-    r=$(glref_ms "$g" -o out/w4_gl.png w4_textured.json)
-    printf '%-28s %10s   glref %s ms, ratio %s\n' "W4 textured" "$s" "$r" \
-        "$(awk -v a="$s" -v b="$r" 'BEGIN {printf "%.2f", a / b}')"
+    awk -v n="$name" -v f="$frames" -v tr="$tris" -v px="$pix" -v t="$sl_t" -v m="$sl_m" \
+        -v gt="$gl_t" -v gm="$gl_m" '
+    BEGIN {
+        printf "%-4s %8.0f %8.1f %7.1f %7.1f %8.1f", n, t * 1000, t * 1000 / f,
+               tr * f / t / 1e6, px * f / t / 1e6, m / 1024
+        if (gt == "-") printf "   (no glref)\n"
+        else printf " %8.0f %8.1f %6.2f %6.2f\n", gt * 1000, gm / 1024, t / gt, m / gm
+    }'
+    grep '^total:' "$name.stats" | sed 's/.*ms (/(/' |
+        awk -v l="$load" '{printf "     phases ms: load %.0f, %s\n", l * 1000, substr($0, 2, length($0) - 2)}'
 }
 
-# A subshell, so that its cd does not reach the job-scaling part.
+# The shared workloads W1g, W1p, W2, W4, W1s and W3 (../shared/bench),
+# their meshes and textures generated into $WORK; skipped with a message
+# when ../shared/bench is missing. A subshell, so that its cd does not
+# reach the job-scaling part.
 bench_shared() (
     if [ ! -d "$SHARED/bench" ]; then
         echo "bench: shared workloads skipped: $SHARED/bench not found"
         exit 0
     fi
-    mkdir -p "$WORK/out"
+    mkdir -p "$WORK/out/w1s" "$WORK/out/w3"
     cp "$SHARED"/bench/*.json "$WORK"/
     python3 "$SHARED/bench/gen.py" --data "$WORK/data" --models "$SHARED/models" >/dev/null
+    GLREF=$(build_glref)
 
     echo "== mesh loading (bench_load: best and median of $RUNS)"
     for f in "$SHARED/models/nefertiti.obj" "$WORK/data/terrain_708.obj" "$SHARED/models/igea.ply"; do
@@ -97,16 +112,24 @@ bench_shared() (
     done
 
     cd "$WORK"
-    echo "== frames (wall clock per frame including loading, median of $RUNS, -j $JOBS)"
-    printf '%-28s %10s\n' workload ms/frame
-    printf '%-28s %10s\n' "W1 spheres gouraud" "$(median_ms -j "$JOBS" --shading gouraud -o out/w1g.png w1_spheres.json)"
-    printf '%-28s %10s\n' "W1 spheres phong" "$(median_ms -j "$JOBS" --shading phong -o out/w1p.png w1_spheres.json)"
-    printf '%-28s %10s\n' "W2 terrain" "$(median_ms -j "$JOBS" -o out/w2.png w2_terrain.json)"
-    t=$(median_ms -j "$JOBS" -f 1-24 -o 'out/w3/bunny-####.png' w3_bunny.json)
-    printf '%-28s %10s\n' "W3 bunny turntable (24)" "$((t / 24))"
-    bench_w4
-    echo "== one frame's figures"
-    "$SCANLIT" -q -j "$JOBS" --stats -o out/w2.png w2_terrain.json
+    echo "== workloads (whole process, start to last PNG written; median of $RUNS, -j $JOBS;"
+    if [ -n "$GLREF" ]; then
+        echo "   glref: OpenGL on llvmpipe, LP_NUM_THREADS=$JOBS, run alternating with scanlit)"
+    else
+        echo "   glref not built: it needs Debian's libosmesa6-dev)"
+    fi
+    printf '%-4s %8s %8s %7s %7s %8s %8s %8s %6s %6s\n' W "wall ms" ms/frame Mtri/s Mpix/s \
+        "peak MB" "glref ms" "glref MB" time× mem×
+    workload W1g 1 253952 2073600 "--shading gouraud -o out/w1g.png w1_spheres.json" \
+        "--shading gouraud -o out/w1g_gl.png w1_spheres.json"
+    workload W1p 1 253952 2073600 "--shading phong -o out/w1p.png w1_spheres.json" \
+        "--shading phong -o out/w1p_gl.png w1_spheres.json"
+    workload W2 1 1002528 2073600 "-o out/w2.png w2_terrain.json" "-o out/w2_gl.png w2_terrain.json"
+    workload W4 1 146401 2073600 "-o out/w4.png w4_textured.json" "-o out/w4_gl.png w4_textured.json"
+    workload W1s 24 253952 2073600 "-o out/w1s/sl-####.png w1s_spin.json" \
+        "--spin 24 -o out/w1s/gl-####.png w1s_spin.json"
+    workload W3 120 69451 307200 "-o out/w3/sl-####.png w3_bunny.json" \
+        "--turntable 120 -o out/w3/gl-####.png w3_bunny.json"
 )
 
 # Runs scanlit ARGS RUNS times under bench_peak and writes NAME.fig: the

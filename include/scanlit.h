@@ -132,6 +132,16 @@ typedef struct sl_stats {
     long long outside;        /* behind the camera or beside its view */
     long long clipped;        /* nearer than near or beyond far */
     long long culled;         /* facing the way render.cull removes */
+    /* Where the frame's time went, in milliseconds of wall clock: on the
+     * thread that set the frame up, except fill, summed over the threads
+     * that filled its bands (so with threads it can exceed ms). */
+    double ms_evaluate;       /* the frame evaluated from the scene model */
+    double ms_vertices;       /* vertices transformed to world and clip space */
+    double ms_faces;          /* faces culled, rejected, lit (Gouraud: at their
+                               * vertices, on first use), clipped, projected */
+    double ms_table;          /* the edge table built */
+    double ms_fill;           /* bands cleared, filled and shaded, resolved */
+    double ms_write;          /* the image encoded and written (sl_run) */
 } sl_stats;
 
 typedef struct sl_image sl_image;

@@ -5,6 +5,7 @@
 
 #include <stdint.h>
 #include <stdlib.h>
+#include "pages.h"
 
 /* Returns p with room for need items of size bytes: p itself when *cap is
  * enough, else p reallocated to twice *cap or to need, whichever is more
@@ -14,7 +15,7 @@
  * An array not allocated yet (p NULL) is allocated even for need 0, so
  * that NULL always means failure: out of memory or a size that would
  * overflow, p and *cap then being untouched (p is still owned by the
- * caller). */
+ * caller). A large array is hinted to large pages (pages.h). */
 static inline void *arr_grow(void *p, size_t *cap, size_t need, size_t size)
 {
     size_t n = *cap <= SIZE_MAX / 2 ? 2 * *cap : need;
@@ -24,7 +25,10 @@ static inline void *arr_grow(void *p, size_t *cap, size_t need, size_t size)
     if (n < 16) n = 16;
     if (n > SIZE_MAX / size) return NULL;
     q = realloc(p, n * size);
-    if (q) *cap = n;
+    if (q) {
+        *cap = n;
+        pages_advise_large(q, n * size);
+    }
     return q;
 }
 

@@ -4,6 +4,7 @@
 #include "array.h"
 #include "attr.h"
 #include "clip.h"
+#include "clock.h"
 #include "geometry.h"
 
 /* What every face reads of each of its corners before it is drawn or
@@ -418,6 +419,7 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
 static int emit_object(geo_frame *g, obj_ctx *oc, const scn_object *o)
 {
     uint32_t f;
+    double t0 = clk_ms(), t1;
     oc->o = o;
     oc->mat = o->mat;
     oc->mode = o->mesh->nrm ? o->shading : SHADE_FLAT;
@@ -425,8 +427,11 @@ static int emit_object(geo_frame *g, obj_ctx *oc, const scn_object *o)
     oc->lay = shade_layout(oc->mode, oc->s->want_normal, oc->textured);
     oc->surf[0] = oc->surf[1] = -1;
     if (transform_object(oc)) return -1;
+    t1 = clk_ms();
+    g->ms_vertices += t1 - t0;
     for (f = 0; f < o->mesh->nfaces; f++)
         if (emit_face(g, oc, f)) return -1;
+    g->ms_faces += clk_ms() - t1;
     return 0;
 }
 
@@ -436,6 +441,7 @@ int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
     int i;
     g->nverts = g->nindex = g->npolys = g->nsurfs = 0;
     g->outside = g->clipped = g->culled = 0;
+    g->ms_vertices = g->ms_faces = 0;
     memset(&oc, 0, sizeof oc);
     oc.s = s;
     oc.g = g;

@@ -59,6 +59,7 @@ typedef struct geo_frame {
     clip_vert *cbuf;           /* a polygon being clipped */
     size_t cap_cbuf;
     long long outside, clipped, culled; /* faces left out, by reason (sl_stats) */
+    double ms_vertices, ms_faces; /* the time the two passes took (sl_stats) */
 } geo_frame;
 
 /* Builds g from every object of f (an object without a mesh or material,

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "clock.h"
 #include "error.h"
 #include "job.h"
 #include "pool.h"
@@ -60,13 +61,16 @@ int job_render(const scn_doc *doc, size_t job, int frame,
                struct sl_image *out, sl_stats *stats, sl_error *err)
 {
     scn_frame f;
+    double t0 = clk_ms(), ms;
     int r;
     if (scn_frame_build(doc, job, frame, &f, err) != 0) return -1;
+    ms = clk_ms() - t0;
     out->fmt = format_of(&f.render);
     /* a view is data, not light */
     if (opt && opt->view != SL_VIEW_LIT) out->fmt.srgb = false;
     r = rs ? render_frame_in(&f, opt, rs, &out->im, stats, err)
            : render_frame(&f, opt, &out->im, stats, err);
+    if (r == 0 && stats) stats->ms_evaluate = ms;
     if (r == 0 && opt && opt->probe) probe_encode(opt->probe, &out->fmt);
     scn_frame_free(&f);
     return r;
@@ -137,8 +141,11 @@ static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
     memset(&im, 0, sizeof im);
     res->failed = job_render(t->scene->doc, t->job, t->frame, &o, rs, &im,
                              &res->stats, &res->error) != 0;
-    if (!res->failed && !cancelled(r))
+    if (!res->failed && !cancelled(r)) {
+        double t0 = clk_ms();
         res->failed = img_write(&im.im, t->output, &im.fmt, &res->error) != 0;
+        res->stats.ms_write = clk_ms() - t0;
+    }
     img_free(&im.im);
     if (cancelled(r)) res->failed = 0;
     else if (!res->failed && o.probe) task_probed(t, o.probe, res);

@@ -5,12 +5,13 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include "camera.h"
+#include "clock.h"
 #include "error.h"
 #include "array.h"
 #include "geometry.h"
 #include "lim.h"
+#include "pages.h"
 #include "pool.h"
 #include "probe.h"
 #include "raster.h"
@@ -27,6 +28,7 @@ typedef struct band_buf {
     size_t cap_rgba, cap_depth, cap_normal;
     ras_work work;
     long long spans, pixels;
+    double ms;              /* spent in its bands */
 } band_buf;
 
 struct render_scratch {
@@ -48,15 +50,8 @@ typedef struct frame_ctx {
     int out_rows;   /* output rows per band */
     img *out;       /* bands write only their own rows */
     shade_probe *probe; /* NULL: no probe; written by its sample's band */
+    double ms_table;    /* building the edge table took */
 } frame_ctx;
-
-/* Wall-clock milliseconds on the monotonic clock. */
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
-}
 
 /* Releases bb's buffers, leaving it empty. */
 static void band_free(band_buf *bb)
@@ -76,6 +71,7 @@ static int band_reserve(band_buf *bb, const frame_ctx *fc)
     size_t count = (size_t)fc->setup.width * (size_t)fc->table->in.band_rows;
     void *tmp;
     bb->spans = bb->pixels = 0;
+    bb->ms = 0;
     if (ARR_RESERVE(bb->rgba, bb->cap_rgba, 4 * count, tmp) ||
         ARR_RESERVE(bb->depth, bb->cap_depth, count, tmp))
         return -1;
@@ -123,6 +119,7 @@ static void resolve_pixel(const frame_ctx *fc, const band_buf *bb, int x, int y,
 static int render_band(const frame_ctx *fc, int b, band_buf *bb)
 {
     int y0 = b * fc->out_rows, y1 = y0 + fc->out_rows, x, y;
+    double t0 = clk_ms();
     shade_band sb;
     if (y1 > fc->out->height) y1 = fc->out->height;
     band_clear(fc, bb, (size_t)(y1 - y0) * (size_t)fc->n * (size_t)fc->setup.width);
@@ -142,6 +139,7 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
         for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0);
     bb->spans += sb.spans;
     bb->pixels += sb.pixels;
+    bb->ms += clk_ms() - t0;
     return 0;
 }
 
@@ -159,6 +157,8 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
 {
     const render_settings *r = &f->render;
     ras_input in;
+    double t0;
+    int failed;
     fc->f = f;
     fc->out = out;
     fc->n = samples_of(r);
@@ -179,7 +179,10 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
     fc->setup.want_origin = fc->probe != NULL;
     if (geo_rebuild(fc->geo, f, &fc->setup)) return -1;
     in = geo_raster_input(fc->geo, &fc->setup, fc->out_rows * fc->n);
-    return ras_table_rebuild(fc->table, &in);
+    t0 = clk_ms();
+    failed = ras_table_rebuild(fc->table, &in);
+    fc->ms_table = clk_ms() - t0;
+    return failed;
 }
 
 /* Bands handed out to the threads of one frame. */
@@ -194,6 +197,7 @@ typedef struct band_pool {
     int next;
     int failed;             /* 1 out of memory, 2 cancelled */
     long long spans, pixels;
+    double ms;              /* summed over the workers */
 } band_pool;
 
 /* Takes the next band; returns -1 when none is left or the frame is off. */
@@ -236,6 +240,7 @@ static void *band_worker(void *arg)
     if (failed) p->failed = 1;
     p->spans += bb->spans;
     p->pixels += bb->pixels;
+    p->ms += bb->ms;
     pthread_mutex_unlock(&p->lock);
     band_free(&own);
     return NULL;
@@ -309,7 +314,7 @@ void render_scratch_free(render_scratch *rs)
 int render_frame_in(const scn_frame *f, const sl_render_options *opt,
                     render_scratch *rs, img *out, sl_stats *stats, sl_error *err)
 {
-    double t0 = now_ms();
+    double t0 = clk_ms();
     frame_ctx fc;
     band_pool pool;
     shade_probe probe;
@@ -324,6 +329,8 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     pool.band_done = opt ? opt->band_done : NULL;
     pool.band_ctx = opt ? opt->band_ctx : NULL;
     if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
+    /* the bands write the image row by row: large pages, fewer faults */
+    pages_advise_large(out->rgba, 4 * sizeof *out->rgba * (size_t)out->width * (size_t)out->height);
     if (opt && opt->probe) {
         if (probe_aim(opt->probe, &f->render, samples_of(&f->render), &probe, err)) {
             img_free(out);
@@ -344,7 +351,11 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
         stats->outside = fc.geo->outside;
         stats->clipped = fc.geo->clipped;
         stats->culled = fc.geo->culled;
-        stats->ms = now_ms() - t0;
+        stats->ms = clk_ms() - t0;
+        stats->ms_vertices = fc.geo->ms_vertices;
+        stats->ms_faces = fc.geo->ms_faces;
+        stats->ms_table = fc.ms_table;
+        stats->ms_fill = pool.ms;
     }
     return 0;
 fail:

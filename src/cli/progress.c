@@ -91,15 +91,27 @@ void prog_band(prog *g, size_t index, int done, int total)
     draw(g, 0);
 }
 
+/* The --stats figures of st, the phases' milliseconds last, into s (n
+ * bytes, none when s is NULL); returns the length as snprintf does. */
+static int stats_text(char *s, size_t n, const sl_stats *st)
+{
+    return snprintf(s, n, "faces %lld, polygons drawn %lld, spans %lld, samples shaded %lld, "
+                    "%.1f ms (evaluate %.1f, vertices %.1f, faces %.1f, table %.1f, "
+                    "fill %.1f, write %.1f)", st->faces_in, st->polygons_drawn, st->spans,
+                    st->samples, st->ms, st->ms_evaluate, st->ms_vertices, st->ms_faces,
+                    st->ms_table, st->ms_fill, st->ms_write);
+}
+
 /* The --stats line of a rendered frame, malloc'd (NULL: out of memory). */
 static char *stats_line(const char *output, const sl_stats *st)
 {
-    const char *fmt = "%s: faces %lld, polygons drawn %lld, spans %lld, samples shaded %lld, %.1f ms\n";
-    int n = snprintf(NULL, 0, fmt, output, st->faces_in, st->polygons_drawn, st->spans,
-                     st->samples, st->ms);
-    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (s) snprintf(s, (size_t)n + 1, fmt, output, st->faces_in, st->polygons_drawn, st->spans,
-                    st->samples, st->ms);
+    size_t head = strlen(output) + 2;
+    int n = stats_text(NULL, 0, st);
+    char *s = n >= 0 ? malloc(head + (size_t)n + 2) : NULL;
+    if (!s) return NULL;
+    snprintf(s, head + 1, "%s: ", output);
+    stats_text(s + head, (size_t)n + 1, st);
+    strcpy(s + head + n, "\n");
     return s;
 }
 
@@ -125,6 +137,12 @@ static void add_stats(prog *g, size_t index, const char *output, const sl_stats 
         g->sum.spans += st->spans;
         g->sum.samples += st->samples;
         g->sum.ms += st->ms;
+        g->sum.ms_evaluate += st->ms_evaluate;
+        g->sum.ms_vertices += st->ms_vertices;
+        g->sum.ms_faces += st->ms_faces;
+        g->sum.ms_table += st->ms_table;
+        g->sum.ms_fill += st->ms_fill;
+        g->sum.ms_write += st->ms_write;
     }
     g->pending[index] = line ? line : calloc(1, 1);
     if (g->pending[index]) flush_stats(g);
@@ -155,9 +173,9 @@ void prog_finish(prog *g)
     char t[32];
     double s = since(&g->start);
     if (g->stats) {
-        printf("total: %zu frames rendered, faces %lld, polygons drawn %lld, spans %lld, "
-               "samples shaded %lld, %.1f ms\n", g->rendered, g->sum.faces_in,
-               g->sum.polygons_drawn, g->sum.spans, g->sum.samples, g->sum.ms);
+        char line[512];
+        stats_text(line, sizeof line, &g->sum);
+        printf("total: %zu frames rendered, %s\n", g->rendered, line);
         fflush(stdout);
     }
     if (!g->live && !g->lines) return;
