@@ -84,12 +84,17 @@ static void band_clear(const frame_ctx *fc, band_buf *bb, size_t count)
 {
     static const float none[4] = {0, 0, 0, 0};
     const float *bg = fc->view == SL_VIEW_LIT ? fc->f->render.background : none;
+    float r = bg[0], g = bg[1], b = bg[2], a = bg[3], *p = bb->rgba;
     size_t i;
-    for (i = 0; i < count; i++) {
-        memcpy(bb->rgba + 4 * i, bg, 4 * sizeof *bg);
+    for (i = 0; i < count; i++, p += 4) {
+        p[0] = r;
+        p[1] = g;
+        p[2] = b;
+        p[3] = a;
         bb->depth[i] = INFINITY;
-        if (fc->out->normal) bb->normal[i] = v3(0, 0, 0);
     }
+    if (fc->out->normal)
+        for (i = 0; i < count; i++) bb->normal[i] = v3(0, 0, 0);
 }
 
 /* Output pixel (x, y) from the n x n samples of band row oy: the box
@@ -111,6 +116,22 @@ static void resolve_pixel(const frame_ctx *fc, const band_buf *bb, int x, int y,
         fc->out->depth[o] = best < 0 ? INFINITY : cam_depth_from_key(&fc->cam, zmin);
     if (fc->out->normal)
         fc->out->normal[o] = best < 0 ? v3(0, 0, 0) : bb->normal[best];
+}
+
+/* Output row y from band row oy when a pixel is one sample and the image
+ * has no AOVs: the box filter of one sample, 0 + v (which is v, but for
+ * -0 made +0, as the sum of resolve_pixel makes it), without the loops. */
+static void resolve_row_1(const frame_ctx *fc, const band_buf *bb, int y, int oy)
+{
+    size_t x, w = (size_t)fc->out->width;
+    const float *src = bb->rgba + 4 * (size_t)oy * w;
+    float *dst = fc->out->rgba + 4 * (size_t)y * w;
+    for (x = 0; x < w; x++, src += 4, dst += 4) {
+        dst[0] = 0.0f + src[0];
+        dst[1] = 0.0f + src[1];
+        dst[2] = 0.0f + src[2];
+        dst[3] = 0.0f + src[3];
+    }
 }
 
 /* Renders band b: clears bb, fills it with every span of the band and
@@ -136,7 +157,10 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     sb.spans = sb.pixels = 0;
     if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return -1;
     for (y = y0; y < y1; y++)
-        for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0);
+        if (fc->n == 1 && !fc->out->depth && !fc->out->normal)
+            resolve_row_1(fc, bb, y, y - y0);
+        else
+            for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0);
     bb->spans += sb.spans;
     bb->pixels += sb.pixels;
     bb->ms += clk_ms() - t0;
