@@ -6,12 +6,14 @@
 #include "clip.h"
 #include "clock.h"
 #include "geometry.h"
+#include "pool.h"
 
 /* What every face reads of each of its corners before it is drawn or
  * rejected, in an array of its own so that the rejection of a face reads
  * only these 12 bytes per corner. */
 struct ghot {
-    uint32_t out;       /* clip outcode */
+    uint16_t out;       /* clip outcode */
+    uint8_t need;       /* bit v: a drawn polygon uses it in variant v */
     int32_t cx, cy;     /* its first sample centre at or right of (below)
                          * its snapped screen position, clamped to the grid
                          * (ras_centre_in); 0 when out has a CLIP_CUT bit */
@@ -34,8 +36,26 @@ typedef struct gvert gvert;
 #define NO_VERT UINT32_MAX
 #define NORMAL_MADE 4u
 
-/* The object being set up; its scratch memory is the frame's (g->P, gv
- * and cbuf), reused across objects and frames. */
+/* What the classifying pass found of a face (geo_frame.fcode): left out,
+ * and why (the counter it goes to), or drawn, and how. */
+enum {
+    FACE_SKIP = 0,      /* fewer than 3 corners, or covering no sample centre */
+    FACE_OUTSIDE = 1,   /* beside the view or behind the camera */
+    FACE_NEAR_FAR = 2,  /* nearer than near or beyond far */
+    FACE_CULLED = 3,
+    FACE_DRAW = 4,      /* drawn; with these bits: */
+    FACE_FLIP = 8,      /* lit from its back (two-sided, seen from behind) */
+    FACE_CUT = 16       /* needing clipping */
+};
+
+/* Objects are set up in batches of at most this many vertices (or one
+ * larger object): a batch's per-vertex scratch is alive at once, so that
+ * its passes can run on threads across objects. */
+enum { GEO_BATCH_VERTS = 65536, GEO_GRAIN = 4096 };
+
+/* The object being set up; its scratch memory is the frame's (g->P, gv,
+ * hot, fcode and cbuf), its part of the batch's, reused across batches
+ * and frames. */
 typedef struct obj_ctx {
     const geo_setup *s;
     const scn_object *o;
@@ -48,6 +68,7 @@ typedef struct obj_ctx {
     vec3 *P;            /* g->P, g->gv and g->hot while the object is set up */
     gvert *gv;
     ghot *hot;
+    uint8_t *fcode;     /* per face, the classifying pass's FACE_* */
     geo_frame *g;
     double half_w, half_h; /* half the sample grid's size */
 } obj_ctx;
@@ -83,33 +104,25 @@ static inline void screen_xy(const obj_ctx *oc, vec4 c, int32_t *x, int32_t *y)
     *y = ras_snap((1.0 - c.y * iw) * oc->half_h);
 }
 
-/* Transforms every vertex of the object once: world and clip position,
+/* Transforms vertices [lo, hi) of the object: world and clip position,
  * outcode, and the sample centres of its screen position when it needs
  * no clipping. */
-static int transform_object(obj_ctx *oc)
+static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
     const mesh *m = oc->o->mesh;
     const geo_setup *s = oc->s;
     const mat4 *model = &oc->o->model, *vp = &s->cam->view_proj;
-    geo_frame *g = oc->g;
-    vec3 *P;
-    void *tmp;
+    vec3 *P = oc->P;
     uint32_t i;
-    if (ARR_RESERVE(g->gv, g->cap_gv, (size_t)m->nverts + 1, tmp) ||
-        ARR_RESERVE(g->hot, g->cap_hot, (size_t)m->nverts + 1, tmp) ||
-        ARR_RESERVE(g->P, g->cap_P, (size_t)m->nverts + 1, tmp))
-        return -1;
-    oc->gv = g->gv;
-    oc->hot = g->hot;
-    oc->P = P = g->P;
-    for (i = 0; i < m->nverts; i++) {
+    for (i = lo; i < hi; i++) {
         gvert *v = &oc->gv[i];
         ghot *h = &oc->hot[i];
         vec4 p;
         P[i] = m4_point(model, m->pos[i]);
         p.x = P[i].x; p.y = P[i].y; p.z = P[i].z; p.w = 1.0f;
         v->clip = m4_apply(vp, p);
-        h->out = clip_outcode(v->clip);
+        h->out = (uint16_t)clip_outcode(v->clip);
+        h->need = 0;
         h->cx = h->cy = 0;
         if (!(h->out & CLIP_CUT)) {
             int32_t x, y;
@@ -120,7 +133,6 @@ static int transform_object(obj_ctx *oc)
         v->rv[0] = v->rv[1] = NO_VERT;
         v->lit = 0;
     }
-    return 0;
 }
 
 /* The unit world normal of vertex vi, made the first time a drawn
@@ -340,42 +352,51 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     return push_poly(g, oc, first, (size_t)m, tag);
 }
 
-/* Counts a face wholly outside one plane of the view (its corners'
- * common outcode bits all) under the reason a frame that shows nothing
- * gives: beside the view, or behind a perspective camera (every corner at
- * w <= 0, which also puts it outside the near plane), else nearer than
- * near or beyond far. */
-static void count_outside(geo_frame *g, const obj_ctx *oc, const uint32_t *idx,
-                          uint32_t n, unsigned all)
+/* The FACE_* of a face wholly outside one plane of the view (its
+ * corners' common outcode bits all), by the reason a frame that shows
+ * nothing gives: beside the view, or behind a perspective camera (every
+ * corner at w <= 0, which also puts it outside the near plane), else
+ * nearer than near or beyond far. */
+static unsigned outside_code(const obj_ctx *oc, const uint32_t *idx, uint32_t n, unsigned all)
 {
     uint32_t i;
     int behind = 1;
     for (i = 0; i < n && behind && !(all & CLIP_SIDES); i++)
         behind = oc->gv[idx[i]].clip.w <= 0.0f;
-    if (behind) g->outside++;
-    else g->clipped++;
+    return behind ? FACE_OUTSIDE : FACE_NEAR_FAR;
 }
 
-/* Culls, rejects, clips and emits face f of the object. The facing test
- * is the sign of the world-space Newell normal against the direction to
- * the viewer, which stays right for faces crossing the near plane. The
+/* The centroid *cen and the Newell normal *nrm of a face of n corners. The
  * normal is the mesh's (mesh_newell), summed in double from the first
  * corner because a float sum of world coordinates cancels far from the
- * origin: against such a float sum it decides differently only faces seen
- * almost exactly edge-on, and changes a flat normal in its last bits. */
-static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
+ * origin: against such a float sum it decides the facing differently only
+ * for faces seen almost exactly edge-on, and changes a flat normal in its
+ * last bits. */
+static void face_frame(const obj_ctx *oc, const uint32_t *idx, uint32_t n, vec3 *cen, vec3 *nrm)
+{
+    vec3 c = v3(0, 0, 0);
+    uint32_t i;
+    for (i = 0; i < n; i++) c = v3_add(c, oc->P[idx[i]]);
+    *nrm = mesh_newell(oc->P, idx, n);
+    *cen = v3_scale(c, 1.0f / (float)n);
+}
+
+/* Classifies face f of the object: rejected, culled or drawn (FACE_*).
+ * The facing test is the sign of the world-space Newell normal against
+ * the direction to the viewer, which stays right for faces crossing the
+ * near plane. Reads only the object's vertices: faces can be classified
+ * on threads. */
+static unsigned classify_face(const obj_ctx *oc, uint32_t f)
 {
     const mesh *m = oc->o->mesh;
     const uint32_t *idx = m->index + m->face_start[f];
     uint32_t n = m->face_start[f + 1] - m->face_start[f], i;
     const ghot *h;
-    vec3 nrm, cen = v3(0, 0, 0);
+    vec3 nrm, cen;
     unsigned all, any;
     int32_t x0, x1, y0, y1;
-    int front, flip;
-    int64_t tag;
-    if (n < 3) return 0;
-    oc->origin.face = f;
+    int front;
+    if (n < 3) return FACE_SKIP;
     /* The outcodes, and the box of the corners' sample centres: the box
      * of the corners holds a centre when this one is not empty, which at
      * small sizes most faces of a fine mesh are not, costing nothing more
@@ -394,43 +415,217 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
         y0 = h->cy < y0 ? h->cy : y0;
         y1 = h->cy > y1 ? h->cy : y1;
     }
-    if (all & CLIP_VIEW) { /* wholly outside one side of the view */
-        count_outside(g, oc, idx, n, all);
-        return 0;
-    }
-    if (!(any & CLIP_CUT) && !(x0 < x1 && y0 < y1)) return 0;
-    for (i = 0; i < n; i++) cen = v3_add(cen, oc->P[idx[i]]);
-    nrm = mesh_newell(oc->P, idx, n);
-    cen = v3_scale(cen, 1.0f / (float)n);
+    if (all & CLIP_VIEW) return outside_code(oc, idx, n, all);
+    if (!(any & CLIP_CUT) && !(x0 < x1 && y0 < y1)) return FACE_SKIP;
+    face_frame(oc, idx, n, &cen, &nrm);
     front = v3_dot(nrm, cam_toward_viewer(oc->s->cam, cen)) > 0.0f;
-    if ((oc->s->cull == CULL_BACK && !front) || (oc->s->cull == CULL_FRONT && front)) {
-        g->culled++;
-        return 0;
-    }
-    flip = !front && oc->mat->two_sided;
-    tag = face_surface(g, oc, flip, cen, v3_norm(nrm));
-    if (tag < 0) return -1;
-    return any & CLIP_CUT ? emit_clipped(g, oc, idx, n, flip, tag)
-               : emit_direct(g, oc, idx, n, flip, tag);
+    if ((oc->s->cull == CULL_BACK && !front) || (oc->s->cull == CULL_FRONT && front))
+        return FACE_CULLED;
+    return FACE_DRAW | (!front && oc->mat->two_sided ? FACE_FLIP : 0u) |
+           (any & CLIP_CUT ? FACE_CUT : 0u);
 }
 
-/* Sets up and emits one object. A mesh without normals is shaded flat:
- * smooth shading has nothing to interpolate. */
-static int emit_object(geo_frame *g, obj_ctx *oc, const scn_object *o)
+/* Classifies faces [lo, hi) of the object into oc->fcode. */
+static void classify_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
     uint32_t f;
-    double t0 = clk_ms(), t1;
+    for (f = lo; f < hi; f++) oc->fcode[f] = (uint8_t)classify_face(oc, f);
+}
+
+/* Marks the corners of the object's drawn faces with the variant they
+ * are drawn in, for light_range. */
+static void mark_needed(obj_ctx *oc)
+{
+    const mesh *m = oc->o->mesh;
+    uint32_t f, i;
+    for (f = 0; f < m->nfaces; f++) {
+        unsigned code = oc->fcode[f];
+        if (code & FACE_DRAW) {
+            uint8_t bit = (uint8_t)(1u << variant(oc, (code & FACE_FLIP) != 0));
+            for (i = m->face_start[f]; i < m->face_start[f + 1]; i++)
+                oc->hot[m->index[i]].need |= bit;
+        }
+    }
+}
+
+/* Makes the unit normal and, when the object's polygons carry a lit
+ * colour, the colours of the vertices [lo, hi) of the object that drawn
+ * faces use: each vertex's own, so vertices can be lit on threads before
+ * the faces are emitted in order. */
+static void light_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
+{
+    uint32_t i;
+    int v;
+    for (i = lo; i < hi; i++) {
+        unsigned need = oc->hot[i].need;
+        if (!need) continue;
+        vertex_normal(oc, i);
+        for (v = 0; v < 2 && oc->lay.colour != ATTR_NONE; v++)
+            if (need & (1u << v)) vertex_colour(oc, i, v);
+    }
+}
+
+/* Emits face f of the object as the classifying pass found it: counted
+ * when left out, else lit (flat: its surface, at its centroid), clipped
+ * when it must be and appended. */
+static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
+{
+    const mesh *m = oc->o->mesh;
+    const uint32_t *idx = m->index + m->face_start[f];
+    uint32_t n = m->face_start[f + 1] - m->face_start[f];
+    unsigned code = oc->fcode[f];
+    vec3 nrm = v3(0, 0, 0), cen = v3(0, 0, 0);
+    int flip;
+    int64_t tag;
+    if (!(code & FACE_DRAW)) {
+        if (code == FACE_OUTSIDE) g->outside++;
+        else if (code == FACE_NEAR_FAR) g->clipped++;
+        else if (code == FACE_CULLED) g->culled++;
+        return 0;
+    }
+    oc->origin.face = f;
+    flip = (code & FACE_FLIP) != 0;
+    if (oc->mode == SHADE_FLAT) face_frame(oc, idx, n, &cen, &nrm);
+    tag = face_surface(g, oc, flip, cen, v3_norm(nrm));
+    if (tag < 0) return -1;
+    return code & FACE_CUT ? emit_clipped(g, oc, idx, n, flip, tag)
+                           : emit_direct(g, oc, idx, n, flip, tag);
+}
+
+/* Points oc at object i of f, the batch's scratch from vertex offset v and
+ * face offset fo: its material, shading and layout. A mesh without
+ * normals is shaded flat: smooth shading has nothing to interpolate. */
+static void object_ctx(obj_ctx *oc, const scn_frame *f, int i, size_t v, size_t fo)
+{
+    const scn_object *o = &f->objects[i];
+    geo_frame *g = oc->g;
     oc->o = o;
+    oc->origin.object = (uint32_t)i;
     oc->mat = o->mat;
     oc->mode = o->mesh->nrm ? o->shading : SHADE_FLAT;
     oc->textured = o->mat->texture && o->mesh->uv;
     oc->lay = shade_layout(oc->mode, oc->s->want_normal, oc->textured);
     oc->surf[0] = oc->surf[1] = -1;
-    if (transform_object(oc)) return -1;
+    oc->P = g->P + v;
+    oc->gv = g->gv + v;
+    oc->hot = g->hot + v;
+    oc->fcode = g->fcode + fo;
+}
+
+/* Whether object i of f is drawn: the frame builder always gives an
+ * object a mesh and a material. */
+static int drawn(const scn_frame *f, int i)
+{
+    return f->objects[i].mesh && f->objects[i].mat;
+}
+
+/* A pass over a batch of objects [i0, i1) of f: run on pieces of the
+ * batch's vertices (faces when faces is set), the offsets of its objects'
+ * vertices and faces in g->obj_v and g->obj_f. */
+typedef struct geo_pass {
+    obj_ctx base;
+    const scn_frame *f;
+    int i0, i1;
+    int faces;
+    void (*run)(obj_ctx *oc, uint32_t lo, uint32_t hi);
+} geo_pass;
+
+/* Runs the pass on the batch's items [lo, hi), object by object. */
+static void pass_piece(void *ctx, size_t lo, size_t hi)
+{
+    const geo_pass *p = ctx;
+    const size_t *off = p->faces ? p->base.g->obj_f : p->base.g->obj_v;
+    obj_ctx oc = p->base;
+    int i;
+    for (i = p->i0; i < p->i1 && lo < hi; i++) {
+        size_t a = off[i - p->i0], b = off[i - p->i0 + 1];
+        if (b <= lo || !drawn(p->f, i)) continue;
+        if (b > hi) b = hi;
+        object_ctx(&oc, p->f, i, p->base.g->obj_v[i - p->i0], p->base.g->obj_f[i - p->i0]);
+        p->run(&oc, (uint32_t)(lo - a), (uint32_t)(b - a));
+        lo = b;
+    }
+}
+
+/* Runs run over every vertex (faces: face) of the batch, on threads. */
+static void run_pass(obj_ctx *oc, const scn_frame *f, int i0, int i1, int faces,
+                     void (*run)(obj_ctx *, uint32_t, uint32_t))
+{
+    geo_pass p;
+    const size_t *off = faces ? oc->g->obj_f : oc->g->obj_v;
+    p.base = *oc;
+    p.f = f;
+    p.i0 = i0;
+    p.i1 = i1;
+    p.faces = faces;
+    p.run = run;
+    pool_for(oc->s->threads, off[i1 - i0], GEO_GRAIN, pass_piece, &p);
+}
+
+/* Sets up objects [i0, i1) of f: the offsets of their vertices and faces
+ * in the batch's scratch, reserved. Returns 0, or -1 (out of memory). */
+static int batch_reserve(geo_frame *g, const scn_frame *f, int i0, int i1)
+{
+    size_t v = 0, fo = 0;
+    void *tmp;
+    int i;
+    if (ARR_RESERVE(g->obj_v, g->cap_obj_v, (size_t)(i1 - i0) + 1, tmp) ||
+        ARR_RESERVE(g->obj_f, g->cap_obj_f, (size_t)(i1 - i0) + 1, tmp))
+        return -1;
+    for (i = i0; i < i1; i++) {
+        g->obj_v[i - i0] = v;
+        g->obj_f[i - i0] = fo;
+        if (!drawn(f, i)) continue;
+        v += f->objects[i].mesh->nverts;
+        fo += f->objects[i].mesh->nfaces;
+    }
+    g->obj_v[i1 - i0] = v;
+    g->obj_f[i1 - i0] = fo;
+    return ARR_RESERVE(g->gv, g->cap_gv, v + 1, tmp) ||
+           ARR_RESERVE(g->hot, g->cap_hot, v + 1, tmp) ||
+           ARR_RESERVE(g->P, g->cap_P, v + 1, tmp) ||
+           ARR_RESERVE(g->fcode, g->cap_fcode, fo + 1, tmp) ? -1 : 0;
+}
+
+/* The end of the batch that starts at object i0: objects up to
+ * GEO_BATCH_VERTS vertices in all, at least one. */
+static int batch_end(const scn_frame *f, int i0)
+{
+    size_t v = 0;
+    int i = i0;
+    for (; i < f->nobjects; i++) {
+        size_t n = drawn(f, i) ? f->objects[i].mesh->nverts : 0;
+        if (i > i0 && v + n > GEO_BATCH_VERTS) break;
+        v += n;
+    }
+    return i;
+}
+
+/* Sets up and emits objects [i0, i1): vertices transformed, faces
+ * classified and the vertices they need lit, on threads; then, on this
+ * thread and in order, every face emitted. */
+static int emit_batch(geo_frame *g, obj_ctx *oc, const scn_frame *f, int i0, int i1)
+{
+    double t0 = clk_ms(), t1;
+    uint32_t k;
+    int i;
+    if (batch_reserve(g, f, i0, i1)) return -1;
+    run_pass(oc, f, i0, i1, 0, transform_range);
     t1 = clk_ms();
     g->ms_vertices += t1 - t0;
-    for (f = 0; f < o->mesh->nfaces; f++)
-        if (emit_face(g, oc, f)) return -1;
+    run_pass(oc, f, i0, i1, 1, classify_range);
+    for (i = i0; i < i1; i++)
+        if (drawn(f, i)) {
+            object_ctx(oc, f, i, g->obj_v[i - i0], g->obj_f[i - i0]);
+            mark_needed(oc);
+        }
+    run_pass(oc, f, i0, i1, 0, light_range);
+    for (i = i0; i < i1; i++) {
+        if (!drawn(f, i)) continue;
+        object_ctx(oc, f, i, g->obj_v[i - i0], g->obj_f[i - i0]);
+        for (k = 0; k < oc->o->mesh->nfaces; k++)
+            if (emit_face(g, oc, k)) return -1;
+    }
     g->ms_faces += clk_ms() - t1;
     return 0;
 }
@@ -438,7 +633,7 @@ static int emit_object(geo_frame *g, obj_ctx *oc, const scn_object *o)
 int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
 {
     obj_ctx oc;
-    int i;
+    int i, end;
     g->nverts = g->nindex = g->npolys = g->nsurfs = 0;
     g->outside = g->clipped = g->culled = 0;
     g->ms_vertices = g->ms_faces = 0;
@@ -448,10 +643,9 @@ int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
     oc.half_w = 0.5 * s->width;
     oc.half_h = 0.5 * s->height;
     if (reserve_frame(g, f)) goto fail;
-    for (i = 0; i < f->nobjects; i++) {
-        const scn_object *o = &f->objects[i];
-        oc.origin.object = (uint32_t)i;
-        if (o->mesh && o->mat && emit_object(g, &oc, o)) goto fail;
+    for (i = 0; i < f->nobjects; i = end) {
+        end = batch_end(f, i);
+        if (emit_batch(g, &oc, f, i, end)) goto fail;
     }
     return 0;
 fail:
@@ -477,6 +671,9 @@ void geo_free(geo_frame *g)
     free(g->P);
     free(g->gv);
     free(g->hot);
+    free(g->fcode);
+    free(g->obj_v);
+    free(g->obj_f);
     free(g->cbuf);
     memset(g, 0, sizeof *g);
 }

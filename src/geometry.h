@@ -25,6 +25,7 @@ typedef struct geo_setup {
     bool want_normal;          /* the normal AOV is being made (or the probe
                                 * shows Gouraud's interpolated normal) */
     bool want_origin;          /* fill geo_frame.origin (the probe) */
+    int threads;               /* to set the geometry up on (0 or 1: this one) */
 } geo_setup;
 
 /* Where a polygon came from: the index of its object in the frame and of
@@ -56,6 +57,11 @@ typedef struct geo_frame {
     size_t cap_gv;
     struct ghot *hot;          /* per mesh vertex: outcode, sample centres */
     size_t cap_hot;
+    uint8_t *fcode;            /* per face: what the classifying pass found */
+    size_t cap_fcode;
+    size_t *obj_v, *obj_f;     /* per object of a batch: its first vertex and
+                                * face in the scratch, and one past the last */
+    size_t cap_obj_v, cap_obj_f;
     clip_vert *cbuf;           /* a polygon being clipped */
     size_t cap_cbuf;
     long long outside, clipped, culled; /* faces left out, by reason (sl_stats) */

@@ -12,3 +12,44 @@ void pool_run(int threads, void *(*worker)(void *), void *arg)
     worker(arg);
     for (k = 0; k < started; k++) pthread_join(th[k], NULL);
 }
+
+/* The pieces of a pool_for handed out to its threads. */
+typedef struct pool_range {
+    size_t n, grain;
+    pool_range_fn fn;
+    void *ctx;
+    pthread_mutex_t lock;   /* guards next */
+    size_t next;
+} pool_range;
+
+/* Takes pieces until none is left. */
+static void *range_worker(void *arg)
+{
+    pool_range *r = arg;
+    for (;;) {
+        size_t lo;
+        pthread_mutex_lock(&r->lock);
+        lo = r->next;
+        if (lo < r->n) r->next += r->n - lo < r->grain ? r->n - lo : r->grain;
+        pthread_mutex_unlock(&r->lock);
+        if (lo >= r->n) return NULL;
+        r->fn(r->ctx, lo, r->n - lo < r->grain ? r->n : lo + r->grain);
+    }
+}
+
+void pool_for(int threads, size_t n, size_t grain, pool_range_fn fn, void *ctx)
+{
+    pool_range r;
+    if (grain < 1) grain = 1;
+    if (threads <= 1 || n <= grain || pthread_mutex_init(&r.lock, NULL) != 0) {
+        fn(ctx, 0, n);
+        return;
+    }
+    r.n = n;
+    r.grain = grain;
+    r.fn = fn;
+    r.ctx = ctx;
+    r.next = 0;
+    pool_run(threads, range_worker, &r);
+    pthread_mutex_destroy(&r.lock);
+}

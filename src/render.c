@@ -348,6 +348,7 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     fc.geo = &rs->geo;
     fc.table = &rs->table;
     fc.view = opt ? opt->view : SL_VIEW_LIT;
+    fc.setup.threads = opt && opt->threads > 1 ? opt->threads : 1;
     pool.kept = &rs->band;
     pool.cancel = opt ? opt->cancel : NULL;
     pool.band_done = opt ? opt->band_done : NULL;
@@ -363,7 +364,7 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
         fc.probe = &probe;
     }
     if (frame_setup(&fc, f, out)) goto fail;
-    if ((failed = fill_bands(&fc, opt && opt->threads > 1 ? opt->threads : 1, &pool)))
+    if ((failed = fill_bands(&fc, fc.setup.threads, &pool)))
         goto fail;
     finish_view(fc.view, out);
     if (fc.probe) probe_report(opt->probe, fc.probe, f, &fc.setup, fc.geo, out);
