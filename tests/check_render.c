@@ -607,6 +607,58 @@ START_TEST(bands_on_threads_give_identical_pixels)
 }
 END_TEST
 
+START_TEST(geometry_on_threads_gives_identical_pixels)
+{
+    /* Two fine Gouraud spheres, one two-sided and cut by the near plane,
+     * one a flat-shaded mesh without normals: more vertices and faces
+     * than one piece of the geometry passes, so on 3 threads the pieces
+     * are set up on several, some spanning both objects. Every float of
+     * the image and every count is the same as on one. */
+    fixture x;
+    sl_render_options opt = {3, NULL, SL_VIEW_LIT, NULL, NULL, NULL};
+    sl_stats st;
+    sl_error e;
+    img one;
+    mesh *a, *b;
+    fx_init(&x);
+    x.f.render.width = 120;
+    x.f.render.height = 90;
+    x.lights[0].type = LIGHT_DIRECTIONAL;
+    x.lights[0].id = x.lights[0].is = v3(1, 1, 1);
+    x.lights[0].direction = v3_norm(v3(-1, -1, -1));
+    x.f.nlights = 1;
+    x.mat[1].kd = v3(0.8f, 0.5f, 0.2f);
+    x.mat[1].ks = v3(0.5f, 0.5f, 0.5f);
+    x.mat[1].shininess = 20;
+    x.mat[1].two_sided = true;
+    x.f.render.cull = CULL_NONE;
+    a = &x.mesh[x.nmesh++];
+    ck_assert_int_eq(mesh_sphere(a, 1, 96, 48), 0);
+    b = &x.mesh[x.nmesh++];
+    ck_assert_int_eq(mesh_sphere(b, 1, 64, 40), 0);
+    free(b->nrm);
+    b->nrm = NULL;
+    fx_object(&x, a, 1, SHADE_GOURAUD);
+    x.obj[0].model = m4_translate(v3(-0.5f, 0, -1.0f));
+    x.obj[0].normal = m4_normal_matrix(&x.obj[0].model);
+    fx_object(&x, b, 1, SHADE_GOURAUD);
+    x.obj[1].model = m4_translate(v3(1.5f, 0, -4));
+    x.obj[1].normal = m4_normal_matrix(&x.obj[1].model);
+    ck_assert_uint_gt(a->nfaces, 4096); /* the second piece spans both */
+    fx_render(&x);
+    one = x.im;
+    ck_assert_int_eq(render_frame(&x.f, &opt, &x.im, &st, &e), 0);
+    ck_assert_int_gt(count_covered(&x), 2000);
+    ck_assert(memcmp(one.rgba, x.im.rgba, sizeof(float) * 4 * 120 * 90) == 0);
+    ck_assert_int_eq(st.polygons_drawn, x.st.polygons_drawn);
+    ck_assert_int_eq(st.clipped, x.st.clipped);
+    ck_assert_int_eq(st.culled, x.st.culled);
+    ck_assert_int_eq(st.outside, x.st.outside);
+    img_free(&one);
+    fx_free(&x);
+}
+END_TEST
+
 START_TEST(cancel_flag_stops_the_frame)
 {
     fixture x;
@@ -714,6 +766,7 @@ int main(void)
     ts_add(s, "depth_aov", depth_aov_is_view_axis_distance, 0);
     ts_add(s, "degenerate", degenerate_geometry_renders_safely, 0);
     ts_add(s, "threads", bands_on_threads_give_identical_pixels, 0);
+    ts_add(s, "threads", geometry_on_threads_gives_identical_pixels, 0);
     ts_add(s, "cancel", cancel_flag_stops_the_frame, 0);
     ts_add(s, "layout_tiles", attribute_layouts_tile_their_floats, 0);
     ts_add(s, "layout_reads", attribute_layouts_carry_what_each_shader_reads, 0);
