@@ -91,6 +91,7 @@ static int reserve_frame(geo_frame *g, const scn_frame *f)
     return ARR_RESERVE(g->verts, g->cap_verts, verts + 1, tmp) ||
            ARR_RESERVE(g->index, g->cap_index, corners + 1, tmp) ||
            ARR_RESERVE(g->polys, g->cap_polys, faces + 1, tmp) ||
+           ARR_RESERVE(g->rows, g->cap_rows, 2 * faces + 2, tmp) ||
            ARR_RESERVE(g->surfs, g->cap_surfs, 2 * (size_t)f->nobjects + 1, tmp) ? -1 : 0;
 }
 
@@ -283,13 +284,15 @@ static int reserve_index(geo_frame *g, size_t need)
 
 /* Appends the polygon of corners index[first .. first+n-1] of the face
  * being emitted, and its origin when asked; -1 when out of memory or past
- * the 32-bit corner offsets. Textured polygons ask for row gradients. */
+ * the 32-bit corner offsets. Textured polygons ask for row gradients. Its
+ * rows are the caller's to fill. */
 static int push_poly(geo_frame *g, const obj_ctx *oc, size_t first, size_t n, int64_t tag)
 {
     ras_poly *p = arr_grow(g->polys, &g->cap_polys, g->npolys + 1, sizeof *p);
     void *tmp;
     if (!p || first + n > UINT32_MAX) return -1;
     g->polys = p;
+    if (ARR_RESERVE(g->rows, g->cap_rows, 2 * g->npolys + 2, tmp)) return -1;
     if (oc->s->want_origin) {
         if (ARR_RESERVE(g->origin, g->cap_origin, g->npolys + 1, tmp)) return -1;
         g->origin[g->npolys] = oc->origin;
@@ -311,12 +314,23 @@ static int emit_direct(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t 
     size_t first = g->nindex;
     uint32_t i;
     if (reserve_index(g, first + n)) return -1;
+    int32_t y0 = INT32_MAX, y1 = INT32_MIN, *rows;
     for (i = 0; i < n; i++) {
         int64_t r = vertex_rv(g, oc, idx[i], variant(oc, flip));
+        int32_t cy = oc->hot[idx[i]].cy;
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
+        y0 = cy < y0 ? cy : y0;
+        y1 = cy > y1 ? cy : y1;
     }
-    return push_poly(g, oc, first, n, tag);
+    if (push_poly(g, oc, first, n, tag)) return -1;
+    /* the rows ras_poly_rows would find: its box holds a centre (the
+     * face was classified drawn), and the corners' clamped centres bound
+     * it as the box's do */
+    rows = g->rows + 2 * (g->npolys - 1);
+    rows[0] = y0;
+    rows[1] = y1;
+    return 0;
 }
 
 /* A polygon crossing the near or far plane or the guard band: clipped in
@@ -330,6 +344,7 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     void *tmp;
     int var = variant(oc, flip), m, j;
     uint32_t i;
+    ras_input rin;
     if (ARR_RESERVE(g->cbuf, g->cap_cbuf, 3 * cap, tmp)) return -1;
     in = g->cbuf;
     out = in + cap;
@@ -344,12 +359,19 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     }
     first = g->nindex;
     if (reserve_index(g, first + (size_t)m)) return -1;
+    memset(&rin, 0, sizeof rin);
+    rin.width = oc->s->width;
+    rin.height = oc->s->height;
     for (j = 0; j < m; j++) {
         int64_t r = push_vert(g, project(oc, out[j].pos, out[j].a));
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
-    return push_poly(g, oc, first, (size_t)m, tag);
+    rin.verts = g->verts;
+    rin.index = g->index;
+    if (push_poly(g, oc, first, (size_t)m, tag)) return -1;
+    ras_poly_rows(&rin, &g->polys[g->npolys - 1], g->rows + 2 * (g->npolys - 1));
+    return 0;
 }
 
 /* The FACE_* of a face wholly outside one plane of the view (its
@@ -666,6 +688,7 @@ void geo_free(geo_frame *g)
     free(g->verts);
     free(g->index);
     free(g->polys);
+    free(g->rows);
     free(g->surfs);
     free(g->origin);
     free(g->P);
@@ -688,5 +711,6 @@ ras_input geo_raster_input(const geo_frame *g, const geo_setup *s, int band_rows
     in.width = s->width;
     in.height = s->height;
     in.band_rows = band_rows;
+    in.rows = g->rows;
     return in;
 }

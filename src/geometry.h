@@ -45,6 +45,8 @@ typedef struct geo_frame {
     size_t nindex, cap_index;
     ras_poly *polys;
     size_t npolys, cap_polys;
+    int32_t *rows;             /* per polygon its rows (ras_poly_rows), 2 each */
+    size_t cap_rows;
     shade_surf *surfs;
     size_t nsurfs, cap_surfs;
     geo_origin *origin;        /* per polygon when want_origin, else unused */

@@ -31,12 +31,7 @@ static int64_t floor_div(int64_t a, int64_t b)
 
 static int64_t ceil_div(int64_t a, int64_t b) { return -floor_div(-a, b); }
 
-/* Rows [rows[0], rows[1]) whose centres lie within p's vertical extent,
- * clamped to the image; empty for fewer than 3 corners, and when no
- * column centre lies within its horizontal extent either: such a polygon
- * covers no pixel centre, so it never enters the edge table (at small
- * sizes most polygons of a fine mesh are like that). */
-static void poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows)
+void ras_poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows)
 {
     int32_t xlo = RAS_LIMIT, xhi = -RAS_LIMIT, ylo = RAS_LIMIT, yhi = -RAS_LIMIT;
     int y0, y1;
@@ -92,11 +87,13 @@ int ras_table_rebuild(ras_table *t, const ras_input *in)
     t->nbands = (h + t->in.band_rows - 1) / t->in.band_rows;
     if (ARR_RESERVE(t->row_start, t->cap_row_start, (size_t)h + 1, tmp) ||
         ARR_RESERVE(t->carry_start, t->cap_carry_start, (size_t)t->nbands + 1, tmp) ||
-        ARR_RESERVE(t->rows, t->cap_rows, 2 * in->npolys + 2, tmp))
+        (!in->rows && ARR_RESERVE(t->own_rows, t->cap_own_rows, 2 * in->npolys + 2, tmp)))
         goto fail;
     memset(t->row_start, 0, ((size_t)h + 1) * sizeof *t->row_start);
     memset(t->carry_start, 0, ((size_t)t->nbands + 1) * sizeof *t->carry_start);
-    for (k = 0; k < in->npolys; k++) poly_rows(in, &in->polys[k], &t->rows[2 * k]);
+    if (!in->rows)
+        for (k = 0; k < in->npolys; k++) ras_poly_rows(in, &in->polys[k], &t->own_rows[2 * k]);
+    t->rows = in->rows ? in->rows : t->own_rows;
     table_pass(t, 0);
     prefix_sum(t->row_start, (size_t)h + 1);
     prefix_sum(t->carry_start, (size_t)t->nbands + 1);
@@ -125,7 +122,7 @@ void ras_table_free(ras_table *t)
     free(t->row_polys);
     free(t->carry_start);
     free(t->carry_polys);
-    free(t->rows);
+    free(t->own_rows);
     memset(t, 0, sizeof *t);
 }
 

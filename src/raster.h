@@ -54,6 +54,9 @@ typedef struct ras_input {
     size_t npolys;
     int width, height;
     int band_rows;
+    const int32_t *rows;    /* per polygon its rows, 2 each as ras_poly_rows
+                             * finds them (known to the caller as it made
+                             * the polygon), or NULL: the table finds them */
 } ras_input;
 
 /* The edge table: for each row the polygons whose first covered row it
@@ -66,8 +69,10 @@ typedef struct ras_table {
     uint32_t *row_polys;
     size_t *carry_start;    /* nbands + 1 */
     uint32_t *carry_polys;
-    int32_t *rows;          /* [first, end) row of each polygon, 2 each */
-    size_t cap_row_start, cap_row_polys, cap_carry_start, cap_carry_polys, cap_rows;
+    const int32_t *rows;    /* [first, end) row of each polygon, 2 each:
+                             * in.rows, or own_rows */
+    int32_t *own_rows;
+    size_t cap_row_start, cap_row_polys, cap_carry_start, cap_carry_polys, cap_own_rows;
 } ras_table;
 
 /* A run of covered pixels x0 <= x < x1 on row y of polygon poly (its
@@ -155,6 +160,13 @@ static inline int ras_box_holds_centre(int32_t xlo, int32_t xhi, int32_t ylo, in
     ras_centres(ylo, yhi, height, &y0, &y1);
     return x0 < x1 && y0 < y1;
 }
+
+/* The rows [rows[0], rows[1]) whose centres lie within polygon p's
+ * vertical extent, clamped to the image; empty for fewer than 3 corners,
+ * and when no column centre lies within its horizontal extent either:
+ * such a polygon covers no pixel centre, so it never enters the edge
+ * table (at small sizes most polygons of a fine mesh are like that). */
+void ras_poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows);
 
 /* Builds the edge table of in (at most UINT32_MAX polygons). Returns 0,
  * or -1 (out of memory, too many polygons) leaving t empty. */

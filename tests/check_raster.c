@@ -79,6 +79,7 @@ static ras_input input_of(const soup *s, int width, int height, int band_rows)
     in.width = width;
     in.height = height;
     in.band_rows = band_rows;
+    in.rows = NULL;
     return in;
 }
 
