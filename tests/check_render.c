@@ -573,6 +573,19 @@ START_TEST(degenerate_geometry_renders_safely)
 }
 END_TEST
 
+/* A white directional light from the upper right front, the only one,
+ * and a shiny orange as mat[1]. */
+static void fx_shiny_under_white(fixture *x)
+{
+    x->lights[0].type = LIGHT_DIRECTIONAL;
+    x->lights[0].id = x->lights[0].is = v3(1, 1, 1);
+    x->lights[0].direction = v3_norm(v3(-1, -1, -1));
+    x->f.nlights = 1;
+    x->mat[1].kd = v3(0.8f, 0.5f, 0.2f);
+    x->mat[1].ks = v3(0.5f, 0.5f, 0.5f);
+    x->mat[1].shininess = 20;
+}
+
 START_TEST(bands_on_threads_give_identical_pixels)
 {
     /* A Phong-lit sphere over several bands, on 1 and on 3 threads: the
@@ -585,13 +598,7 @@ START_TEST(bands_on_threads_give_identical_pixels)
     fx_init(&x);
     x.f.render.width = 96;
     x.f.render.height = 200;
-    x.lights[0].type = LIGHT_DIRECTIONAL;
-    x.lights[0].id = x.lights[0].is = v3(1, 1, 1);
-    x.lights[0].direction = v3_norm(v3(-1, -1, -1));
-    x.f.nlights = 1;
-    x.mat[1].kd = v3(0.8f, 0.5f, 0.2f);
-    x.mat[1].ks = v3(0.5f, 0.5f, 0.5f);
-    x.mat[1].shininess = 20;
+    fx_shiny_under_white(&x);
     m = &x.mesh[x.nmesh++];
     ck_assert_int_eq(mesh_sphere(m, 1, 24, 12), 0);
     fx_object(&x, m, 1, SHADE_PHONG);
@@ -623,13 +630,7 @@ START_TEST(geometry_on_threads_gives_identical_pixels)
     fx_init(&x);
     x.f.render.width = 120;
     x.f.render.height = 90;
-    x.lights[0].type = LIGHT_DIRECTIONAL;
-    x.lights[0].id = x.lights[0].is = v3(1, 1, 1);
-    x.lights[0].direction = v3_norm(v3(-1, -1, -1));
-    x.f.nlights = 1;
-    x.mat[1].kd = v3(0.8f, 0.5f, 0.2f);
-    x.mat[1].ks = v3(0.5f, 0.5f, 0.5f);
-    x.mat[1].shininess = 20;
+    fx_shiny_under_white(&x);
     x.mat[1].two_sided = true;
     x.f.render.cull = CULL_NONE;
     a = &x.mesh[x.nmesh++];
