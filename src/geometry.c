@@ -493,18 +493,22 @@ static void light_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
 {
     const mesh *m = oc->o->mesh;
-    const uint32_t *idx = m->index + m->face_start[f];
-    uint32_t n = m->face_start[f + 1] - m->face_start[f];
+    const uint32_t *idx;
     unsigned code = oc->fcode[f];
-    vec3 nrm = v3(0, 0, 0), cen = v3(0, 0, 0);
+    uint32_t n;
+    vec3 nrm, cen;
     int flip;
     int64_t tag;
+    if (code == FACE_SKIP) return 0;
     if (!(code & FACE_DRAW)) {
         if (code == FACE_OUTSIDE) g->outside++;
         else if (code == FACE_NEAR_FAR) g->clipped++;
-        else if (code == FACE_CULLED) g->culled++;
+        else g->culled++;
         return 0;
     }
+    idx = m->index + m->face_start[f];
+    n = m->face_start[f + 1] - m->face_start[f];
+    nrm = cen = v3(0, 0, 0);
     oc->origin.face = f;
     flip = (code & FACE_FLIP) != 0;
     if (oc->mode == SHADE_FLAT) face_frame(oc, idx, n, &cen, &nrm);
