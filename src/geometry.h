@@ -25,6 +25,7 @@ typedef struct geo_setup {
     bool want_normal;          /* the normal AOV is being made (or the probe
                                 * shows Gouraud's interpolated normal) */
     bool want_origin;          /* fill geo_frame.origin (the probe) */
+    int threads;               /* to set the geometry up on (0 or 1: this one) */
 } geo_setup;
 
 /* Where a polygon came from: the index of its object in the frame and of
@@ -44,6 +45,8 @@ typedef struct geo_frame {
     size_t nindex, cap_index;
     ras_poly *polys;
     size_t npolys, cap_polys;
+    int32_t *rows;             /* per polygon its rows (ras_poly_rows), 2 each */
+    size_t cap_rows;
     shade_surf *surfs;
     size_t nsurfs, cap_surfs;
     geo_origin *origin;        /* per polygon when want_origin, else unused */
@@ -52,11 +55,19 @@ typedef struct geo_frame {
     /* scratch of the object being set up, kept for the next */
     vec3 *P;                   /* world position of each mesh vertex */
     size_t cap_P;
-    struct gvert *gv;          /* per mesh vertex: clip position, outcode... */
+    struct gvert *gv;          /* per mesh vertex: clip position, colours... */
     size_t cap_gv;
+    struct ghot *hot;          /* per mesh vertex: outcode, sample centres */
+    size_t cap_hot;
+    uint8_t *fcode;            /* per face: what the classifying pass found */
+    size_t cap_fcode;
+    size_t *obj_v, *obj_f;     /* per object of a batch: its first vertex and
+                                * face in the scratch, and one past the last */
+    size_t cap_obj_v, cap_obj_f;
     clip_vert *cbuf;           /* a polygon being clipped */
     size_t cap_cbuf;
     long long outside, clipped, culled; /* faces left out, by reason (sl_stats) */
+    double ms_vertices, ms_faces; /* the time the two passes took (sl_stats) */
 } geo_frame;
 
 /* Builds g from every object of f (an object without a mesh or material,

@@ -54,6 +54,9 @@ typedef struct ras_input {
     size_t npolys;
     int width, height;
     int band_rows;
+    const int32_t *rows;    /* per polygon its rows, 2 each as ras_poly_rows
+                             * finds them (known to the caller as it made
+                             * the polygon), or NULL: the table finds them */
 } ras_input;
 
 /* The edge table: for each row the polygons whose first covered row it
@@ -66,8 +69,10 @@ typedef struct ras_table {
     uint32_t *row_polys;
     size_t *carry_start;    /* nbands + 1 */
     uint32_t *carry_polys;
-    int32_t *rows;          /* [first, end) row of each polygon, 2 each */
-    size_t cap_row_start, cap_row_polys, cap_carry_start, cap_carry_polys, cap_rows;
+    const int32_t *rows;    /* [first, end) row of each polygon, 2 each:
+                             * in.rows, or own_rows */
+    int32_t *own_rows;
+    size_t cap_row_start, cap_row_polys, cap_carry_start, cap_carry_polys, cap_own_rows;
 } ras_table;
 
 /* A run of covered pixels x0 <= x < x1 on row y of polygon poly (its
@@ -106,10 +111,15 @@ typedef struct ras_work {
  * Inline: every vertex of every frame goes through it. */
 static inline int32_t ras_snap(double p)
 {
-    double s = floor((p - 0.5) * RAS_SUB + 0.5);
-    if (!(s > -RAS_LIMIT)) return -RAS_LIMIT; /* NaN too */
-    if (s > RAS_LIMIT) return RAS_LIMIT;
-    return (int32_t)s;
+    double t = (p - 0.5) * RAS_SUB + 0.5;
+    int32_t s;
+    /* floor(t) <= -RAS_LIMIT exactly when t < 1 - RAS_LIMIT, and floor(t)
+     * > RAS_LIMIT when t >= RAS_LIMIT + 1; between them the truncation
+     * fits, and is the floor less one below a negative non-integer. */
+    if (!(t >= 1.0 - RAS_LIMIT)) return -RAS_LIMIT; /* NaN too */
+    if (t >= RAS_LIMIT + 1.0) return RAS_LIMIT;
+    s = (int32_t)t;
+    return s - ((double)s > t);
 }
 
 /* The first pixel centre at or after grid coordinate a: ceil(a / RAS_SUB)
@@ -121,13 +131,22 @@ static inline int32_t ras_ceil_centre(int32_t a)
     return a >= 0 ? (a + RAS_SUB - 1) / RAS_SUB : -(-a / RAS_SUB);
 }
 
+/* The first pixel centre at or after grid coordinate a, clamped to
+ * [0, n]. Monotonic in a, so the clamped centre of the least (greatest)
+ * of several coordinates is the least (greatest) of their clamped
+ * centres: a polygon's box can be tested from its corners' centres. */
+static inline int ras_centre_in(int32_t a, int n)
+{
+    int32_t r = ras_ceil_centre(a);
+    return r < 0 ? 0 : r > n ? n : (int)r;
+}
+
 /* The centres c * RAS_SUB with lo <= c * RAS_SUB < hi, clamped to
  * [0, n): the half-open fill rule, so [*c0, *c1) is empty when none is. */
 static inline void ras_centres(int32_t lo, int32_t hi, int n, int *c0, int *c1)
 {
-    int32_t r0 = ras_ceil_centre(lo), r1 = ras_ceil_centre(hi);
-    *c0 = r0 < 0 ? 0 : r0 > n ? n : (int)r0;
-    *c1 = r1 < 0 ? 0 : r1 > n ? n : (int)r1;
+    *c0 = ras_centre_in(lo, n);
+    *c1 = ras_centre_in(hi, n);
 }
 
 /* Whether the box of snapped corners [xlo, xhi] x [ylo, yhi] holds a
@@ -141,6 +160,13 @@ static inline int ras_box_holds_centre(int32_t xlo, int32_t xhi, int32_t ylo, in
     ras_centres(ylo, yhi, height, &y0, &y1);
     return x0 < x1 && y0 < y1;
 }
+
+/* The rows [rows[0], rows[1]) whose centres lie within polygon p's
+ * vertical extent, clamped to the image; empty for fewer than 3 corners,
+ * and when no column centre lies within its horizontal extent either:
+ * such a polygon covers no pixel centre, so it never enters the edge
+ * table (at small sizes most polygons of a fine mesh are like that). */
+void ras_poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows);
 
 /* Builds the edge table of in (at most UINT32_MAX polygons). Returns 0,
  * or -1 (out of memory, too many polygons) leaving t empty. */

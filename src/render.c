@@ -5,13 +5,14 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include "camera.h"
+#include "clock.h"
 #include "error.h"
 #include "array.h"
 #include "geometry.h"
 #include "lim.h"
 #include "mem.h"
+#include "pages.h"
 #include "pool.h"
 #include "probe.h"
 #include "raster.h"
@@ -28,6 +29,7 @@ typedef struct band_buf {
     size_t cap_rgba, cap_depth, cap_normal;
     ras_work work;
     long long spans, pixels;
+    double ms;              /* spent in its bands */
 } band_buf;
 
 struct render_scratch {
@@ -49,15 +51,8 @@ typedef struct frame_ctx {
     int out_rows;   /* output rows per band */
     img *out;       /* bands write only their own rows */
     shade_probe *probe; /* NULL: no probe; written by its sample's band */
+    double ms_table;    /* building the edge table took */
 } frame_ctx;
-
-/* Wall-clock milliseconds on the monotonic clock. */
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
-}
 
 /* Releases bb's buffers, leaving it empty. */
 static void band_free(band_buf *bb)
@@ -77,6 +72,7 @@ static int band_reserve(band_buf *bb, const frame_ctx *fc)
     size_t count = (size_t)fc->setup.width * (size_t)fc->table->in.band_rows;
     void *tmp;
     bb->spans = bb->pixels = 0;
+    bb->ms = 0;
     if (ARR_RESERVE(bb->rgba, bb->cap_rgba, 4 * count, tmp) ||
         ARR_RESERVE(bb->depth, bb->cap_depth, count, tmp))
         return -1;
@@ -89,12 +85,17 @@ static void band_clear(const frame_ctx *fc, band_buf *bb, size_t count)
 {
     static const float none[4] = {0, 0, 0, 0};
     const float *bg = fc->view == SL_VIEW_LIT ? fc->f->render.background : none;
+    float r = bg[0], g = bg[1], b = bg[2], a = bg[3], *p = bb->rgba;
     size_t i;
-    for (i = 0; i < count; i++) {
-        memcpy(bb->rgba + 4 * i, bg, 4 * sizeof *bg);
+    for (i = 0; i < count; i++, p += 4) {
+        p[0] = r;
+        p[1] = g;
+        p[2] = b;
+        p[3] = a;
         bb->depth[i] = INFINITY;
-        if (fc->out->normal) bb->normal[i] = v3(0, 0, 0);
     }
+    if (fc->out->normal)
+        for (i = 0; i < count; i++) bb->normal[i] = v3(0, 0, 0);
 }
 
 /* Output pixel (x, y) from the n x n samples of band row oy: the box
@@ -118,12 +119,29 @@ static void resolve_pixel(const frame_ctx *fc, const band_buf *bb, int x, int y,
         fc->out->normal[o] = best < 0 ? v3(0, 0, 0) : bb->normal[best];
 }
 
+/* Output row y from band row oy when a pixel is one sample and the image
+ * has no AOVs: the box filter of one sample, 0 + v (which is v, but for
+ * -0 made +0, as the sum of resolve_pixel makes it), without the loops. */
+static void resolve_row_1(const frame_ctx *fc, const band_buf *bb, int y, int oy)
+{
+    size_t x, w = (size_t)fc->out->width;
+    const float *src = bb->rgba + 4 * (size_t)oy * w;
+    float *dst = fc->out->rgba + 4 * (size_t)y * w;
+    for (x = 0; x < w; x++, src += 4, dst += 4) {
+        dst[0] = 0.0f + src[0];
+        dst[1] = 0.0f + src[1];
+        dst[2] = 0.0f + src[2];
+        dst[3] = 0.0f + src[3];
+    }
+}
+
 /* Renders band b: clears bb, fills it with every span of the band and
  * resolves it into the band's output rows. Reads only fc. Returns 0, or
  * -1 (out of memory). */
 static int render_band(const frame_ctx *fc, int b, band_buf *bb)
 {
     int y0 = b * fc->out_rows, y1 = y0 + fc->out_rows, x, y;
+    double t0 = clk_ms();
     shade_band sb;
     if (y1 > fc->out->height) y1 = fc->out->height;
     band_clear(fc, bb, (size_t)(y1 - y0) * (size_t)fc->n * (size_t)fc->setup.width);
@@ -140,9 +158,13 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     sb.spans = sb.pixels = 0;
     if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return -1;
     for (y = y0; y < y1; y++)
-        for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0);
+        if (fc->n == 1 && !fc->out->depth && !fc->out->normal)
+            resolve_row_1(fc, bb, y, y - y0);
+        else
+            for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0);
     bb->spans += sb.spans;
     bb->pixels += sb.pixels;
+    bb->ms += clk_ms() - t0;
     return 0;
 }
 
@@ -160,6 +182,8 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
 {
     const render_settings *r = &f->render;
     ras_input in;
+    double t0;
+    int failed;
     fc->f = f;
     fc->out = out;
     fc->n = samples_of(r);
@@ -180,7 +204,10 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
     fc->setup.want_origin = fc->probe != NULL;
     if (geo_rebuild(fc->geo, f, &fc->setup)) return -1;
     in = geo_raster_input(fc->geo, &fc->setup, fc->out_rows * fc->n);
-    return ras_table_rebuild(fc->table, &in);
+    t0 = clk_ms();
+    failed = ras_table_rebuild(fc->table, &in);
+    fc->ms_table = clk_ms() - t0;
+    return failed;
 }
 
 /* Bands handed out to the threads of one frame. */
@@ -195,6 +222,7 @@ typedef struct band_pool {
     int next;
     int failed;             /* 1 out of memory, 2 cancelled */
     long long spans, pixels;
+    double ms;              /* summed over the workers */
 } band_pool;
 
 /* Takes the next band; returns -1 when none is left or the frame is off. */
@@ -237,6 +265,7 @@ static void *band_worker(void *arg)
     if (failed) p->failed = 1;
     p->spans += bb->spans;
     p->pixels += bb->pixels;
+    p->ms += bb->ms;
     pthread_mutex_unlock(&p->lock);
     band_free(&own);
     return NULL;
@@ -324,7 +353,7 @@ void render_scratch_free(render_scratch *rs)
 int render_frame_in(const scn_frame *f, const sl_render_options *opt,
                     render_scratch *rs, img *out, sl_stats *stats, sl_error *err)
 {
-    double t0 = now_ms();
+    double t0 = clk_ms();
     frame_ctx fc;
     band_pool pool;
     shade_probe probe;
@@ -334,6 +363,7 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     fc.geo = &rs->geo;
     fc.table = &rs->table;
     fc.view = opt ? opt->view : SL_VIEW_LIT;
+    fc.setup.threads = opt && opt->threads > 1 ? opt->threads : 1;
     pool.kept = &rs->band;
     pool.cancel = opt ? opt->cancel : NULL;
     pool.band_done = opt ? opt->band_done : NULL;
@@ -341,6 +371,8 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     memset(out, 0, sizeof *out);
     if (afford_frame(f, opt && opt->threads > 1 ? opt->threads : 1, err)) return -1;
     if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
+    /* the bands write the image row by row: large pages, fewer faults */
+    pages_advise_large(out->rgba, 4 * sizeof *out->rgba * (size_t)out->width * (size_t)out->height);
     if (opt && opt->probe) {
         if (probe_aim(opt->probe, &f->render, samples_of(&f->render), &probe, err)) {
             img_free(out);
@@ -349,7 +381,7 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
         fc.probe = &probe;
     }
     if (frame_setup(&fc, f, out)) goto fail;
-    if ((failed = fill_bands(&fc, opt && opt->threads > 1 ? opt->threads : 1, &pool)))
+    if ((failed = fill_bands(&fc, fc.setup.threads, &pool)))
         goto fail;
     finish_view(fc.view, out);
     if (fc.probe) probe_report(opt->probe, fc.probe, f, &fc.setup, fc.geo, out);
@@ -361,7 +393,11 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
         stats->outside = fc.geo->outside;
         stats->clipped = fc.geo->clipped;
         stats->culled = fc.geo->culled;
-        stats->ms = now_ms() - t0;
+        stats->ms = clk_ms() - t0;
+        stats->ms_vertices = fc.geo->ms_vertices;
+        stats->ms_faces = fc.geo->ms_faces;
+        stats->ms_table = fc.ms_table;
+        stats->ms_fill = pool.ms;
     }
     return 0;
 fail:
