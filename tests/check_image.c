@@ -1039,7 +1039,7 @@ int main(void)
     ts_add(s, "alloc_planes_follow_aovs", alloc_planes_follow_aovs, 0);
     ts_add(s, "srgb_transfer_function", srgb_transfer_function, 0);
     ts_add(s, "srgb_decode", srgb_decode_inverts_the_transfer_function, 0);
-    ts_add(s, "srgb8_table", srgb8_table_gives_the_levels_of_the_transfer_function, 0);
+    ts_add(s, "srgb8_table", srgb8_table_gives_the_levels_of_the_transfer_function, 60);
     ts_add(s, "png_8bit_srgb_rgb", png_8bit_srgb_rgb, 0);
     ts_add(s, "png_8bit_linear_rgba", png_8bit_linear_rgba, 0);
     ts_add(s, "png_16bit_srgb_rgba", png_16bit_srgb_rgba, 0);

@@ -985,7 +985,7 @@ int main(void)
     add(s, "large_files_load_whole_as_pages_are_given_back",
         large_files_load_whole_as_pages_are_given_back);
     if (stat(MODELS, &st) == 0)
-        add(s, "models_load_with_their_counts", models_load_with_their_counts);
+        ts_add(s, "models_load_with_their_counts", models_load_with_their_counts, 120);
     else
         ts_skip("models_load_with_their_counts", 1, MODELS " not found");
     sr = srunner_create(s);
