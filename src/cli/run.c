@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 #include "cli.h"
@@ -499,11 +500,28 @@ static void print_deps(const plan *p, const cli *c, sl_scene *const *scenes)
     }
 }
 
+/* Whether path's output check says nothing new after the one of prev,
+ * which passed: the same directory and extension (so the same format and
+ * the same directory probe), and path is not a directory. A job's frames
+ * are checked this way at the cost of one stat each, not a probe file. */
+static int same_check(const char *path, const char *prev)
+{
+    const char *slash = strrchr(path, '/'), *dot = strrchr(path, '.');
+    size_t dir = slash ? (size_t)(slash - path) + 1 : 0;
+    struct stat st;
+    if (!prev || strncmp(path, prev, dir) != 0 || strchr(prev + dir, '/') ||
+        !dot || dot < path + dir)
+        return 0;
+    if (!strrchr(prev, '.') || strcmp(dot, strrchr(prev, '.')) != 0) return 0;
+    return !(stat(path, &st) == 0 && S_ISDIR(st.st_mode));
+}
+
 /* Every output checked before anything is rendered (sl_output_check):
  * the first bad one of each job is reported. Returns 0, or -1. */
 static int plan_check(const plan *p)
 {
     const sl_task *bad = NULL;
+    const char *good = NULL;
     size_t i;
     for (i = 0; i < p->n; i++) {
         const sl_task *t = &p->tasks[i];
@@ -511,8 +529,12 @@ static int plan_check(const plan *p)
         /* a job's frames are next to each other in the list; standard
          * output was checked with the options */
         if ((bad && bad->scene == t->scene && bad->job == t->job) ||
-            strcmp(t->output, "-") == 0 || sl_output_check(t->output, &e) == 0)
+            strcmp(t->output, "-") == 0)
             continue;
+        if (same_check(t->output, good) || sl_output_check(t->output, &e) == 0) {
+            good = t->output;
+            continue;
+        }
         cli_message(p->files[i], "error", "job %zu: output '%s': %s", t->job + 1, t->output,
                     e.message);
         bad = t;
