@@ -231,6 +231,29 @@ START_TEST(bad_output_paths_exit_2_before_rendering)
 }
 END_TEST
 
+/* A job's frames after its first are checked by a stat each (the
+ * directory was probed for the first): one that is a directory is still
+ * refused, by name. */
+START_TEST(frame_output_that_is_a_directory_exits_2)
+{
+    static const char *const modes[] = {"", "--check", "--list"};
+    char scene[1100], text[2048];
+    int i;
+    snprintf(scene, sizeof scene, "%s", at("frames.json"));
+    snprintf(text, sizeof text,
+             "{\"objects\": [{\"mesh\": {\"primitive\": \"cube\"}}],\n"
+             " \"jobs\": [{\"output\": \"%s/fr/f-#.png\", \"frames\": 3}]}\n", tmp);
+    ck_assert_int_eq(tp_write(scene, text), 0);
+    ck_assert_int_eq(mkdir(at("fr"), 0777) == 0 || file_exists(at("fr")), 1);
+    ck_assert_int_eq(mkdir(at("fr/f-2.png"), 0777) == 0 || file_exists(at("fr/f-2.png")), 1);
+    for (i = 0; i < 3; i++) {
+        ck_assert_int_eq(scanlit("%s -q %s", modes[i], scene), 2);
+        ck_assert_ptr_nonnull(strstr(err, "f-2.png': is a directory"));
+    }
+    ck_assert(!file_exists(at("fr/f-1.png")));
+}
+END_TEST
+
 /* Two jobs with one output would overwrite each other: known before
  * anything renders, and an invalid run however it is asked for. */
 START_TEST(two_jobs_writing_one_output_exit_2_before_rendering)
@@ -604,6 +627,7 @@ int main(void)
     ts_add(s, "exr", exr_extension_writes_openexr, TIMEOUT);
     ts_add(s, "unwritable_output", unwritable_output_directory_exits_2_naming_it, TIMEOUT);
     ts_add(s, "bad_output_paths", bad_output_paths_exit_2_before_rendering, TIMEOUT);
+    ts_add(s, "frame_output_directory", frame_output_that_is_a_directory_exits_2, TIMEOUT);
     ts_add(s, "same_output", two_jobs_writing_one_output_exit_2_before_rendering, TIMEOUT);
     ts_add(s, "full_disk_stdout", full_disk_on_stdout_fails_the_frame, TIMEOUT);
     /* a tmpfs to fill takes a mount namespace, which not every machine
