@@ -464,11 +464,13 @@ static int read_polygon(ply_reader *r, const ply_prop *pr, uint32_t nverts, face
     return 0;
 }
 
-/* Reads a face or tristrips element, or reads past any other. */
+/* Reads a face or tristrips element, or reads past any other. An element
+ * without properties holds no data, however many items it counts. */
 static int read_element(ply_reader *r, const ply_element *e, uint32_t nverts, face_list *fl)
 {
     uint32_t i;
     int k;
+    if (e->nprops == 0) return 0;
     if (e->kind == EL_FACE && fl_reserve(fl, e->count, 3 * (uint64_t)e->count) < 0)
         return fail_at(r, r->p, "out of memory");
     for (i = 0; i < e->count; i++) {

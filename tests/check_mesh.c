@@ -805,6 +805,18 @@ START_TEST(ply_list_count_beyond_file_fails_before_sizing)
 }
 END_TEST
 
+START_TEST(ply_elements_without_properties_take_no_time)
+{
+    /* two elements of 2^32 - 2 items without properties, one of them
+     * faces: nothing to read or to make room for */
+    mesh m;
+    load_ok(&m, "tests/data/empty_elements.ply");
+    ck_assert_uint_eq(m.nverts, 3);
+    ck_assert_uint_eq(m.nfaces, 1);
+    mesh_free(&m);
+}
+END_TEST
+
 START_TEST(load_file_picks_format_by_content)
 {
     mesh m;
@@ -978,6 +990,8 @@ int main(void)
     add(s, "ply_binary_both_byte_orders", ply_binary_both_byte_orders);
     add(s, "ply_errors_name_line_or_byte", ply_errors_name_line_or_byte);
     add(s, "ply_list_count_beyond_file_fails_before_sizing", ply_list_count_beyond_file_fails_before_sizing);
+    add(s, "ply_elements_without_properties_take_no_time",
+        ply_elements_without_properties_take_no_time);
     add(s, "load_file_picks_format_by_content", load_file_picks_format_by_content);
     add(s, "load_file_without_faces_fails", load_file_without_faces_fails);
     add(s, "load_file_of_a_whole_page", load_file_of_a_whole_page);
