@@ -168,6 +168,7 @@ endif
 .PHONY: allocfail
 $(BUILD)/allocfail: $(BUILD)/obj/tests/allocfail.o $(TEST_SUPPORT_OBJ) $(LIB)
 	$(call link,$^ $(CHECK_LIBS) $(LIBS))
+-include $(BUILD)/obj/tests/allocfail.d
 
 allocfail: deps
 	@$(MAKE) --no-print-directory SANITIZE=1 MEM_FAULTS=1 BUILD=$(ALLOCFAIL_BUILD) \

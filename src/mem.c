@@ -238,7 +238,7 @@ void mem_size_text(double n, char *buf, size_t size)
         u++;
     }
     if (u < 0) snprintf(buf, size, "%.0f bytes", n);
-    else snprintf(buf, size, n < 10 ? "%.1f %s" : "%.0f %s", n, units[u]);
+    else snprintf(buf, size, n < 10 && n != (int)n ? "%.1f %s" : "%.0f %s", n, units[u]);
 }
 
 /* The budget is read under its lock; the answer may be stale by the time

@@ -93,7 +93,7 @@ int mem_afford(double n, sl_error *err, const char *file,
 #endif
     ;
 
-/* n bytes as people read them: "1.9 GiB", "640 KiB", "12 bytes". */
+/* n bytes as people read them: "1.9 GiB", "1 GiB", "640 KiB", "12 bytes". */
 void mem_size_text(double n, char *buf, size_t size);
 
 #ifdef SL_MEM_FAULTS

@@ -52,7 +52,7 @@ START_TEST(a_texture_past_the_load_limit_is_named)
     sl_scene *s = load("scenes/textured.json", 1 * MiB, 0, &d);
     sl_scene_free(s);
     ck_assert_msg(strstr(first_error(&d), "the texture of 512 x 256 texels with its mip levels "
-                                          "needs 3.0 MiB, more than the memory limit of 1.0 MiB "
+                                          "needs 3 MiB, more than the memory limit of 1 MiB "
                                           "allows"),
                   "%s", first_error(&d));
     sl_diag_free(&d);
@@ -93,7 +93,7 @@ START_TEST(a_frame_past_the_render_limit_is_named_with_its_size)
     ck_assert_ptr_null(sl_render(s, 0, 1, &ro, NULL, &e));
     ck_assert_msg(strstr(e.message, "the frame buffer of 960x360 at 1x1 samples needs "),
                   "%s", e.message);
-    ck_assert_msg(strstr(e.message, "more than the memory limit of 2.0 MiB allows"), "%s",
+    ck_assert_msg(strstr(e.message, "more than the memory limit of 2 MiB allows"), "%s",
                   e.message);
     sl_scene_free(s);
     sl_diag_free(&d);
@@ -205,6 +205,7 @@ START_TEST(max_memory_option_takes_sizes_with_units)
     ck_assert_msg(strstr(err, "--max-memory takes a size, e.g. 512M or 4G, not '12Q'"), "%s",
                   err);
     ck_assert_int_eq(scanlit("--max-memory -1 scenes/shading.json"), 2);
+    ck_assert_int_eq(scanlit("--max-memory \"12 \" scenes/shading.json"), 2);
 }
 END_TEST
 

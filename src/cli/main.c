@@ -1,4 +1,5 @@
 /* scanlit(1): options, loading and exit status over the public API. */
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <stdarg.h>
@@ -231,7 +232,7 @@ static int set_max_memory(cli *c, const char *arg)
     const char *u;
     char *end;
     double v = strtod(arg, &end), scale = 1;
-    if (end != arg && *end && (u = strchr(units, *end & ~0x20)) != NULL) {
+    if (end != arg && *end && (u = strchr(units, toupper((unsigned char)*end))) != NULL) {
         scale = (double)(1ull << (10 * (u - units + 1)));
         end++;
         if ((*end == 'i' || *end == 'I') && (end[1] == 'B' || end[1] == 'b')) end += 2;
