@@ -147,12 +147,13 @@ static mem_head *head_of(void *p)
     return (mem_head *)p - 1;
 }
 
-/* Owns the header; a refused or failed allocation charges nothing. */
-void *mem_malloc(size_t n)
+/* Owns the header; a refused or failed allocation charges nothing. A
+ * zeroed block comes from calloc, whose fresh pages need no clearing. */
+static void *alloc(size_t n, int zero)
 {
     mem_head *h;
     if (n > (size_t)-1 - sizeof *h || fault_now() || charge(n, 0) != 0) return NULL;
-    if (!(h = malloc(sizeof *h + n))) {
+    if (!(h = zero ? calloc(1, sizeof *h + n) : malloc(sizeof *h + n))) {
         charge(0, n);
         return NULL;
     }
@@ -161,12 +162,15 @@ void *mem_malloc(size_t n)
     return h + 1;
 }
 
+void *mem_malloc(size_t n)
+{
+    return alloc(n, 0);
+}
+
 void *mem_calloc(size_t n, size_t size)
 {
-    void *p;
     if (size && n > (size_t)-1 / size) return NULL;
-    if ((p = mem_malloc(n * size))) memset(p, 0, n * size);
-    return p;
+    return alloc(n * size, 1);
 }
 
 /* On failure p stays as it was, charged as it was. */
