@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "mem.h"
+#include "pool.h"
 #include "scanlit.h"
 #include "testpng.h"
 #include "testsuite.h"
@@ -176,6 +177,75 @@ START_TEST(budgets_are_per_call)
 }
 END_TEST
 
+static void *budget_seen(void *arg)
+{
+    mem_budget **seen = arg;
+    *seen = mem_current();
+    return NULL;
+}
+
+static void *budget_of_thread(void *arg)
+{
+    pthread_t t;
+    ck_assert_int_eq(pthread_create(&t, NULL, budget_seen, arg), 0);
+    pthread_join(t, NULL);
+    return NULL;
+}
+
+/* The pool's workers charge the caller's budget; a thread of some other
+ * user of the library, started while the call runs, has none. */
+START_TEST(pool_workers_take_the_callers_budget)
+{
+    mem_scope a;
+    mem_budget *seen = &a.budget;
+    mem_scope_begin(&a, 1000, 0, 0);
+    pool_run(1, budget_seen, &seen);
+    ck_assert_ptr_eq(seen, &a.budget);
+    seen = NULL;
+    pool_run(2, budget_seen, &seen);
+    ck_assert_ptr_eq(seen, &a.budget);
+    budget_of_thread(&seen);
+    ck_assert_ptr_null(seen);
+    mem_scope_end(&a);
+    ck_assert_ptr_null(mem_current());
+}
+END_TEST
+
+/* A mesh file's header gives its counts: a mesh bigger than the limit
+ * allows is refused before its arrays are made. */
+START_TEST(a_mesh_file_past_the_limit_is_named_with_its_counts)
+{
+    static const char text[] =
+        "{\"meshes\": {\"m\": {\"file\": \"huge.ply\"}},"
+        " \"lights\": [{\"type\": \"point\", \"position\": [2, 3, 4]}],"
+        " \"objects\": [{\"mesh\": \"m\"}]}";
+    static char ply[256 + 20000 * 6 + 16];
+    char tmp[512], path[600];
+    sl_load_options opt;
+    sl_diag d;
+    sl_scene *s;
+    int i, n;
+    ts_dir("memory", tmp, sizeof tmp);
+    snprintf(path, sizeof path, "%s/huge.ply", tmp);
+    n = snprintf(ply, sizeof ply, "ply\nformat ascii 1.0\nelement vertex 20000\n"
+                 "property float x\nproperty float y\nproperty float z\nelement face 2\n"
+                 "property list uchar int vertex_indices\nend_header\n");
+    for (i = 0; i < 20000; i++) n += snprintf(ply + n, sizeof ply - (size_t)n, "0 0 0\n");
+    snprintf(ply + n, sizeof ply - (size_t)n, "3 0 1 2\n3 1 2 3\n");
+    tp_write(path, ply);
+    memset(&opt, 0, sizeof opt);
+    opt.max_memory = 256 * 1024;
+    sl_diag_init(&d);
+    s = sl_scene_load_string("huge.json", text, sizeof text - 1, tmp, &opt, &d);
+    ck_assert_msg(strstr(first_error(&d), "the mesh of 20000 vertices and 2 faces needs "
+                                          "1.2 MiB") &&
+                      strstr(first_error(&d), "more than the memory limit of 256 KiB allows"),
+                  "%s", first_error(&d));
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
 static int scanlit(const char *args)
 {
     char cmd[2048];
@@ -220,6 +290,8 @@ int main(void)
     ts_add(s, "frame_fits", a_frame_within_the_render_limit_renders, 0);
     ts_add(s, "run_counts_scenes", a_run_counts_its_scenes_against_its_limit, 0);
     ts_add(s, "per_call", budgets_are_per_call, 0);
+    ts_add(s, "pool_workers", pool_workers_take_the_callers_budget, 0);
+    ts_add(s, "mesh_named", a_mesh_file_past_the_limit_is_named_with_its_counts, 0);
     ts_add(s, "cli_frame_named", max_memory_option_fails_the_frame_naming_the_buffer, 0);
     ts_add(s, "cli_units", max_memory_option_takes_sizes_with_units, 0);
     return ts_run(s);
