@@ -182,6 +182,7 @@ endif
 .PHONY: allocfail
 $(BUILD)/allocfail: $(BUILD)/obj/tests/allocfail.o $(TEST_SUPPORT_OBJ) $(LIB_INT)
 	$(call link,$^ $(CHECK_LIBS) $(LIBS))
+-include $(BUILD)/obj/tests/allocfail.d
 
 allocfail: deps
 	@$(MAKE) --no-print-directory SANITIZE=1 MEM_FAULTS=1 BUILD=$(ALLOCFAIL_BUILD) \
