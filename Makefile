@@ -281,9 +281,12 @@ $(BUILD)/fuzz/scene.dict: tests/fuzz/scene_dict.sh $(wildcard src/scene*.c) src/
 	sh tests/fuzz/scene_dict.sh src > $@
 
 # Every Check suite under ThreadSanitizer, in build-tsan; a race report
-# fails the suite (or the tool a suite runs) with status 66.
+# fails the suite (or the tool a suite runs) with status 66. Code runs
+# several times slower under it: each test case's time limit is 10 times
+# its own.
 tsan: deps
 	@TSAN_OPTIONS="suppressions=$(CURDIR)/tests/tsan.supp $$TSAN_OPTIONS" \
+	    CK_TIMEOUT_MULTIPLIER=$${CK_TIMEOUT_MULTIPLIER:-10} \
 	    $(MAKE) --no-print-directory TSAN=1 check
 
 # make demo's renders under valgrind, into $(BUILD)/memcheck-demo: no
