@@ -49,9 +49,11 @@ enum {
 };
 
 /* Objects are set up in batches of at most this many vertices (or one
- * larger object): a batch's per-vertex scratch is alive at once, so that
- * its passes can run on threads across objects. */
-enum { GEO_BATCH_VERTS = 65536, GEO_GRAIN = 4096 };
+ * larger object): a batch's per-vertex scratch (about 110 bytes a vertex)
+ * is alive at once, so that its passes can run on threads across small
+ * objects, and pieces of GEO_GRAIN vertices or faces keep two threads
+ * busy on a batch. */
+enum { GEO_BATCH_VERTS = 16384, GEO_GRAIN = 4096 };
 
 /* The object being set up; its scratch memory is the frame's (g->P, gv,
  * hot, fcode and cbuf), its part of the batch's, reused across batches
