@@ -159,11 +159,10 @@ static size_t pixel_size(int format)
 static void copy_pixels(const sl_image *im, int format, unsigned char *pixels, size_t stride)
 {
     img_format fmt = im->fmt;
-    img_srgb8 table;
     const img_srgb8 *srgb8;
     size_t w = (size_t)im->im.width, x, y, c;
     fmt.png_bits = 8;
-    srgb8 = img_srgb8_for(&fmt, &table);
+    srgb8 = img_srgb8_for(&fmt);
     for (y = 0; y < (size_t)im->im.height; y++) {
         const float *src = im->im.rgba + y * w * 4;
         unsigned char *row = pixels + y * stride;

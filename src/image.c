@@ -4,6 +4,7 @@
  * left behind on failure). The encoders are in png_io.c and exr_io.c. */
 #include <dirent.h>
 #include <errno.h>
+#include <pthread.h>
 #include <fcntl.h>
 #include <limits.h>
 #include <math.h>
@@ -127,11 +128,20 @@ void img_srgb8_init(img_srgb8 *t)
         t->start[i] = (unsigned char)srgb8_count(t, (float)i / IMG_SRGB8_BUCKETS);
 }
 
-const img_srgb8 *img_srgb8_for(const img_format *fmt, img_srgb8 *t)
+/* The one table, made once for the process and never changed after: a
+ * frame's encoding does not pay for its 4351 entries again. */
+static img_srgb8 srgb8_table;
+static pthread_once_t srgb8_once = PTHREAD_ONCE_INIT;
+
+static void srgb8_make(void)
+{
+    img_srgb8_init(&srgb8_table);
+}
+
+const img_srgb8 *img_srgb8_for(const img_format *fmt)
 {
     if (!fmt->srgb || fmt->png_bits != 8) return NULL;
-    img_srgb8_init(t);
-    return t;
+    return pthread_once(&srgb8_once, srgb8_make) == 0 ? &srgb8_table : NULL;
 }
 
 /* A bucket holds at most a level or two (the curve's steepest slope is

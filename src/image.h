@@ -59,9 +59,10 @@ void img_srgb8_init(img_srgb8 *t);
 /* 0..255; NaN and values below 0 give 0, values above 1 give 255. */
 unsigned img_srgb8_level(const img_srgb8 *t, float linear);
 
-/* The table that fmt's PNG colour levels need, initialised in t: t when
- * fmt is 8-bit sRGB, else NULL (img_png_level). */
-const img_srgb8 *img_srgb8_for(const img_format *fmt, img_srgb8 *t);
+/* The table that fmt's PNG colour levels need when fmt is 8-bit sRGB (one
+ * for the process, made on first use, read-only), else NULL
+ * (img_png_level). */
+const img_srgb8 *img_srgb8_for(const img_format *fmt);
 
 /* Clamps v to [0,1] (NaN to 0) and rounds it to the nearest of max+1
  * levels. */

@@ -79,8 +79,7 @@ static void png_fill_row(const float *src, int width, const img_format *fmt,
 static void png_emit(png_structp png, png_infop info, const img *im,
                      const img_format *fmt, png_bytep row)
 {
-    img_srgb8 table;
-    const img_srgb8 *srgb8 = img_srgb8_for(fmt, &table);
+    const img_srgb8 *srgb8 = img_srgb8_for(fmt);
     int y;
     png_set_IHDR(png, info, (png_uint_32)im->width, (png_uint_32)im->height,
                  fmt->png_bits,

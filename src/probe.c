@@ -90,8 +90,7 @@ void probe_report(sl_probe *p, const shade_probe *h, const scn_frame *f,
 
 void probe_encode(sl_probe *p, const img_format *fmt)
 {
-    img_srgb8 table;
-    const img_srgb8 *srgb8 = img_srgb8_for(fmt, &table);
+    const img_srgb8 *srgb8 = img_srgb8_for(fmt);
     int c;
     p->png_bits = fmt->png_bits;
     p->png_srgb = fmt->srgb;
