@@ -177,10 +177,14 @@ START_TEST(budgets_are_per_call)
 }
 END_TEST
 
+/* Each of the pool's workers writes what it sees, one at a time. */
 static void *budget_seen(void *arg)
 {
-    mem_budget **seen = arg;
-    *seen = mem_current();
+    static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
+    mem_budget **seen = arg, *mine = mem_current();
+    pthread_mutex_lock(&lock);
+    *seen = mine;
+    pthread_mutex_unlock(&lock);
     return NULL;
 }
 
