@@ -29,8 +29,7 @@ static void make_key(void)
 
 #ifdef SL_MEM_FAULTS
 static pthread_mutex_t fault_lock = PTHREAD_MUTEX_INITIALIZER;
-static long fault_n, fault_count, live;
-static int fault_fired;
+static long fault_n, fault_count, live, fault_fired;
 
 void mem_fault_at(long n)
 {
@@ -41,31 +40,29 @@ void mem_fault_at(long n)
     pthread_mutex_unlock(&fault_lock);
 }
 
-long mem_fault_count(void)
+/* One of the counters above, read under their lock. */
+static long fault_read(const long *v)
 {
     long n;
     pthread_mutex_lock(&fault_lock);
-    n = fault_count;
+    n = *v;
     pthread_mutex_unlock(&fault_lock);
     return n;
+}
+
+long mem_fault_count(void)
+{
+    return fault_read(&fault_count);
 }
 
 int mem_fault_fired(void)
 {
-    int f;
-    pthread_mutex_lock(&fault_lock);
-    f = fault_fired;
-    pthread_mutex_unlock(&fault_lock);
-    return f;
+    return fault_read(&fault_fired) != 0;
 }
 
 long mem_live(void)
 {
-    long n;
-    pthread_mutex_lock(&fault_lock);
-    n = live;
-    pthread_mutex_unlock(&fault_lock);
-    return n;
+    return fault_read(&live);
 }
 
 /* Counts one allocation; 1 when it is the one to fail. */
