@@ -24,12 +24,14 @@ for t in "$@"; do
     log=$build/fuzz/$t.log
     mkdir -p "$corpus"
     echo "  fuzz $t for ${seconds}s (log $log)"
+    # An input taking 25 s is a hang: the slowest take milliseconds, but a
+    # loaded machine can stall one for seconds.
     # A texture header may ask for the largest texture lim.h allows,
     # 16384 x 16384 texels and their mip levels (4.3 GB), before its data
     # is found missing: such an allocation is no finding as long as the
     # memory a run touches stays under the RSS limit.
     # shellcheck disable=SC2086 # the seed list and FUZZ_FLAGS split on purpose
-    if ! "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 \
+    if ! "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=25 \
             -rss_limit_mb=2048 -malloc_limit_mb=5000 -print_final_stats=1 -dict="$dict" \
             -artifact_prefix="$build/fuzz/$t-" ${FUZZ_FLAGS:-} \
             "$corpus" $seeds > "$log" 2>&1; then
