@@ -274,7 +274,8 @@ static unsigned exr_ratio(exr_compression_t c)
 }
 
 /* Refuses a header whose level 0 of w x h, with every channel it lists,
- * needs more data than len bytes compressed as it says can hold, before
+ * needs more chunks than len bytes have room for in their offset table,
+ * or more data than len bytes compressed as it says can hold, before
  * anything is allocated for it. 0, or -1 with err filled. */
 static int exr_check_data(const char *path, exr_const_context_t ctxt, long long w,
                           long long h, size_t len, sl_error *err)
@@ -283,7 +284,15 @@ static int exr_check_data(const char *path, exr_const_context_t ctxt, long long 
     exr_compression_t comp;
     unsigned long long bytes = 0;
     unsigned ratio;
+    int32_t chunks;
     int i;
+    /* whatever the compression, each chunk has its 8-byte entry in the
+     * offset table after the header */
+    if (exr_get_chunk_count(ctxt, 0, &chunks) == EXR_ERR_SUCCESS &&
+        (unsigned long long)chunks * 8u > len)
+        return err_set(err, path, 0, 0, "",
+                       "texture is %lld x %lld texels in %ld chunks, more than an OpenEXR "
+                       "file of %zu bytes can hold", w, h, (long)chunks, len);
     if (exr_get_compression(ctxt, 0, &comp) != EXR_ERR_SUCCESS || !(ratio = exr_ratio(comp)) ||
         exr_get_channels(ctxt, 0, &list) != EXR_ERR_SUCCESS || !list)
         return 0;

@@ -867,6 +867,37 @@ START_TEST(exr_header_promising_more_than_the_file_holds_is_refused)
 }
 END_TEST
 
+/* A PIZ file cannot be bounded by a ratio, but its chunks can: 16384
+ * rows of 32-row PIZ chunks need a 4096-byte offset table, more than a
+ * 2000-byte file has. (Written as ZIP and relabelled: the header is all
+ * that is read.) */
+START_TEST(exr_header_promising_more_chunks_than_the_file_holds_is_refused)
+{
+    static const char attr[] = "compression\0compression\0\1\0\0\0";
+    float *zero = calloc(64 * 16384, sizeof *zero);
+    tx_plane plane = {"R", EXR_PIXEL_HALF, NULL};
+    char path[600], head[2000];
+    FILE *f;
+    size_t n, i;
+    ck_assert_ptr_nonnull(zero);
+    plane.data = zero;
+    tx_write(scratch("chunks.exr", path, sizeof path), 64, 16384, &plane, 1, 0);
+    free(zero);
+    cut(path, sizeof head);
+    f = fopen(path, "r+b");
+    ck_assert_ptr_nonnull(f);
+    n = fread(head, 1, sizeof head, f);
+    for (i = 0; i + sizeof attr < n && memcmp(head + i, attr, sizeof attr - 1) != 0; i++) continue;
+    ck_assert_uint_lt(i + sizeof attr, n);
+    head[i + sizeof attr - 1] = 4; /* PIZ_COMPRESSION */
+    fseek(f, 0, SEEK_SET);
+    ck_assert_uint_eq(fwrite(head, 1, n, f), n);
+    fclose(f);
+    expect_error(path, "texture is 64 x 16384 texels in 512 chunks, more than an OpenEXR "
+                       "file of 2000 bytes can hold");
+}
+END_TEST
+
 START_TEST(truncated_exr_is_an_error)
 {
     float rgb[40 * 40 * 3];
@@ -942,5 +973,7 @@ int main(void)
     ts_add(s, "truncated_exr_is_an_error", truncated_exr_is_an_error, 0);
     ts_add(s, "exr_header_promising_more_than_the_file_holds_is_refused",
            exr_header_promising_more_than_the_file_holds_is_refused, 0);
+    ts_add(s, "exr_header_promising_more_chunks_than_the_file_holds_is_refused",
+           exr_header_promising_more_chunks_than_the_file_holds_is_refused, 0);
     return ts_run(s);
 }
