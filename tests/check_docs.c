@@ -164,9 +164,48 @@ START_TEST(command_examples_are_json)
 }
 END_TEST
 
+/* Whether name( stands in text as a whole name. */
+static int names(const char *text, const char *name)
+{
+    const char *at = text;
+    while ((at = strstr(at, name)) != NULL) {
+        if (at == text || !(at[-1] == '_' || (at[-1] >= 'a' && at[-1] <= 'z'))) return 1;
+        at++;
+    }
+    return 0;
+}
+
+/* Every function the header exports has its synopsis line in scanlit(3):
+ * a function added to the API and not to its page fails here. */
+START_TEST(every_api_function_is_in_the_library_page)
+{
+    static char header[1 << 17], page[1 << 17];
+    const char *p = header;
+    char name[128];
+    int n = 0;
+    tp_slurp("include/scanlit.h", header, sizeof header);
+    tp_slurp("man/scanlit.3", page, sizeof page);
+    while ((p = strstr(p, "SL_API ")) != NULL) {
+        const char *paren = strchr(p, '('), *start = paren;
+        p += 7;
+        if (!paren) break;
+        while (start > p && (start[-1] == '_' || (start[-1] >= 'a' && start[-1] <= 'z') ||
+                             (start[-1] >= '0' && start[-1] <= '9')))
+            start--;
+        if (start == paren || strncmp(start, "sl_", 3) != 0) continue;
+        snprintf(name, sizeof name, "%.*s(", (int)(paren - start), start);
+        if (!names(page, name)) ck_abort_msg("%s) is not in man/scanlit.3", name);
+        n++;
+    }
+    ck_assert_int_ge(n, 25);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("docs");
+    ts_add(s, "every_api_function_is_in_the_library_page",
+           every_api_function_is_in_the_library_page, 0);
     if (system("command -v man >/dev/null 2>&1 && command -v col >/dev/null 2>&1") != 0) {
         ts_skip("scene_format_examples_are_json", 1, "man or col is not installed");
         ts_skip("command_examples_are_json", 1, "man or col is not installed");
