@@ -92,10 +92,12 @@ void prog_band(prog *g, size_t index, int done, int total)
 }
 
 /* The --stats figures of st, the phases' milliseconds last, into s (n
- * bytes, none when s is NULL); returns the length as snprintf does. */
-static int stats_text(char *s, size_t n, const sl_stats *st)
+ * bytes: eleven numbers of at most a few dozen characters each fit in
+ * STATS_TEXT_MAX). */
+#define STATS_TEXT_MAX 640
+static void stats_text(char *s, size_t n, const sl_stats *st)
 {
-    return snprintf(s, n, "faces %lld, polygons drawn %lld, spans %lld, samples shaded %lld, "
+    snprintf(s, n, "faces %lld, polygons drawn %lld, spans %lld, samples shaded %lld, "
                     "%.1f ms (evaluate %.1f, vertices %.1f, faces %.1f, table %.1f, "
                     "fill %.1f, write %.1f)", st->faces_in, st->polygons_drawn, st->spans,
                     st->samples, st->ms, st->ms_evaluate, st->ms_vertices, st->ms_faces,
@@ -105,13 +107,12 @@ static int stats_text(char *s, size_t n, const sl_stats *st)
 /* The --stats line of a rendered frame, malloc'd (NULL: out of memory). */
 static char *stats_line(const char *output, const sl_stats *st)
 {
-    size_t head = strlen(output) + 2;
-    int n = stats_text(NULL, 0, st);
-    char *s = n >= 0 ? malloc(head + (size_t)n + 2) : NULL;
-    if (!s) return NULL;
-    snprintf(s, head + 1, "%s: ", output);
-    stats_text(s + head, (size_t)n + 1, st);
-    strcpy(s + head + n, "\n");
+    char figures[STATS_TEXT_MAX], *s;
+    size_t size;
+    stats_text(figures, sizeof figures, st);
+    size = strlen(output) + strlen(figures) + sizeof ": \n";
+    if (!(s = malloc(size))) return NULL;
+    snprintf(s, size, "%s: %s\n", output, figures);
     return s;
 }
 
@@ -173,7 +174,7 @@ void prog_finish(prog *g)
     char t[32];
     double s = since(&g->start);
     if (g->stats) {
-        char line[512];
+        char line[STATS_TEXT_MAX];
         stats_text(line, sizeof line, &g->sum);
         printf("total: %zu frames rendered, %s\n", g->rendered, line);
         fflush(stdout);
