@@ -10,11 +10,12 @@ void pages_advise_large(void *p, size_t n)
 {
 #ifdef MADV_HUGEPAGE
     long ps = sysconf(_SC_PAGESIZE);
-    uintptr_t a = (uintptr_t)p, lo, hi;
+    uintptr_t a = (uintptr_t)p, skip, end;
     if (!p || n < PAGES_LARGE || ps <= 0) return;
-    lo = (a + (uintptr_t)ps - 1) / (uintptr_t)ps * (uintptr_t)ps;
-    hi = (a + n) / (uintptr_t)ps * (uintptr_t)ps;
-    if (hi > lo) (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+    /* the whole pages inside [p, p + n), found by stepping p itself */
+    skip = ((uintptr_t)ps - a % (uintptr_t)ps) % (uintptr_t)ps;
+    end = (a + n) / (uintptr_t)ps * (uintptr_t)ps;
+    if (end > a + skip) (void)madvise((char *)p + skip, end - (a + skip), MADV_HUGEPAGE);
 #else
     (void)p;
     (void)n;

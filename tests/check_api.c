@@ -441,13 +441,13 @@ START_TEST(render_into_floats_are_the_image_s_pixels)
     sl_scene *s = load_small();
     sl_image *im = NULL;
     sl_error e;
-    int y;
+    int y, x;
     ck_assert_int_eq(sl_render_into(s, 0, 1, NULL, SL_PIXELS_RGBA_FLOAT, px, 5, 3,
                                     6 * 4 * sizeof(float), NULL, &e), 0);
     im = sl_render(s, 0, 1, NULL, NULL, &e);
     ck_assert_ptr_nonnull(im);
     for (y = 0; y < 3; y++)
-        ck_assert(memcmp(px + y * 24, sl_image_pixels(im) + y * 20, 20 * sizeof(float)) == 0);
+        for (x = 0; x < 20; x++) ck_assert(px[y * 24 + x] == sl_image_pixels(im)[y * 20 + x]);
     sl_image_free(im);
     sl_scene_free(s);
 }

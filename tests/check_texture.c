@@ -624,14 +624,13 @@ END_TEST
  * named, counted from the top-left. */
 START_TEST(exr_texel_not_finite_is_refused)
 {
-    float g[4] = {0.5f, 0.5f, 0.5f, 0.5f};
-    tx_plane planes[2] = {{"R", EXR_PIXEL_FLOAT, g}, {"G", EXR_PIXEL_HALF, g}};
+    static const float nan_last[4] = {0.5f, 0.5f, 0.5f, NAN};
+    static const float inf_third[4] = {0.5f, 0.5f, INFINITY, 0.5f};
+    tx_plane planes[2] = {{"R", EXR_PIXEL_FLOAT, nan_last}, {"G", EXR_PIXEL_HALF, nan_last}};
     char path[600];
-    g[3] = NAN;
     tx_write(scratch("nan.exr", path, sizeof path), 2, 2, planes, 2, 0);
     expect_error(path, "texel (1, 1) is NaN: a texture must be finite");
-    g[3] = 0.5f;
-    g[2] = INFINITY;
+    planes[0].data = planes[1].data = inf_third;
     tx_write(path, 2, 2, planes, 2, 0);
     expect_error(path, "texel (0, 1) is infinite: a texture must be finite");
 }

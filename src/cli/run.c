@@ -143,10 +143,15 @@ static int frames_error(const cli *c, sl_scene *const *scenes)
     return -1;
 }
 
+/* A frame of the list, as plan_unique sorts them. */
+typedef struct task_ref {
+    const sl_task *task;
+} task_ref;
+
 /* Orders frames by output, then by their place in the list. */
 static int by_output(const void *a, const void *b)
 {
-    const sl_task *x = *(const sl_task *const *)a, *y = *(const sl_task *const *)b;
+    const sl_task *x = ((const task_ref *)a)->task, *y = ((const task_ref *)b)->task;
     int c = strcmp(x->output, y->output);
     return c ? c : x < y ? -1 : x > y;
 }
@@ -157,19 +162,20 @@ static int by_output(const void *a, const void *b)
  * "./a/x.png" are not seen to be one). Returns 0, or -1. */
 static int plan_unique(const plan *p)
 {
-    const sl_task **order = malloc((p->n ? p->n : 1) * sizeof *order);
+    task_ref *order = malloc((p->n ? p->n : 1) * sizeof *order);
     const sl_task *first = NULL, *again = NULL;
     size_t i;
     if (!order) {
         cli_usage_error("%s", "out of memory");
         return -1;
     }
-    for (i = 0; i < p->n; i++) order[i] = &p->tasks[i];
+    for (i = 0; i < p->n; i++) order[i].task = &p->tasks[i];
     qsort(order, p->n, sizeof *order, by_output);
     for (i = 1; i < p->n; i++)
-        if (strcmp(order[i - 1]->output, order[i]->output) == 0 && (!again || order[i] < again)) {
-            first = order[i - 1];
-            again = order[i];
+        if (strcmp(order[i - 1].task->output, order[i].task->output) == 0 &&
+            (!again || order[i].task < again)) {
+            first = order[i - 1].task;
+            again = order[i].task;
         }
     free(order);
     if (!again) return 0;
