@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "fuzz.h"
+#include "mem.h"
 
 #define FUZZ_MAX_FILES 8
 #define FUZZ_MAX_SETS 16
@@ -22,7 +23,7 @@
 file_buf fuzz_buf(const uint8_t *data, size_t size)
 {
     file_buf b = {NULL, 0, 0};
-    b.data = malloc(size + 1);
+    b.data = mem_malloc(size + 1);
     if (!b.data) return b;
     if (size) memcpy(b.data, data, size);
     b.data[size] = '\0';
