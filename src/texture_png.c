@@ -91,6 +91,26 @@ static int png_check_header(const char *path, const png_job *j, sl_error *err)
     return 0;
 }
 
+/* Refuses a chunk that says it holds more than the rest of the file
+ * before libpng, which reads an ancillary chunk whole into memory, asks
+ * for that much. IDAT, which libpng streams, is left to it (a file cut
+ * in its image data says so). 0, or -1 with err filled. */
+static int png_check_chunks(const char *path, const png_job *j, sl_error *err)
+{
+    size_t pos = 8;
+    while (pos + 8 <= j->len && memcmp(j->data + pos + 4, "IEND", 4) != 0) {
+        unsigned long n = be32(j->data + pos);
+        size_t left = j->len - pos - 8;
+        if (n > left && memcmp(j->data + pos + 4, "IDAT", 4) != 0)
+            return err_set(err, path, 0, 0, "",
+                           "a PNG chunk at byte %zu says it holds %lu bytes, more than the "
+                           "%zu left in the file", pos, n, left);
+        if (n > left) break;
+        pos += 12 + (size_t)n;
+    }
+    return 0;
+}
+
 /* IEC 61966-2-1, in double: exact to well below a float's precision. */
 static double srgb_decode(double e)
 {
@@ -178,7 +198,7 @@ int tex_png_decode(const char *path, const file_buf *f, int srgb, tex **out,
     j.data = (const unsigned char *)f->data;
     j.len = f->len;
     j.srgb = srgb;
-    if (png_check_header(path, &j, err) != 0) return -1;
+    if (png_check_header(path, &j, err) != 0 || png_check_chunks(path, &j, err) != 0) return -1;
     png = png_create_read_struct_2(PNG_LIBPNG_VER_STRING, &j, png_fail, png_quiet,
                                    NULL, mem_png_malloc, mem_png_free);
     if (png) info = png_create_info_struct(png);

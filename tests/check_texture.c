@@ -897,6 +897,25 @@ START_TEST(exr_header_promising_more_chunks_than_the_file_holds_is_refused)
 }
 END_TEST
 
+/* A chunk whose length field says it holds more than the file (a fuzzed
+ * sPLT of 1.9 GB in a 43-byte file) is refused before anything is
+ * allocated for it. */
+START_TEST(png_chunk_longer_than_the_file_is_refused)
+{
+    static const unsigned char bytes[43] = {
+        0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+        0, 0, 0, 6, 0, 0, 0, 5, 16, 6, 0, 0, 0, 0x36, 0xc8, 0x41, 0xa5,
+        's', 'B', 'I', 'T', 's', 'P', 'L', 'T', 'E', '['};
+    char path[600];
+    FILE *f = fopen(scratch("chunk.png", path, sizeof path), "wb");
+    ck_assert_ptr_nonnull(f);
+    ck_assert_uint_eq(fwrite(bytes, 1, sizeof bytes, f), sizeof bytes);
+    fclose(f);
+    expect_error(path, "a PNG chunk at byte 33 says it holds 1933723988 bytes, more than the "
+                       "2 left in the file");
+}
+END_TEST
+
 START_TEST(truncated_exr_is_an_error)
 {
     float rgb[40 * 40 * 3];
@@ -972,6 +991,8 @@ int main(void)
     ts_add(s, "truncated_exr_is_an_error", truncated_exr_is_an_error, 0);
     ts_add(s, "exr_header_promising_more_than_the_file_holds_is_refused",
            exr_header_promising_more_than_the_file_holds_is_refused, 0);
+    ts_add(s, "png_chunk_longer_than_the_file_is_refused",
+           png_chunk_longer_than_the_file_is_refused, 0);
     ts_add(s, "exr_header_promising_more_chunks_than_the_file_holds_is_refused",
            exr_header_promising_more_chunks_than_the_file_holds_is_refused, 0);
     return ts_run(s);
