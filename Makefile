@@ -21,7 +21,9 @@ BUILD   ?= build
 SANFLAGS =
 endif
 
-PKGS     = libpng libcjson
+# zlib (which libpng needs anyway): the PNG writer deflates a frame in
+# pieces on several threads, which libpng cannot (src/png_io.c).
+PKGS     = libpng libcjson zlib
 CC      ?= cc
 OPT     ?= -O2 -g
 WARN     = -std=c99 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Werror

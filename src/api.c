@@ -130,21 +130,32 @@ int sl_output_path(const char *pattern, int frame, char *buf, size_t size)
     return w < 0 || (size_t)w >= size ? -1 : 0;
 }
 
+/* job_render under a memory budget of its own (opt's max_memory, the
+ * scene's memory counted in it); a failure's message says what the
+ * budget held. */
+static int render_budgeted(const sl_scene *s, size_t job, int frame, const sl_render_options *opt,
+                           const job_levels *levels, sl_image *out, sl_stats *stats, sl_error *err)
+{
+    mem_scope sc;
+    int rc;
+    mem_scope_begin(&sc, opt ? opt->max_memory : 0, s->bytes, 0);
+    rc = job_render(s->doc, job, frame, opt, NULL, levels, out, stats, err);
+    if (rc != 0 && err) mem_scope_explain(&sc, err->message, sizeof err->message);
+    mem_scope_end(&sc);
+    return rc;
+}
+
 sl_image *sl_render(const sl_scene *s, size_t job, int frame,
                     const sl_render_options *opt, sl_stats *stats,
                     sl_error *err)
 {
-    mem_scope sc;
-    sl_image *out;
-    mem_scope_begin(&sc, opt ? opt->max_memory : 0, s->bytes, 0);
-    if (!(out = mem_calloc(1, sizeof *out)))
+    sl_image *out = mem_calloc(1, sizeof *out);
+    if (!out) {
         err_set(err, NULL, 0, 0, NULL, "out of memory");
-    else if (job_render(s->doc, job, frame, opt, NULL, out, stats, err) != 0) {
+    } else if (render_budgeted(s, job, frame, opt, NULL, out, stats, err) != 0) {
         mem_free(out);
         out = NULL;
     }
-    if (!out && err) mem_scope_explain(&sc, err->message, sizeof err->message);
-    mem_scope_end(&sc);
     return out;
 }
 
@@ -154,27 +165,33 @@ static size_t pixel_size(int format)
     return format == SL_PIXELS_RGBA8 ? 4 : format == SL_PIXELS_RGBA_FLOAT ? 4 * sizeof(float) : 0;
 }
 
-/* Copies im into the caller's rows as format: floats as they are, bytes
- * as an 8-bit RGBA PNG with im's encoding stores them. */
+/* Copies the floats of im into the caller's rows as format: as they
+ * are, or as the bytes an 8-bit RGBA PNG with im's encoding stores. */
 static void copy_pixels(const sl_image *im, int format, unsigned char *pixels, size_t stride)
 {
-    img_format fmt = im->fmt;
-    const img_srgb8 *srgb8;
-    size_t w = (size_t)im->im.width, x, y, c;
-    fmt.png_bits = 8;
-    srgb8 = img_srgb8_for(&fmt);
+    size_t w = (size_t)im->im.width, y;
     for (y = 0; y < (size_t)im->im.height; y++) {
         const float *src = im->im.rgba + y * w * 4;
         unsigned char *row = pixels + y * stride;
-        if (format == SL_PIXELS_RGBA_FLOAT) {
-            memcpy(row, src, w * 4 * sizeof *src);
-            continue;
-        }
-        for (x = 0; x < 4 * w; x += 4)
-            for (c = 0; c < 4; c++)
-                row[x + c] = (unsigned char)(c < 3 ? img_png_level(src[x + c], &fmt, srgb8)
-                                                   : img_quantise(src[x + c], 255.0f));
+        if (format == SL_PIXELS_RGBA_FLOAT) memcpy(row, src, w * 4 * sizeof *src);
+        else img_levels_row(src, (int)w, &im->fmt, row);
     }
+}
+
+/* Renders job's frame into the caller's buffer: bytes straight from the
+ * bands when the frame allows it, else floats rendered and copied. */
+static int render_pixels(const sl_scene *s, size_t job, int frame, const sl_render_options *opt,
+                         int format, void *pixels, size_t stride, sl_stats *stats, sl_error *err)
+{
+    job_levels direct = {true, pixels, stride};
+    sl_image im;
+    int rc;
+    memset(&im, 0, sizeof im);
+    rc = render_budgeted(s, job, frame, opt, format == SL_PIXELS_RGBA8 ? &direct : NULL, &im,
+                         stats, err);
+    if (rc == 0 && !im.im.levels) copy_pixels(&im, format, pixels, stride);
+    img_free(&im.im);
+    return rc;
 }
 
 /* Checks the buffer against the frame before rendering: a mistake in it
@@ -186,7 +203,6 @@ int sl_render_into(const sl_scene *s, size_t job, int frame,
 {
     size_t px = pixel_size(format);
     sl_job_info info;
-    sl_image *im;
     if (!px) return err_set(err, NULL, 0, 0, NULL, "unknown pixel format %d", format);
     if (scn_job(s->doc, job, &info) != 0)
         return err_set(err, NULL, 0, 0, NULL, "no job %zu", job + 1);
@@ -197,15 +213,12 @@ int sl_render_into(const sl_scene *s, size_t job, int frame,
         return err_set(err, NULL, 0, 0, NULL, "a row of %d pixels needs %zu bytes, not %zu",
                        width, (size_t)width * px, stride);
     if (!pixels) return err_set(err, NULL, 0, 0, NULL, "no buffer to render into");
-    if (!(im = sl_render(s, job, frame, opt, stats, err))) return -1;
-    copy_pixels(im, format, pixels, stride);
-    sl_image_free(im);
-    return 0;
+    return render_pixels(s, job, frame, opt, format, pixels, stride, stats, err);
 }
 
 int sl_image_write(const sl_image *im, const char *path, sl_error *err)
 {
-    return img_write(&im->im, path, &im->fmt, err);
+    return img_write(&im->im, path, &im->fmt, 1, err);
 }
 
 int sl_image_encode(const sl_image *im, int format, sl_write_fn write,
@@ -216,7 +229,7 @@ int sl_image_encode(const sl_image *im, int format, sl_write_fn write,
         return err_set(err, NULL, 0, 0, NULL, "unknown image format %d", format);
     out.write = write;
     out.ctx = ctx;
-    return img_encode(&im->im, format == SL_FORMAT_PNG ? IMG_PNG : IMG_EXR, &im->fmt, &out,
+    return img_encode(&im->im, format == SL_FORMAT_PNG ? IMG_PNG : IMG_EXR, &im->fmt, 1, &out,
                       "", err);
 }
 

@@ -4,10 +4,8 @@
  * left behind on failure). The encoders are in png_io.c and exr_io.c. */
 #include <dirent.h>
 #include <errno.h>
-#include <pthread.h>
 #include <fcntl.h>
 #include <limits.h>
-#include <math.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -55,123 +53,28 @@ fail:
     return -1;
 }
 
-/* Frees the planes and leaves im empty; an empty im is fine. */
+/* One plane, so one failure: nothing to undo. */
+int img_alloc_levels(img *im, int width, int height, unsigned char *buffer, size_t stride)
+{
+    memset(im, 0, sizeof *im);
+    if (width <= 0 || height <= 0 || (size_t)width > SIZE_MAX / 4 / (size_t)height) return -1;
+    im->lent = buffer != NULL;
+    im->stride = buffer ? stride : 4 * (size_t)width;
+    im->levels = buffer ? buffer : mem_calloc((size_t)height, im->stride);
+    if (!im->levels) return -1;
+    im->width = width;
+    im->height = height;
+    return 0;
+}
+
+/* Frees the planes it owns and leaves im empty; an empty im is fine. */
 void img_free(img *im)
 {
+    if (!im->lent) mem_free(im->levels);
     mem_free(im->rgba);
     mem_free(im->depth);
     mem_free(im->normal);
     memset(im, 0, sizeof *im);
-}
-
-/* IEC 61966-2-1: a linear segment near black, a 1/2.4 power above it.
- * Negative input stays negative (the PNG writer clamps afterwards). */
-float img_srgb_encode(float linear)
-{
-    if (linear <= 0.0031308f) return 12.92f * linear;
-    return 1.055f * powf(linear, 1.0f / 2.4f) - 0.055f;
-}
-
-/* The inverse of img_srgb_encode, in double so that the result is the
- * formula's to the float's last bit. */
-float img_srgb_decode(float encoded)
-{
-    double c = encoded;
-    if (c <= 0.04045) return (float)(c / 12.92);
-    return (float)pow((c + 0.055) / 1.055, 2.4);
-}
-
-/* Encoded, clamped and rounded to 8 bits: the definition the table follows. */
-static unsigned srgb8_direct(float linear)
-{
-    float v = img_srgb_encode(linear);
-    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
-    return (unsigned)(v * 255.0f + 0.5f);
-}
-
-/* Non-negative floats order like their bit patterns, so bisecting on the
- * bits finds the exact float where the level first reaches level. */
-static float srgb8_first(unsigned level)
-{
-    uint32_t lo = 0, hi = 0x3f800000u; /* 0 and 1.0f: level 0 and 255 */
-    while (lo < hi) {
-        uint32_t mid = lo + (hi - lo) / 2;
-        float v;
-        memcpy(&v, &mid, sizeof v);
-        if (srgb8_direct(v) >= level) hi = mid;
-        else lo = mid + 1;
-    }
-    {
-        float v;
-        memcpy(&v, &lo, sizeof v);
-        return v;
-    }
-}
-
-/* The number of steps <= linear, by bisection. */
-static unsigned srgb8_count(const img_srgb8 *t, float linear)
-{
-    unsigned lo = 0, hi = 255;
-    while (lo < hi) {
-        unsigned mid = (lo + hi) / 2;
-        if (linear >= t->step[mid]) lo = mid + 1;
-        else hi = mid;
-    }
-    return lo;
-}
-
-void img_srgb8_init(img_srgb8 *t)
-{
-    unsigned k, i;
-    for (k = 0; k < 255; k++) t->step[k] = srgb8_first(k + 1);
-    for (i = 0; i < IMG_SRGB8_BUCKETS; i++)
-        t->start[i] = (unsigned char)srgb8_count(t, (float)i / IMG_SRGB8_BUCKETS);
-}
-
-/* The one table, made once for the process and never changed after: a
- * frame's encoding does not pay for its 4351 entries again. */
-static img_srgb8 srgb8_table;
-static pthread_once_t srgb8_once = PTHREAD_ONCE_INIT;
-
-static void srgb8_make(void)
-{
-    img_srgb8_init(&srgb8_table);
-}
-
-const img_srgb8 *img_srgb8_for(const img_format *fmt)
-{
-    if (!fmt->srgb || fmt->png_bits != 8) return NULL;
-    return pthread_once(&srgb8_once, srgb8_make) == 0 ? &srgb8_table : NULL;
-}
-
-/* A bucket holds at most a level or two (the curve's steepest slope is
- * 12.92 * 255 / 4096 levels per bucket), so the count from its start is
- * short; the level stays exact because only the steps decide it. */
-unsigned img_srgb8_level(const img_srgb8 *t, float linear)
-{
-    unsigned level;
-    if (!(linear > 0.0f)) return 0;
-    if (linear >= 1.0f) return 255;
-    level = t->start[(int)(linear * IMG_SRGB8_BUCKETS)];
-    while (level < 255 && linear >= t->step[level]) level++;
-    return level;
-}
-
-/* The half's precision is 11 significant bits: a value in
- * [2^(e-1), 2^e) is a multiple of 2^(e-11), and below the smallest normal
- * half (2^-14) every value is a multiple of 2^-24. Dividing by a power of
- * two is exact, and nearbyintf rounds ties to even in the default
- * rounding mode, which nothing in the library changes. */
-float img_half_value(float v)
-{
-    float q;
-    int e;
-    if (!isfinite(v) || v == 0.0f) return v;
-    frexpf(v, &e);
-    if (e < -13) e = -13;
-    q = ldexpf(1.0f, e - 11);
-    v = nearbyintf(v / q) * q;
-    return fabsf(v) > 65504.0f ? copysignf(INFINITY, v) : v;
 }
 
 /* The format named by the extension of path's last component: 0, or -1
@@ -442,14 +345,16 @@ int img_check_path(const char *path, sl_error *err)
     return rc;
 }
 
-int img_encode(const img *im, img_kind kind, const img_format *fmt,
+int img_encode(const img *im, img_kind kind, const img_format *fmt, int threads,
                const img_sink *out, const char *name, sl_error *err)
 {
     char msg[512];
     int rc;
     msg[0] = '\0';
+    if (im->levels && (kind != IMG_PNG || fmt->png_bits != 8))
+        return err_set(err, name, 0, 0, NULL, "an image of 8-bit levels is written as 8-bit PNG only");
     if (kind == IMG_PNG)
-        rc = img_png_write(im, fmt, out, msg, sizeof msg);
+        rc = img_png_write(im, fmt, threads, out, msg, sizeof msg);
     else
         rc = img_exr_write(im, fmt, out, name, msg, sizeof msg);
     if (rc != 0)
@@ -519,7 +424,7 @@ static int img_sync_dir(const char *path, sl_error *err)
  * written: after a crash path holds the old file or the new one, whole.
  * When only the directory cannot be flushed, the new file stays (it is
  * complete) and the write is an error. */
-int img_write(const img *im, const char *path, const img_format *fmt,
+int img_write(const img *im, const char *path, const img_format *fmt, int threads,
               sl_error *err)
 {
     img_kind kind = IMG_PNG;
@@ -527,13 +432,13 @@ int img_write(const img *im, const char *path, const img_format *fmt,
     char *tmp = NULL;
     int fd, rc;
     if (img_kind_of(path, &kind, err) != 0) return -1;
-    if (!im->rgba || im->width <= 0 || im->height <= 0)
+    if ((!im->rgba && !im->levels) || im->width <= 0 || im->height <= 0)
         return err_set(err, path, 0, 0, NULL, "the image is empty");
     fd = img_open_temp(path, &tmp, err);
     if (fd < 0) return -1;
     out.write = img_fd_put;
     out.ctx = &fd;
-    rc = img_encode(im, kind, fmt, &out, path, err);
+    rc = img_encode(im, kind, fmt, threads, &out, path, err);
     if (rc == 0 && img_sync(fd, tmp) != 0)
         rc = img_sys_error(err, path, "cannot flush '%s' to disk", tmp);
     /* close can be the first to report a failed write (NFS, quotas) */

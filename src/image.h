@@ -6,12 +6,20 @@
 #include "scanlit.h"
 #include "vec.h"
 
-/* Linear RGBA floats, row 0 at the top. depth and normal are the optional
- * AOV planes (NULL when not asked for): view-axis distance (+inf on the
- * background) and world-space unit normal. An img owns its planes. */
+/* An image, row 0 at the top. Its colour is either linear RGBA floats
+ * (rgba) or, for an 8-bit output that needs nothing else, 8-bit RGBA
+ * levels (levels, rows stride bytes apart: img_levels_row, in the
+ * encoding of the img_format it is written with; a quarter of the
+ * memory). depth and normal are the optional AOV planes (NULL when not
+ * asked for) of a float image: view-axis distance (+inf on the
+ * background) and world-space unit normal. An img owns its planes, but
+ * for levels that are lent (the caller's buffer). */
 typedef struct img {
     int width, height;
     float *rgba;
+    unsigned char *levels;
+    size_t stride;
+    bool lent;
     float *depth;
     vec3 *normal;
 } img;
@@ -37,6 +45,10 @@ typedef enum { IMG_PNG, IMG_EXR } img_kind;
  * that aovs (AOV_* bits of scene.h) asks for. Returns 0, or -1 leaving im
  * empty. */
 int img_alloc(img *im, int width, int height, unsigned aovs);
+/* A width x height image of 8-bit levels: in buffer (stride bytes a row,
+ * lent: the caller's), or when buffer is NULL in a zeroed buffer of its
+ * own. Returns 0, or -1 leaving im empty. */
+int img_alloc_levels(img *im, int width, int height, unsigned char *buffer, size_t stride);
 void img_free(img *im);
 
 /* The sRGB transfer function (IEC 61966-2-1) for a linear value, and
@@ -84,6 +96,12 @@ static inline unsigned img_png_level(float v, const img_format *fmt, const img_s
     return img_quantise(v, fmt->png_bits == 16 ? 65535.0f : 255.0f);
 }
 
+/* Converts a row of width linear RGBA floats into 8-bit RGBA levels:
+ * colour as img_png_level makes it for 8 bits in fmt's transfer function
+ * (fmt->png_bits is not read), alpha linear. These are the bytes an 8-bit
+ * PNG of the row stores. */
+void img_levels_row(const float *src, int width, const img_format *fmt, unsigned char *dst);
+
 /* The value an OpenEXR half channel holds for v: the nearest half,
  * ties to even, beyond 65504 infinite, NaN and infinities kept, as
  * OpenEXRCore converts when it writes a float into a half channel
@@ -96,17 +114,19 @@ float img_half_value(float v);
 int img_kind_of(const char *path, img_kind *kind, sl_error *err);
 
 /* Writes im to path as PNG or EXR, chosen by the extension (.png, .exr,
- * case-insensitive). Writes a temporary file (img_temp_name) in path's
+ * case-insensitive), encoding on up to threads threads (the bytes do not
+ * depend on how many). Writes a temporary file (img_temp_name) in path's
  * directory, creating missing directories, flushes it to disk, renames it
  * into place and flushes the directory; on failure nothing partial is
  * left behind. Returns 0, or -1 with err filled. */
-int img_write(const img *im, const char *path, const img_format *fmt,
+int img_write(const img *im, const char *path, const img_format *fmt, int threads,
               sl_error *err);
 
-/* Encodes im as kind into out, with fmt's encoding. name labels the
- * messages (err's file). Returns 0, or -1 with err filled ("cannot write
- * PNG: REASON"). */
-int img_encode(const img *im, img_kind kind, const img_format *fmt,
+/* Encodes im as kind into out, with fmt's encoding, on up to threads
+ * threads (the bytes do not depend on how many). An image of levels is
+ * written as 8-bit PNG only. name labels the messages (err's file).
+ * Returns 0, or -1 with err filled ("cannot write PNG: REASON"). */
+int img_encode(const img *im, img_kind kind, const img_format *fmt, int threads,
                const img_sink *out, const char *name, sl_error *err);
 
 /* Checks that img_write could write path, creating nothing that stays:

@@ -8,9 +8,10 @@
 #include <stddef.h>
 #include "image.h"
 
-/* PNG: 8 or 16 bits, RGB or RGBA, sRGB or linear, as fmt says, sent to
- * the sink as it is made. */
-int img_png_write(const img *im, const img_format *fmt, const img_sink *out,
+/* PNG: 8 or 16 bits, RGB or RGBA, sRGB or linear, as fmt says, from
+ * floats or (8 bits) from levels, deflated in pieces on up to threads
+ * threads and sent to the sink piece by piece, in order. */
+int img_png_write(const img *im, const img_format *fmt, int threads, const img_sink *out,
                   char *msg, size_t size);
 /* OpenEXR: scanlines, ZIP, R G B A as half or float, plus Z and N.X N.Y
  * N.Z (float) for the AOV planes im has. The whole file is made in

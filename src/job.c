@@ -59,10 +59,11 @@ static img_format format_of(const render_settings *r)
 }
 
 int job_render(const scn_doc *doc, size_t job, int frame,
-               const sl_render_options *opt, render_scratch *rs,
+               const sl_render_options *opt, render_scratch *rs, const job_levels *levels,
                struct sl_image *out, sl_stats *stats, sl_error *err)
 {
     scn_frame f;
+    render_levels lv, *use = NULL;
     double t0 = clk_ms(), ms;
     int r;
     if (scn_frame_build(doc, job, frame, &f, err) != 0) return -1;
@@ -70,8 +71,14 @@ int job_render(const scn_doc *doc, size_t job, int frame,
     out->fmt = format_of(&f.render);
     /* a view is data, not light */
     if (opt && opt->view != SL_VIEW_LIT) out->fmt.srgb = false;
-    r = rs ? render_frame_in(&f, opt, rs, &out->im, stats, err)
-           : render_frame(&f, opt, &out->im, stats, err);
+    if (levels && (levels->any_depth || out->fmt.png_bits == 8) && render_levels_ok(&f, opt)) {
+        lv.fmt = out->fmt;
+        lv.fmt.png_bits = 8;
+        lv.buffer = levels->buffer;
+        lv.stride = levels->stride;
+        use = &lv;
+    }
+    r = render_frame_in(&f, opt, rs, use, &out->im, stats, err);
     if (r == 0 && stats) stats->ms_evaluate = ms;
     if (r == 0 && opt && opt->probe) probe_encode(opt->probe, &out->fmt);
     scn_frame_free(&f);
@@ -128,12 +135,15 @@ static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
                      sl_task_result *res)
 {
     const sl_task *t = &r->tasks[i];
+    /* an 8-bit PNG needs no floats: its levels are made in the bands */
+    job_levels png = {false, NULL, 0};
+    img_kind kind = IMG_EXR;
     task_ctx tc;
     sl_render_options o;
+    struct sl_image im;
     tc.r = r;
     tc.index = i;
     o = task_options(&tc, probe);
-    struct sl_image im;
     memset(res, 0, sizeof *res);
     res->index = i;
     if (r->opt->resume && output_exists(t->output)) {
@@ -141,11 +151,12 @@ static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
         return;
     }
     memset(&im, 0, sizeof im);
-    res->failed = job_render(t->scene->doc, t->job, t->frame, &o, rs, &im,
-                             &res->stats, &res->error) != 0;
+    img_kind_of(t->output, &kind, NULL);
+    res->failed = job_render(t->scene->doc, t->job, t->frame, &o, rs,
+                             kind == IMG_PNG ? &png : NULL, &im, &res->stats, &res->error) != 0;
     if (!res->failed && !cancelled(r)) {
         double t0 = clk_ms();
-        res->failed = img_write(&im.im, t->output, &im.fmt, &res->error) != 0;
+        res->failed = img_write(&im.im, t->output, &im.fmt, o.threads, &res->error) != 0;
         res->stats.ms_write = clk_ms() - t0;
     }
     img_free(&im.im);

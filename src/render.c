@@ -26,7 +26,8 @@ enum { BAND_SAMPLES = 32 };
 typedef struct band_buf {
     float *rgba, *depth;
     vec3 *normal;           /* NULL: the normal AOV is not made */
-    size_t cap_rgba, cap_depth, cap_normal;
+    float *row;             /* an output row, for levels */
+    size_t cap_rgba, cap_depth, cap_normal, cap_row;
     ras_work work;
     long long spans, pixels;
     double ms;              /* spent in its bands */
@@ -50,6 +51,7 @@ typedef struct frame_ctx {
     int n;          /* samples per pixel along each axis */
     int out_rows;   /* output rows per band */
     img *out;       /* bands write only their own rows */
+    const render_levels *levels; /* out's colour as levels, or NULL */
     shade_probe *probe; /* NULL: no probe; written by its sample's band */
     double ms_table;    /* building the edge table took */
 } frame_ctx;
@@ -60,6 +62,7 @@ static void band_free(band_buf *bb)
     mem_free(bb->rgba);
     mem_free(bb->depth);
     mem_free(bb->normal);
+    mem_free(bb->row);
     ras_work_free(&bb->work);
     memset(bb, 0, sizeof *bb);
 }
@@ -74,7 +77,8 @@ static int band_reserve(band_buf *bb, const frame_ctx *fc)
     bb->spans = bb->pixels = 0;
     bb->ms = 0;
     if (ARR_RESERVE(bb->rgba, bb->cap_rgba, 4 * count, tmp) ||
-        ARR_RESERVE(bb->depth, bb->cap_depth, count, tmp))
+        ARR_RESERVE(bb->depth, bb->cap_depth, count, tmp) ||
+        (fc->levels && ARR_RESERVE(bb->row, bb->cap_row, 4 * (size_t)fc->out->width, tmp)))
         return -1;
     return fc->out->normal ? ARR_RESERVE(bb->normal, bb->cap_normal, count, tmp) : 0;
 }
@@ -99,8 +103,10 @@ static void band_clear(const frame_ctx *fc, band_buf *bb, size_t count)
 }
 
 /* Output pixel (x, y) from the n x n samples of band row oy: the box
- * filter of colour and alpha; the AOVs of the nearest sample. */
-static void resolve_pixel(const frame_ctx *fc, const band_buf *bb, int x, int y, int oy)
+ * filter of colour and alpha into dst (the row's floats), the AOVs of the
+ * nearest sample. */
+static void resolve_pixel(const frame_ctx *fc, const band_buf *bb, int x, int y, int oy,
+                          float *dst)
 {
     int n = fc->n, sx, sy, best = -1;
     size_t ws = (size_t)fc->setup.width, o = (size_t)y * (size_t)fc->out->width + (size_t)x;
@@ -112,21 +118,21 @@ static void resolve_pixel(const frame_ctx *fc, const band_buf *bb, int x, int y,
             for (c = 0; c < 4; c++) sum[c] += bb->rgba[4 * i + c];
             if (bb->depth[i] < zmin) { zmin = bb->depth[i]; best = (int)i; }
         }
-    for (c = 0; c < 4; c++) fc->out->rgba[4 * o + c] = sum[c] * inv;
+    for (c = 0; c < 4; c++) dst[4 * x + c] = sum[c] * inv;
     if (fc->out->depth)
         fc->out->depth[o] = best < 0 ? INFINITY : cam_depth_from_key(&fc->cam, zmin);
     if (fc->out->normal)
         fc->out->normal[o] = best < 0 ? v3(0, 0, 0) : bb->normal[best];
 }
 
-/* Output row y from band row oy when a pixel is one sample and the image
- * has no AOVs: the box filter of one sample, 0 + v (which is v, but for
- * -0 made +0, as the sum of resolve_pixel makes it), without the loops. */
-static void resolve_row_1(const frame_ctx *fc, const band_buf *bb, int y, int oy)
+/* Output row dst from band row oy when a pixel is one sample and the
+ * image has no AOVs: the box filter of one sample, 0 + v (which is v, but
+ * for -0 made +0, as the sum of resolve_pixel makes it), without the
+ * loops. */
+static void resolve_row_1(const frame_ctx *fc, const band_buf *bb, int oy, float *dst)
 {
     size_t x, w = (size_t)fc->out->width;
     const float *src = bb->rgba + 4 * (size_t)oy * w;
-    float *dst = fc->out->rgba + 4 * (size_t)y * w;
     for (x = 0; x < w; x++, src += 4, dst += 4) {
         dst[0] = 0.0f + src[0];
         dst[1] = 0.0f + src[1];
@@ -157,11 +163,16 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     sb.probe = fc->probe && fc->probe->y >= sb.y0 && fc->probe->y < y1 * fc->n ? fc->probe : NULL;
     sb.spans = sb.pixels = 0;
     if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return -1;
-    for (y = y0; y < y1; y++)
+    for (y = y0; y < y1; y++) {
+        float *dst = fc->levels ? bb->row : fc->out->rgba + 4 * (size_t)y * (size_t)fc->out->width;
         if (fc->n == 1 && !fc->out->depth && !fc->out->normal)
-            resolve_row_1(fc, bb, y, y - y0);
+            resolve_row_1(fc, bb, y - y0, dst);
         else
-            for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0);
+            for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0, dst);
+        if (fc->levels)
+            img_levels_row(dst, fc->out->width, &fc->levels->fmt,
+                           fc->out->levels + (size_t)y * fc->out->stride);
+    }
     bb->spans += sb.spans;
     bb->pixels += sb.pixels;
     bb->ms += clk_ms() - t0;
@@ -323,14 +334,17 @@ static void finish_view(sl_view view, img *out)
 }
 
 /* What frame f's buffers take before its first polygon: the image's
- * planes and, for each of threads, a band of sample rows. Returns 0, or
- * -1 with err filled when the memory budget has no room for them. */
-static int afford_frame(const scn_frame *f, int threads, sl_error *err)
+ * planes (a float each, or a byte for each level of its own) and, for
+ * each of threads, a band of sample rows. Returns 0, or -1 with err
+ * filled when the memory budget has no room for them. */
+static int afford_frame(const scn_frame *f, const render_levels *levels, int threads,
+                        sl_error *err)
 {
     const render_settings *r = &f->render;
     double n = samples_of(r), planes = 4 + (r->aovs & AOV_DEPTH ? 1 : 0) +
                                        (r->aovs & AOV_NORMAL ? 3 : 0);
-    double image = (double)r->width * r->height * planes;
+    double image = (double)r->width * r->height *
+                   (levels ? (levels->buffer ? 0.0 : 1.0 / sizeof(float)) : planes);
     double band = (double)r->width * n * (BAND_SAMPLES + n) * (planes + 1);
     return mem_afford((image + threads * band) * sizeof(float), err, NULL,
                       "the frame buffer of %dx%d at %gx%g samples", r->width, r->height, n, n);
@@ -350,8 +364,32 @@ void render_scratch_free(render_scratch *rs)
     mem_free(rs);
 }
 
-int render_frame_in(const scn_frame *f, const sl_render_options *opt,
-                    render_scratch *rs, img *out, sl_stats *stats, sl_error *err)
+bool render_levels_ok(const scn_frame *f, const sl_render_options *opt)
+{
+    sl_view view = opt ? opt->view : SL_VIEW_LIT;
+    return f->render.aovs == 0 && !(opt && opt->probe) && view != SL_VIEW_DEPTH &&
+           view != SL_VIEW_OVERDRAW;
+}
+
+/* The image's colour: the floats, or the levels, hinted to large pages
+ * (the bands write it row by row: fewer faults). Returns 0, or -1 (out of
+ * memory) with out empty. */
+static int frame_image(const scn_frame *f, const render_levels *levels, img *out)
+{
+    const render_settings *r = &f->render;
+    if (levels) {
+        if (img_alloc_levels(out, r->width, r->height, levels->buffer, levels->stride)) return -1;
+        if (!out->lent) pages_advise_large(out->levels, out->stride * (size_t)out->height);
+        return 0;
+    }
+    if (img_alloc(out, r->width, r->height, r->aovs)) return -1;
+    pages_advise_large(out->rgba, 4 * sizeof *out->rgba * (size_t)out->width * (size_t)out->height);
+    return 0;
+}
+
+/* render_frame_in in rs. */
+static int render_in(const scn_frame *f, const sl_render_options *opt, render_scratch *rs,
+                     const render_levels *levels, img *out, sl_stats *stats, sl_error *err)
 {
     double t0 = clk_ms();
     frame_ctx fc;
@@ -368,11 +406,12 @@ int render_frame_in(const scn_frame *f, const sl_render_options *opt,
     pool.cancel = opt ? opt->cancel : NULL;
     pool.band_done = opt ? opt->band_done : NULL;
     pool.band_ctx = opt ? opt->band_ctx : NULL;
+    fc.levels = levels;
     memset(out, 0, sizeof *out);
-    if (afford_frame(f, opt && opt->threads > 1 ? opt->threads : 1, err)) return -1;
-    if (img_alloc(out, f->render.width, f->render.height, f->render.aovs)) goto fail;
-    /* the bands write the image row by row: large pages, fewer faults */
-    pages_advise_large(out->rgba, 4 * sizeof *out->rgba * (size_t)out->width * (size_t)out->height);
+    if (levels && !render_levels_ok(f, opt))
+        return err_set(err, NULL, 0, 0, NULL, "this frame cannot be made as 8-bit levels");
+    if (afford_frame(f, levels, fc.setup.threads, err)) return -1;
+    if (frame_image(f, levels, out)) goto fail;
     if (opt && opt->probe) {
         if (probe_aim(opt->probe, &f->render, samples_of(&f->render), &probe, err)) {
             img_free(out);
@@ -407,13 +446,22 @@ fail:
                    f->render.width, f->render.height);
 }
 
+
+/* Renders in rs when there is one, else in a scratch of the frame's own. */
+int render_frame_in(const scn_frame *f, const sl_render_options *opt, render_scratch *rs,
+                    const render_levels *levels, img *out, sl_stats *stats, sl_error *err)
+{
+    render_scratch *own = NULL;
+    int r;
+    if (!rs && !(rs = own = render_scratch_new()))
+        return err_set(err, NULL, 0, 0, NULL, "out of memory");
+    r = render_in(f, opt, rs, levels, out, stats, err);
+    render_scratch_free(own);
+    return r;
+}
+
 int render_frame(const scn_frame *f, const sl_render_options *opt, img *out,
                  sl_stats *stats, sl_error *err)
 {
-    render_scratch *rs = render_scratch_new();
-    int r;
-    if (!rs) return err_set(err, NULL, 0, 0, NULL, "out of memory");
-    r = render_frame_in(f, opt, rs, out, stats, err);
-    render_scratch_free(rs);
-    return r;
+    return render_frame_in(f, opt, NULL, NULL, out, stats, err);
 }

@@ -26,9 +26,27 @@ typedef struct render_scratch render_scratch;
 render_scratch *render_scratch_new(void);
 void render_scratch_free(render_scratch *rs);
 
-/* render_frame in the memory of rs, which it keeps and grows (render_frame
- * makes one for its frame alone). The pixels are the same either way. */
-int render_frame_in(const scn_frame *f, const sl_render_options *opt,
-                    render_scratch *rs, img *out, sl_stats *stats, sl_error *err);
+/* Colour made as 8-bit levels rather than floats: in fmt's encoding
+ * (img_levels_row), into buffer (stride bytes a row; the caller's) or,
+ * when buffer is NULL, into a buffer of the image's own. For an 8-bit
+ * output this needs a quarter of the memory, and the band threads do the
+ * conversion. */
+typedef struct render_levels {
+    img_format fmt;
+    unsigned char *buffer;
+    size_t stride;
+} render_levels;
+
+/* Whether frame f rendered with opt (may be NULL) can be made as levels:
+ * nothing after the box filter needs its floats (no AOV plane, no probe,
+ * no view finished over the whole image). */
+bool render_levels_ok(const scn_frame *f, const sl_render_options *opt);
+
+/* render_frame in the memory of rs, which it keeps and grows (NULL: in
+ * memory of its own, as render_frame), the colour made as levels when
+ * levels is not NULL (an error when render_levels_ok says no). The
+ * pixels are the same either way. */
+int render_frame_in(const scn_frame *f, const sl_render_options *opt, render_scratch *rs,
+                    const render_levels *levels, img *out, sl_stats *stats, sl_error *err);
 
 #endif

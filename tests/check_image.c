@@ -158,7 +158,7 @@ static void png_roundtrip(const char *name, const img_format *fmt,
     scratch(name, dir, sizeof dir);
     snprintf(path, sizeof path, "%s/out.png", dir);
     make_probe(&im);
-    ck_assert_int_eq(img_write(&im, path, fmt, &err), 0);
+    ck_assert_int_eq(img_write(&im, path, fmt, 1, &err), 0);
     img_free(&im);
     assert_only(dir, "out.png");
     ck_assert_int_eq(tp_read(path, b), 0);
@@ -251,7 +251,7 @@ static exr_context_t exr_roundtrip(const char *name, unsigned aovs,
     scratch(name, dir, size);
     snprintf(path, sizeof path, "%s/out.exr", dir);
     make_exr_probe(&im, aovs);
-    ck_assert_msg(img_write(&im, path, &fmt, &err) == 0, "%s", err.message);
+    ck_assert_msg(img_write(&im, path, &fmt, 1, &err) == 0, "%s", err.message);
     img_free(&im);
     assert_only(dir, "out.exr");
     return tx_open(path);
@@ -565,12 +565,12 @@ START_TEST(extension_is_case_insensitive)
     scratch("case", dir, sizeof dir);
     make_probe(&im);
     snprintf(path, sizeof path, "%s/a.PNG", dir);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), 0);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), 0);
     ck_assert_int_eq(tp_read(path, &b), 0);
     ck_assert_int_eq(b.width, 3);
     tp_free(&b);
     snprintf(path, sizeof path, "%s/b.Exr", dir);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), 0);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), 0);
     ctxt = tx_open(path);
     exr_finish(&ctxt);
     ck_assert_int_eq(entries(dir, NULL, 0), 2);
@@ -589,13 +589,13 @@ START_TEST(unsupported_extension_is_an_error)
     make_probe(&im);
     snprintf(path, sizeof path, "%s/a.jpg", dir);
     memset(&err, 0, sizeof err);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), -1);
     ck_assert_str_eq(err.file, path);
     ck_assert_ptr_nonnull(strstr(err.message, ".jpg"));
     ck_assert_ptr_nonnull(strstr(err.message, ".png"));
     ck_assert_ptr_nonnull(strstr(err.message, ".exr"));
     snprintf(path, sizeof path, "%s/noext", dir);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), -1);
     ck_assert_ptr_nonnull(strstr(err.message, ".png"));
     ck_assert_int_eq(entries(dir, NULL, 0), 0);
     img_free(&im);
@@ -612,7 +612,7 @@ START_TEST(bad_png_bits_is_an_error)
     scratch("bits", dir, sizeof dir);
     make_probe(&im);
     snprintf(path, sizeof path, "%s/a.png", dir);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), -1);
     ck_assert_ptr_nonnull(strstr(err.message, "12"));
     ck_assert_int_eq(entries(dir, NULL, 0), 0);
     img_free(&im);
@@ -630,7 +630,7 @@ START_TEST(missing_directories_are_created)
     scratch("nest", dir, sizeof dir);
     make_probe(&im);
     snprintf(path, sizeof path, "%s/a/b//c/out.png", dir);
-    ck_assert_msg(img_write(&im, path, &fmt, &err) == 0, "%s", err.message);
+    ck_assert_msg(img_write(&im, path, &fmt, 1, &err) == 0, "%s", err.message);
     snprintf(sub, sizeof sub, "%s/a/b/c", dir);
     assert_only(sub, "out.png");
     ck_assert_int_eq(tp_read(path, &b), 0);
@@ -653,10 +653,10 @@ START_TEST(existing_file_is_replaced)
     scratch("replace", dir, sizeof dir);
     snprintf(path, sizeof path, "%s/out.png", dir);
     ck_assert_int_eq(img_alloc(&im, 1, 1, 0), 0);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), 0);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), 0);
     img_free(&im);
     make_probe(&im);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), 0);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), 0);
     img_free(&im);
     assert_only(dir, "out.png");
     ck_assert_int_eq(tp_read(path, &b), 0);
@@ -682,11 +682,11 @@ START_TEST(directory_that_is_a_file_fails_cleanly)
     /* the file is the directory itself, then a directory above it */
     snprintf(path, sizeof path, "%s/out.png", file);
     memset(&err, 0, sizeof err);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), -1);
     ck_assert_str_eq(err.file, path);
     ck_assert_msg(err.message[0] != '\0', "no reason given");
     snprintf(path, sizeof path, "%s/sub/out.exr", file);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), -1);
     ck_assert_str_eq(err.file, path);
     ck_assert_ptr_nonnull(strstr(err.message, "plain"));
     assert_only(dir, "plain");
@@ -720,13 +720,13 @@ START_TEST(unwritable_directory_fails_cleanly)
     img_create_hook = refuse_in_denied;
     make_probe(&im);
     snprintf(path, sizeof path, "%s/out.png", denied);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), -1);
     ck_assert_str_eq(err.file, path);
     ck_assert_ptr_nonnull(strstr(err.message, strerror(EACCES)));
     ck_assert_int_eq(entries(denied, NULL, 0), 0);
     /* a directory that cannot be created under it */
     snprintf(path, sizeof path, "%s/sub/out.png", denied);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), -1);
     ck_assert_str_eq(err.file, path);
     ck_assert_ptr_nonnull(strstr(err.message, "sub"));
     ck_assert_ptr_nonnull(strstr(err.message, strerror(EACCES)));
@@ -816,7 +816,7 @@ static int write_limited(const char *path, const img_format *fmt,
     lim.rlim_cur = 4096;
     ck_assert_int_eq(sigaction(SIGXFSZ, &ign, &prev), 0);
     ck_assert_int_eq(setrlimit(RLIMIT_FSIZE, &lim), 0);
-    rc = img_write(&im, path, fmt, err);
+    rc = img_write(&im, path, fmt, 1, err);
     setrlimit(RLIMIT_FSIZE, &old);
     sigaction(SIGXFSZ, &prev, NULL);
     img_free(&im);
@@ -882,7 +882,7 @@ static int write_synced(const char *dir, int fail, int e, sl_error *err)
     img_sync_hook = record_sync;
     make_probe(&im);
     snprintf(path, sizeof path, "%s/out.png", dir);
-    rc = img_write(&im, path, &fmt, err);
+    rc = img_write(&im, path, &fmt, 1, err);
     img_sync_hook = NULL;
     img_free(&im);
     return rc;
@@ -963,7 +963,7 @@ START_TEST(output_that_is_a_directory_fails_cleanly)
     snprintf(path, sizeof path, "%s/out.png", dir);
     ck_assert_int_eq(mkdir(path, 0777), 0);
     make_probe(&im);
-    ck_assert_int_eq(img_write(&im, path, &fmt, &err), -1);
+    ck_assert_int_eq(img_write(&im, path, &fmt, 1, &err), -1);
     ck_assert_str_eq(err.file, path);
     ck_assert_ptr_nonnull(strstr(err.message, strerror(EISDIR)));
     assert_only(dir, "out.png");

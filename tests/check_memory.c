@@ -135,7 +135,7 @@ START_TEST(a_run_counts_its_scenes_against_its_limit)
     char msg[768] = "", out[600], tmp[512];
     sl_scene *s = load("scenes/textured.json", 0, 0, &d);
     ck_assert_ptr_nonnull(s);
-    snprintf(out, sizeof out, "%s/textured.png", ts_dir("memory", tmp, sizeof tmp));
+    snprintf(out, sizeof out, "%s/textured.exr", ts_dir("memory", tmp, sizeof tmp));
     t.scene = s;
     t.job = 0;
     t.frame = 1;
@@ -263,7 +263,7 @@ START_TEST(max_memory_option_fails_the_frame_naming_the_buffer)
     snprintf(cmd, sizeof cmd, "--max-memory 10M -s 1920x1080 --samples 4 -o %s/big.png "
              "scenes/shading.json", ts_dir("memory", tmp, sizeof tmp));
     ck_assert_int_eq(scanlit(cmd), 1);
-    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 42 MiB, "
+    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 13 MiB, "
                               "more than the memory limit of 10 MiB allows"),
                   "%s", err);
 }

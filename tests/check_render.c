@@ -661,6 +661,99 @@ START_TEST(geometry_on_threads_gives_identical_pixels)
 }
 END_TEST
 
+/* A Phong-lit sphere at 2x2 samples on 2 threads, the fixture for the
+ * levels tests. */
+static void fx_levels_scene(fixture *x)
+{
+    mesh *m;
+    fx_init(x);
+    x->f.render.width = 50;
+    x->f.render.height = 70;
+    x->f.render.samples = 2;
+    fx_shiny_under_white(x);
+    m = &x->mesh[x->nmesh++];
+    ck_assert_int_eq(mesh_sphere(m, 1, 24, 12), 0);
+    fx_object(x, m, 1, SHADE_PHONG);
+    x->obj[0].model = m4_translate(v3(0, 0, -3));
+    x->obj[0].normal = m4_normal_matrix(&x->obj[0].model);
+}
+
+START_TEST(levels_are_the_floats_converted)
+{
+    /* Into a buffer of the image's own and into the caller's rows (a
+     * stride with room to spare, which stays as it was): the bytes
+     * img_levels_row makes of the float image, sRGB and linear. */
+    static unsigned char mine[70][220];
+    sl_render_options opt = {.threads = 2};
+    render_levels lv;
+    fixture x;
+    sl_error e;
+    img own, lent;
+    unsigned char want[50 * 4];
+    int k, y;
+    fx_levels_scene(&x);
+    ck_assert_int_eq(render_frame(&x.f, &opt, &x.im, NULL, &e), 0);
+    ck_assert_int_gt(count_covered(&x), 400);
+    for (k = 0; k < 2; k++) {
+        memset(&lv, 0, sizeof lv);
+        lv.fmt.srgb = k;
+        lv.fmt.png_bits = 8;
+        ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &own, NULL, &e), 0);
+        ck_assert_ptr_null(own.rgba);
+        memset(mine, 0xab, sizeof mine);
+        lv.buffer = &mine[0][0];
+        lv.stride = sizeof mine[0];
+        ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &lent, NULL, &e), 0);
+        ck_assert_ptr_eq(lent.levels, &mine[0][0]);
+        for (y = 0; y < 70; y++) {
+            img_levels_row(px(&x, 0, y), 50, &lv.fmt, want);
+            ck_assert(memcmp(own.levels + (size_t)y * own.stride, want, sizeof want) == 0);
+            ck_assert(memcmp(mine[y], want, sizeof want) == 0);
+            ck_assert_int_eq(mine[y][200], 0xab);
+            ck_assert_int_eq(mine[y][219], 0xab);
+        }
+        img_free(&own);
+        img_free(&lent);
+    }
+    fx_free(&x);
+}
+END_TEST
+
+START_TEST(levels_are_refused_where_the_floats_are_needed)
+{
+    /* AOV planes, a probe and the views finished over the whole image
+     * need the floats: asking for levels is an error, not other pixels. */
+    static const sl_view views[] = {SL_VIEW_DEPTH, SL_VIEW_OVERDRAW};
+    sl_render_options opt = {.threads = 1};
+    render_levels lv;
+    sl_probe probe;
+    fixture x;
+    sl_error e;
+    img im;
+    int k;
+    memset(&lv, 0, sizeof lv);
+    memset(&probe, 0, sizeof probe);
+    lv.fmt.png_bits = 8;
+    fx_levels_scene(&x);
+    ck_assert(render_levels_ok(&x.f, &opt));
+    for (k = 0; k < 2; k++) {
+        opt.view = views[k];
+        ck_assert(!render_levels_ok(&x.f, &opt));
+        ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), -1);
+        ck_assert_ptr_null(im.levels);
+    }
+    opt.view = SL_VIEW_LIT;
+    opt.probe = &probe;
+    ck_assert(!render_levels_ok(&x.f, &opt));
+    opt.probe = NULL;
+    x.f.render.aovs = AOV_DEPTH;
+    ck_assert(!render_levels_ok(&x.f, &opt));
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), -1);
+    ck_assert_msg(strstr(e.message, "8-bit levels"), "%s", e.message);
+    fx_free(&x);
+}
+END_TEST
+
 START_TEST(cancel_flag_stops_the_frame)
 {
     fixture x;
@@ -770,6 +863,9 @@ int main(void)
     ts_add(s, "degenerate", degenerate_geometry_renders_safely, 0);
     ts_add(s, "threads", bands_on_threads_give_identical_pixels, 0);
     ts_add(s, "threads", geometry_on_threads_gives_identical_pixels, 0);
+    ts_add(s, "levels_are_the_floats_converted", levels_are_the_floats_converted, 0);
+    ts_add(s, "levels_are_refused_where_the_floats_are_needed",
+           levels_are_refused_where_the_floats_are_needed, 0);
     ts_add(s, "cancel", cancel_flag_stops_the_frame, 0);
     ts_add(s, "layout_tiles", attribute_layouts_tile_their_floats, 0);
     ts_add(s, "layout_reads", attribute_layouts_carry_what_each_shader_reads, 0);

@@ -8,6 +8,7 @@ have() { command -v pkg-config >/dev/null 2>&1 && pkg-config --exists "$1"; }
 have libpng   || missing="$missing libpng-dev"
 have OpenEXR  || missing="$missing libopenexr-dev"
 have libcjson || missing="$missing libcjson-dev"
+have zlib     || missing="$missing zlib1g-dev"
 have check    || missing="$missing check"
 [ -z "$missing" ] && exit 0
 echo "deps: installing$missing"

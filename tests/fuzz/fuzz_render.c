@@ -42,8 +42,8 @@ static void render_small(scn_frame *f)
     fmt.png_bits = r->png_bits;
     fmt.alpha = r->alpha;
     fmt.exr_float = r->exr_float;
-    img_encode(&im, IMG_PNG, &fmt, &sink, "fuzz.png", &err);
-    img_encode(&im, IMG_EXR, &fmt, &sink, "fuzz.exr", &err);
+    img_encode(&im, IMG_PNG, &fmt, 1, &sink, "fuzz.png", &err);
+    img_encode(&im, IMG_EXR, &fmt, 1, &sink, "fuzz.exr", &err);
     img_free(&im);
 }
 
