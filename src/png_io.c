@@ -9,6 +9,7 @@
  * piece one IDAT chunk. Pieces are cut by the row size alone, so the
  * bytes written do not depend on the number of threads. */
 #include <errno.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 #include <zlib.h>
@@ -127,11 +128,29 @@ static int png_deflate(png_slot *s, const unsigned char *data, size_t n, int flu
     return Z_OK;
 }
 
+/* out = cur - above, byte by byte modulo 256, eight bytes at a time: the
+ * high bit of each byte is taken out so that no borrow crosses into the
+ * next byte, and put back by the exclusive or. */
+static void png_up(unsigned char *out, const unsigned char *cur, const unsigned char *above,
+                   size_t n)
+{
+    const uint64_t high = 0x8080808080808080u;
+    size_t k = 0;
+    for (; k + 8 <= n; k += 8) {
+        uint64_t a, b, d;
+        memcpy(&a, cur + k, 8);
+        memcpy(&b, above + k, 8);
+        d = ((a | high) - (b & ~high)) ^ ((a ^ ~b) & high);
+        memcpy(out + k, &d, 8);
+    }
+    for (; k < n; k++) out[k] = (unsigned char)(cur[k] - above[k]);
+}
+
 /* Filters and deflates piece p into s: its rows, each the Up filter's
  * byte and differences from the row above (zeros above the first). */
 static int png_piece(const png_job *j, int p, png_slot *s)
 {
-    size_t k, n = j->rowbytes;
+    size_t n = j->rowbytes;
     unsigned char *cur = s->rows, *above = cur + n, *filt = above + n, *swap;
     int y = p * j->per_piece, end = y + j->per_piece, rc = Z_OK;
     if (end > j->im->height) end = j->im->height;
@@ -152,7 +171,7 @@ static int png_piece(const png_job *j, int p, png_slot *s)
     for (; y < end && rc == Z_OK; y++) {
         png_row(j, y, cur);
         filt[0] = PNG_FILTER_UP;
-        for (k = 0; k < n; k++) filt[1 + k] = (unsigned char)(cur[k] - above[k]);
+        png_up(filt + 1, cur, above, n);
         s->adler = adler32(s->adler, filt, (uInt)(n + 1));
         s->raw += n + 1;
         rc = png_deflate(s, filt, n + 1,

@@ -222,8 +222,9 @@ static int activate(const ras_table *t, ras_work *w, uint32_t pi, int row, int r
     if (row >= y1) return 0; /* also every polygon of fewer than 3 corners */
     if (work_reserve(w, p->n)) return -1;
     for (i = 0; i < p->n; i++) {
+        /* the next corner, the first after the last: no division */
         const ras_vert *a = &in->verts[in->index[p->first + i]];
-        const ras_vert *b = &in->verts[in->index[p->first + (i + 1) % p->n]];
+        const ras_vert *b = &in->verts[in->index[p->first + (i + 1 < p->n ? i + 1 : 0)]];
         const ras_vert *top = a->y < b->y ? a : b, *bot = a->y < b->y ? b : a;
         int64_t ys = ceil_div(top->y, RAS_SUB), ye = ceil_div(bot->y, RAS_SUB);
         if (ys < row) ys = row;

@@ -138,7 +138,7 @@ static void roundtrip(int w, int h, img_format fmt)
 START_TEST(an_image_of_several_pieces_reads_back_exactly)
 {
     roundtrip(200, 300, format(true, 8, true));
-    roundtrip(200, 300, format(false, 8, false));
+    roundtrip(201, 300, format(false, 8, false)); /* 603 bytes: a tail */
     roundtrip(100, 300, format(true, 16, true));
     roundtrip(100, 300, format(false, 16, false));
 }
