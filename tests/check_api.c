@@ -401,36 +401,41 @@ static sl_scene *load_small(void)
 }
 
 /* RGBA8 rows, 3 bytes of padding after each left as they were, hold the
- * samples of the PNG the same frame writes. */
+ * samples of the PNG the same frame writes: lit, where the bands make the
+ * bytes, and in the depth view, whose floats are finished first. */
 START_TEST(render_into_rgba8_holds_the_png_s_samples)
 {
     enum { STRIDE = 5 * 4 + 3 };
+    static const sl_view views[2] = {SL_VIEW_LIT, SL_VIEW_DEPTH};
     unsigned char px[3 * STRIDE];
     sl_scene *s = load_small();
     sl_image *im;
     sl_error e;
     tp_image png;
     char tmp[512], path[600];
-    int x, y, c, covered = 0;
-    memset(px, 0xab, sizeof px);
-    ck_assert_int_eq(sl_render_into(s, 0, 1, NULL, SL_PIXELS_RGBA8, px, 5, 3, STRIDE, NULL, &e),
-                     0);
-    im = sl_render(s, 0, 1, NULL, NULL, &e);
-    ck_assert_ptr_nonnull(im);
-    snprintf(path, sizeof path, "%s/into.png", ts_dir("tmp", tmp, sizeof tmp));
-    ck_assert_int_eq(sl_image_write(im, path, &e), 0);
-    ck_assert_int_eq(tp_read(path, &png), 0);
-    ck_assert_int_eq(png.channels, 4);
-    for (y = 0; y < 3; y++) {
-        for (x = 0; x < 5; x++)
-            for (c = 0; c < 4; c++)
-                ck_assert_uint_eq(px[y * STRIDE + x * 4 + c], png.data[(y * 5 + x) * 4 + c]);
-        for (c = 0; c < 3; c++) ck_assert_uint_eq(px[y * STRIDE + 20 + c], 0xab);
+    int x, y, c, k, covered = 0;
+    for (k = 0; k < 2; k++) {
+        sl_render_options opt = {.view = views[k]};
+        memset(px, 0xab, sizeof px);
+        ck_assert_int_eq(sl_render_into(s, 0, 1, &opt, SL_PIXELS_RGBA8, px, 5, 3, STRIDE, NULL,
+                                        &e), 0);
+        im = sl_render(s, 0, 1, &opt, NULL, &e);
+        ck_assert_ptr_nonnull(im);
+        snprintf(path, sizeof path, "%s/into.png", ts_dir("tmp", tmp, sizeof tmp));
+        ck_assert_int_eq(sl_image_write(im, path, &e), 0);
+        ck_assert_int_eq(tp_read(path, &png), 0);
+        ck_assert_int_eq(png.channels, 4);
+        for (y = 0; y < 3; y++) {
+            for (x = 0; x < 5; x++)
+                for (c = 0; c < 4; c++)
+                    ck_assert_uint_eq(px[y * STRIDE + x * 4 + c], png.data[(y * 5 + x) * 4 + c]);
+            for (c = 0; c < 3; c++) ck_assert_uint_eq(px[y * STRIDE + 20 + c], 0xab);
+        }
+        for (x = 0; x < 15; x++) covered += png.data[x * 4 + 3] > 0;
+        ck_assert_int_gt(covered, 0);
+        tp_free(&png);
+        sl_image_free(im);
     }
-    for (x = 0; x < 15; x++) covered += png.data[x * 4 + 3] > 0;
-    ck_assert_int_gt(covered, 0);
-    tp_free(&png);
-    sl_image_free(im);
     sl_scene_free(s);
 }
 END_TEST
