@@ -2,10 +2,11 @@
  * on mesh files and measures the loader's peak heap against the final
  * mesh.
  *
- *   bench_load FILE [RUNS [SMOOTH_ANGLE]]
+ *   bench_load FILE [RUNS [SMOOTH_ANGLE [THREADS]]]
  *
- * RUNS defaults to 5; with SMOOTH_ANGLE each run also times
- * mesh_compute_normals at that angle on the loaded mesh.
+ * RUNS defaults to 5; with SMOOTH_ANGLE (negative: none) each run also
+ * times mesh_compute_normals at that angle on the loaded mesh. THREADS
+ * (default 1) is what both are given.
  * Peak heap is tracked by replacing malloc, calloc, realloc and free with
  * counting wrappers around glibc's __libc_* functions (glibc only). The
  * loader maps the file (not heap) unless mapping fails, when it reads it
@@ -88,7 +89,7 @@ static long file_size(const char *path)
 }
 
 /* Loads path runs times; prints one report. Returns 0, or 1 on error. */
-static int bench(const char *path, int runs, float angle)
+static int bench(const char *path, int runs, float angle, int threads)
 {
     double *t = calloc((size_t)runs * 2, sizeof *t), *tn = t + runs;
     long bytes = file_size(path);
@@ -102,7 +103,7 @@ static int bench(const char *path, int runs, float angle)
         double t0;
         base = peak = live;
         t0 = now();
-        if (mesh_load_file(&m, path, &err) < 0) {
+        if (mesh_load_file(&m, path, threads, &err) < 0) {
             fprintf(stderr, "%s:%d: %s\n", err.file, err.line, err.message);
             free(t);
             return 1;
@@ -117,7 +118,7 @@ static int bench(const char *path, int runs, float angle)
             peak = live;
             base = live;
             t0 = now();
-            if (mesh_compute_normals(&m, angle) < 0) fprintf(stderr, "out of memory\n");
+            if (mesh_compute_normals(&m, angle, threads) < 0) fprintf(stderr, "out of memory\n");
             tn[i] = now() - t0;
             peak_n = peak - base;
             final_n = mesh_bytes(&m);
@@ -125,7 +126,8 @@ static int bench(const char *path, int runs, float angle)
         mesh_free(&m);
     }
     qsort(t, (size_t)runs, sizeof *t, cmp_double);
-    printf("%s: %ld bytes, %u vertices, %u faces\n", path, bytes, nverts, nfaces);
+    printf("%s: %ld bytes, %u vertices, %u faces, %d thread%s\n", path, bytes, nverts, nfaces,
+           threads, threads == 1 ? "" : "s");
     printf("  load: best %.4f s, median %.4f s, %.0f MB/s (best)\n", t[0], t[runs / 2],
            bytes / t[0] / 1e6);
     printf("  memory: final mesh %.2f MB; peak heap during load %.2f MB (%.2f x mesh);\n"
@@ -146,9 +148,10 @@ int main(int argc, char **argv)
 {
     int runs = argc > 2 ? atoi(argv[2]) : 5;
     float angle = argc > 3 ? (float)atof(argv[3]) : -1;
-    if (argc < 2 || argc > 4 || runs < 1) {
-        fprintf(stderr, "usage: bench_load FILE [RUNS [SMOOTH_ANGLE]]\n");
+    int threads = argc > 4 ? atoi(argv[4]) : 1;
+    if (argc < 2 || argc > 5 || runs < 1 || threads < 1) {
+        fprintf(stderr, "usage: bench_load FILE [RUNS [SMOOTH_ANGLE [THREADS]]]\n");
         return 2;
     }
-    return bench(argv[1], runs, angle);
+    return bench(argv[1], runs, angle, threads);
 }

@@ -106,9 +106,10 @@ bench_shared() (
     python3 "$SHARED/bench/gen.py" --data "$WORK/data" --models "$SHARED/models" >/dev/null
     GLREF=$(build_glref)
 
-    echo "== mesh loading (bench_load: best and median of $RUNS)"
+    echo "== mesh loading (bench_load: best and median of $RUNS, on 1 and on $JOBS threads)"
     for f in "$SHARED/models/nefertiti.obj" "$WORK/data/terrain_708.obj" "$SHARED/models/igea.ply"; do
-        "$LOAD" "$f" "$RUNS"
+        "$LOAD" "$f" "$RUNS" -1 1
+        [ "$JOBS" -eq 1 ] || "$LOAD" "$f" "$RUNS" -1 "$JOBS"
     done
 
     cd "$WORK"

@@ -98,6 +98,10 @@ typedef struct sl_load_options {
      * with an error that names what needed the memory. */
     size_t max_memory;
     size_t memory_held;
+    /* Threads a large mesh file is read on, and its normals worked out
+     * on: 0 or 1 the calling thread alone, at most SL_MAX_THREADS. The
+     * scene is the same on any number. */
+    int threads;
 } sl_load_options;
 
 typedef struct sl_scene sl_scene;

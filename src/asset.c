@@ -75,6 +75,7 @@ ast_entry *ast_get(ast_registry *r, ast_kind kind, const char *path,
         return NULL;
     }
     r->items = items;
+    e->threads = r->threads;
     e->data = load(e);
     r->items[r->n++] = e;
     *added = 1;

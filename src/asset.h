@@ -23,6 +23,7 @@ typedef struct ast_entry {
     char *path;           /* as named, joined to its naming file's folder */
     char *real;           /* the file's realpath, or path when it has none */
     ast_options opt;
+    int threads;          /* the registry's, for its loader */
     void *data;
     sl_error failure;
 } ast_entry;
@@ -37,6 +38,7 @@ typedef struct ast_registry {
     ast_entry **items;    /* stable: entries never move */
     size_t n, cap;
     ast_free_fn free_data;
+    int threads;          /* threads a loader may use (0 or 1: its caller's alone) */
 } ast_registry;
 
 void ast_init(ast_registry *r, ast_free_fn free_data);

@@ -8,6 +8,7 @@
 #include "mem.h"
 #include "mesh.h"
 #include "mesh_io.h"
+#include "pool.h"
 
 #define NONE UINT32_MAX
 
@@ -158,19 +159,59 @@ static void crease_free(crease_work *w)
 /* Fills fn (and flen when asked) for every face, all scaled by one factor
  * so that the longest is 1: area weights keep their ratios and sums of
  * them cannot overflow, however large the mesh's coordinates. */
-static void face_normals(const mesh *m, vec3 *fn, float *flen)
+/* Faces a piece of face_normals' work holds. */
+enum { FACE_GRAIN = 1 << 16 };
+
+/* The face normals on threads: fn and flen as the mesh's faces, and the
+ * longest normal of each piece, then the scale they share. */
+typedef struct face_job {
+    const mesh *m;
+    vec3 *fn;
+    float *flen;
+    double *longest;
+    double k;
+} face_job;
+
+static void face_range(void *ctx, size_t lo, size_t hi)
 {
-    uint32_t f;
-    double longest = 0, k;
-    for (f = 0; f < m->nfaces; f++) {
-        vec3 n = fn[f] = mesh_face_normal(m, f);
+    face_job *j = ctx;
+    double longest = 0;
+    size_t f;
+    for (f = lo; f < hi; f++) {
+        vec3 n = j->fn[f] = mesh_face_normal(j->m, (uint32_t)f);
         longest = fmax(longest, sqrt((double)n.x * n.x + (double)n.y * n.y + (double)n.z * n.z));
     }
-    k = longest > 0 ? 1.0 / longest : 0.0;
-    for (f = 0; f < m->nfaces; f++) {
-        fn[f] = v3((float)(fn[f].x * k), (float)(fn[f].y * k), (float)(fn[f].z * k));
-        if (flen) flen[f] = v3_len(fn[f]);
+    j->longest[lo / FACE_GRAIN] = longest;
+}
+
+static void scale_range(void *ctx, size_t lo, size_t hi)
+{
+    face_job *j = ctx;
+    size_t f;
+    for (f = lo; f < hi; f++) {
+        vec3 *n = &j->fn[f];
+        *n = v3((float)(n->x * j->k), (float)(n->y * j->k), (float)(n->z * j->k));
+        if (j->flen) j->flen[f] = v3_len(*n);
     }
+}
+
+/* Face normals scaled by one factor so that the longest is a unit (a
+ * maximum, so the same on any number of threads), on up to threads
+ * threads; their lengths into flen when it is not NULL. Returns 0, or -1
+ * (out of memory). */
+static int face_normals(const mesh *m, vec3 *fn, float *flen, int threads)
+{
+    size_t pieces = ((size_t)m->nfaces + FACE_GRAIN - 1) / FACE_GRAIN, i;
+    face_job j = {m, fn, flen, NULL, 0};
+    double longest = 0;
+    /* zeros: one call may do several pieces (one thread), filling one */
+    if (!(j.longest = mem_calloc(pieces ? pieces : 1, sizeof *j.longest))) return -1;
+    pool_for(threads, m->nfaces, FACE_GRAIN, face_range, &j);
+    for (i = 0; i < pieces; i++) longest = fmax(longest, j.longest[i]);
+    j.k = longest > 0 ? 1.0 / longest : 0.0;
+    pool_for(threads, m->nfaces, FACE_GRAIN, scale_range, &j);
+    mem_free(j.longest);
+    return 0;
 }
 
 /* Adds each corner's face normal to its vertex in nrm[index[c]] and
@@ -189,7 +230,7 @@ static void sum_normals(const mesh *m, const uint32_t *index, const vec3 *fn, ve
 /* Allocates the scratch and builds the vertex-to-corner rows by counting
  * sort; the per-vertex arrays get room for the most corners at a vertex.
  * Returns 0, or -1 (out of memory) with w to be freed by the caller. */
-static int crease_setup(const mesh *m, crease_work *w)
+static int crease_setup(const mesh *m, crease_work *w, int threads)
 {
     uint32_t nc = m->face_start[m->nfaces], f, c, v, maxdeg = 0;
     w->fn = alloc_n(m->nfaces, sizeof *w->fn);
@@ -201,9 +242,8 @@ static int crease_setup(const mesh *m, crease_work *w)
     w->who = alloc_n(m->nverts, sizeof *w->who);
     w->newindex = alloc_n(nc, sizeof *w->newindex);
     if (!w->fn || !w->flen || !w->start || !w->list || !w->face || !w->mark || !w->who ||
-        !w->newindex)
+        !w->newindex || face_normals(m, w->fn, w->flen, threads) < 0)
         return -1;
-    face_normals(m, w->fn, w->flen);
     for (f = 0; f < m->nfaces; f++)
         for (c = m->face_start[f]; c < m->face_start[f + 1]; c++) w->face[c] = f;
     for (c = 0; c < nc; c++) w->start[m->index[c] + 1]++;
@@ -299,14 +339,14 @@ static int grow_vertices(mesh *m, const crease_work *w, uint32_t n)
 }
 
 /* The crease case: split vertices by group, then sum per new vertex. */
-static int crease_normals(mesh *m, float smooth_angle)
+static int crease_normals(mesh *m, float smooth_angle, int threads)
 {
     crease_work w = {0};
     uint32_t v, extra = 0, *old;
     uint64_t n;
     vec3 *nrm = NULL;
     w.cos_max = cosf(deg2rad(smooth_angle));
-    if (crease_setup(m, &w) < 0) goto fail;
+    if (crease_setup(m, &w, threads) < 0) goto fail;
     for (v = 0; v < m->nverts; v++) group_vertex(m, &w, v, &extra);
     n = (uint64_t)m->nverts + extra;
     if (n > UINT32_MAX) goto fail;
@@ -327,20 +367,19 @@ fail:
 }
 
 /* Without a crease angle every vertex keeps its index: one sum per corner. */
-int mesh_compute_normals(mesh *m, float smooth_angle)
+int mesh_compute_normals(mesh *m, float smooth_angle, int threads)
 {
     vec3 *fn;
     if (m->nrm) return 0;
-    if (smooth_angle < 180.0f) return crease_normals(m, smooth_angle);
+    if (smooth_angle < 180.0f) return crease_normals(m, smooth_angle, threads);
     fn = alloc_n(m->nfaces, sizeof *fn);
     m->nrm = alloc_n(m->nverts, sizeof *m->nrm);
-    if (!fn || !m->nrm) {
+    if (!fn || !m->nrm || face_normals(m, fn, NULL, threads) < 0) {
         mem_free(fn);
         mem_free(m->nrm);
         m->nrm = NULL;
         return -1;
     }
-    face_normals(m, fn, NULL);
     sum_normals(m, m->index, fn, m->nrm, m->nverts);
     mem_free(fn);
     return 0;
@@ -363,7 +402,7 @@ static int no_faces(mesh *m, const char *path, sl_error *err)
                    "file needs faces ('f' lines in OBJ, a face element in PLY)", n);
 }
 
-int mesh_load_file(mesh *m, const char *path, sl_error *err)
+int mesh_load_file(mesh *m, const char *path, int threads, sl_error *err)
 {
     mesh_src src;
     const char *d;
@@ -374,7 +413,7 @@ int mesh_load_file(mesh *m, const char *path, sl_error *err)
     if (src.len >= 4 && memcmp(d, "ply", 3) == 0 && (d[3] == '\n' || d[3] == '\r'))
         rc = mesh_load_ply(m, path, &src, err);
     else if (has_obj_extension(path))
-        rc = mesh_load_obj(m, path, &src, err);
+        rc = mesh_load_obj(m, path, &src, threads, err);
     else
         rc = err_set(err, path, 0, 0, NULL,
                      "unknown mesh format (expected a PLY file or a .obj file)");

@@ -42,8 +42,10 @@ int mesh_validate(const mesh *m, const char *file, sl_error *err);
 
 /* Gives a mesh without normals the area-weighted average of its adjacent
  * face normals, splitting vertices where adjacent faces differ by more than
- * smooth_angle degrees. Returns 0, or -1 (out of memory) leaving m as it was. */
-int mesh_compute_normals(mesh *m, float smooth_angle);
+ * smooth_angle degrees; the face normals on up to threads threads (the
+ * normals are the same on any number). Returns 0, or -1 (out of memory)
+ * leaving m as it was. */
+int mesh_compute_normals(mesh *m, float smooth_angle, int threads);
 
 /* The geometric (Newell) normal of the polygon pos[idx[0]] ..
  * pos[idx[n-1]], not normalised: its length is twice the polygon's area. */
@@ -62,9 +64,10 @@ int mesh_cylinder(mesh *m, float radius, float height, int segments, int caps);
 int mesh_cone(mesh *m, float radius, float height, int segments, int caps);
 int mesh_torus(mesh *m, float major, float minor, int segments, int rings);
 
-/* Loads an OBJ or PLY file (chosen by content and extension). Errors name
- * path and the line (or byte offset for binary PLY). Returns 0, or -1 with
- * err filled and m empty. */
-int mesh_load_file(mesh *m, const char *path, sl_error *err);
+/* Loads an OBJ or PLY file (chosen by content and extension), a large OBJ
+ * file on up to threads threads (the mesh is the same on any number).
+ * Errors name path and the line (or byte offset for binary PLY). Returns
+ * 0, or -1 with err filled and m empty. */
+int mesh_load_file(mesh *m, const char *path, int threads, sl_error *err);
 
 #endif

@@ -15,8 +15,10 @@
  * them as a sentinel, and pages that can be given back while parsing. */
 typedef file_buf mesh_src;
 
-/* Each returns 0 with m a valid mesh, or -1 with err filled and m empty. */
-int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, sl_error *err);
+/* Each returns 0 with m a valid mesh, or -1 with err filled and m empty.
+ * An OBJ file of some megabytes is read in pieces on up to threads threads
+ * (the mesh and the first error are the same on any number). */
+int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, int threads, sl_error *err);
 int mesh_load_ply(mesh *m, const char *path, const mesh_src *src, sl_error *err);
 
 /* How many parsed bytes a parser lets pile up before giving their pages

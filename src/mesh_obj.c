@@ -26,6 +26,7 @@
 #include "mem.h"
 #include "mesh.h"
 #include "mesh_io.h"
+#include "pool.h"
 
 #define NONE UINT32_MAX
 
@@ -48,6 +49,7 @@ typedef struct obj_reader {
     vec2 *raw_vt;
     uint32_t nv, nvt, nvn, tv, tvt, tvn; /* read so far, total in file */
     uint32_t nf, nc;
+    uint32_t nf_end, nc_end;             /* where this reader's faces and corners end */
     uint32_t *key, nkeys;
     size_t cap_keys;                     /* keys key has room for */
     uint32_t *table, mask;
@@ -114,13 +116,27 @@ static void count_face(const char *p, obj_counts *n)
     }
 }
 
-/* The first pass. Returns 0, or -1 with err filled when the counts do not
- * fit a mesh. */
-static int count_file(const mesh_src *src, obj_counts *n, const char *path, sl_error *err)
+/* A piece of the file, whole lines, that both passes read on a thread of
+ * their own: the first pass's counts of its statements and lines, and the
+ * second pass's reader, set to start where the pieces before it end. */
+typedef struct obj_piece {
+    const mesh_src *src;
+    const char *begin, *end;
+    obj_counts n;
+    uint64_t lines;
+    obj_reader r;
+    sl_error err;
+    int failed;
+} obj_piece;
+
+/* The first pass over [begin, end) of src into n, and its lines. */
+static void count_lines(const mesh_src *src, const char *begin, const char *end, obj_counts *n,
+                        uint64_t *lines)
 {
-    const char *p = src->data, *end = p + src->len, *kept = p, *after;
+    const char *p = begin, *kept = p, *after;
     memset(n, 0, sizeof *n);
-    while (p < end) {
+    *lines = 0;
+    for (; p < end; ++*lines) {
         const char *nl;
         switch (keyword(skip_blanks(p), &after)) {
         case KW_V: n->v++; break;
@@ -133,6 +149,11 @@ static int count_file(const mesh_src *src, obj_counts *n, const char *path, sl_e
         p = nl ? nl + 1 : end;
         kept = mesh_src_done(src, kept, p);
     }
+}
+
+/* Whether the file's counts fit a mesh: 0, or -1 with err filled. */
+static int counts_fit(const obj_counts *n, const char *path, sl_error *err)
+{
     if (n->v >= NONE || n->vt >= NONE || n->vn >= NONE || n->f >= NONE || n->corners >= NONE)
         return err_set(err, path, 0, 0, NULL, "too large: more than %u vertices or corners",
                        NONE - 1);
@@ -273,7 +294,7 @@ static const char *face(obj_reader *r, const char *p)
     uint32_t first = r->nc, t[3];
     for (p = skip_blanks(p); !is_eol(*p); p = skip_blanks(p)) {
         if (!(p = corner(r, p, t))) return NULL;
-        if (r->nc == m->face_start[m->nfaces] || r->nf == m->nfaces) {
+        if (r->nc == r->nc_end || r->nf == r->nf_end) {
             err_set(r->err, r->path, r->line, 0, NULL, "corner count differs between passes (internal error)");
             return NULL;
         }
@@ -319,11 +340,12 @@ static const char *statement(obj_reader *r, const char *p)
     }
 }
 
-/* The second pass. Returns 0, or -1 with the error set. */
-static int parse(obj_reader *r, const mesh_src *src)
+/* The second pass over [p, end) of src, r->line being its first line's
+ * number. Returns 0, or -1 with the error set. */
+static int parse(obj_reader *r, const mesh_src *src, const char *p, const char *end)
 {
-    const char *p = src->data, *end = p + src->len, *kept = p;
-    for (r->line = 1; p < end; r->line++, p++) {
+    const char *kept = p;
+    for (; p < end; r->line++, p++) {
         if (!(p = statement(r, skip_blanks(p)))) return -1;
         if (*p == '#') p += strcspn(p, "\n");
         if (p < end && *p != '\n')
@@ -383,20 +405,113 @@ static int gather(obj_reader *r)
     return 0;
 }
 
-int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, sl_error *err)
+/* A file under this many bytes a thread is read on one: a thread's start
+ * would cost more than its share saves. */
+#define OBJ_PIECE_MIN ((size_t)1 << 20)
+
+/* Cuts src into k pieces of whole lines, about equal in bytes. */
+static void cut_pieces(const mesh_src *src, obj_piece *pc, int k)
 {
+    const char *p = src->data, *end = p + src->len;
+    int i;
+    for (i = 0; i < k; i++) {
+        const char *at = src->data + (size_t)((double)src->len * (i + 1) / k), *nl;
+        if (at < p) at = p;
+        nl = i + 1 < k && at < end ? memchr(at, '\n', (size_t)(end - at)) : NULL;
+        pc[i].src = src;
+        pc[i].begin = p;
+        pc[i].end = i + 1 == k ? end : nl ? nl + 1 : end;
+        p = pc[i].end;
+    }
+}
+
+static void count_range(void *ctx, size_t lo, size_t hi)
+{
+    obj_piece *pc = ctx;
+    for (; lo < hi; lo++) count_lines(pc[lo].src, pc[lo].begin, pc[lo].end, &pc[lo].n, &pc[lo].lines);
+}
+
+static void parse_range(void *ctx, size_t lo, size_t hi)
+{
+    obj_piece *pc = ctx;
+    for (; lo < hi; lo++)
+        pc[lo].failed = parse(&pc[lo].r, pc[lo].src, pc[lo].begin, pc[lo].end) < 0;
+}
+
+/* The file's counts: the pieces' summed. */
+static void total_counts(const obj_piece *pc, int k, obj_counts *n)
+{
+    int i;
+    memset(n, 0, sizeof *n);
+    for (i = 0; i < k; i++) {
+        n->v += pc[i].n.v;
+        n->vt += pc[i].n.vt;
+        n->vn += pc[i].n.vn;
+        n->f += pc[i].n.f;
+        n->corners += pc[i].n.corners;
+        n->with_vt += pc[i].n.with_vt;
+        n->with_vn += pc[i].n.with_vn;
+    }
+}
+
+/* The second pass, the pieces at once when every index is a v number (no
+ * table to share): each reader starts where the counts of the pieces
+ * before it end and writes only its own part of the mesh. The error is the
+ * first piece's that failed, which is the file's first. Else the whole
+ * file in order. Returns 0, or -1 with r->err set. */
+static int parse_pieces(obj_reader *r, obj_piece *pc, int k, int threads, const mesh_src *src)
+{
+    obj_reader at = *r;
+    int i;
+    if (k == 1 || r->use_vt || r->use_vn) {
+        r->line = 1;
+        r->nc_end = (uint32_t)r->m->face_start[r->m->nfaces];
+        r->nf_end = r->m->nfaces;
+        return parse(r, src, src->data, src->data + src->len);
+    }
+    at.line = 1;
+    for (i = 0; i < k; i++) {
+        pc[i].r = at;
+        pc[i].r.err = &pc[i].err;
+        pc[i].r.nf_end = at.nf + (uint32_t)pc[i].n.f;
+        pc[i].r.nc_end = at.nc + (uint32_t)pc[i].n.corners;
+        at.line += (int)pc[i].lines;
+        at.nv += (uint32_t)pc[i].n.v;
+        at.nvt += (uint32_t)pc[i].n.vt;
+        at.nvn += (uint32_t)pc[i].n.vn;
+        at.nf = pc[i].r.nf_end;
+        at.nc = pc[i].r.nc_end;
+    }
+    pool_for(threads, (size_t)k, 1, parse_range, pc);
+    for (i = 0; i < k; i++)
+        if (pc[i].failed) {
+            *r->err = pc[i].err;
+            return -1;
+        }
+    return 0;
+}
+
+int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, int threads, sl_error *err)
+{
+    obj_piece *pc = NULL, one;
     obj_counts n;
     obj_reader r;
-    int direct;
+    int direct, k = threads < 1 ? 1 : threads;
     memset(m, 0, sizeof *m);
     memset(&r, 0, sizeof r);
     r.path = path;
     r.err = err;
     r.m = m;
-    if (count_file(src, &n, path, err) < 0 ||
+    if ((size_t)k > src->len / OBJ_PIECE_MIN) k = src->len < 2 * OBJ_PIECE_MIN ? 1 : (int)(src->len / OBJ_PIECE_MIN);
+    if (k == 1) pc = &one;
+    else if (!(pc = mem_calloc((size_t)k, sizeof *pc))) return err_set(err, path, 0, 0, NULL, "out of memory");
+    cut_pieces(src, pc, k);
+    pool_for(threads, (size_t)k, 1, count_range, pc);
+    total_counts(pc, k, &n);
+    if (counts_fit(&n, path, err) < 0 ||
         mesh_afford(path, (double)(n.v > n.vt ? n.v : n.vt), (double)n.f, (double)n.corners,
                     err) < 0)
-        return -1;
+        goto fail;
     r.use_vt = n.with_vt > 0;
     r.use_vn = n.corners > 0 && n.with_vn == n.corners;
     r.tv = (uint32_t)n.v;
@@ -408,15 +523,17 @@ int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, sl_error *err)
         err_set(err, path, 0, 0, NULL, "out of memory");
         goto fail;
     }
-    if (parse(&r, src) < 0) goto fail;
+    if (parse_pieces(&r, pc, k, threads, src) < 0) goto fail;
     if (!direct && gather(&r) < 0) {
         err_set(err, path, 0, 0, NULL, "out of memory");
         goto fail;
     }
     reader_free(&r);
+    if (pc != &one) mem_free(pc);
     return 0;
 fail:
     reader_free(&r);
     mesh_free(m);
+    if (pc != &one) mem_free(pc);
     return -1;
 }

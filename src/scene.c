@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "lim.h"
 #include "mem.h"
 #include "scene_int.h"
 
@@ -291,6 +292,9 @@ static scn_doc *load(const char *path, const char *text, size_t len,
     }
     doc.model->shading = -1;
     ast_init(&doc.model->assets, scn_free_asset);
+    doc.model->assets.threads = !opt || opt->threads < 1       ? 1
+                                : opt->threads > LIM_THREADS_MAX ? LIM_THREADS_MAX
+                                                                 : opt->threads;
     failed = scn_src_load(&doc, path, text, len, &doc.base.tree, diag) ||
              load_rest(&doc, path, opt ? opt : &none, diag, before);
     loader_free(&doc);

@@ -361,11 +361,11 @@ static void *load_mesh_file(ast_entry *e)
         err_set(&e->failure, e->path, 0, 0, NULL, "out of memory");
         return NULL;
     }
-    if (mesh_load_file(m, e->path, &e->failure)) {
+    if (mesh_load_file(m, e->path, e->threads, &e->failure)) {
         mem_free(m);
         return NULL;
     }
-    if (!m->nrm && mesh_compute_normals(m, e->opt.smooth_angle)) {
+    if (!m->nrm && mesh_compute_normals(m, e->opt.smooth_angle, e->threads)) {
         err_set(&e->failure, e->path, 0, 0, NULL, "out of memory");
         scn_free_asset(AST_MESH, m);
         return NULL;
@@ -399,7 +399,7 @@ static int own_mesh(scn_ctx *c, const cJSON *spec, mesh_params *p, scn_spec *sp)
     scn_doc *model = c->loading->model;
     mesh *m = mem_calloc(1, sizeof *m), **a;
     int r = !m || (p->kind == MK_PRIM ? build_primitive(p, m) : build_inline(c, spec, p, m));
-    if (!r && !m->nrm) r = mesh_compute_normals(m, p->smooth);
+    if (!r && !m->nrm) r = mesh_compute_normals(m, p->smooth, model->assets.threads);
     a = r ? NULL : arr_grow(model->meshes, &model->capmeshes, model->nmeshes + 1, sizeof *a);
     if (!a) {
         if (m && !r) mesh_free(m);

@@ -69,7 +69,7 @@ static void load_ok(mesh *m, const char *path)
 {
     sl_error err;
     memset(&err, 0, sizeof err);
-    if (mesh_load_file(m, path, &err) != 0)
+    if (mesh_load_file(m, path, 1, &err) != 0)
         ck_abort_msg("%s:%d: %s", err.file, err.line, err.message);
     ck_assert_int_eq(mesh_validate(m, path, &err), 0);
 }
@@ -80,7 +80,7 @@ static void load_fails(const char *path, int line, const char *msg)
     mesh m;
     sl_error err;
     memset(&err, 0, sizeof err);
-    ck_assert_int_eq(mesh_load_file(&m, path, &err), -1);
+    ck_assert_int_eq(mesh_load_file(&m, path, 1, &err), -1);
     ck_assert_ptr_null(m.pos);
     ck_assert_str_eq(err.file, path);
     ck_assert_int_eq(err.line, line);
@@ -191,7 +191,7 @@ START_TEST(normals_are_area_weighted)
 {
     mesh m;
     two_faces(&m);
-    ck_assert_int_eq(mesh_compute_normals(&m, 180), 0);
+    ck_assert_int_eq(mesh_compute_normals(&m, 180, 1), 0);
     ck_assert_uint_eq(m.nverts, 4);
     assert_vec(m.nrm[0], 0, 0.4472136f, 0.8944272f, TOL);
     assert_vec(m.nrm[1], 0, 0.4472136f, 0.8944272f, TOL);
@@ -208,7 +208,7 @@ START_TEST(normals_split_at_crease)
     mesh m;
     uint32_t c;
     two_faces(&m);
-    ck_assert_int_eq(mesh_compute_normals(&m, 60), 0);
+    ck_assert_int_eq(mesh_compute_normals(&m, 60, 1), 0);
     ck_assert_uint_eq(m.nverts, 6);
     for (c = 0; c < 3; c++) assert_vec(m.nrm[corner(&m, 0, c)], 0, 0, 1, TOL);
     for (c = 0; c < 3; c++) assert_vec(m.nrm[corner(&m, 1, c)], 0, 1, 0, TOL);
@@ -224,7 +224,7 @@ START_TEST(normals_cube_keeps_flat_faces_at_60)
     mesh m;
     uint32_t f, c;
     shared_cube(&m);
-    ck_assert_int_eq(mesh_compute_normals(&m, 60), 0);
+    ck_assert_int_eq(mesh_compute_normals(&m, 60, 1), 0);
     ck_assert_uint_eq(m.nverts, 24);
     for (f = 0; f < 6; f++) {
         vec3 n = v3_norm(mesh_face_normal(&m, f));
@@ -245,7 +245,7 @@ START_TEST(normals_cube_smooth_at_180)
     uint32_t v;
     const float d = 0.5773503f;
     shared_cube(&m);
-    ck_assert_int_eq(mesh_compute_normals(&m, 180), 0);
+    ck_assert_int_eq(mesh_compute_normals(&m, 180, 1), 0);
     ck_assert_uint_eq(m.nverts, 8);
     for (v = 0; v < 8; v++)
         assert_vec(m.nrm[v], d * m.pos[v].x, d * m.pos[v].y, d * m.pos[v].z, TOL);
@@ -277,13 +277,13 @@ START_TEST(normals_join_faces_through_neighbours)
      * apex normal is straight up */
     mesh m;
     fan(&m);
-    ck_assert_int_eq(mesh_compute_normals(&m, 40), 0);
+    ck_assert_int_eq(mesh_compute_normals(&m, 40, 1), 0);
     ck_assert_uint_eq(m.nverts, 9);
     assert_vec(m.nrm[0], 0, 1, 0, TOL);
     mesh_free(&m);
     /* at 20 every side is alone: 8 apex copies and 2 per ring vertex */
     fan(&m);
-    ck_assert_int_eq(mesh_compute_normals(&m, 20), 0);
+    ck_assert_int_eq(mesh_compute_normals(&m, 20, 1), 0);
     ck_assert_uint_eq(m.nverts, 24);
     mesh_free(&m);
 }
@@ -300,7 +300,7 @@ START_TEST(normals_ignore_degenerate_faces)
     int a;
     for (a = 0; a < 2; a++) {
         build(&m, 4, p, 2, sizes, idx);
-        ck_assert_int_eq(mesh_compute_normals(&m, angles[a]), 0);
+        ck_assert_int_eq(mesh_compute_normals(&m, angles[a], 1), 0);
         ck_assert_uint_eq(m.nverts, 4);
         assert_vec(m.nrm[0], 0, 0, 1, 0);
         assert_vec(m.nrm[1], 0, 0, 1, 0);
@@ -317,7 +317,7 @@ START_TEST(normals_split_keeps_uvs_and_existing_normals)
     shared_cube(&m);
     m.uv = mem_malloc(8 * sizeof *m.uv);
     for (v = 0; v < 8; v++) m.uv[v] = (vec2){(float)v, 10.0f + v};
-    ck_assert_int_eq(mesh_compute_normals(&m, 45), 0);
+    ck_assert_int_eq(mesh_compute_normals(&m, 45, 1), 0);
     /* every corner still sees the uv of the cube vertex at its position */
     for (f = 0; f < 6; f++)
         for (c = 0; c < 4; c++) {
@@ -329,7 +329,7 @@ START_TEST(normals_split_keeps_uvs_and_existing_normals)
         }
     /* a mesh that has normals keeps them */
     m.nrm[0] = v3(7, 7, 7);
-    ck_assert_int_eq(mesh_compute_normals(&m, 45), 0);
+    ck_assert_int_eq(mesh_compute_normals(&m, 45, 1), 0);
     assert_vec(m.nrm[0], 7, 7, 7, 0);
     mesh_free(&m);
 }
@@ -863,6 +863,112 @@ START_TEST(load_file_of_a_whole_page)
 }
 END_TEST
 
+/* Writes an OBJ of about 5.5 MB to path (five pieces of a megabyte): a
+ * 300 x 300 grid of vertices interleaved with its triangles, every other
+ * one by negative indices (counted back from the vertices read so far),
+ * comments and blank lines among them, and bad, when it is not NULL, as
+ * line 200001 (in the fourth piece) and line 230001. Returns the path. */
+static const char *write_grid(const char *name, const char *bad, char *path, size_t size)
+{
+    enum { G = 300 };
+    FILE *fp;
+    int x, y, line = 0;
+    snprintf(path, size, "%s/%s", tmp, name);
+    ck_assert_ptr_nonnull(fp = fopen(path, "w"));
+    for (y = 0; y < G; y++) {
+        for (x = 0; x < G; x++, line++) fprintf(fp, "v %d.125 %d.5 -%d.0625\n", x, (x * y) % 7, y);
+        fputs("# a row\n\n", fp);
+        line += 2;
+        for (x = 0; y > 0 && x + 1 < G; x++) {
+            int a = (y - 1) * G + x + 1, b = a + G;
+            if (bad && (line == 200000 || line == 230000)) fprintf(fp, "%s\n", bad), line++;
+            if (x % 2) fprintf(fp, "f %d %d %d\nf %d %d %d\n", a, b, a + 1, a + 1, b, b + 1);
+            else fprintf(fp, "f %d %d %d\nf %d %d %d\n", a - (y + 1) * G - 1, b - (y + 1) * G - 1,
+                         a - (y + 1) * G, a + 1, b, b + 1);
+            line += 2;
+        }
+    }
+    ck_assert_int_eq(fclose(fp), 0);
+    return path;
+}
+
+static void assert_same_mesh(const mesh *a, const mesh *b)
+{
+    ck_assert_uint_eq(a->nverts, b->nverts);
+    ck_assert_uint_eq(a->nfaces, b->nfaces);
+    ck_assert(memcmp(a->pos, b->pos, a->nverts * sizeof *a->pos) == 0);
+    ck_assert(memcmp(a->face_start, b->face_start, (a->nfaces + 1) * sizeof *a->face_start) == 0);
+    ck_assert(memcmp(a->index, b->index, a->face_start[a->nfaces] * sizeof *a->index) == 0);
+}
+
+START_TEST(obj_in_pieces_reads_the_same_on_any_threads)
+{
+    char path[600];
+    mesh one, more;
+    sl_error err;
+    int threads;
+    write_grid("grid.obj", NULL, path, sizeof path);
+    load_ok(&one, path);
+    ck_assert_uint_eq(one.nverts, 90000);
+    ck_assert_uint_eq(one.nfaces, 2 * 299 * 299);
+    for (threads = 2; threads <= 6; threads++) {
+        ck_assert_int_eq(mesh_load_file(&more, path, threads, &err), 0);
+        assert_same_mesh(&one, &more);
+        mesh_free(&more);
+    }
+    mesh_free(&one);
+    remove(path);
+}
+END_TEST
+
+/* The first error in the file, whichever piece finds it: its line and
+ * message as on one thread. */
+START_TEST(obj_in_pieces_reports_the_first_error)
+{
+    static const char *const bad[2] = {"f 1 2 99999999", "v 1 2 x"};
+    char path[600];
+    int k, threads;
+    for (k = 0; k < 2; k++) {
+        sl_error one, more;
+        mesh m;
+        write_grid("bad_grid.obj", bad[k], path, sizeof path);
+        ck_assert_int_eq(mesh_load_file(&m, path, 1, &one), -1);
+        ck_assert_int_eq(one.line, 200001);
+        for (threads = 2; threads <= 4; threads++) {
+            ck_assert_int_eq(mesh_load_file(&m, path, threads, &more), -1);
+            ck_assert_ptr_null(m.pos);
+            ck_assert_int_eq(more.line, one.line);
+            ck_assert_str_eq(more.message, one.message);
+        }
+        remove(path);
+    }
+}
+END_TEST
+
+/* Face normals in pieces on threads: every normal as on one thread, with
+ * a crease angle and without. */
+START_TEST(normals_on_threads_are_the_same)
+{
+    static const float angles[2] = {180, 30};
+    char path[600];
+    int k;
+    write_grid("normals.obj", NULL, path, sizeof path);
+    for (k = 0; k < 2; k++) {
+        mesh one, more;
+        load_ok(&one, path);
+        load_ok(&more, path);
+        ck_assert_uint_gt(one.nfaces, 2 * 65536);
+        ck_assert_int_eq(mesh_compute_normals(&one, angles[k], 1), 0);
+        ck_assert_int_eq(mesh_compute_normals(&more, angles[k], 3), 0);
+        ck_assert_uint_eq(one.nverts, more.nverts);
+        ck_assert(memcmp(one.nrm, more.nrm, one.nverts * sizeof *one.nrm) == 0);
+        mesh_free(&one);
+        mesh_free(&more);
+    }
+    remove(path);
+}
+END_TEST
+
 START_TEST(large_files_load_whole_as_pages_are_given_back)
 {
     /* N vertices (i, 0.5, -i) and N - 2 triangles (i, i+1, i+2) fill about
@@ -940,7 +1046,7 @@ START_TEST(models_load_with_their_counts)
             ck_assert_uint_eq(sizes[5], 10);
             ck_assert_uint_eq(sizes[6], 2);
         }
-        ck_assert_int_eq(mesh_compute_normals(&m, 180), 0);
+        ck_assert_int_eq(mesh_compute_normals(&m, 180, 1), 0);
         for (v = 0; v < m.nverts; v++) ck_assert(isfinite(v3_len(m.nrm[v])));
         mesh_free(&m);
     }
@@ -996,6 +1102,10 @@ int main(void)
     add(s, "load_file_picks_format_by_content", load_file_picks_format_by_content);
     add(s, "load_file_without_faces_fails", load_file_without_faces_fails);
     add(s, "load_file_of_a_whole_page", load_file_of_a_whole_page);
+    add(s, "obj_in_pieces_reads_the_same_on_any_threads",
+        obj_in_pieces_reads_the_same_on_any_threads);
+    add(s, "obj_in_pieces_reports_the_first_error", obj_in_pieces_reports_the_first_error);
+    add(s, "normals_on_threads_are_the_same", normals_on_threads_are_the_same);
     add(s, "large_files_load_whole_as_pages_are_given_back",
         large_files_load_whole_as_pages_are_given_back);
     if (stat(MODELS, &st) == 0)

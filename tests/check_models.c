@@ -58,7 +58,7 @@ START_TEST(model_renders_every_face)
     uint32_t i;
     long covered = 0;
     snprintf(path, sizeof path, MODELS "/%s", name);
-    ck_assert_msg(mesh_load_file(&m, path, &e) == 0, "%s: %s", name, e.message);
+    ck_assert_msg(mesh_load_file(&m, path, 1, &e) == 0, "%s: %s", name, e.message);
     for (i = 0; i < m.nverts; i++) {
         lo = v3(fminf(lo.x, m.pos[i].x), fminf(lo.y, m.pos[i].y), fminf(lo.z, m.pos[i].z));
         hi = v3(fmaxf(hi.x, m.pos[i].x), fmaxf(hi.y, m.pos[i].y), fmaxf(hi.z, m.pos[i].z));

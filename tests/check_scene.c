@@ -244,7 +244,7 @@ END_TEST
 START_TEST(hex_colours_are_srgb)
 {
     static const char *const sets[] = {"materials.b.diffuse=#f00"};
-    sl_load_options opt = {sets, 1, NULL, NULL, 0, 0};
+    sl_load_options opt = {.sets = sets, .nsets = 1};
     scn_doc *doc = load_ok("hex.json",
         "{\"ambient\": \"#010101\", \"render\": {\"background\": \"#333\"},"
         " \"materials\": {\"a\": {\"color\": \"#cc9966\", \"specular\": \"#FFF\"},"
@@ -440,7 +440,7 @@ START_TEST(overrides_apply)
         "render.width=100", "camera.fov=30", "materials.red.shininess=5",
         "lights.0.color=[0, 1, 0]", "objects.box.rotate=[0, 90, 0]",
         "render.samples=2", "render.shading=flat"};
-    sl_load_options opt = {sets, 7, NULL, NULL, 0, 0};
+    sl_load_options opt = {.sets = sets, .nsets = 7};
     scn_doc *doc = load_ok("overrides.json",
         "{\"render\": {\"width\": 64},"
         " \"materials\": {\"red\": {\"color\": [1, 0, 0], \"shininess\": 50}},"
@@ -467,7 +467,7 @@ END_TEST
 START_TEST(bad_override_reported_as_override)
 {
     static const char *const sets[] = {"camera.fov=200"};
-    sl_load_options opt = {sets, 1, NULL, NULL, 0, 0};
+    sl_load_options opt = {.sets = sets, .nsets = 1};
     char path[512], msg[2048];
     write_file(path, sizeof path, "bad_override.json", minimal);
     first_error("bad_override.json", &opt, msg, sizeof msg);
@@ -478,7 +478,7 @@ END_TEST
 /* --shading wins over the render default and each object's own. */
 START_TEST(shading_override)
 {
-    sl_load_options opt = {NULL, 0, "gouraud", NULL, 0, 0};
+    sl_load_options opt = {.shading = "gouraud"};
     scn_doc *doc = load_ok("shading.json",
         "{\"render\": {\"shading\": \"flat\"},"
         " \"objects\": [{\"mesh\": {\"primitive\": \"cube\"}, \"shading\": \"phong\"},"
@@ -709,7 +709,7 @@ END_TEST
 START_TEST(job_list_jobs_name_scenes)
 {
     static const char *const sets[] = {"render.height=10"};
-    sl_load_options opt = {sets, 1, NULL, NULL, 0, 0};
+    sl_load_options opt = {.sets = sets, .nsets = 1};
     char path[512];
     sl_job_info job;
     scn_doc *doc;

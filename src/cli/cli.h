@@ -41,6 +41,10 @@ const char *cli_scene_name(const char *file);
 /* Whether -o - sends the image to standard output. */
 int cli_to_stdout(const cli *c);
 
+/* The threads -j asks for, or when it is not given the online CPUs (at
+ * most SL_MAX_THREADS). */
+int cli_threads(const cli *c);
+
 /* A mesh file's implied scene is text the user never saw: an error that
  * loading or rendering file placed in it loses its line and column.
  * Returns 1 when e was so placed. */

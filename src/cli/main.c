@@ -436,6 +436,15 @@ int cli_to_stdout(const cli *c)
     return c->output && strcmp(c->output, "-") == 0;
 }
 
+int cli_threads(const cli *c)
+{
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    return c->threads        ? c->threads
+           : cpus < 1         ? 1
+           : cpus > SL_MAX_THREADS ? SL_MAX_THREADS
+                                   : (int)cpus;
+}
+
 /* -o - and what goes with it: --format only with it, and when the image
  * is rendered, no terminal to receive it and no --stats lines to mix
  * with it. Returns 0, or -1 (reported). */
@@ -610,6 +619,7 @@ static int load_all(const cli *c, sl_scene **scenes, sl_diag *diags)
     opt.nsets = c->nsets;
     opt.shading = c->shading;
     opt.max_memory = c->max_memory;
+    opt.threads = cli_threads(c);
     for (i = 0; i < c->nfiles; i++) {
         /* the scenes loaded before count against --max-memory */
         scenes[i] = load_file(c->files[i], &opt, &diags[i]);

@@ -391,17 +391,13 @@ static int put_file(void *ctx, const void *data, size_t n)
 static long render_to_stdout(progress *g, const plan *p)
 {
     const sl_task *t = p->tasks;
-    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
     sl_render_options ro;
     sl_task_result r;
     sl_image *im;
     if (p->n == 0) return 0;
     memset(&ro, 0, sizeof ro);
     memset(&r, 0, sizeof r);
-    ro.threads = g->c->threads                ? g->c->threads
-                 : cpus < 1                     ? 1
-                 : cpus > SL_MAX_THREADS        ? SL_MAX_THREADS
-                                                : (int)cpus;
+    ro.threads = cli_threads(g->c);
     ro.cancel = &stop;
     ro.max_memory = g->c->max_memory;
     ro.band_done = on_stdout_bands;

@@ -256,7 +256,7 @@ void fuzz_mesh(const uint8_t *data, size_t size, const char *name,
     mesh m;
     if (!b.data) return;
     if (load(&m, name, &b, &err) == 0) {
-        if (!m.nrm) mesh_compute_normals(&m, 30.0f);
+        if (!m.nrm) mesh_compute_normals(&m, 30.0f, 1);
         mesh_free(&m);
     }
     file_free(&b);
