@@ -183,7 +183,7 @@ static void copy_pixels(const sl_image *im, int format, unsigned char *pixels, s
 static int render_pixels(const sl_scene *s, size_t job, int frame, const sl_render_options *opt,
                          int format, void *pixels, size_t stride, sl_stats *stats, sl_error *err)
 {
-    job_levels direct = {true, pixels, stride};
+    job_levels direct = {true, pixels, stride, NULL, NULL};
     sl_image im;
     int rc;
     memset(&im, 0, sizeof im);

@@ -418,34 +418,107 @@ static int img_sync_dir(const char *path, sl_error *err)
     return rc;
 }
 
+/* An image file being written: its path, the temporary file's name and
+ * descriptor, and the sink that writes to it. */
+typedef struct img_file {
+    const char *path;
+    char *tmp;
+    int fd;
+    img_sink sink;
+} img_file;
+
+/* Opens path's temporary file (img_open_temp) for f, whose sink writes
+ * to it. Returns 0, or -1 with err filled and nothing created. */
+static int img_file_open(img_file *f, const char *path, sl_error *err)
+{
+    f->path = path;
+    f->tmp = NULL;
+    f->fd = img_open_temp(path, &f->tmp, err);
+    f->sink.write = img_fd_put;
+    f->sink.ctx = &f->fd;
+    return f->fd < 0 ? -1 : 0;
+}
+
+/* Ends f: with rc 0 its data reaches the disk and the file is renamed
+ * onto the path, whose directory entry is flushed; else, or when any of
+ * that fails, the temporary file is removed. After a crash the path holds
+ * the old file or the new one, whole. When only the directory cannot be
+ * flushed, the new file stays (it is complete) and the write is an
+ * error. Returns 0, or -1 with err filled (rc non-zero: err as it was). */
+static int img_file_close(img_file *f, int rc, sl_error *err)
+{
+    if (rc == 0 && img_sync(f->fd, f->tmp) != 0)
+        rc = img_sys_error(err, f->path, "cannot flush '%s' to disk", f->tmp);
+    /* close can be the first to report a failed write (NFS, quotas) */
+    if (close(f->fd) != 0 && rc == 0) rc = img_sys_error(err, f->path, "cannot write");
+    if (rc == 0 && rename(f->tmp, f->path) != 0)
+        rc = img_sys_error(err, f->path, "cannot rename '%s' into place", f->tmp);
+    if (rc != 0) unlink(f->tmp);
+    mem_free(f->tmp);
+    return rc == 0 ? img_sync_dir(f->path, err) : -1;
+}
+
 /* The temporary file is the only thing created besides directories, and
- * it is either renamed onto path or unlinked before returning. Its data
- * reaches the disk before the rename, and the rename before it counts as
- * written: after a crash path holds the old file or the new one, whole.
- * When only the directory cannot be flushed, the new file stays (it is
- * complete) and the write is an error. */
+ * it is either renamed onto path or unlinked before returning. */
 int img_write(const img *im, const char *path, const img_format *fmt, int threads,
               sl_error *err)
 {
     img_kind kind = IMG_PNG;
-    img_sink out;
-    char *tmp = NULL;
-    int fd, rc;
+    img_file f;
     if (img_kind_of(path, &kind, err) != 0) return -1;
     if ((!im->rgba && !im->levels) || im->width <= 0 || im->height <= 0)
         return err_set(err, path, 0, 0, NULL, "the image is empty");
-    fd = img_open_temp(path, &tmp, err);
-    if (fd < 0) return -1;
-    out.write = img_fd_put;
-    out.ctx = &fd;
-    rc = img_encode(im, kind, fmt, threads, &out, path, err);
-    if (rc == 0 && img_sync(fd, tmp) != 0)
-        rc = img_sys_error(err, path, "cannot flush '%s' to disk", tmp);
-    /* close can be the first to report a failed write (NFS, quotas) */
-    if (close(fd) != 0 && rc == 0) rc = img_sys_error(err, path, "cannot write");
-    if (rc == 0 && rename(tmp, path) != 0)
-        rc = img_sys_error(err, path, "cannot rename '%s' into place", tmp);
-    if (rc != 0) unlink(tmp);
-    mem_free(tmp);
-    return rc == 0 ? img_sync_dir(path, err) : rc;
+    if (img_file_open(&f, path, err) != 0) return -1;
+    return img_file_close(&f, img_encode(im, kind, fmt, threads, &f.sink, path, err), err);
+}
+
+struct img_stream {
+    img_file f;
+    img_png_stream *png;
+};
+
+/* Owns the file and the encoder from here to commit or abort. */
+img_stream *img_stream_open(const char *path, int width, int height, const img_format *fmt,
+                            sl_error *err)
+{
+    img_stream *s = mem_calloc(1, sizeof *s);
+    char msg[512] = "";
+    if (!s) return err_set(err, path, 0, 0, NULL, "out of memory"), NULL;
+    if (img_file_open(&s->f, path, err) != 0) {
+        mem_free(s);
+        return NULL;
+    }
+    if (!(s->png = img_png_begin(width, height, fmt, &s->f.sink, msg, sizeof msg))) {
+        err_set(err, path, 0, 0, NULL, "cannot write PNG: %s", msg);
+        img_stream_abort(s);
+        return NULL;
+    }
+    return s;
+}
+
+int img_stream_rows(img_stream *s, const unsigned char *levels, size_t stride, int n,
+                    sl_error *err)
+{
+    char msg[512] = "";
+    if (img_png_rows(s->png, levels, stride, n, msg, sizeof msg) == 0) return 0;
+    return err_set(err, s->f.path, 0, 0, NULL, "cannot write PNG: %s", msg);
+}
+
+int img_stream_commit(img_stream *s, sl_error *err)
+{
+    char msg[512] = "";
+    int rc = img_png_end(s->png, msg, sizeof msg);
+    if (rc != 0) err_set(err, s->f.path, 0, 0, NULL, "cannot write PNG: %s", msg);
+    rc = img_file_close(&s->f, rc, err);
+    img_png_free(s->png);
+    mem_free(s);
+    return rc;
+}
+
+void img_stream_abort(img_stream *s)
+{
+    if (!s) return;
+    img_file_close(&s->f, -1, NULL);
+    img_png_free(s->png);
+    mem_free(s);
 }

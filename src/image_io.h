@@ -13,6 +13,20 @@
  * threads and sent to the sink piece by piece, in order. */
 int img_png_write(const img *im, const img_format *fmt, int threads, const img_sink *out,
                   char *msg, size_t size);
+/* PNG of 8-bit levels written as the rows are made, the same bytes as
+ * img_png_write makes of the whole image: begin sends the header (NULL
+ * with msg filled when fmt is not 8-bit or memory runs out), rows takes
+ * the next n rows (stride bytes apart) and sends what they complete, end
+ * sends the rest once every row was given. Each returns 0, or -1 with msg
+ * filled, after which only free may be called. */
+typedef struct img_png_stream img_png_stream;
+img_png_stream *img_png_begin(int width, int height, const img_format *fmt, const img_sink *out,
+                              char *msg, size_t size);
+int img_png_rows(img_png_stream *s, const unsigned char *levels, size_t stride, int n,
+                 char *msg, size_t size);
+int img_png_end(img_png_stream *s, char *msg, size_t size);
+void img_png_free(img_png_stream *s);
+
 /* OpenEXR: scanlines, ZIP, R G B A as half or float, plus Z and N.X N.Y
  * N.Z (float) for the AOV planes im has. The whole file is made in
  * memory and then sent to the sink: OpenEXR writes its chunk offset

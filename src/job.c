@@ -76,6 +76,8 @@ int job_render(const scn_doc *doc, size_t job, int frame,
         lv.fmt.png_bits = 8;
         lv.buffer = levels->buffer;
         lv.stride = levels->stride;
+        lv.rows = levels->rows;
+        lv.rows_ctx = levels->rows_ctx;
         use = &lv;
     }
     r = render_frame_in(&f, opt, rs, use, &out->im, stats, err);
@@ -128,15 +130,49 @@ static void task_probed(const sl_task *t, sl_probe *p, sl_task_result *res)
     res->probe = p;
 }
 
+/* A frame's PNG written as its bands are made: the stream, opened with
+ * the first rows, and what stopped it. */
+typedef struct task_stream {
+    const char *path;
+    img_stream *s;
+    sl_error err;
+    int failed;
+} task_stream;
+
+/* render_levels' rows for a task_stream. */
+static int task_rows(void *ctx, const img_format *fmt, int width, int height, int y0, int n,
+                     const unsigned char *levels, size_t stride)
+{
+    task_stream *ts = ctx;
+    if (!ts->s && !(ts->s = img_stream_open(ts->path, width, height, fmt, &ts->err)))
+        return ts->failed = 1;
+    (void)y0;
+    return ts->failed = img_stream_rows(ts->s, levels, stride, n, &ts->err) != 0;
+}
+
+/* Writes task t's frame: what the stream took, put in place, or the image
+ * the frame made. Returns 0, or -1 with err filled. */
+static int task_write(const sl_task *t, task_stream *ts, const struct sl_image *im, int threads,
+                      sl_error *err)
+{
+    if (!ts->s) return img_write(&im->im, t->output, &im->fmt, threads, err);
+    ts->failed = img_stream_commit(ts->s, err) != 0;
+    ts->s = NULL;
+    return ts->failed ? -1 : 0;
+}
+
 /* Renders and writes task i into res, probing its frame into probe when
- * the run asks. A run cancelled during the frame writes nothing and is
- * not reported as a failure. */
+ * the run asks. An 8-bit PNG needs no floats, its levels being made in
+ * the bands; when the frame has one band thread (frames run side by
+ * side) they go to the file as they are made, so that no frame buffer is
+ * held at all. A run cancelled during the frame writes nothing and is not
+ * reported as a failure. */
 static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
                      sl_task_result *res)
 {
     const sl_task *t = &r->tasks[i];
-    /* an 8-bit PNG needs no floats: its levels are made in the bands */
-    job_levels png = {false, NULL, 0};
+    task_stream ts = {t->output, NULL, {0}, 0};
+    job_levels png = {false, NULL, 0, NULL, NULL};
     img_kind kind = IMG_EXR;
     task_ctx tc;
     sl_render_options o;
@@ -152,13 +188,19 @@ static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
     }
     memset(&im, 0, sizeof im);
     img_kind_of(t->output, &kind, NULL);
+    if (o.threads <= 1) {
+        png.rows = task_rows;
+        png.rows_ctx = &ts;
+    }
     res->failed = job_render(t->scene->doc, t->job, t->frame, &o, rs,
                              kind == IMG_PNG ? &png : NULL, &im, &res->stats, &res->error) != 0;
+    if (res->failed && ts.failed) res->error = ts.err;
     if (!res->failed && !cancelled(r)) {
         double t0 = clk_ms();
-        res->failed = img_write(&im.im, t->output, &im.fmt, o.threads, &res->error) != 0;
-        res->stats.ms_write = clk_ms() - t0;
+        res->failed = task_write(t, &ts, &im, o.threads, &res->error) != 0;
+        res->stats.ms_write += clk_ms() - t0;
     }
+    img_stream_abort(ts.s);
     img_free(&im.im);
     if (cancelled(r)) res->failed = 0;
     else if (!res->failed && o.probe) task_probed(t, o.probe, res);

@@ -428,7 +428,8 @@ static void cut_pieces(const mesh_src *src, obj_piece *pc, int k)
 static void count_range(void *ctx, size_t lo, size_t hi)
 {
     obj_piece *pc = ctx;
-    for (; lo < hi; lo++) count_lines(pc[lo].src, pc[lo].begin, pc[lo].end, &pc[lo].n, &pc[lo].lines);
+    for (; lo < hi; lo++)
+        count_lines(pc[lo].src, pc[lo].begin, pc[lo].end, &pc[lo].n, &pc[lo].lines);
 }
 
 static void parse_range(void *ctx, size_t lo, size_t hi)
@@ -496,15 +497,18 @@ int mesh_load_obj(mesh *m, const char *path, const mesh_src *src, int threads, s
     obj_piece *pc = NULL, one;
     obj_counts n;
     obj_reader r;
+    size_t most = src->len / OBJ_PIECE_MIN;
     int direct, k = threads < 1 ? 1 : threads;
     memset(m, 0, sizeof *m);
     memset(&r, 0, sizeof r);
     r.path = path;
     r.err = err;
     r.m = m;
-    if ((size_t)k > src->len / OBJ_PIECE_MIN) k = src->len < 2 * OBJ_PIECE_MIN ? 1 : (int)(src->len / OBJ_PIECE_MIN);
+    /* pieces of OBJ_PIECE_MIN bytes at least */
+    if ((size_t)k > most) k = most > 1 ? (int)most : 1;
     if (k == 1) pc = &one;
-    else if (!(pc = mem_calloc((size_t)k, sizeof *pc))) return err_set(err, path, 0, 0, NULL, "out of memory");
+    else if (!(pc = mem_calloc((size_t)k, sizeof *pc)))
+        return err_set(err, path, 0, 0, NULL, "out of memory");
     cut_pieces(src, pc, k);
     pool_for(threads, (size_t)k, 1, count_range, pc);
     total_counts(pc, k, &n);

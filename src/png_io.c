@@ -1,13 +1,15 @@
 /* The PNG writer. The container (signature, IHDR, sRGB or gAMA, IDAT,
  * IEND) is written here and the image data deflated by zlib, in pieces
- * of whole rows, several at once on the caller's threads: libpng would
- * deflate one stream on one thread, which for a 1080p frame takes as long
- * as rendering it. Each piece is a raw deflate stream of its own, ended
- * on a byte boundary (Z_SYNC_FLUSH), the last with the final block
- * (Z_FINISH). Behind one zlib header and followed by the Adler-32 of the
- * whole, combined from the pieces', they are one valid zlib stream, each
- * piece one IDAT chunk. Pieces are cut by the row size alone, so the
- * bytes written do not depend on the number of threads. */
+ * of whole rows: libpng would deflate one stream on one thread, which for
+ * a 1080p frame takes as long as rendering it. Each piece is a raw
+ * deflate stream of its own, ended on a byte boundary (Z_SYNC_FLUSH), the
+ * last with the final block (Z_FINISH). Behind one zlib header and
+ * followed by the Adler-32 of the whole, combined from the pieces', they
+ * are one valid zlib stream, each piece one IDAT chunk. Pieces are cut by
+ * the row size alone and every row is given to deflate by a call of its
+ * own, so the bytes written are the same whether the pieces are deflated
+ * several at once on threads (img_png_write) or one after the other as
+ * the rows are rendered (img_png_stream). */
 #include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -27,37 +29,38 @@ enum { PNG_PIECE_BYTES = 1 << 17 };
  * than the size. A 1080p frame of shaded spheres deflates in about half
  * the time of level 3 and a fifth of level 6, for a file some 10% larger
  * than level 3's and 30% larger than level 6's (Blender's default PNG
- * compression is about level 1 too). FLEVEL 0 in the
- * zlib header says "fastest" (RFC 1950). */
+ * compression is about level 1 too). FLEVEL 0 in the zlib header says
+ * "fastest" (RFC 1950). */
 enum { PNG_LEVEL = 1, PNG_FILTER_UP = 2 };
 static const unsigned char png_zlib_header[2] = {0x78, 0x01};
 
+/* How an image's rows are cut: a row's samples (without its filter
+ * byte), rows per piece, pieces. */
+typedef struct png_layout {
+    int width, height;
+    size_t rowbytes;
+    int per_piece, pieces;
+} png_layout;
+
 /* What deflates one piece at a time: its stream, the piece's deflated
- * bytes, three rows (the third one byte longer) (this one, the one above, filtered) and the piece's
- * Adler-32 and length. A slot is used by one piece at a time. */
+ * bytes, the row being filtered (cur), the one above it, the filtered
+ * row (one byte longer), and the piece's Adler-32 and length. */
 typedef struct png_slot {
     z_stream z;
     int z_ready;
     unsigned char *out;
     size_t cap, len;
-    unsigned char *rows;
+    unsigned char *cur, *above, *filt;
     uLong adler;
     size_t raw;
     int failed;         /* a zlib error, Z_MEM_ERROR when out of memory */
 } png_slot;
 
-/* One image's encoding: the rows, how they are cut, and a slot for each
- * piece of a wave (the pieces deflated at once). */
-typedef struct png_job {
-    const img *im;
-    const img_format *fmt;
-    const img_srgb8 *srgb8;
-    size_t rowbytes;    /* a row's samples, without its filter byte */
-    int per_piece;      /* rows */
-    int pieces;
-    int first;          /* the wave's first piece */
-    png_slot *slots;
-} png_job;
+/* The sink and what went wrong on it. */
+typedef struct png_out {
+    const img_sink *sink;
+    int failed;         /* errno of the first failed write */
+} png_out;
 
 static voidpf png_zalloc(voidpf opaque, uInt items, uInt size)
 {
@@ -69,6 +72,24 @@ static void png_zfree(voidpf opaque, voidpf p)
 {
     (void)opaque;
     mem_free(p);
+}
+
+/* Checks fmt and cuts a width x height image. Returns 0, or -1 with msg
+ * saying what is wrong. */
+static int png_layout_of(png_layout *l, int width, int height, const img_format *fmt, char *msg,
+                         size_t size)
+{
+    if (fmt->png_bits != 8 && fmt->png_bits != 16) {
+        snprintf(msg, size, "PNG bit depth must be 8 or 16, not %d", fmt->png_bits);
+        return -1;
+    }
+    l->width = width;
+    l->height = height;
+    l->rowbytes = (size_t)width * (fmt->alpha ? 4 : 3) * (size_t)(fmt->png_bits / 8);
+    l->per_piece = (int)(PNG_PIECE_BYTES / (l->rowbytes + 1));
+    if (l->per_piece < 1) l->per_piece = 1;
+    l->pieces = (height + l->per_piece - 1) / l->per_piece;
+    return 0;
 }
 
 /* Converts one row of linear RGBA floats to PNG samples (img_png_level;
@@ -88,23 +109,20 @@ static void png_fill_row(const float *src, int width, const img_format *fmt,
         }
 }
 
-/* Row y of the image as PNG samples: its levels as they are (RGBA) or
- * without alpha, or its floats converted. */
-static void png_row(const png_job *j, int y, unsigned char *row)
+/* A row of 8-bit RGBA levels as PNG samples: as they are, or without
+ * alpha. */
+static void png_level_row(const unsigned char *src, int width, bool alpha, unsigned char *row)
 {
-    const img *im = j->im;
-    const unsigned char *src;
     int x;
-    if (!im->levels) {
-        png_fill_row(im->rgba + (size_t)y * (size_t)im->width * 4, im->width, j->fmt, j->srgb8, row);
+    if (alpha) {
+        memcpy(row, src, 4 * (size_t)width);
         return;
     }
-    src = im->levels + (size_t)y * im->stride;
-    if (j->fmt->alpha) {
-        memcpy(row, src, j->rowbytes);
-        return;
+    for (x = 0; x < width; x++, src += 4, row += 3) {
+        row[0] = src[0];
+        row[1] = src[1];
+        row[2] = src[2];
     }
-    for (x = 0; x < im->width; x++, src += 4, row += 3) memcpy(row, src, 3);
 }
 
 /* Deflates the n bytes at data into s's output, growing it, with flush
@@ -146,56 +164,61 @@ static void png_up(unsigned char *out, const unsigned char *cur, const unsigned 
     for (; k < n; k++) out[k] = (unsigned char)(cur[k] - above[k]);
 }
 
-/* Filters and deflates piece p into s: its rows, each the Up filter's
- * byte and differences from the row above (zeros above the first). */
-static int png_piece(const png_job *j, int p, png_slot *s)
+/* Gives s its rows for rows of rowbytes, the row above zeros. Returns 0,
+ * or -1 (out of memory). */
+static int slot_init(png_slot *s, size_t rowbytes)
 {
-    size_t n = j->rowbytes;
-    unsigned char *cur = s->rows, *above = cur + n, *filt = above + n, *swap;
-    int y = p * j->per_piece, end = y + j->per_piece, rc = Z_OK;
-    if (end > j->im->height) end = j->im->height;
+    memset(s, 0, sizeof *s);
+    if (!(s->cur = mem_malloc(3 * rowbytes + 1))) return -1;
+    s->above = s->cur + rowbytes;
+    s->filt = s->above + rowbytes;
+    memset(s->above, 0, rowbytes);
+    return 0;
+}
+
+static void slot_free(png_slot *s)
+{
+    if (s->z_ready) deflateEnd(&s->z);
+    mem_free(s->cur < s->above ? s->cur : s->above);
+    mem_free(s->out);
+    memset(s, 0, sizeof *s);
+}
+
+/* Starts a piece in s: a fresh raw deflate stream, nothing out yet.
+ * Returns Z_OK or a zlib error. */
+static int slot_begin(png_slot *s)
+{
     s->len = 0;
     s->raw = 0;
     s->adler = adler32(0L, Z_NULL, 0);
-    if (!s->z_ready) {
-        s->z.zalloc = png_zalloc;
-        s->z.zfree = png_zfree;
-        if ((rc = deflateInit2(&s->z, PNG_LEVEL, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY)) != Z_OK)
-            return rc;
-        s->z_ready = 1;
-    } else if ((rc = deflateReset(&s->z)) != Z_OK) {
-        return rc;
-    }
-    if (y > 0) png_row(j, y - 1, above);
-    else memset(above, 0, n);
-    for (; y < end && rc == Z_OK; y++) {
-        png_row(j, y, cur);
-        filt[0] = PNG_FILTER_UP;
-        png_up(filt + 1, cur, above, n);
-        s->adler = adler32(s->adler, filt, (uInt)(n + 1));
-        s->raw += n + 1;
-        rc = png_deflate(s, filt, n + 1,
-                         y + 1 < end ? Z_NO_FLUSH : p + 1 == j->pieces ? Z_FINISH : Z_SYNC_FLUSH);
-        swap = cur;
-        cur = above;
-        above = swap;
-    }
-    return rc;
+    if (s->z_ready) return deflateReset(&s->z);
+    s->z.zalloc = png_zalloc;
+    s->z.zfree = png_zfree;
+    if (deflateInit2(&s->z, PNG_LEVEL, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+        return Z_MEM_ERROR;
+    s->z_ready = 1;
+    return Z_OK;
 }
 
-/* pool_for's piece of a wave: pieces first+lo .. first+hi, slot lo .. hi. */
-static void png_wave(void *ctx, size_t lo, size_t hi)
+/* Filters s->cur (n samples) against the row above and deflates it with
+ * flush; cur becomes the row above. Returns Z_OK or a zlib error. */
+static int slot_row(png_slot *s, size_t n, int flush)
 {
-    png_job *j = ctx;
-    size_t i;
-    for (i = lo; i < hi; i++) j->slots[i].failed = png_piece(j, j->first + (int)i, &j->slots[i]);
+    unsigned char *swap = s->cur;
+    s->filt[0] = PNG_FILTER_UP;
+    png_up(s->filt + 1, s->cur, s->above, n);
+    s->adler = adler32(s->adler, s->filt, (uInt)(n + 1));
+    s->raw += n + 1;
+    s->cur = s->above;
+    s->above = swap;
+    return png_deflate(s, s->filt, n + 1, flush);
 }
 
-/* The sink and what went wrong on it. */
-typedef struct png_out {
-    const img_sink *sink;
-    int failed;         /* errno of the first failed write */
-} png_out;
+/* How the last row of a piece ends its stream. */
+static int piece_flush(const png_layout *l, int p, int y, int end)
+{
+    return y + 1 < end ? Z_NO_FLUSH : p + 1 == l->pieces ? Z_FINISH : Z_SYNC_FLUSH;
+}
 
 static void png_put(png_out *o, const void *data, size_t n)
 {
@@ -241,14 +264,14 @@ static void png_chunk1(png_out *o, const char *type, const unsigned char *data, 
 
 /* Signature, header and the colour space: sRGB (perceptual intent), or
  * gAMA 1.0 so that viewers know the samples are linear. */
-static void png_head(png_out *o, const img *im, const img_format *fmt)
+static void png_head(png_out *o, const png_layout *l, const img_format *fmt)
 {
     static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     static const unsigned char srgb[1] = {0};
     unsigned char ihdr[13], gama[4];
     png_put(o, sig, sizeof sig);
-    png_be32(ihdr, (unsigned long)im->width);
-    png_be32(ihdr + 4, (unsigned long)im->height);
+    png_be32(ihdr, (unsigned long)l->width);
+    png_be32(ihdr + 4, (unsigned long)l->height);
     ihdr[8] = (unsigned char)fmt->png_bits;
     ihdr[9] = fmt->alpha ? 6 : 2;   /* RGBA, RGB */
     ihdr[10] = ihdr[11] = ihdr[12] = 0;
@@ -261,37 +284,102 @@ static void png_head(png_out *o, const img *im, const img_format *fmt)
     }
 }
 
+/* The IDAT chunk of piece p, deflated in s: the zlib header before the
+ * first piece, the Adler-32 of all (*adler, that of the pieces before,
+ * combined with this one's) after the last. */
+static void png_idat(png_out *o, const png_layout *l, int p, const png_slot *s, uLong *adler)
+{
+    const unsigned char *part[3];
+    unsigned char tail[4];
+    size_t len[3];
+    int k = 0;
+    *adler = adler32_combine(*adler, s->adler, (z_off_t)s->raw);
+    if (p == 0) {
+        part[k] = png_zlib_header;
+        len[k++] = sizeof png_zlib_header;
+    }
+    part[k] = s->out;
+    len[k++] = s->len;
+    if (p + 1 == l->pieces) {
+        png_be32(tail, *adler);
+        part[k] = tail;
+        len[k++] = sizeof tail;
+    }
+    png_chunk(o, "IDAT", part, len, k);
+}
+
+/* The message of a failed write: zlib's failure, else the sink's. */
+static int png_failed(int zrc, const png_out *o, char *msg, size_t size)
+{
+    if (zrc != Z_OK) {
+        snprintf(msg, size, "%s", zrc == Z_MEM_ERROR ? "out of memory" : "zlib failed");
+        return -1;
+    }
+    if (!o->failed) return 0;
+    if (strerror_r(o->failed, msg, size) != 0) snprintf(msg, size, "write failed");
+    return -1;
+}
+
+/* ---- a whole image, its pieces deflated several at once ---- */
+
+/* One image's encoding: a slot for each piece of a wave (the pieces
+ * deflated at once), first the wave's first piece. */
+typedef struct png_job {
+    const img *im;
+    const img_format *fmt;
+    const img_srgb8 *srgb8;
+    png_layout l;
+    int first;
+    png_slot *slots;
+} png_job;
+
+/* Row y of the image as PNG samples: its levels, or its floats
+ * converted. */
+static void png_row(const png_job *j, int y, unsigned char *row)
+{
+    const img *im = j->im;
+    if (im->levels)
+        png_level_row(im->levels + (size_t)y * im->stride, im->width, j->fmt->alpha, row);
+    else
+        png_fill_row(im->rgba + (size_t)y * (size_t)im->width * 4, im->width, j->fmt, j->srgb8,
+                     row);
+}
+
+/* Filters and deflates piece p into s, the row above its first made
+ * again (zeros above the image). */
+static int png_piece(const png_job *j, int p, png_slot *s)
+{
+    int y = p * j->l.per_piece, end = y + j->l.per_piece, rc = slot_begin(s);
+    if (end > j->l.height) end = j->l.height;
+    if (y > 0) png_row(j, y - 1, s->above);
+    for (; y < end && rc == Z_OK; y++) {
+        png_row(j, y, s->cur);
+        rc = slot_row(s, j->l.rowbytes, piece_flush(&j->l, p, y, end));
+    }
+    return rc;
+}
+
+/* pool_for's piece of a wave: pieces first+lo .. first+hi, slot lo .. hi. */
+static void png_wave(void *ctx, size_t lo, size_t hi)
+{
+    png_job *j = ctx;
+    size_t i;
+    for (i = lo; i < hi; i++) j->slots[i].failed = png_piece(j, j->first + (int)i, &j->slots[i]);
+}
+
 /* Deflates the pieces wave by wave, as many at once as there are
- * threads, and writes each wave's IDAT chunks in order: the zlib header
- * before the first piece, the combined Adler-32 after the last. Returns
- * 0, or a zlib error. */
+ * threads, and writes each wave's IDAT chunks in order. Returns Z_OK, or
+ * a zlib error. */
 static int png_body(png_job *j, int wave, png_out *o)
 {
     uLong adler = adler32(0L, Z_NULL, 0);
-    unsigned char tail[4];
     int i;
-    for (j->first = 0; j->first < j->pieces && !o->failed; j->first += wave) {
-        int n = j->pieces - j->first < wave ? j->pieces - j->first : wave;
+    for (j->first = 0; j->first < j->l.pieces && !o->failed; j->first += wave) {
+        int n = j->l.pieces - j->first < wave ? j->l.pieces - j->first : wave;
         pool_for(wave, (size_t)n, 1, png_wave, j);
         for (i = 0; i < n; i++) {
-            const png_slot *s = &j->slots[i];
-            const unsigned char *part[3];
-            size_t len[3];
-            int k = 0, last = j->first + i + 1 == j->pieces;
-            if (s->failed) return s->failed;
-            adler = adler32_combine(adler, s->adler, (z_off_t)s->raw);
-            if (j->first + i == 0) {
-                part[k] = png_zlib_header;
-                len[k++] = sizeof png_zlib_header;
-            }
-            part[k] = s->out;
-            len[k++] = s->len;
-            if (last) {
-                png_be32(tail, adler);
-                part[k] = tail;
-                len[k++] = sizeof tail;
-            }
-            png_chunk(o, "IDAT", part, len, k);
+            if (j->slots[i].failed) return j->slots[i].failed;
+            png_idat(o, &j->l, j->first + i, &j->slots[i], &adler);
         }
     }
     return Z_OK;
@@ -304,37 +392,91 @@ int img_png_write(const img *im, const img_format *fmt, int threads, const img_s
 {
     png_job j;
     png_out o = {out, 0};
-    int wave, i, rc = Z_MEM_ERROR;
-    if (fmt->png_bits != 8 && fmt->png_bits != 16) {
-        snprintf(msg, size, "PNG bit depth must be 8 or 16, not %d", fmt->png_bits);
-        return -1;
-    }
+    int wave, i, made = 0, rc = Z_MEM_ERROR;
     memset(&j, 0, sizeof j);
+    if (png_layout_of(&j.l, im->width, im->height, fmt, msg, size)) return -1;
     j.im = im;
     j.fmt = fmt;
     j.srgb8 = img_srgb8_for(fmt);
-    j.rowbytes = (size_t)im->width * (fmt->alpha ? 4 : 3) * (size_t)(fmt->png_bits / 8);
-    j.per_piece = PNG_PIECE_BYTES / (j.rowbytes + 1) > 0 ? (int)(PNG_PIECE_BYTES / (j.rowbytes + 1)) : 1;
-    j.pieces = (im->height + j.per_piece - 1) / j.per_piece;
-    wave = threads < 1 ? 1 : threads < j.pieces ? threads : j.pieces;
+    wave = threads < 1 ? 1 : threads < j.l.pieces ? threads : j.l.pieces;
     if ((j.slots = mem_calloc((size_t)wave, sizeof *j.slots))) {
-        for (i = 0; i < wave && (j.slots[i].rows = mem_malloc(3 * j.rowbytes + 1)); i++) continue;
-        if (i == wave) {
-            png_head(&o, im, fmt);
+        while (made < wave && slot_init(&j.slots[made], j.l.rowbytes) == 0) made++;
+        if (made == wave) {
+            png_head(&o, &j.l, fmt);
             rc = png_body(&j, wave, &o);
             png_chunk(&o, "IEND", NULL, NULL, 0);
         }
-        for (i = 0; i < wave; i++) {
-            if (j.slots[i].z_ready) deflateEnd(&j.slots[i].z);
-            mem_free(j.slots[i].rows);
-            mem_free(j.slots[i].out);
-        }
+        for (i = 0; i < made; i++) slot_free(&j.slots[i]);
         mem_free(j.slots);
     }
-    if (rc != Z_OK) {
-        snprintf(msg, size, "%s", rc == Z_MEM_ERROR ? "out of memory" : "zlib failed");
+    return png_failed(rc, &o, msg, size);
+}
+
+/* ---- rows as they are made ---- */
+
+struct img_png_stream {
+    png_out o;
+    img_format fmt;
+    png_layout l;
+    png_slot slot;
+    int y;              /* rows taken */
+    uLong adler;
+    int failed;         /* a zlib error, Z_OK while none */
+};
+
+img_png_stream *img_png_begin(int width, int height, const img_format *fmt, const img_sink *out,
+                              char *msg, size_t size)
+{
+    img_png_stream *s;
+    png_layout l;
+    if (png_layout_of(&l, width, height, fmt, msg, size)) return NULL;
+    if (fmt->png_bits != 8) {
+        snprintf(msg, size, "rows of 8-bit levels are written as 8-bit PNG only");
+        return NULL;
+    }
+    if (!(s = mem_calloc(1, sizeof *s)) || slot_init(&s->slot, l.rowbytes)) {
+        mem_free(s);
+        snprintf(msg, size, "out of memory");
+        return NULL;
+    }
+    s->o.sink = out;
+    s->fmt = *fmt;
+    s->l = l;
+    s->adler = adler32(0L, Z_NULL, 0);
+    png_head(&s->o, &s->l, fmt);
+    return s;
+}
+
+/* Each row goes through the slot as png_piece would give it: a piece
+ * begins at its first row and is written after its last. */
+int img_png_rows(img_png_stream *s, const unsigned char *levels, size_t stride, int n,
+                 char *msg, size_t size)
+{
+    int i;
+    for (i = 0; i < n && s->failed == Z_OK && !s->o.failed && s->y < s->l.height; i++, s->y++) {
+        int p = s->y / s->l.per_piece, end = (p + 1) * s->l.per_piece;
+        if (end > s->l.height) end = s->l.height;
+        if (s->y % s->l.per_piece == 0 && (s->failed = slot_begin(&s->slot)) != Z_OK) break;
+        png_level_row(levels + (size_t)i * stride, s->l.width, s->fmt.alpha, s->slot.cur);
+        s->failed = slot_row(&s->slot, s->l.rowbytes, piece_flush(&s->l, p, s->y, end));
+        if (s->failed == Z_OK && s->y + 1 == end) png_idat(&s->o, &s->l, p, &s->slot, &s->adler);
+    }
+    return png_failed(s->failed, &s->o, msg, size);
+}
+
+int img_png_end(img_png_stream *s, char *msg, size_t size)
+{
+    if (s->failed == Z_OK && !s->o.failed && s->y != s->l.height) {
+        snprintf(msg, size, "%d of %d rows written", s->y, s->l.height);
         return -1;
     }
-    if (o.failed && strerror_r(o.failed, msg, size) != 0) snprintf(msg, size, "write failed");
-    return o.failed ? -1 : 0;
+    png_chunk(&s->o, "IEND", NULL, NULL, 0);
+    return png_failed(s->failed, &s->o, msg, size);
+}
+
+void img_png_free(img_png_stream *s)
+{
+    if (!s) return;
+    slot_free(&s->slot);
+    mem_free(s);
 }

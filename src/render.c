@@ -27,10 +27,12 @@ typedef struct band_buf {
     float *rgba, *depth;
     vec3 *normal;           /* NULL: the normal AOV is not made */
     float *row;             /* an output row, for levels */
-    size_t cap_rgba, cap_depth, cap_normal, cap_row;
+    unsigned char *lv;      /* the band's levels, when rows takes them */
+    size_t cap_rgba, cap_depth, cap_normal, cap_row, cap_lv;
     ras_work work;
     long long spans, pixels;
     double ms;              /* spent in its bands */
+    double ms_rows;         /* in rows, the levels' consumer, apart */
 } band_buf;
 
 struct render_scratch {
@@ -63,6 +65,7 @@ static void band_free(band_buf *bb)
     mem_free(bb->depth);
     mem_free(bb->normal);
     mem_free(bb->row);
+    mem_free(bb->lv);
     ras_work_free(&bb->work);
     memset(bb, 0, sizeof *bb);
 }
@@ -75,10 +78,12 @@ static int band_reserve(band_buf *bb, const frame_ctx *fc)
     size_t count = (size_t)fc->setup.width * (size_t)fc->table->in.band_rows;
     void *tmp;
     bb->spans = bb->pixels = 0;
-    bb->ms = 0;
+    bb->ms = bb->ms_rows = 0;
     if (ARR_RESERVE(bb->rgba, bb->cap_rgba, 4 * count, tmp) ||
         ARR_RESERVE(bb->depth, bb->cap_depth, count, tmp) ||
-        (fc->levels && ARR_RESERVE(bb->row, bb->cap_row, 4 * (size_t)fc->out->width, tmp)))
+        (fc->levels && ARR_RESERVE(bb->row, bb->cap_row, 4 * (size_t)fc->out->width, tmp)) ||
+        (fc->levels && fc->levels->rows &&
+         ARR_RESERVE(bb->lv, bb->cap_lv, 4 * (size_t)fc->out->width * (size_t)fc->out_rows, tmp)))
         return -1;
     return fc->out->normal ? ARR_RESERVE(bb->normal, bb->cap_normal, count, tmp) : 0;
 }
@@ -141,9 +146,29 @@ static void resolve_row_1(const frame_ctx *fc, const band_buf *bb, int oy, float
     }
 }
 
+/* Where output row y of the band that starts at row y0 gets its levels:
+ * the image's, or the band's own when they go to a consumer. */
+static unsigned char *levels_row(const frame_ctx *fc, const band_buf *bb, int y, int y0)
+{
+    if (fc->levels->rows) return bb->lv + (size_t)(y - y0) * 4 * (size_t)fc->out->width;
+    return fc->out->levels + (size_t)y * fc->out->stride;
+}
+
+/* Hands the band's levels, rows y0 .. y1, to the consumer; the time it
+ * takes is counted apart. Returns 0, or 3 (it stopped the frame). */
+static int hand_rows(const frame_ctx *fc, band_buf *bb, int y0, int y1)
+{
+    const render_levels *lv = fc->levels;
+    double t0 = clk_ms();
+    int stop = lv->rows(lv->rows_ctx, &lv->fmt, fc->out->width, fc->out->height, y0, y1 - y0,
+                        bb->lv, 4 * (size_t)fc->out->width);
+    bb->ms_rows += clk_ms() - t0;
+    return stop ? 3 : 0;
+}
+
 /* Renders band b: clears bb, fills it with every span of the band and
- * resolves it into the band's output rows. Reads only fc. Returns 0, or
- * -1 (out of memory). */
+ * resolves it into the band's output rows. Reads only fc. Returns 0, 1
+ * (out of memory) or 3 (the consumer of levels stopped the frame). */
 static int render_band(const frame_ctx *fc, int b, band_buf *bb)
 {
     int y0 = b * fc->out_rows, y1 = y0 + fc->out_rows, x, y;
@@ -162,7 +187,7 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     sb.normal = fc->out->normal ? bb->normal : NULL;
     sb.probe = fc->probe && fc->probe->y >= sb.y0 && fc->probe->y < y1 * fc->n ? fc->probe : NULL;
     sb.spans = sb.pixels = 0;
-    if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return -1;
+    if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return 1;
     for (y = y0; y < y1; y++) {
         float *dst = fc->levels ? bb->row : fc->out->rgba + 4 * (size_t)y * (size_t)fc->out->width;
         if (fc->n == 1 && !fc->out->depth && !fc->out->normal)
@@ -170,13 +195,12 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
         else
             for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0, dst);
         if (fc->levels)
-            img_levels_row(dst, fc->out->width, &fc->levels->fmt,
-                           fc->out->levels + (size_t)y * fc->out->stride);
+            img_levels_row(dst, fc->out->width, &fc->levels->fmt, levels_row(fc, bb, y, y0));
     }
     bb->spans += sb.spans;
     bb->pixels += sb.pixels;
     bb->ms += clk_ms() - t0;
-    return 0;
+    return fc->levels && fc->levels->rows ? hand_rows(fc, bb, y0, y1) : 0;
 }
 
 /* Samples per pixel along each axis. */
@@ -231,9 +255,10 @@ typedef struct band_pool {
     const sl_cancel *cancel;
     pthread_mutex_t lock;   /* guards next, the totals and failed */
     int next;
-    int failed;             /* 1 out of memory, 2 cancelled */
+    int failed;             /* 1 out of memory, 2 cancelled, 3 stopped by rows */
     long long spans, pixels;
     double ms;              /* summed over the workers */
+    double ms_rows;         /* in rows, apart */
 } band_pool;
 
 /* Takes the next band; returns -1 when none is left or the frame is off. */
@@ -269,21 +294,22 @@ static void *band_worker(void *arg)
     bb = p->kept ? p->kept : &own;
     p->kept = NULL;
     pthread_mutex_unlock(&p->lock);
-    failed = band_reserve(bb, p->fc);
+    failed = band_reserve(bb, p->fc) ? 1 : 0;
     while (!failed && (b = pool_take(p)) >= 0)
         if (!(failed = render_band(p->fc, b, bb))) band_finished(p);
     pthread_mutex_lock(&p->lock);
-    if (failed) p->failed = 1;
+    if (failed) p->failed = failed;
     p->spans += bb->spans;
     p->pixels += bb->pixels;
     p->ms += bb->ms;
+    p->ms_rows += bb->ms_rows;
     pthread_mutex_unlock(&p->lock);
     band_free(&own);
     return NULL;
 }
 
 /* Fills every band on up to threads threads, the calling one among them.
- * Returns 0, 1 (out of memory) or 2 (cancelled). */
+ * Returns 0, 1 (out of memory), 2 (cancelled) or 3 (stopped by rows). */
 static int fill_bands(const frame_ctx *fc, int threads, band_pool *p)
 {
     if (threads > fc->table->nbands) threads = fc->table->nbands;
@@ -377,6 +403,13 @@ bool render_levels_ok(const scn_frame *f, const sl_render_options *opt)
 static int frame_image(const scn_frame *f, const render_levels *levels, img *out)
 {
     const render_settings *r = &f->render;
+    if (levels && levels->rows) {
+        /* the bands hold the levels, and hand them over */
+        memset(out, 0, sizeof *out);
+        out->width = r->width;
+        out->height = r->height;
+        return 0;
+    }
     if (levels) {
         if (img_alloc_levels(out, r->width, r->height, levels->buffer, levels->stride)) return -1;
         if (!out->lent) pages_advise_large(out->levels, out->stride * (size_t)out->height);
@@ -420,7 +453,8 @@ static int render_in(const scn_frame *f, const sl_render_options *opt, render_sc
         fc.probe = &probe;
     }
     if (frame_setup(&fc, f, out)) goto fail;
-    if ((failed = fill_bands(&fc, fc.setup.threads, &pool)))
+    /* a consumer of rows takes them in order: one band at a time */
+    if ((failed = fill_bands(&fc, levels && levels->rows ? 1 : fc.setup.threads, &pool)))
         goto fail;
     finish_view(fc.view, out);
     if (fc.probe) probe_report(opt->probe, fc.probe, f, &fc.setup, fc.geo, out);
@@ -437,11 +471,13 @@ static int render_in(const scn_frame *f, const sl_render_options *opt, render_sc
         stats->ms_faces = fc.geo->ms_faces;
         stats->ms_table = fc.ms_table;
         stats->ms_fill = pool.ms;
+        stats->ms_write = pool.ms_rows;
     }
     return 0;
 fail:
     img_free(out);
     if (failed == 2) return err_set(err, NULL, 0, 0, NULL, "cancelled");
+    if (failed == 3) return err_set(err, NULL, 0, 0, NULL, "stopped: its rows could not be taken");
     return err_set(err, NULL, 0, 0, NULL, "out of memory rendering a %dx%d frame",
                    f->render.width, f->render.height);
 }

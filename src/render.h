@@ -30,11 +30,17 @@ void render_scratch_free(render_scratch *rs);
  * (img_levels_row), into buffer (stride bytes a row; the caller's) or,
  * when buffer is NULL, into a buffer of the image's own. For an 8-bit
  * output this needs a quarter of the memory, and the band threads do the
- * conversion. */
+ * conversion. With rows set, the image holds no colour at all: each band
+ * hands its n rows from y0 (stride bytes apart) to rows as soon as they
+ * are made, band after band in order (so on one band thread), and rows
+ * returns 0, or non-zero to stop the frame. */
 typedef struct render_levels {
     img_format fmt;
     unsigned char *buffer;
     size_t stride;
+    int (*rows)(void *ctx, const img_format *fmt, int width, int height, int y0, int n,
+                const unsigned char *levels, size_t stride);
+    void *rows_ctx;
 } render_levels;
 
 /* Whether frame f rendered with opt (may be NULL) can be made as levels:
@@ -45,7 +51,9 @@ bool render_levels_ok(const scn_frame *f, const sl_render_options *opt);
 /* render_frame in the memory of rs, which it keeps and grows (NULL: in
  * memory of its own, as render_frame), the colour made as levels when
  * levels is not NULL (an error when render_levels_ok says no). The
- * pixels are the same either way. */
+ * pixels are the same either way. stats->ms_write is the time spent in
+ * levels->rows, which ms_fill leaves out. A frame stopped by rows fails
+ * with err saying so: the consumer has the reason. */
 int render_frame_in(const scn_frame *f, const sl_render_options *opt, render_scratch *rs,
                     const render_levels *levels, img *out, sl_stats *stats, sl_error *err);
 

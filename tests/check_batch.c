@@ -148,6 +148,23 @@ START_TEST(threads_and_shards_write_identical_bytes)
 }
 END_TEST
 
+/* A frame alone on eight threads is made whole and deflated in pieces on
+ * them; frames side by side on one thread each go to the file band by
+ * band: the same bytes (at 800x600, a dozen pieces). */
+START_TEST(one_frame_on_many_threads_writes_the_bytes_of_a_streamed_one)
+{
+    char a[8192], b[8192];
+    ck_assert_int_eq(run_in("alone", "-j8 -s 800x600 -f 7 %s/spin.json", scenes), 0);
+    ck_assert_int_eq(sh("cd alone && sha256sum spin/*.png > ../alone.sums"), 0);
+    ck_assert_int_eq(run_in("side", "-j2 -s 800x600 -f 6-7 %s/spin.json", scenes), 0);
+    ck_assert_int_eq(sh("cd side && sha256sum spin/f-007.png > ../side.sums"), 0);
+    tp_slurp(at("alone.sums"), a, sizeof a);
+    tp_slurp(at("side.sums"), b, sizeof b);
+    ck_assert_int_eq(count_lines(a), 1);
+    ck_assert_str_eq(a, b);
+}
+END_TEST
+
 START_TEST(resume_skips_frames_that_exist)
 {
     char out[64];
@@ -366,6 +383,8 @@ int main(void)
     ts_add(s, "shards", shards_partition_the_frame_list, TIMEOUT);
     ts_add(s, "identical_bytes",
            threads_and_shards_write_identical_bytes, TIMEOUT);
+    ts_add(s, "one_frame_on_many_threads_writes_the_bytes_of_a_streamed_one",
+           one_frame_on_many_threads_writes_the_bytes_of_a_streamed_one, TIMEOUT);
     ts_add(s, "resume", resume_skips_frames_that_exist, TIMEOUT);
     ts_add(s, "bad_output", a_bad_output_stops_the_run_before_any_frame, TIMEOUT);
     ts_add(s, "missing_mesh_once", a_missing_mesh_is_reported_once_for_all_its_frames,

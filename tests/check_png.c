@@ -3,6 +3,7 @@
  * written from floats and from levels, on one thread and on several, read
  * back with libpng. Files go under $BUILD/tests/png/. */
 #include <check.h>
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -290,6 +291,115 @@ START_TEST(lent_levels_stay_the_callers)
 }
 END_TEST
 
+/* Streams the levels of fl to path, n rows at a time. Returns commit's
+ * result. */
+static int stream_file(const img *lv, const char *path, const img_format *fmt, int n,
+                       sl_error *err)
+{
+    img_stream *st = img_stream_open(path, lv->width, lv->height, fmt, err);
+    int y;
+    ck_assert_ptr_nonnull(st);
+    for (y = 0; y < lv->height; y += n) {
+        int k = lv->height - y < n ? lv->height - y : n;
+        ck_assert_int_eq(img_stream_rows(st, lv->levels + (size_t)y * lv->stride, lv->stride, k, err), 0);
+    }
+    return img_stream_commit(st, err);
+}
+
+/* Reads a whole small file. */
+static size_t slurp(const char *path, unsigned char *into, size_t size)
+{
+    FILE *f = fopen(path, "rb");
+    size_t n;
+    ck_assert_ptr_nonnull(f);
+    n = fread(into, 1, size, f);
+    fclose(f);
+    return n;
+}
+
+/* Rows given a few at a time, as bands give them, make the file that
+ * img_write makes of the whole image, whatever the count per call. */
+START_TEST(streamed_rows_write_the_file_of_the_whole_image)
+{
+    static unsigned char want[1 << 20], got[1 << 20];
+    static const int per_call[3] = {1, 7, 64};
+    img_format fmt = format(true, 8, false);
+    char dir[512], path[600];
+    img fl, lv;
+    sl_error err;
+    size_t nw;
+    int k;
+    snprintf(path, sizeof path, "%s/stream.png", ts_dir("png", dir, sizeof dir));
+    make_floats(&fl, 500, 300);
+    make_levels(&lv, &fl, &fmt);
+    ck_assert_int_eq(img_write(&lv, path, &fmt, 2, &err), 0);
+    nw = slurp(path, want, sizeof want);
+    ck_assert_uint_lt(nw, sizeof want);
+    for (k = 0; k < 3; k++) {
+        remove(path);
+        ck_assert_msg(stream_file(&lv, path, &fmt, per_call[k], &err) == 0, "%s", err.message);
+        ck_assert_uint_eq(slurp(path, got, sizeof got), nw);
+        ck_assert_msg(memcmp(got, want, nw) == 0, "%d rows a call", per_call[k]);
+    }
+    remove(path);
+    img_free(&fl);
+    img_free(&lv);
+}
+END_TEST
+
+/* The temporary files in dir. */
+static int temporaries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    ck_assert_ptr_nonnull(d);
+    while ((e = readdir(d))) n += strstr(e->d_name, ".tmp-") != NULL;
+    closedir(d);
+    return n;
+}
+
+static int fail_sync(const char *path)
+{
+    (void)path;
+    errno = EIO;
+    return -1;
+}
+
+/* An aborted stream, a stream given too few rows and one whose flush
+ * fails leave nothing behind; the rows that were missing are named. */
+START_TEST(a_stream_that_does_not_finish_leaves_nothing)
+{
+    img_format fmt = format(true, 8, true);
+    char dir[512], path[600];
+    img fl, lv;
+    img_stream *st;
+    sl_error err;
+    FILE *f;
+    snprintf(path, sizeof path, "%s/unfinished.png", ts_dir("png", dir, sizeof dir));
+    remove(path);
+    make_floats(&fl, 40, 30);
+    make_levels(&lv, &fl, &fmt);
+    ck_assert_ptr_nonnull(st = img_stream_open(path, 40, 30, &fmt, &err));
+    ck_assert_int_eq(img_stream_rows(st, lv.levels, lv.stride, 10, &err), 0);
+    img_stream_abort(st);
+    ck_assert_ptr_null(f = fopen(path, "rb"));
+    ck_assert_ptr_nonnull(st = img_stream_open(path, 40, 30, &fmt, &err));
+    ck_assert_int_eq(img_stream_rows(st, lv.levels, lv.stride, 29, &err), 0);
+    ck_assert_int_eq(img_stream_commit(st, &err), -1);
+    ck_assert_msg(strstr(err.message, "29 of 30 rows"), "%s", err.message);
+    ck_assert_ptr_null(f = fopen(path, "rb"));
+    img_sync_hook = fail_sync;
+    ck_assert_int_eq(stream_file(&lv, path, &fmt, 30, &err), -1);
+    img_sync_hook = NULL;
+    ck_assert_msg(strstr(err.message, "cannot flush"), "%s", err.message);
+    ck_assert_ptr_null(f = fopen(path, "rb"));
+    ck_assert_int_eq(temporaries(dir), 0);
+    img_free(&fl);
+    img_free(&lv);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("png");
@@ -306,5 +416,9 @@ int main(void)
            a_failing_sink_is_reported_with_its_reason, 0);
     ts_add(s, "a_row_of_levels_is_the_8bit_png_samples", a_row_of_levels_is_the_8bit_png_samples, 0);
     ts_add(s, "lent_levels_stay_the_callers", lent_levels_stay_the_callers, 0);
+    ts_add(s, "streamed_rows_write_the_file_of_the_whole_image",
+           streamed_rows_write_the_file_of_the_whole_image, 0);
+    ts_add(s, "a_stream_that_does_not_finish_leaves_nothing",
+           a_stream_that_does_not_finish_leaves_nothing, 0);
     return ts_run(s);
 }

@@ -719,6 +719,63 @@ START_TEST(levels_are_the_floats_converted)
 }
 END_TEST
 
+/* What a consumer of rows was given: the rows in order, and when to stop. */
+typedef struct taken {
+    unsigned char rows[70][50 * 4];
+    int next, calls, stop_at;
+} taken;
+
+static int take_rows(void *ctx, const img_format *fmt, int width, int height, int y0, int n,
+                     const unsigned char *levels, size_t stride)
+{
+    taken *t = ctx;
+    int k;
+    ck_assert(fmt->srgb);
+    ck_assert_int_eq(width, 50);
+    ck_assert_int_eq(height, 70);
+    ck_assert_int_eq(y0, t->next);
+    for (k = 0; k < n; k++) memcpy(t->rows[y0 + k], levels + (size_t)k * stride, sizeof t->rows[0]);
+    t->next += n;
+    return ++t->calls == t->stop_at;
+}
+
+START_TEST(levels_go_to_a_consumer_band_by_band_in_order)
+{
+    /* On two threads asked for, the bands go one after the other; the
+     * image holds no colour; a consumer that says stop fails the frame. */
+    static taken t;
+    sl_render_options opt = {.threads = 2};
+    render_levels lv;
+    fixture x;
+    sl_error e;
+    img im, whole;
+    int y;
+    fx_levels_scene(&x);
+    memset(&lv, 0, sizeof lv);
+    lv.fmt.srgb = true;
+    lv.fmt.png_bits = 8;
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &whole, NULL, &e), 0);
+    lv.rows = take_rows;
+    lv.rows_ctx = &t;
+    memset(&t, 0, sizeof t);
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), 0);
+    ck_assert_ptr_null(im.levels);
+    ck_assert_ptr_null(im.rgba);
+    ck_assert_int_eq(t.next, 70);
+    ck_assert_int_gt(t.calls, 1);
+    for (y = 0; y < 70; y++)
+        ck_assert(memcmp(t.rows[y], whole.levels + (size_t)y * whole.stride, 200) == 0);
+    memset(&t, 0, sizeof t);
+    t.stop_at = 2;
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), -1);
+    ck_assert_int_eq(t.calls, 2);
+    ck_assert_msg(strstr(e.message, "stopped"), "%s", e.message);
+    img_free(&whole);
+    img_free(&im);
+    fx_free(&x);
+}
+END_TEST
+
 START_TEST(levels_are_refused_where_the_floats_are_needed)
 {
     /* AOV planes, a probe and the views finished over the whole image
@@ -864,6 +921,8 @@ int main(void)
     ts_add(s, "threads", bands_on_threads_give_identical_pixels, 0);
     ts_add(s, "threads", geometry_on_threads_gives_identical_pixels, 0);
     ts_add(s, "levels_are_the_floats_converted", levels_are_the_floats_converted, 0);
+    ts_add(s, "levels_go_to_a_consumer_band_by_band_in_order",
+           levels_go_to_a_consumer_band_by_band_in_order, 0);
     ts_add(s, "levels_are_refused_where_the_floats_are_needed",
            levels_are_refused_where_the_floats_are_needed, 0);
     ts_add(s, "cancel", cancel_flag_stops_the_frame, 0);
