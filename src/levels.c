@@ -125,8 +125,10 @@ void img_levels_row(const float *src, int width, const img_format *fmt, unsigned
     f8.png_bits = 8;
     t = img_srgb8_for(&f8);
     for (x = 0; x < width; x++, src += 4, dst += 4) {
-        /* a background or a flat area: the same pixel again */
-        if (x > 0 && memcmp(src, src - 4, 4 * sizeof *src) == 0) {
+        /* a background or a flat area: the same pixel again (equal
+         * values, -0 and +0 too, make equal levels) */
+        if (x > 0 && src[0] == src[-4] && src[1] == src[-3] && src[2] == src[-2] &&
+            src[3] == src[-1]) {
             memcpy(dst, dst - 4, 4);
             continue;
         }

@@ -86,8 +86,8 @@ static int png_layout_of(png_layout *l, int width, int height, const img_format 
     l->width = width;
     l->height = height;
     l->rowbytes = (size_t)width * (fmt->alpha ? 4 : 3) * (size_t)(fmt->png_bits / 8);
-    l->per_piece = (int)(PNG_PIECE_BYTES / (l->rowbytes + 1));
-    if (l->per_piece < 1) l->per_piece = 1;
+    /* a row longer than a piece is a piece */
+    l->per_piece = l->rowbytes < PNG_PIECE_BYTES ? (int)(PNG_PIECE_BYTES / (l->rowbytes + 1)) : 1;
     l->pieces = (height + l->per_piece - 1) / l->per_piece;
     return 0;
 }
