@@ -56,10 +56,15 @@ typedef struct png_slot {
     int failed;         /* a zlib error, Z_MEM_ERROR when out of memory */
 } png_slot;
 
-/* The sink and what went wrong on it. */
+/* The sink, what went wrong on it, and the bytes gathered for it: small
+ * ones (a chunk's length, type and CRC, the header) go out together, so a
+ * frame takes a few writes rather than three a chunk. */
+enum { PNG_OUT_BYTES = 1 << 14 };
 typedef struct png_out {
     const img_sink *sink;
     int failed;         /* errno of the first failed write */
+    size_t len;
+    unsigned char buf[PNG_OUT_BYTES];
 } png_out;
 
 static voidpf png_zalloc(voidpf opaque, uInt items, uInt size)
@@ -220,10 +225,31 @@ static int piece_flush(const png_layout *l, int p, int y, int end)
     return y + 1 < end ? Z_NO_FLUSH : p + 1 == l->pieces ? Z_FINISH : Z_SYNC_FLUSH;
 }
 
-static void png_put(png_out *o, const void *data, size_t n)
+/* Sends n bytes at data to the sink now. */
+static void png_send(png_out *o, const void *data, size_t n)
 {
     errno = 0;
-    if (!o->failed && o->sink->write(o->sink->ctx, data, n) != 0) o->failed = errno ? errno : EIO;
+    if (!o->failed && n > 0 && o->sink->write(o->sink->ctx, data, n) != 0)
+        o->failed = errno ? errno : EIO;
+}
+
+/* Sends what is gathered. */
+static void png_flush(png_out *o)
+{
+    png_send(o, o->buf, o->len);
+    o->len = 0;
+}
+
+/* Gathers data, or sends it at once when it does not fit. */
+static void png_put(png_out *o, const void *data, size_t n)
+{
+    if (o->len + n > sizeof o->buf) png_flush(o);
+    if (n > sizeof o->buf) {
+        png_send(o, data, n);
+        return;
+    }
+    memcpy(o->buf + o->len, data, n);
+    o->len += n;
 }
 
 static void png_be32(unsigned char *p, unsigned long v)
@@ -391,9 +417,12 @@ int img_png_write(const img *im, const img_format *fmt, int threads, const img_s
                   char *msg, size_t size)
 {
     png_job j;
-    png_out o = {out, 0};
+    png_out o;
     int wave, i, made = 0, rc = Z_MEM_ERROR;
     memset(&j, 0, sizeof j);
+    o.sink = out;
+    o.failed = 0;
+    o.len = 0;
     if (png_layout_of(&j.l, im->width, im->height, fmt, msg, size)) return -1;
     j.im = im;
     j.fmt = fmt;
@@ -405,6 +434,7 @@ int img_png_write(const img *im, const img_format *fmt, int threads, const img_s
             png_head(&o, &j.l, fmt);
             rc = png_body(&j, wave, &o);
             png_chunk(&o, "IEND", NULL, NULL, 0);
+            png_flush(&o);
         }
         for (i = 0; i < made; i++) slot_free(&j.slots[i]);
         mem_free(j.slots);
@@ -471,6 +501,7 @@ int img_png_end(img_png_stream *s, char *msg, size_t size)
         return -1;
     }
     png_chunk(&s->o, "IEND", NULL, NULL, 0);
+    png_flush(&s->o);
     return png_failed(s->failed, &s->o, msg, size);
 }
 
