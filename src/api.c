@@ -183,10 +183,14 @@ static void copy_pixels(const sl_image *im, int format, unsigned char *pixels, s
 static int render_pixels(const sl_scene *s, size_t job, int frame, const sl_render_options *opt,
                          int format, void *pixels, size_t stride, sl_stats *stats, sl_error *err)
 {
-    job_levels direct = {true, pixels, stride, NULL, NULL};
+    job_levels direct;
     sl_image im;
     int rc;
     memset(&im, 0, sizeof im);
+    memset(&direct, 0, sizeof direct);
+    direct.any_depth = true;
+    direct.to.buffer = pixels;
+    direct.to.stride = stride;
     rc = render_budgeted(s, job, frame, opt, format == SL_PIXELS_RGBA8 ? &direct : NULL, &im,
                          stats, err);
     if (rc == 0 && !im.im.levels) copy_pixels(&im, format, pixels, stride);

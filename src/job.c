@@ -72,12 +72,9 @@ int job_render(const scn_doc *doc, size_t job, int frame,
     /* a view is data, not light */
     if (opt && opt->view != SL_VIEW_LIT) out->fmt.srgb = false;
     if (levels && (levels->any_depth || out->fmt.png_bits == 8) && render_levels_ok(&f, opt)) {
+        lv = levels->to;
         lv.fmt = out->fmt;
         lv.fmt.png_bits = 8;
-        lv.buffer = levels->buffer;
-        lv.stride = levels->stride;
-        lv.rows = levels->rows;
-        lv.rows_ctx = levels->rows_ctx;
         use = &lv;
     }
     r = render_frame_in(&f, opt, rs, use, &out->im, stats, err);
@@ -172,7 +169,7 @@ static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
 {
     const sl_task *t = &r->tasks[i];
     task_stream ts = {t->output, NULL, {0}, 0};
-    job_levels png = {false, NULL, 0, NULL, NULL};
+    job_levels png;
     img_kind kind = IMG_EXR;
     task_ctx tc;
     sl_render_options o;
@@ -187,10 +184,11 @@ static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
         return;
     }
     memset(&im, 0, sizeof im);
+    memset(&png, 0, sizeof png);
     img_kind_of(t->output, &kind, NULL);
     if (o.threads <= 1) {
-        png.rows = task_rows;
-        png.rows_ctx = &ts;
+        png.to.rows = task_rows;
+        png.to.rows_ctx = &ts;
     }
     res->failed = job_render(t->scene->doc, t->job, t->frame, &o, rs,
                              kind == IMG_PNG ? &png : NULL, &im, &res->stats, &res->error) != 0;

@@ -24,16 +24,10 @@ struct sl_image {
 /* When job_render may make the colour as 8-bit levels (render.h) rather
  * than floats: when the frame allows it (render_levels_ok) and the job's
  * PNG depth is 8, or of any depth with any_depth (the caller wants
- * bytes). The levels go to rows, band by band, when it is set (see
- * render_levels), else into buffer (stride bytes a row) when it is not
- * NULL, else into the image's own. */
+ * bytes). to says where they go (its fmt is the job's, filled in). */
 typedef struct job_levels {
     bool any_depth;
-    unsigned char *buffer;
-    size_t stride;
-    int (*rows)(void *ctx, const img_format *fmt, int width, int height, int y0, int n,
-                const unsigned char *levels, size_t stride);
-    void *rows_ctx;
+    render_levels to;
 } job_levels;
 
 /* Evaluates frame of job of doc and renders it into out, whose encoding
