@@ -298,21 +298,33 @@ static void scan_poly(const ras_table *t, ras_work *w, const ras_active *a,
     for (i = 0; i < m; i++) edge_step(&e[ord[i]], (int)p->na);
 }
 
-/* Drops polygons that end before next_row, compacting the edge array in
- * place (survivors only move towards the front). */
+/* Moves the active polygons' edges to the front of the edge array, in
+ * order (survivors only move towards the front). */
+static void compact(ras_work *w)
+{
+    size_t i, ne = 0;
+    for (i = 0; i < w->nact; i++) {
+        ras_active *a = &w->act[i];
+        if (ne != a->e0) memmove(w->edges + ne, w->edges + a->e0, a->ne * sizeof *w->edges);
+        a->e0 = ne;
+        ne += a->ne;
+    }
+    w->nedges = ne;
+}
+
+/* Drops polygons that end before next_row. Their edges stay where they
+ * are until they outnumber the live ones: moving every edge behind a
+ * finished polygon on each row would cost more than the spans. */
 static void retire(ras_work *w, int next_row)
 {
-    size_t i, nact = 0, ne = 0;
+    size_t i, nact = 0, live = 0;
     for (i = 0; i < w->nact; i++) {
-        ras_active a = w->act[i];
-        if (a.y1 <= next_row) continue;
-        if (ne != a.e0) memmove(w->edges + ne, w->edges + a.e0, a.ne * sizeof *w->edges);
-        a.e0 = ne;
-        ne += a.ne;
-        w->act[nact++] = a;
+        if (w->act[i].y1 <= next_row) continue;
+        live += w->act[i].ne;
+        w->act[nact++] = w->act[i];
     }
     w->nact = nact;
-    w->nedges = ne;
+    if (2 * live < w->nedges) compact(w);
 }
 
 int ras_band(const ras_table *t, int b, ras_work *w, ras_span_fn fn, void *ctx)
