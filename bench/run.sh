@@ -7,8 +7,9 @@
 #           per frame, summed: evaluate, vertices, faces, edge table,
 #           fill, write), and when ../shared/tools/glref builds (Debian's
 #           libosmesa6-dev) the same for glref, run alternating with
-#           scanlit, and the ratios scanlit / glref; skipped with a
-#           message when ../shared/bench is missing.
+#           scanlit, the ratios scanlit / glref, and how far the two
+#           images of a frame differ (../shared/tools/imgcmp); skipped
+#           with a message when ../shared/bench is missing.
 #   jobs:   job scaling: a scene of one inline 90,000-quad mesh (about 6 MB)
 #           with 1 job and with 40 jobs that each set only render.samples
 #           (to 1, as the one job, so each draws the same frame; and once
@@ -51,6 +52,21 @@ build_glref() {
     make -s -C "$WORK/glref" glref >/dev/null 2>&1 && echo "$WORK/glref/glref"
 }
 
+# Builds ../shared's image comparer into $WORK/imgcmp (libpng-dev) and
+# prints its path; nothing when it cannot be built.
+build_imgcmp() {
+    mkdir -p "$WORK/imgcmp"
+    cp "$SHARED/tools/imgcmp/Makefile" "$SHARED/tools/imgcmp/imgcmp.c" "$WORK/imgcmp/"
+    make -s -C "$WORK/imgcmp" imgcmp >/dev/null 2>&1 && echo "$WORK/imgcmp/imgcmp"
+}
+
+# Prints how far scanlit's image A is from glref's image B (imgcmp's mean
+# and largest difference in 8-bit levels), when both and imgcmp are there.
+agreement() {
+    [ -n "$IMGCMP" ] && [ -f "$1" ] && [ -f "$2" ] || return 0
+    "$IMGCMP" "$1" "$2" | sed 's/^/     against glref (imgcmp, 8-bit levels): /'
+}
+
 # Runs one workload: RUNS whole processes of scanlit and, when glref was
 # built, of glref, alternating, each under bench_peak (start to last PNG
 # written), and prints its row: medians of wall time and peak memory,
@@ -58,9 +74,10 @@ build_glref() {
 # over the whole wall time), scanlit/glref ratios; then the phase line of
 # the last scanlit run (--stats: each frame's phases summed over frames;
 # fill is summed over band threads) and load, the median --check time.
-#   workload NAME FRAMES TRIANGLES PIXELS "SCANLIT ARGS" "GLREF ARGS"
+#   workload NAME FRAMES TRIANGLES PIXELS "SCANLIT ARGS" "GLREF ARGS" SL_IMAGE GL_IMAGE
+# (the two images compared: scanlit's and glref's of one frame).
 workload() {
-    name=$1 frames=$2 tris=$3 pix=$4 sargs=$5 gargs=$6
+    name=$1 frames=$2 tris=$3 pix=$4 sargs=$5 gargs=$6 simg=$7 gimg=$8
     : > "$name.sl" ; : > "$name.gl" ; : > "$name.load"
     for _ in $(seq "$RUNS"); do
         # shellcheck disable=SC2086
@@ -90,6 +107,7 @@ workload() {
     }'
     grep '^total:' "$name.stats" | sed 's/.*ms (/(/' |
         awk -v l="$load" '{printf "     phases ms: load %.0f, %s\n", l * 1000, substr($0, 2, length($0) - 2)}'
+    agreement "$simg" "$gimg"
 }
 
 # The shared workloads W1g, W1p, W2, W4, W1s and W3 (../shared/bench),
@@ -105,6 +123,7 @@ bench_shared() (
     cp "$SHARED"/bench/*.json "$WORK"/
     python3 "$SHARED/bench/gen.py" --data "$WORK/data" --models "$SHARED/models" >/dev/null
     GLREF=$(build_glref)
+    IMGCMP=$(build_imgcmp)
 
     echo "== mesh loading (bench_load: best and median of $RUNS, on 1 and on $JOBS threads)"
     for f in "$SHARED/models/nefertiti.obj" "$WORK/data/terrain_708.obj" "$SHARED/models/igea.ply"; do
@@ -122,15 +141,17 @@ bench_shared() (
     printf '%-4s %8s %8s %7s %7s %8s %8s %8s %6s %6s\n' W "wall ms" ms/frame Mtri/s Mpix/s \
         "peak MB" "glref ms" "glref MB" time× mem×
     workload W1g 1 253952 2073600 "--shading gouraud -o out/w1g.png w1_spheres.json" \
-        "--shading gouraud -o out/w1g_gl.png w1_spheres.json"
+        "--shading gouraud -o out/w1g_gl.png w1_spheres.json" out/w1g.png out/w1g_gl.png
     workload W1p 1 253952 2073600 "--shading phong -o out/w1p.png w1_spheres.json" \
-        "--shading phong -o out/w1p_gl.png w1_spheres.json"
-    workload W2 1 1002528 2073600 "-o out/w2.png w2_terrain.json" "-o out/w2_gl.png w2_terrain.json"
-    workload W4 1 146401 2073600 "-o out/w4.png w4_textured.json" "-o out/w4_gl.png w4_textured.json"
+        "--shading phong -o out/w1p_gl.png w1_spheres.json" out/w1p.png out/w1p_gl.png
+    workload W2 1 1002528 2073600 "-o out/w2.png w2_terrain.json" "-o out/w2_gl.png w2_terrain.json" \
+        out/w2.png out/w2_gl.png
+    workload W4 1 146401 2073600 "-o out/w4.png w4_textured.json" "-o out/w4_gl.png w4_textured.json" \
+        out/w4.png out/w4_gl.png
     workload W1s 24 253952 2073600 "-o out/w1s/sl-####.png w1s_spin.json" \
-        "--spin 24 -o out/w1s/gl-####.png w1s_spin.json"
+        "--spin 24 -o out/w1s/gl-####.png w1s_spin.json" out/w1s/sl-0001.png out/w1s/gl-0001.png
     workload W3 120 69451 307200 "-o out/w3/sl-####.png w3_bunny.json" \
-        "--turntable 120 -o out/w3/gl-####.png w3_bunny.json"
+        "--turntable 120 -o out/w3/gl-####.png w3_bunny.json" out/w3/sl-0001.png out/w3/gl-0001.png
 )
 
 # Runs scanlit ARGS RUNS times under bench_peak and writes NAME.fig: the
