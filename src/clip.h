@@ -60,16 +60,22 @@ static inline int clip_finite4(vec4 p)
 /* The outcode of p; a non-finite p is outside every plane. Inline and
  * spelt out plane by plane (x < -w is w + x < 0 exactly, for finite
  * floats): every vertex of every frame goes through it. A sum of the
- * coordinates times zero is zero exactly when all four are finite. */
+ * coordinates times zero is zero exactly when all four are finite. A
+ * point inside the view's four sides has -w <= w, so w >= 0 and the
+ * guard band, G w >= w, holds it too: its guard bits are looked at only
+ * when a side bit is set, which few vertices of a frame have. */
 static inline unsigned clip_outcode(vec4 p)
 {
-    float g = CLIP_GUARD * p.w;
+    float g;
+    unsigned out;
     if (!(p.x * 0.0f + p.y * 0.0f + p.z * 0.0f + p.w * 0.0f == 0.0f))
         return (1u << CLIP_NPLANES) - 1;
-    return (unsigned)(p.x < -p.w) | (unsigned)(p.x > p.w) << 1 |
-           (unsigned)(p.y < -p.w) << 2 | (unsigned)(p.y > p.w) << 3 |
-           (unsigned)(p.z < -p.w) << 4 | (unsigned)(p.z > p.w) << 5 |
-           (unsigned)(p.x < -g) << 6 | (unsigned)(p.x > g) << 7 |
+    out = (unsigned)(p.x < -p.w) | (unsigned)(p.x > p.w) << 1 |
+          (unsigned)(p.y < -p.w) << 2 | (unsigned)(p.y > p.w) << 3 |
+          (unsigned)(p.z < -p.w) << 4 | (unsigned)(p.z > p.w) << 5;
+    if (!(out & CLIP_SIDES)) return out;
+    g = CLIP_GUARD * p.w;
+    return out | (unsigned)(p.x < -g) << 6 | (unsigned)(p.x > g) << 7 |
            (unsigned)(p.y < -g) << 8 | (unsigned)(p.y > g) << 9;
 }
 

@@ -10,16 +10,38 @@
 #include "pool.h"
 
 /* What every face reads of each of its corners before it is drawn or
- * rejected, in an array of its own so that the rejection of a face reads
- * only these 12 bytes per corner. */
+ * rejected, in an array of its own and packed in 8 bytes, so that the
+ * rejection of a face is a few bitwise operations on one word per corner:
+ * bits KEY_X and KEY_Y on are the first sample centre at or right of
+ * (below) its snapped screen position, clamped to the grid
+ * (ras_centre_in), 0 when its outcode has a CLIP_CUT bit; bits KEY_OUT on
+ * its clip outcode; bits KEY_NEED on, bit v: a drawn polygon uses it in
+ * variant v (set after the faces are classified). */
 struct ghot {
-    uint16_t out;       /* clip outcode */
-    uint8_t need;       /* bit v: a drawn polygon uses it in variant v */
-    int32_t cx, cy;     /* its first sample centre at or right of (below)
-                         * its snapped screen position, clamped to the grid
-                         * (ras_centre_in); 0 when out has a CLIP_CUT bit */
+    uint64_t key;
 };
 typedef struct ghot ghot;
+
+enum { KEY_X = 0, KEY_Y = 20, KEY_OUT = 40, KEY_NEED = 56 };
+#define KEY_CELL_MASK ((1u << KEY_Y) - 1u)
+#define KEY_XMASK ((uint64_t)KEY_CELL_MASK << KEY_X)
+#define KEY_YMASK ((uint64_t)KEY_CELL_MASK << KEY_Y)
+/* A centre is at most the sample grid's side, and the outcode's planes
+ * end below the need bits. */
+LIM_ASSERT(key_cells_fit, (long long)LIM_IMAGE_MAX * LIM_SAMPLES_MAX <= KEY_CELL_MASK);
+LIM_ASSERT(key_outcode_fits, KEY_OUT + CLIP_NPLANES <= KEY_NEED);
+
+/* The outcode in key k. */
+static inline unsigned key_out(uint64_t k)
+{
+    return (unsigned)(k >> KEY_OUT) & ((1u << CLIP_NPLANES) - 1u);
+}
+
+/* The row centre in key k. */
+static inline int32_t key_cy(uint64_t k)
+{
+    return (int32_t)((k >> KEY_Y) & KEY_CELL_MASK);
+}
 
 /* The rest of one mesh vertex of the object being set up; its world
  * position is obj_ctx.P, an array of its own for the face normals. */
@@ -110,7 +132,8 @@ static inline void screen_xy(const obj_ctx *oc, vec4 c, int32_t *x, int32_t *y)
 
 /* Transforms vertices [lo, hi) of the object: world and clip position,
  * outcode, and the sample centres of its screen position when it needs
- * no clipping. */
+ * no clipping (the rest of a vertex is set up by light_range, for the
+ * vertices drawn faces use). */
 static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
     const mesh *m = oc->o->mesh;
@@ -120,22 +143,21 @@ static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
     uint32_t i;
     for (i = lo; i < hi; i++) {
         gvert *v = &oc->gv[i];
-        ghot *h = &oc->hot[i];
+        unsigned out;
+        uint64_t key;
         vec4 p;
         P[i] = m4_point(model, m->pos[i]);
         p.x = P[i].x; p.y = P[i].y; p.z = P[i].z; p.w = 1.0f;
         v->clip = m4_apply(vp, p);
-        h->out = (uint16_t)clip_outcode(v->clip);
-        h->need = 0;
-        h->cx = h->cy = 0;
-        if (!(h->out & CLIP_CUT)) {
+        out = clip_outcode(v->clip);
+        key = (uint64_t)out << KEY_OUT;
+        if (!(out & CLIP_CUT)) {
             int32_t x, y;
             screen_xy(oc, v->clip, &x, &y);
-            h->cx = ras_centre_in(x, s->width);
-            h->cy = ras_centre_in(y, s->height);
+            key |= (uint64_t)ras_centre_in(x, s->width) << KEY_X |
+                   (uint64_t)ras_centre_in(y, s->height) << KEY_Y;
         }
-        v->rv[0] = v->rv[1] = NO_VERT;
-        v->lit = 0;
+        oc->hot[i].key = key;
     }
 }
 
@@ -320,7 +342,7 @@ static int emit_direct(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t 
     int32_t y0 = INT32_MAX, y1 = INT32_MIN, *rows;
     for (i = 0; i < n; i++) {
         int64_t r = vertex_rv(g, oc, idx[i], variant(oc, flip));
-        int32_t cy = oc->hot[idx[i]].cy;
+        int32_t cy = key_cy(oc->hot[idx[i]].key);
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
         y0 = cy < y0 ? cy : y0;
@@ -416,38 +438,32 @@ static unsigned classify_face(const obj_ctx *oc, uint32_t f)
     const mesh *m = oc->o->mesh;
     const uint32_t *idx = m->index + m->face_start[f];
     uint32_t n = m->face_start[f + 1] - m->face_start[f], i;
-    const ghot *h;
+    uint64_t k0, all, any, diff = 0;
     vec3 nrm, cen;
-    unsigned all, any;
-    int32_t x0, x1, y0, y1;
     int front;
     if (n < 3) return FACE_SKIP;
-    /* The outcodes, and the box of the corners' sample centres: the box
-     * of the corners holds a centre when this one is not empty, which at
-     * small sizes most faces of a fine mesh are not, costing nothing more
-     * once rejected here (the box of a face needing clipping is not
-     * looked at). */
-    h = &oc->hot[idx[0]];
-    all = any = h->out;
-    x0 = x1 = h->cx;
-    y0 = y1 = h->cy;
+    /* The outcodes, and whether the box of the corners' sample centres
+     * is empty: the box of the corners holds a centre when this one is
+     * not, which it is when every corner has the same column centre or
+     * the same row centre. At small sizes most faces of a fine mesh are
+     * rejected so, costing nothing more (the box of a face needing
+     * clipping is not looked at). */
+    k0 = all = any = oc->hot[idx[0]].key;
     for (i = 1; i < n; i++) {
-        h = &oc->hot[idx[i]];
-        all &= h->out;
-        any |= h->out;
-        x0 = h->cx < x0 ? h->cx : x0;
-        x1 = h->cx > x1 ? h->cx : x1;
-        y0 = h->cy < y0 ? h->cy : y0;
-        y1 = h->cy > y1 ? h->cy : y1;
+        uint64_t k = oc->hot[idx[i]].key;
+        all &= k;
+        any |= k;
+        diff |= k ^ k0;
     }
-    if (all & CLIP_VIEW) return outside_code(oc, idx, n, all);
-    if (!(any & CLIP_CUT) && !(x0 < x1 && y0 < y1)) return FACE_SKIP;
+    if (key_out(all) & CLIP_VIEW) return outside_code(oc, idx, n, key_out(all));
+    if (!(key_out(any) & CLIP_CUT) && (!(diff & KEY_XMASK) || !(diff & KEY_YMASK)))
+        return FACE_SKIP;
     face_frame(oc, idx, n, &cen, &nrm);
     front = v3_dot(nrm, cam_toward_viewer(oc->s->cam, cen)) > 0.0f;
     if ((oc->s->cull == CULL_BACK && !front) || (oc->s->cull == CULL_FRONT && front))
         return FACE_CULLED;
     return FACE_DRAW | (!front && oc->mat->two_sided ? FACE_FLIP : 0u) |
-           (any & CLIP_CUT ? FACE_CUT : 0u);
+           (key_out(any) & CLIP_CUT ? FACE_CUT : 0u);
 }
 
 /* Classifies faces [lo, hi) of the object into oc->fcode. */
@@ -457,40 +473,58 @@ static void classify_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
     for (f = lo; f < hi; f++) oc->fcode[f] = (uint8_t)classify_face(oc, f);
 }
 
+/* The first face from f on, before n, that the classifying pass did not
+ * skip: FACE_SKIP is 0, so a word of 8 skipped faces is passed over at
+ * once (at small sizes most faces of a fine mesh are skipped). */
+static uint32_t next_face(const uint8_t *fcode, uint32_t f, uint32_t n)
+{
+    uint64_t w;
+    for (; f + 8 <= n; f += 8) {
+        memcpy(&w, fcode + f, sizeof w);
+        if (w) break;
+    }
+    while (f < n && fcode[f] == FACE_SKIP) f++;
+    return f;
+}
+
 /* Marks the corners of the object's drawn faces with the variant they
  * are drawn in, for light_range. */
 static void mark_needed(obj_ctx *oc)
 {
     const mesh *m = oc->o->mesh;
-    uint32_t f, i;
-    for (f = 0; f < m->nfaces; f++) {
+    uint32_t f, i, n = m->nfaces;
+    for (f = next_face(oc->fcode, 0, n); f < n; f = next_face(oc->fcode, f + 1, n)) {
         unsigned code = oc->fcode[f];
         if (code & FACE_DRAW) {
-            uint8_t bit = (uint8_t)(1u << variant(oc, (code & FACE_FLIP) != 0));
+            uint64_t bit = (uint64_t)1 << (KEY_NEED + variant(oc, (code & FACE_FLIP) != 0));
             for (i = m->face_start[f]; i < m->face_start[f + 1]; i++)
-                oc->hot[m->index[i]].need |= bit;
+                oc->hot[m->index[i]].key |= bit;
         }
     }
 }
 
-/* Makes the unit normal and, when the object's polygons carry a lit
- * colour, the colours of the vertices [lo, hi) of the object that drawn
- * faces use: each vertex's own, so vertices can be lit on threads before
- * the faces are emitted in order. */
+/* Sets up the vertices [lo, hi) of the object that drawn faces use: no
+ * raster vertex yet, the unit normal and, when the object's polygons
+ * carry a lit colour, the colours. Each vertex's own, so vertices can be
+ * lit on threads before the faces are emitted in order. */
 static void light_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
     uint32_t i;
     int v;
     for (i = lo; i < hi; i++) {
-        unsigned need = oc->hot[i].need;
+        unsigned need = (unsigned)(oc->hot[i].key >> KEY_NEED);
+        gvert *gv = &oc->gv[i];
         if (!need) continue;
+        gv->rv[0] = gv->rv[1] = NO_VERT;
+        gv->lit = 0;
         vertex_normal(oc, i);
         for (v = 0; v < 2 && oc->lay.colour != ATTR_NONE; v++)
             if (need & (1u << v)) vertex_colour(oc, i, v);
     }
 }
 
-/* Emits face f of the object as the classifying pass found it: counted
+/* Emits face f of the object as the classifying pass found it (not
+ * skipped, next_face): counted
  * when left out, else lit (flat: its surface, at its centroid), clipped
  * when it must be and appended. */
 static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
@@ -502,7 +536,6 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
     vec3 nrm, cen;
     int flip;
     int64_t tag;
-    if (code == FACE_SKIP) return 0;
     if (!(code & FACE_DRAW)) {
         if (code == FACE_OUTSIDE) g->outside++;
         else if (code == FACE_NEAR_FAR) g->clipped++;
@@ -636,7 +669,7 @@ static int batch_end(const scn_frame *f, int i0)
 static int emit_batch(geo_frame *g, obj_ctx *oc, const scn_frame *f, int i0, int i1)
 {
     double t0 = clk_ms(), t1;
-    uint32_t k;
+    uint32_t k, n;
     int i;
     if (batch_reserve(g, f, i0, i1)) return -1;
     run_pass(oc, f, i0, i1, 0, transform_range);
@@ -652,7 +685,8 @@ static int emit_batch(geo_frame *g, obj_ctx *oc, const scn_frame *f, int i0, int
     for (i = i0; i < i1; i++) {
         if (!drawn(f, i)) continue;
         object_ctx(oc, f, i, g->obj_v[i - i0], g->obj_f[i - i0]);
-        for (k = 0; k < oc->o->mesh->nfaces; k++)
+        n = oc->o->mesh->nfaces;
+        for (k = next_face(oc->fcode, 0, n); k < n; k = next_face(oc->fcode, k + 1, n))
             if (emit_face(g, oc, k)) return -1;
     }
     g->ms_faces += clk_ms() - t1;

@@ -57,7 +57,8 @@ typedef struct geo_frame {
     size_t cap_P;
     struct gvert *gv;          /* per mesh vertex: clip position, colours... */
     size_t cap_gv;
-    struct ghot *hot;          /* per mesh vertex: outcode, sample centres */
+    struct ghot *hot;          /* per mesh vertex: outcode, sample centres,
+                                * packed */
     size_t cap_hot;
     uint8_t *fcode;            /* per face: what the classifying pass found */
     size_t cap_fcode;
