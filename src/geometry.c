@@ -419,13 +419,22 @@ static unsigned outside_code(const obj_ctx *oc, const uint32_t *idx, uint32_t n,
  * origin: against such a float sum it decides the facing differently only
  * for faces seen almost exactly edge-on, and changes a flat normal in its
  * last bits. */
-static void face_frame(const obj_ctx *oc, const uint32_t *idx, uint32_t n, vec3 *cen, vec3 *nrm)
+static inline void face_frame_n(const vec3 *P, const uint32_t *idx, uint32_t n, vec3 *cen,
+                                vec3 *nrm)
 {
     vec3 c = v3(0, 0, 0);
     uint32_t i;
-    for (i = 0; i < n; i++) c = v3_add(c, oc->P[idx[i]]);
-    *nrm = mesh_newell(oc->P, idx, n);
+    for (i = 0; i < n; i++) c = v3_add(c, P[idx[i]]);
+    *nrm = mesh_newell(P, idx, n);
     *cen = v3_scale(c, 1.0f / (float)n);
+}
+
+/* face_frame_n, made for a constant 3 when the face is a triangle (most
+ * faces of a mesh file are), which unrolls the centroid's sum. */
+static void face_frame(const obj_ctx *oc, const uint32_t *idx, uint32_t n, vec3 *cen, vec3 *nrm)
+{
+    if (n == 3) face_frame_n(oc->P, idx, 3, cen, nrm);
+    else face_frame_n(oc->P, idx, n, cen, nrm);
 }
 
 /* Classifies face f of the object: rejected, culled or drawn (FACE_*).
@@ -479,11 +488,10 @@ static void classify_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 static uint32_t next_face(const uint8_t *fcode, uint32_t f, uint32_t n)
 {
     uint64_t w;
-    for (; f + 8 <= n; f += 8) {
-        memcpy(&w, fcode + f, sizeof w);
-        if (w) break;
+    while (f < n && fcode[f] == FACE_SKIP) {
+        if (f + 8 <= n && (memcpy(&w, fcode + f, sizeof w), w == 0)) f += 8;
+        else f++;
     }
-    while (f < n && fcode[f] == FACE_SKIP) f++;
     return f;
 }
 

@@ -92,28 +92,55 @@ int mesh_validate(const mesh *m, const char *file, sl_error *err)
     return 0;
 }
 
+/* Corner p of a Newell sum relative to corner o, in double (exact for
+ * the coordinates of most meshes). */
+static inline void newell_corner(double b[3], vec3 p, vec3 o)
+{
+    b[0] = (double)p.x - o.x;
+    b[1] = (double)p.y - o.y;
+    b[2] = (double)p.z - o.z;
+}
+
+/* Adds the term of the edge from corner a to corner b to the sum s. */
+static inline void newell_edge(double s[3], const double a[3], const double b[3])
+{
+    s[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    s[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    s[2] += (a[0] - b[0]) * (a[1] + b[1]);
+}
+
 /* Newell's sum relative to the first corner, in double: the same exact
  * result without cancellation far from the origin. A normal too long for
  * a float (coordinates beyond about 1e19) is shortened to stay finite,
- * keeping its direction. */
+ * keeping its direction. A triangle, the usual face of a mesh file, has
+ * its three edges spelt out: the geometry finds the facing of every face
+ * it draws with this. */
 vec3 mesh_newell(const vec3 *pos, const uint32_t *idx, uint32_t n)
 {
-    double s[3] = {0, 0, 0}, a[3] = {0, 0, 0}, big;
+    const double lim = FLT_MAX / 4;
+    double s[3] = {0, 0, 0}, a[3] = {0, 0, 0}, b[3], c[3];
     vec3 o;
     uint32_t i;
     if (n == 0) return v3(0, 0, 0);
     o = pos[idx[0]];
-    for (i = 1; i <= n; i++) {
-        vec3 p = pos[idx[i < n ? i : 0]];
-        double b[3] = {(double)p.x - o.x, (double)p.y - o.y, (double)p.z - o.z};
-        s[0] += (a[1] - b[1]) * (a[2] + b[2]);
-        s[1] += (a[2] - b[2]) * (a[0] + b[0]);
-        s[2] += (a[0] - b[0]) * (a[1] + b[1]);
-        memcpy(a, b, sizeof a);
+    if (n == 3) {
+        newell_corner(b, pos[idx[1]], o);
+        newell_corner(c, pos[idx[2]], o);
+        newell_edge(s, a, b);
+        newell_edge(s, b, c);
+        newell_corner(b, o, o);
+        newell_edge(s, c, b);
+    } else {
+        for (i = 1; i <= n; i++) {
+            newell_corner(b, i < n ? pos[idx[i]] : o, o);
+            newell_edge(s, a, b);
+            memcpy(a, b, sizeof a);
+        }
     }
-    big = fmax(fabs(s[0]), fmax(fabs(s[1]), fabs(s[2])));
-    if (big > FLT_MAX / 4) {
-        double k = FLT_MAX / 4 / big;
+    /* the largest component beyond the limit when any is (fmax, which
+     * passes over a NaN, only then) */
+    if (fabs(s[0]) > lim || fabs(s[1]) > lim || fabs(s[2]) > lim) {
+        double k = lim / fmax(fabs(s[0]), fmax(fabs(s[1]), fabs(s[2])));
         s[0] *= k, s[1] *= k, s[2] *= k;
     }
     return v3((float)s[0], (float)s[1], (float)s[2]);
