@@ -43,10 +43,12 @@ static inline int32_t key_cy(uint64_t k)
     return (int32_t)((k >> KEY_Y) & KEY_CELL_MASK);
 }
 
-/* The rest of one mesh vertex of the object being set up; its world
- * position is obj_ctx.P, an array of its own for the face normals. */
+/* The rest of one mesh vertex of the object being set up, made only for
+ * the vertices drawn faces use (light_range); its world position, clip
+ * position and key are obj_ctx.P, clip and hot, arrays of their own that
+ * the vertex pass writes for every vertex, so that it writes 36 bytes a
+ * vertex rather than a cache line. */
 struct gvert {
-    vec4 clip;
     vec3 N;             /* world space, unit */
     vec3 C[2];          /* Gouraud colour lit with N / -N; textured, the
                          * part the texture multiplies, and R[] the rest */
@@ -90,7 +92,8 @@ typedef struct obj_ctx {
     bool textured;      /* its material has a texture and its mesh uvs */
     attr_layout lay;    /* what its polygons carry */
     int64_t surf[2];    /* smooth surface per facing, -1 until made */
-    vec3 *P;            /* g->P, g->gv and g->hot while the object is set up */
+    vec3 *P;            /* g->P, clip, gv and hot while the object is set up */
+    vec4 *clip;
     gvert *gv;
     ghot *hot;
     uint8_t *fcode;     /* per face, the classifying pass's FACE_* */
@@ -142,18 +145,18 @@ static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
     vec3 *P = oc->P;
     uint32_t i;
     for (i = lo; i < hi; i++) {
-        gvert *v = &oc->gv[i];
+        vec4 *c = &oc->clip[i];
         unsigned out;
         uint64_t key;
         vec4 p;
         P[i] = m4_point(model, m->pos[i]);
         p.x = P[i].x; p.y = P[i].y; p.z = P[i].z; p.w = 1.0f;
-        v->clip = m4_apply(vp, p);
-        out = clip_outcode(v->clip);
+        *c = m4_apply(vp, p);
+        out = clip_outcode(*c);
         key = (uint64_t)out << KEY_OUT;
         if (!(out & CLIP_CUT)) {
             int32_t x, y;
-            screen_xy(oc, v->clip, &x, &y);
+            screen_xy(oc, *c, &x, &y);
             key |= (uint64_t)ras_centre_in(x, s->width) << KEY_X |
                    (uint64_t)ras_centre_in(y, s->height) << KEY_Y;
         }
@@ -264,7 +267,7 @@ static int64_t vertex_rv(geo_frame *g, obj_ctx *oc, uint32_t vi, int var)
         float a[ATTR_CLIP_MAX];
         int64_t r;
         carry(oc, vi, var, a);
-        if ((r = push_vert(g, project(oc, v->clip, a))) < 0) return -1;
+        if ((r = push_vert(g, project(oc, oc->clip[vi], a))) < 0) return -1;
         v->rv[var] = (uint32_t)r;
     }
     return v->rv[var];
@@ -374,7 +377,7 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     in = g->cbuf;
     out = in + cap;
     for (i = 0; i < n; i++) {
-        in[i].pos = oc->gv[idx[i]].clip;
+        in[i].pos = oc->clip[idx[i]];
         carry(oc, idx[i], var, in[i].a);
     }
     m = clip_polygon(in, (int)n, attr_clip_count(&oc->lay), out, out + cap);
@@ -409,7 +412,7 @@ static unsigned outside_code(const obj_ctx *oc, const uint32_t *idx, uint32_t n,
     uint32_t i;
     int behind = 1;
     for (i = 0; i < n && behind && !(all & CLIP_SIDES); i++)
-        behind = oc->gv[idx[i]].clip.w <= 0.0f;
+        behind = oc->clip[idx[i]].w <= 0.0f;
     return behind ? FACE_OUTSIDE : FACE_NEAR_FAR;
 }
 
@@ -577,6 +580,7 @@ static void object_ctx(obj_ctx *oc, const scn_frame *f, int i, size_t v, size_t 
     oc->lay = shade_layout(oc->mode, oc->s->want_normal, oc->textured);
     oc->surf[0] = oc->surf[1] = -1;
     oc->P = g->P + v;
+    oc->clip = g->clip + v;
     oc->gv = g->gv + v;
     oc->hot = g->hot + v;
     oc->fcode = g->fcode + fo;
@@ -652,6 +656,7 @@ static int batch_reserve(geo_frame *g, const scn_frame *f, int i0, int i1)
     g->obj_v[i1 - i0] = v;
     g->obj_f[i1 - i0] = fo;
     return ARR_RESERVE(g->gv, g->cap_gv, v + 1, tmp) ||
+           ARR_RESERVE(g->clip, g->cap_clip, v + 1, tmp) ||
            ARR_RESERVE(g->hot, g->cap_hot, v + 1, tmp) ||
            ARR_RESERVE(g->P, g->cap_P, v + 1, tmp) ||
            ARR_RESERVE(g->fcode, g->cap_fcode, fo + 1, tmp) ? -1 : 0;
@@ -742,6 +747,7 @@ void geo_free(geo_frame *g)
     mem_free(g->origin);
     mem_free(g->P);
     mem_free(g->gv);
+    mem_free(g->clip);
     mem_free(g->hot);
     mem_free(g->fcode);
     mem_free(g->obj_v);

@@ -55,7 +55,9 @@ typedef struct geo_frame {
     /* scratch of the object being set up, kept for the next */
     vec3 *P;                   /* world position of each mesh vertex */
     size_t cap_P;
-    struct gvert *gv;          /* per mesh vertex: clip position, colours... */
+    vec4 *clip;                /* per mesh vertex: clip position */
+    size_t cap_clip;
+    struct gvert *gv;          /* per mesh vertex drawn: normal, colours... */
     size_t cap_gv;
     struct ghot *hot;          /* per mesh vertex: outcode, sample centres,
                                 * packed */
