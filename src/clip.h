@@ -6,9 +6,10 @@
 #ifndef SL_CLIP_H
 #define SL_CLIP_H
 
+#include <float.h>
+#include <math.h>
 #include "attr.h"
 #include "lim.h"
-#include <math.h>
 #include "vec.h"
 
 /* The guard band is |x|, |y| <= CLIP_GUARD * w: projected corners then
@@ -63,11 +64,14 @@ static inline int clip_finite4(vec4 p)
  * coordinates times zero is zero exactly when all four are finite. A
  * point inside the view's four sides has -w <= w, so w >= 0 and the
  * guard band, G w >= w, holds it too: its guard bits are looked at only
- * when a side bit is set, which few vertices of a frame have. */
+ * when a side bit is set, which few vertices of a frame have. Most are
+ * inside every plane, |x|, |y|, |z| <= w with w finite (so all four are),
+ * which is tested first. */
 static inline unsigned clip_outcode(vec4 p)
 {
     float g;
     unsigned out;
+    if (fabsf(p.x) <= p.w && fabsf(p.y) <= p.w && fabsf(p.z) <= p.w && p.w <= FLT_MAX) return 0;
     if (!(p.x * 0.0f + p.y * 0.0f + p.z * 0.0f + p.w * 0.0f == 0.0f))
         return (1u << CLIP_NPLANES) - 1;
     out = (unsigned)(p.x < -p.w) | (unsigned)(p.x > p.w) << 1 |

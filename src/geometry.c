@@ -123,14 +123,23 @@ static int reserve_frame(geo_frame *g, const scn_frame *f)
            ARR_RESERVE(g->surfs, g->cap_surfs, 2 * (size_t)f->nobjects + 1, tmp) ? -1 : 0;
 }
 
-/* Perspective divide and viewport mapping of c (pixel centres at +0.5,
- * NDC y = +1 on row 0), snapped to the raster's grid. Halving is exact,
- * so (t * 0.5) * width is t * half_w. */
-static inline void screen_xy(const obj_ctx *oc, vec4 c, int32_t *x, int32_t *y)
+/* Perspective divide and viewport mapping of c into pixel coordinates
+ * (pixel centres at +0.5, NDC y = +1 on row 0). Halving is exact, so
+ * (t * 0.5) * width is t * half_w. */
+static inline void screen_pos(const obj_ctx *oc, vec4 c, double *x, double *y)
 {
     double iw = 1.0 / c.w;
-    *x = ras_snap((c.x * iw + 1.0) * oc->half_w);
-    *y = ras_snap((1.0 - c.y * iw) * oc->half_h);
+    *x = (c.x * iw + 1.0) * oc->half_w;
+    *y = (1.0 - c.y * iw) * oc->half_h;
+}
+
+/* The screen position of c snapped to the raster's grid. */
+static inline void screen_xy(const obj_ctx *oc, vec4 c, int32_t *x, int32_t *y)
+{
+    double px, py;
+    screen_pos(oc, c, &px, &py);
+    *x = ras_snap(px);
+    *y = ras_snap(py);
 }
 
 /* Transforms vertices [lo, hi) of the object: world and clip position,
@@ -142,6 +151,7 @@ static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
     const mesh *m = oc->o->mesh;
     const geo_setup *s = oc->s;
     const mat4 *model = &oc->o->model, *vp = &s->cam->view_proj;
+    const int width = s->width, height = s->height;
     vec3 *P = oc->P;
     uint32_t i;
     for (i = lo; i < hi; i++) {
@@ -155,10 +165,10 @@ static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
         out = clip_outcode(*c);
         key = (uint64_t)out << KEY_OUT;
         if (!(out & CLIP_CUT)) {
-            int32_t x, y;
-            screen_xy(oc, *c, &x, &y);
-            key |= (uint64_t)ras_centre_in(x, s->width) << KEY_X |
-                   (uint64_t)ras_centre_in(y, s->height) << KEY_Y;
+            double x, y;
+            screen_pos(oc, *c, &x, &y);
+            key |= (uint64_t)ras_snap_centre(x, width) << KEY_X |
+                   (uint64_t)ras_snap_centre(y, height) << KEY_Y;
         }
         oc->hot[i].key = key;
     }
@@ -440,17 +450,17 @@ static void face_frame(const obj_ctx *oc, const uint32_t *idx, uint32_t n, vec3 
     else face_frame_n(oc->P, idx, n, cen, nrm);
 }
 
-/* Classifies face f of the object: rejected, culled or drawn (FACE_*).
+/* Classifies the face of n corners idx of the object, whose keys are
+ * hot: rejected, culled or drawn (FACE_*).
  * The facing test is the sign of the world-space Newell normal against
  * the direction to the viewer, which stays right for faces crossing the
  * near plane. Reads only the object's vertices: faces can be classified
  * on threads. */
-static unsigned classify_face(const obj_ctx *oc, uint32_t f)
+static unsigned classify_face(const obj_ctx *oc, const ghot *hot, const uint32_t *idx,
+                              uint32_t n)
 {
-    const mesh *m = oc->o->mesh;
-    const uint32_t *idx = m->index + m->face_start[f];
-    uint32_t n = m->face_start[f + 1] - m->face_start[f], i;
     uint64_t k0, all, any, diff = 0;
+    uint32_t i;
     vec3 nrm, cen;
     int front;
     if (n < 3) return FACE_SKIP;
@@ -460,9 +470,9 @@ static unsigned classify_face(const obj_ctx *oc, uint32_t f)
      * the same row centre. At small sizes most faces of a fine mesh are
      * rejected so, costing nothing more (the box of a face needing
      * clipping is not looked at). */
-    k0 = all = any = oc->hot[idx[0]].key;
+    k0 = all = any = hot[idx[0]].key;
     for (i = 1; i < n; i++) {
-        uint64_t k = oc->hot[idx[i]].key;
+        uint64_t k = hot[idx[i]].key;
         all &= k;
         any |= k;
         diff |= k ^ k0;
@@ -481,8 +491,16 @@ static unsigned classify_face(const obj_ctx *oc, uint32_t f)
 /* Classifies faces [lo, hi) of the object into oc->fcode. */
 static void classify_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
-    uint32_t f;
-    for (f = lo; f < hi; f++) oc->fcode[f] = (uint8_t)classify_face(oc, f);
+    /* locals, which the stores of the codes (bytes, which may alias
+     * anything) cannot change */
+    const uint32_t *start = oc->o->mesh->face_start, *index = oc->o->mesh->index;
+    const ghot *hot = oc->hot;
+    uint8_t *fcode = oc->fcode;
+    uint32_t f, a = start[lo], b;
+    for (f = lo; f < hi; f++, a = b) {
+        b = start[f + 1];
+        fcode[f] = (uint8_t)classify_face(oc, hot, index + a, b - a);
+    }
 }
 
 /* The first face from f on, before n, that the classifying pass did not

@@ -106,12 +106,20 @@ typedef struct ras_work {
     size_t cap_order;
 } ras_work;
 
+/* Pixel coordinate p (pixel centres at +0.5) in grid steps from the
+ * centre of pixel 0, plus the half step that makes the snap's floor round
+ * halves up. */
+static inline double ras_grid(double p)
+{
+    return (p - 0.5) * RAS_SUB + 0.5;
+}
+
 /* Snaps pixel coordinate p (pixel centres at +0.5) to the grid, halves
  * rounded up; NaN and out-of-range values are clamped to +-RAS_LIMIT.
  * Inline: every vertex of every frame goes through it. */
 static inline int32_t ras_snap(double p)
 {
-    double t = (p - 0.5) * RAS_SUB + 0.5;
+    double t = ras_grid(p);
     int32_t s;
     /* floor(t) <= -RAS_LIMIT exactly when t < 1 - RAS_LIMIT, and floor(t)
      * > RAS_LIMIT when t >= RAS_LIMIT + 1; between them the truncation
@@ -139,6 +147,21 @@ static inline int ras_centre_in(int32_t a, int n)
 {
     int32_t r = ras_ceil_centre(a);
     return r < 0 ? 0 : r > n ? n : (int)r;
+}
+
+/* ras_centre_in(ras_snap(p), n) for 0 <= n <= LIM_IMAGE_MAX *
+ * LIM_SAMPLES_MAX, found without the snap's clamping and negative path:
+ * with t = ras_grid(p) the snap is floor(t), at most 0 (a centre of at
+ * most 0) when t < 1 (or NaN), and past the centre n exactly when
+ * floor(t) > n * RAS_SUB, t >= n * RAS_SUB + 1, which is within the
+ * snap's range; between them it is the truncation of t, positive. Inline:
+ * every vertex of every frame goes through it, twice. */
+static inline int ras_snap_centre(double p, int n)
+{
+    double t = ras_grid(p);
+    if (!(t >= 1.0)) return 0;
+    if (t >= (double)n * RAS_SUB + 1.0) return n;
+    return (int)(((uint32_t)t + RAS_SUB - 1) / RAS_SUB);
 }
 
 /* The centres c * RAS_SUB with lo <= c * RAS_SUB < hi, clamped to

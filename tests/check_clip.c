@@ -1,6 +1,7 @@
 /* Tests of homogeneous polygon clipping (src/clip.c). Expected corners are
  * worked by hand in the comments. */
 #include <check.h>
+#include <float.h>
 #include <math.h>
 #include <string.h>
 #include "clip.h"
@@ -133,6 +134,38 @@ START_TEST(non_finite_corner_removes_polygon)
 }
 END_TEST
 
+/* The outcode of p as its definition has it: every plane when a
+ * coordinate is not finite, else the planes it is on the outer side of. */
+static unsigned outcode_by_planes(vec4 p)
+{
+    unsigned out = 0;
+    int k;
+    if (!clip_finite4(p)) return (1u << CLIP_NPLANES) - 1;
+    for (k = 0; k < CLIP_NPLANES; k++)
+        if (clip_plane_dist(p, k) < 0.0f) out |= 1u << k;
+    return out;
+}
+
+START_TEST(outcode_is_the_planes_outside)
+{
+    /* Every combination of coordinates on, inside and outside the planes,
+     * signed zeros, the extremes and non-finite values. */
+    static const float c[] = {-INFINITY, -FLT_MAX, -17, -16, -2, -1, -0.5f, -1e-40f, -0.0f,
+                              0.0f, 1e-40f, 0.5f, 1, 2, 16, 17, FLT_MAX, INFINITY, NAN};
+    static const float w[] = {-1, -0.0f, 0.0f, 1e-40f, 0.5f, 1, 2, FLT_MAX, INFINITY, NAN};
+    enum { NC = sizeof c / sizeof *c, NW = sizeof w / sizeof *w };
+    int i, j, k, l;
+    for (i = 0; i < NC; i++)
+        for (j = 0; j < NC; j++)
+            for (k = 0; k < NC; k++)
+                for (l = 0; l < NW; l++) {
+                    vec4 p;
+                    p.x = c[i]; p.y = c[j]; p.z = c[k]; p.w = w[l];
+                    ck_assert_uint_eq(clip_outcode(p), outcode_by_planes(p));
+                }
+}
+END_TEST
+
 /* Index of the corner of out[0..n-1] equal to v's position, or -1. */
 static int find(const clip_vert *out, int n, const clip_vert *v)
 {
@@ -199,6 +232,7 @@ int main(void)
     ts_add(s, "guard_band", guard_band_keeps_polygon_off_the_side, 0);
     ts_add(s, "huge", huge_coordinates_clip_to_finite_corners, 0);
     ts_add(s, "non_finite", non_finite_corner_removes_polygon, 0);
+    ts_add(s, "outcode", outcode_is_the_planes_outside, 0);
     ts_add(s, "shared_edge", shared_edge_clips_identically_both_ways, 0);
     ts_add(s, "concave", concave_polygon_crossing_plane_many_times, 0);
     return ts_run(s);

@@ -3,6 +3,7 @@
  * covers, with no depth test, so a mesh that tiles the viewport must leave
  * exactly 1 in every pixel. */
 #include <check.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "raster.h"
@@ -413,6 +414,34 @@ START_TEST(attributes_are_prestepped_to_pixel_centres)
 }
 END_TEST
 
+START_TEST(snap_centre_is_the_centre_of_the_snap)
+{
+    /* ras_snap_centre is the shortcut of the geometry's face rejection:
+     * it must give what snapping and then taking the centre does, for
+     * every coordinate: around every centre and grid step, far outside,
+     * and not finite. */
+    static const int sizes[] = {0, 1, 7, 64, LIM_IMAGE_MAX * LIM_SAMPLES_MAX};
+    static const double odd[] = {NAN, INFINITY, -INFINITY, 1e300, -1e300, 1e9, -1e9,
+                                 0.5, 0.5 - 1.0 / 512, 0.5 + 1.0 / 512, -0.0, 0.0};
+    size_t k, i;
+    for (k = 0; k < sizeof sizes / sizeof *sizes; k++) {
+        int n = sizes[k];
+        double lo = n > 64 ? n - 3.0 : -3.0;
+        double p;
+        for (p = lo; p <= n + 3.0; p += 1.0 / 1024)
+            ck_assert_int_eq(ras_snap_centre(p, n), ras_centre_in(ras_snap(p), n));
+        for (p = -3.0; p <= 3.0; p += 1.0 / 1024)
+            ck_assert_int_eq(ras_snap_centre(p, n), ras_centre_in(ras_snap(p), n));
+        for (i = 0; i < sizeof odd / sizeof *odd; i++) {
+            p = odd[i];
+            ck_assert_int_eq(ras_snap_centre(p, n), ras_centre_in(ras_snap(p), n));
+            p = nextafter(n + 0.5 - 1.0 / 512, -INFINITY);
+            ck_assert_int_eq(ras_snap_centre(p, n), ras_centre_in(ras_snap(p), n));
+        }
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("raster");
@@ -427,5 +456,6 @@ int main(void)
     ts_add(s, "between_centres", polygons_between_centres_never_enter_the_edge_table, 0);
     ts_add(s, "huge", huge_polygon_covers_image_once, 0);
     ts_add(s, "prestep", attributes_are_prestepped_to_pixel_centres, 0);
+    ts_add(s, "snap_centre", snap_centre_is_the_centre_of_the_snap, 0);
     return ts_run(s);
 }
