@@ -53,16 +53,6 @@ void cam_setup(cam_view *v, const camera *c, float aspect)
     v->view_proj = m4_mul(v->proj, v->view);
 }
 
-vec3 cam_toward_viewer(const cam_view *v, vec3 p)
-{
-    return v->ortho ? v->back : v3_sub(v->eye, p);
-}
-
-float cam_depth_key(const cam_view *v, vec4 p)
-{
-    return v->ortho ? p.z / p.w : -1.0f / p.w;
-}
-
 /* Inverts cam_depth_key: perspective w = -1/k; orthographic z_ndc is
  * affine in eye z (the inverse of the projection's third row). */
 float cam_depth_from_key(const cam_view *v, float k)

@@ -26,14 +26,21 @@ void cam_setup(cam_view *v, const camera *c, float aspect);
 
 /* A vector from world point p towards the viewer, not normalised:
  * eye - p for a perspective camera, the constant back vector for an
- * orthographic one. Its sign against a face normal says front or back. */
-vec3 cam_toward_viewer(const cam_view *v, vec3 p);
+ * orthographic one. Its sign against a face normal says front or back.
+ * Inline: every face drawn goes through it. */
+static inline vec3 cam_toward_viewer(const cam_view *v, vec3 p)
+{
+    return v->ortho ? v->back : v3_sub(v->eye, p);
+}
 
 /* The depth-test key of clip-space point p: smaller is nearer, and it is
  * affine in screen space so it can be interpolated linearly across a
  * polygon. Perspective: -1/w (far more float precision than z/w);
- * orthographic: z/w. */
-float cam_depth_key(const cam_view *v, vec4 p);
+ * orthographic: z/w. Inline: every vertex drawn goes through it. */
+static inline float cam_depth_key(const cam_view *v, vec4 p)
+{
+    return v->ortho ? p.z / p.w : -1.0f / p.w;
+}
 
 /* The view-axis distance (eye-space -z) that depth key k stands for. */
 float cam_depth_from_key(const cam_view *v, float k);

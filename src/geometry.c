@@ -123,23 +123,13 @@ static int reserve_frame(geo_frame *g, const scn_frame *f)
            ARR_RESERVE(g->surfs, g->cap_surfs, 2 * (size_t)f->nobjects + 1, tmp) ? -1 : 0;
 }
 
-/* Perspective divide and viewport mapping of c into pixel coordinates
- * (pixel centres at +0.5, NDC y = +1 on row 0). Halving is exact, so
- * (t * 0.5) * width is t * half_w. */
-static inline void screen_pos(const obj_ctx *oc, vec4 c, double *x, double *y)
+/* Perspective divide, by iw = 1.0 / c.w, and viewport mapping of c into
+ * pixel coordinates (pixel centres at +0.5, NDC y = +1 on row 0).
+ * Halving is exact, so (t * 0.5) * width is t * half_w. */
+static inline void screen_pos(const obj_ctx *oc, vec4 c, double iw, double *x, double *y)
 {
-    double iw = 1.0 / c.w;
     *x = (c.x * iw + 1.0) * oc->half_w;
     *y = (1.0 - c.y * iw) * oc->half_h;
-}
-
-/* The screen position of c snapped to the raster's grid. */
-static inline void screen_xy(const obj_ctx *oc, vec4 c, int32_t *x, int32_t *y)
-{
-    double px, py;
-    screen_pos(oc, c, &px, &py);
-    *x = ras_snap(px);
-    *y = ras_snap(py);
 }
 
 /* Transforms vertices [lo, hi) of the object: world and clip position,
@@ -166,7 +156,7 @@ static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
         key = (uint64_t)out << KEY_OUT;
         if (!(out & CLIP_CUT)) {
             double x, y;
-            screen_pos(oc, *c, &x, &y);
+            screen_pos(oc, *c, 1.0 / c->w, &x, &y);
             key |= (uint64_t)ras_snap_centre(x, width) << KEY_X |
                    (uint64_t)ras_snap_centre(y, height) << KEY_Y;
         }
@@ -177,7 +167,7 @@ static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 /* The unit world normal of vertex vi, made the first time a drawn
  * polygon needs it: at small sizes most vertices of a fine mesh are
  * never drawn. */
-static vec3 vertex_normal(const obj_ctx *oc, uint32_t vi)
+static inline vec3 vertex_normal(const obj_ctx *oc, uint32_t vi)
 {
     gvert *v = &oc->gv[vi];
     const mesh *m = oc->o->mesh;
@@ -190,7 +180,7 @@ static vec3 vertex_normal(const obj_ctx *oc, uint32_t vi)
 
 /* The Gouraud colour of vertex vi lit with N (variant 0) or -N (1),
  * evaluated the first time a drawn polygon needs it. */
-static vec3 vertex_colour(const obj_ctx *oc, uint32_t vi, int variant)
+static inline vec3 vertex_colour(const obj_ctx *oc, uint32_t vi, int variant)
 {
     gvert *v = &oc->gv[vi];
     if (!(v->lit & (1u << variant))) {
@@ -233,31 +223,33 @@ static void carry(const obj_ctx *oc, uint32_t vi, int variant, float *a)
     }
 }
 
-/* The raster vertex of clip position c: its screen position, depth key,
- * and the carried attributes a[], weighted for perspective-correct
- * interpolation. */
-static ras_vert project(const obj_ctx *oc, vec4 c, const float *a)
+/* Makes *r the raster vertex of clip position c: its screen position
+ * snapped to the raster's grid, depth key, and the carried attributes
+ * a[], weighted for perspective-correct interpolation. */
+static void project(const obj_ctx *oc, vec4 c, const float *a, ras_vert *r)
 {
     const geo_setup *s = oc->s;
-    float q = s->perspective_correct ? (float)(1.0 / c.w) : 1.0f;
-    ras_vert r;
+    double iw = 1.0 / c.w, x, y;
+    float q = s->perspective_correct ? (float)iw : 1.0f;
     int k;
-    memset(&r, 0, sizeof r);
-    screen_xy(oc, c, &r.x, &r.y);
-    r.a[ATTR_DEPTH] = cam_depth_key(s->cam, c);
-    r.a[ATTR_WEIGHT] = q;
-    for (k = ATTR_CARRIED; k < oc->lay.count; k++) r.a[k] = a[k - ATTR_CARRIED] * q;
-    return r;
+    memset(r, 0, sizeof *r);
+    screen_pos(oc, c, iw, &x, &y);
+    r->x = ras_snap(x);
+    r->y = ras_snap(y);
+    r->a[ATTR_DEPTH] = cam_depth_key(s->cam, c);
+    r->a[ATTR_WEIGHT] = q;
+    for (k = ATTR_CARRIED; k < oc->lay.count; k++) r->a[k] = a[k - ATTR_CARRIED] * q;
 }
 
-/* Appends r; returns its index, or -1 when out of memory or when the
- * index would not fit the 32-bit corner indices. */
-static int64_t push_vert(geo_frame *g, ras_vert r)
+/* Appends the raster vertex of clip position c carrying a[] (project);
+ * returns its index, or -1 when out of memory or when the index would
+ * not fit the 32-bit corner indices. */
+static int64_t push_vert(geo_frame *g, const obj_ctx *oc, vec4 c, const float *a)
 {
     ras_vert *v = arr_grow(g->verts, &g->cap_verts, g->nverts + 1, sizeof *v);
     if (!v || g->nverts >= NO_VERT) return -1;
     g->verts = v;
-    g->verts[g->nverts] = r;
+    project(oc, c, a, &g->verts[g->nverts]);
     return (int64_t)g->nverts++;
 }
 
@@ -277,7 +269,7 @@ static int64_t vertex_rv(geo_frame *g, obj_ctx *oc, uint32_t vi, int var)
         float a[ATTR_CLIP_MAX];
         int64_t r;
         carry(oc, vi, var, a);
-        if ((r = push_vert(g, project(oc, oc->clip[vi], a))) < 0) return -1;
+        if ((r = push_vert(g, oc, oc->clip[vi], a)) < 0) return -1;
         v->rv[var] = (uint32_t)r;
     }
     return v->rv[var];
@@ -401,7 +393,7 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     rin.width = oc->s->width;
     rin.height = oc->s->height;
     for (j = 0; j < m; j++) {
-        int64_t r = push_vert(g, project(oc, out[j].pos, out[j].a));
+        int64_t r = push_vert(g, oc, out[j].pos, out[j].a);
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
