@@ -316,7 +316,8 @@ static int reserve_index(geo_frame *g, size_t need)
  * being emitted, and its origin when asked; -1 when out of memory or past
  * the 32-bit corner offsets. Textured polygons ask for row gradients. Its
  * rows are the caller's to fill. */
-static int push_poly(geo_frame *g, const obj_ctx *oc, size_t first, size_t n, int64_t tag)
+static inline int push_poly(geo_frame *g, const obj_ctx *oc, size_t first, size_t n,
+                            int64_t tag)
 {
     ras_poly *p = arr_grow(g->polys, &g->cap_polys, g->npolys + 1, sizeof *p);
     void *tmp;
@@ -342,17 +343,20 @@ static int emit_direct(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t 
                        int flip, int64_t tag)
 {
     size_t first = g->nindex;
-    uint32_t i;
-    if (reserve_index(g, first + n)) return -1;
+    int var = variant(oc, flip);
     int32_t y0 = INT32_MAX, y1 = INT32_MIN, *rows;
+    uint32_t i, *corner;
+    if (reserve_index(g, first + n)) return -1;
+    corner = g->index + first; /* making vertices does not move it */
     for (i = 0; i < n; i++) {
-        int64_t r = vertex_rv(g, oc, idx[i], variant(oc, flip));
+        int64_t r = vertex_rv(g, oc, idx[i], var);
         int32_t cy = key_cy(oc->hot[idx[i]].key);
         if (r < 0) return -1;
-        g->index[g->nindex++] = (uint32_t)r;
+        corner[i] = (uint32_t)r;
         y0 = cy < y0 ? cy : y0;
         y1 = cy > y1 ? cy : y1;
     }
+    g->nindex = first + n;
     if (push_poly(g, oc, first, n, tag)) return -1;
     /* the rows ras_poly_rows would find: its box holds a centre (the
      * face was classified drawn), and the corners' clamped centres bound
@@ -512,14 +516,16 @@ static uint32_t next_face(const uint8_t *fcode, uint32_t f, uint32_t n)
  * are drawn in, for light_range. */
 static void mark_needed(obj_ctx *oc)
 {
-    const mesh *m = oc->o->mesh;
-    uint32_t f, i, n = m->nfaces;
-    for (f = next_face(oc->fcode, 0, n); f < n; f = next_face(oc->fcode, f + 1, n)) {
-        unsigned code = oc->fcode[f];
+    const uint32_t *start = oc->o->mesh->face_start, *index = oc->o->mesh->index;
+    const uint8_t *fcode = oc->fcode;
+    ghot *hot = oc->hot;
+    uint32_t f, i, n = oc->o->mesh->nfaces;
+    for (f = next_face(fcode, 0, n); f < n; f = next_face(fcode, f + 1, n)) {
+        unsigned code = fcode[f];
         if (code & FACE_DRAW) {
             uint64_t bit = (uint64_t)1 << (KEY_NEED + variant(oc, (code & FACE_FLIP) != 0));
-            for (i = m->face_start[f]; i < m->face_start[f + 1]; i++)
-                oc->hot[m->index[i]].key |= bit;
+            uint32_t end = start[f + 1];
+            for (i = start[f]; i < end; i++) hot[index[i]].key |= bit;
         }
     }
 }
