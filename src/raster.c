@@ -57,14 +57,14 @@ void ras_poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows)
  * the inclusive prefix sums, so each bucket keeps submission order. */
 static void table_pass(ras_table *t, int pass)
 {
-    int R = t->in.band_rows;
+    const int32_t *band_of = t->band_of;
     size_t k;
     for (k = t->in.npolys; k-- > 0;) {
         int y0 = t->rows[2 * k], y1 = t->rows[2 * k + 1], b;
         if (y0 >= y1) continue;
         if (pass == 0) t->row_start[y0]++;
         else t->row_polys[--t->row_start[y0]] = (uint32_t)k;
-        for (b = y0 / R + 1; b <= (y1 - 1) / R; b++) {
+        for (b = band_of[y0] + 1; b <= band_of[y1 - 1]; b++) {
             if (pass == 0) t->carry_start[b]++;
             else t->carry_polys[--t->carry_start[b]] = (uint32_t)k;
         }
@@ -79,7 +79,7 @@ static void prefix_sum(size_t *a, size_t n)
 
 int ras_table_rebuild(ras_table *t, const ras_input *in)
 {
-    int h = in->height > 0 ? in->height : 0;
+    int h = in->height > 0 ? in->height : 0, r, b, next;
     size_t k;
     void *tmp;
     if (in->npolys > UINT32_MAX) return -1;
@@ -88,8 +88,13 @@ int ras_table_rebuild(ras_table *t, const ras_input *in)
     t->nbands = (h + t->in.band_rows - 1) / t->in.band_rows;
     if (ARR_RESERVE(t->row_start, t->cap_row_start, (size_t)h + 1, tmp) ||
         ARR_RESERVE(t->carry_start, t->cap_carry_start, (size_t)t->nbands + 1, tmp) ||
+        ARR_RESERVE(t->band_of, t->cap_band_of, (size_t)h + 1, tmp) ||
         (!in->rows && ARR_RESERVE(t->own_rows, t->cap_own_rows, 2 * in->npolys + 2, tmp)))
         goto fail;
+    for (r = b = 0, next = t->in.band_rows; r < h; r++) {
+        if (r == next) b++, next += t->in.band_rows;
+        t->band_of[r] = b;
+    }
     memset(t->row_start, 0, ((size_t)h + 1) * sizeof *t->row_start);
     memset(t->carry_start, 0, ((size_t)t->nbands + 1) * sizeof *t->carry_start);
     if (!in->rows)
@@ -124,6 +129,7 @@ void ras_table_free(ras_table *t)
     mem_free(t->carry_start);
     mem_free(t->carry_polys);
     mem_free(t->own_rows);
+    mem_free(t->band_of);
     memset(t, 0, sizeof *t);
 }
 

@@ -72,7 +72,10 @@ typedef struct ras_table {
     const int32_t *rows;    /* [first, end) row of each polygon, 2 each:
                              * in.rows, or own_rows */
     int32_t *own_rows;
+    int32_t *band_of;       /* the band of each row (height): filing a
+                             * polygon divides nothing */
     size_t cap_row_start, cap_row_polys, cap_carry_start, cap_carry_polys, cap_own_rows;
+    size_t cap_band_of;
 } ras_table;
 
 /* A run of covered pixels x0 <= x < x1 on row y of polygon poly (its
