@@ -14,7 +14,7 @@
  * rejection of a face is a few bitwise operations on one word per corner:
  * bits KEY_X and KEY_Y on are the first sample centre at or right of
  * (below) its snapped screen position, clamped to the grid
- * (ras_centre_in), 0 when its outcode has a CLIP_CUT bit; bits KEY_OUT on
+ * (ras_snap_centre), 0 when its outcode has a CLIP_CUT bit; bits KEY_OUT on
  * its clip outcode; bits KEY_NEED on, bit v: a drawn polygon uses it in
  * variant v (set after the faces are classified). */
 struct ghot {
