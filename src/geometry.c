@@ -10,21 +10,45 @@
 #include "pool.h"
 
 /* What every face reads of each of its corners before it is drawn or
- * rejected, in an array of its own so that the rejection of a face reads
- * only these 12 bytes per corner. */
+ * rejected, in an array of its own and packed in 8 bytes, so that the
+ * rejection of a face is a few bitwise operations on one word per corner:
+ * bits KEY_X and KEY_Y on are the first sample centre at or right of
+ * (below) its snapped screen position, clamped to the grid
+ * (ras_snap_centre), 0 when its outcode has a CLIP_CUT bit; bits KEY_OUT on
+ * its clip outcode; bits KEY_NEED on, bit v: a drawn polygon uses it in
+ * variant v (set after the faces are classified). */
 struct ghot {
-    uint16_t out;       /* clip outcode */
-    uint8_t need;       /* bit v: a drawn polygon uses it in variant v */
-    int32_t cx, cy;     /* its first sample centre at or right of (below)
-                         * its snapped screen position, clamped to the grid
-                         * (ras_centre_in); 0 when out has a CLIP_CUT bit */
+    uint64_t key;
 };
 typedef struct ghot ghot;
 
-/* The rest of one mesh vertex of the object being set up; its world
- * position is obj_ctx.P, an array of its own for the face normals. */
+enum { KEY_X = 0, KEY_Y = 20, KEY_OUT = 40, KEY_NEED = 56 };
+#define KEY_CELL_MASK ((1u << KEY_Y) - 1u)
+#define KEY_XMASK ((uint64_t)KEY_CELL_MASK << KEY_X)
+#define KEY_YMASK ((uint64_t)KEY_CELL_MASK << KEY_Y)
+/* A centre is at most the sample grid's side, and the outcode's planes
+ * end below the need bits. */
+LIM_ASSERT(key_cells_fit, (long long)LIM_IMAGE_MAX * LIM_SAMPLES_MAX <= KEY_CELL_MASK);
+LIM_ASSERT(key_outcode_fits, KEY_OUT + CLIP_NPLANES <= KEY_NEED);
+
+/* The outcode in key k. */
+static inline unsigned key_out(uint64_t k)
+{
+    return (unsigned)(k >> KEY_OUT) & ((1u << CLIP_NPLANES) - 1u);
+}
+
+/* The row centre in key k. */
+static inline int32_t key_cy(uint64_t k)
+{
+    return (int32_t)((k >> KEY_Y) & KEY_CELL_MASK);
+}
+
+/* The rest of one mesh vertex of the object being set up, made only for
+ * the vertices drawn faces use (light_range); its world position, clip
+ * position and key are obj_ctx.P, clip and hot, arrays of their own that
+ * the vertex pass writes for every vertex, so that it writes 36 bytes a
+ * vertex rather than a cache line. */
 struct gvert {
-    vec4 clip;
     vec3 N;             /* world space, unit */
     vec3 C[2];          /* Gouraud colour lit with N / -N; textured, the
                          * part the texture multiplies, and R[] the rest */
@@ -68,7 +92,8 @@ typedef struct obj_ctx {
     bool textured;      /* its material has a texture and its mesh uvs */
     attr_layout lay;    /* what its polygons carry */
     int64_t surf[2];    /* smooth surface per facing, -1 until made */
-    vec3 *P;            /* g->P, g->gv and g->hot while the object is set up */
+    vec3 *P;            /* g->P, clip, gv and hot while the object is set up */
+    vec4 *clip;
     gvert *gv;
     ghot *hot;
     uint8_t *fcode;     /* per face, the classifying pass's FACE_* */
@@ -98,51 +123,51 @@ static int reserve_frame(geo_frame *g, const scn_frame *f)
            ARR_RESERVE(g->surfs, g->cap_surfs, 2 * (size_t)f->nobjects + 1, tmp) ? -1 : 0;
 }
 
-/* Perspective divide and viewport mapping of c (pixel centres at +0.5,
- * NDC y = +1 on row 0), snapped to the raster's grid. Halving is exact,
- * so (t * 0.5) * width is t * half_w. */
-static inline void screen_xy(const obj_ctx *oc, vec4 c, int32_t *x, int32_t *y)
+/* Perspective divide, by iw = 1.0 / c.w, and viewport mapping of c into
+ * pixel coordinates (pixel centres at +0.5, NDC y = +1 on row 0).
+ * Halving is exact, so (t * 0.5) * width is t * half_w. */
+static inline void screen_pos(const obj_ctx *oc, vec4 c, double iw, double *x, double *y)
 {
-    double iw = 1.0 / c.w;
-    *x = ras_snap((c.x * iw + 1.0) * oc->half_w);
-    *y = ras_snap((1.0 - c.y * iw) * oc->half_h);
+    *x = (c.x * iw + 1.0) * oc->half_w;
+    *y = (1.0 - c.y * iw) * oc->half_h;
 }
 
 /* Transforms vertices [lo, hi) of the object: world and clip position,
  * outcode, and the sample centres of its screen position when it needs
- * no clipping. */
+ * no clipping (the rest of a vertex is set up by light_range, for the
+ * vertices drawn faces use). */
 static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
     const mesh *m = oc->o->mesh;
     const geo_setup *s = oc->s;
     const mat4 *model = &oc->o->model, *vp = &s->cam->view_proj;
+    const int width = s->width, height = s->height;
     vec3 *P = oc->P;
     uint32_t i;
     for (i = lo; i < hi; i++) {
-        gvert *v = &oc->gv[i];
-        ghot *h = &oc->hot[i];
+        vec4 *c = &oc->clip[i];
+        unsigned out;
+        uint64_t key;
         vec4 p;
         P[i] = m4_point(model, m->pos[i]);
         p.x = P[i].x; p.y = P[i].y; p.z = P[i].z; p.w = 1.0f;
-        v->clip = m4_apply(vp, p);
-        h->out = (uint16_t)clip_outcode(v->clip);
-        h->need = 0;
-        h->cx = h->cy = 0;
-        if (!(h->out & CLIP_CUT)) {
-            int32_t x, y;
-            screen_xy(oc, v->clip, &x, &y);
-            h->cx = ras_centre_in(x, s->width);
-            h->cy = ras_centre_in(y, s->height);
+        *c = m4_apply(vp, p);
+        out = clip_outcode(*c);
+        key = (uint64_t)out << KEY_OUT;
+        if (!(out & CLIP_CUT)) {
+            double x, y;
+            screen_pos(oc, *c, 1.0 / c->w, &x, &y);
+            key |= (uint64_t)ras_snap_centre(x, width) << KEY_X |
+                   (uint64_t)ras_snap_centre(y, height) << KEY_Y;
         }
-        v->rv[0] = v->rv[1] = NO_VERT;
-        v->lit = 0;
+        oc->hot[i].key = key;
     }
 }
 
 /* The unit world normal of vertex vi, made the first time a drawn
  * polygon needs it: at small sizes most vertices of a fine mesh are
  * never drawn. */
-static vec3 vertex_normal(const obj_ctx *oc, uint32_t vi)
+static inline vec3 vertex_normal(const obj_ctx *oc, uint32_t vi)
 {
     gvert *v = &oc->gv[vi];
     const mesh *m = oc->o->mesh;
@@ -155,7 +180,7 @@ static vec3 vertex_normal(const obj_ctx *oc, uint32_t vi)
 
 /* The Gouraud colour of vertex vi lit with N (variant 0) or -N (1),
  * evaluated the first time a drawn polygon needs it. */
-static vec3 vertex_colour(const obj_ctx *oc, uint32_t vi, int variant)
+static inline vec3 vertex_colour(const obj_ctx *oc, uint32_t vi, int variant)
 {
     gvert *v = &oc->gv[vi];
     if (!(v->lit & (1u << variant))) {
@@ -198,31 +223,33 @@ static void carry(const obj_ctx *oc, uint32_t vi, int variant, float *a)
     }
 }
 
-/* The raster vertex of clip position c: its screen position, depth key,
- * and the carried attributes a[], weighted for perspective-correct
- * interpolation. */
-static ras_vert project(const obj_ctx *oc, vec4 c, const float *a)
+/* Makes *r the raster vertex of clip position c: its screen position
+ * snapped to the raster's grid, depth key, and the carried attributes
+ * a[], weighted for perspective-correct interpolation. */
+static void project(const obj_ctx *oc, vec4 c, const float *a, ras_vert *r)
 {
     const geo_setup *s = oc->s;
-    float q = s->perspective_correct ? (float)(1.0 / c.w) : 1.0f;
-    ras_vert r;
+    double iw = 1.0 / c.w, x, y;
+    float q = s->perspective_correct ? (float)iw : 1.0f;
     int k;
-    memset(&r, 0, sizeof r);
-    screen_xy(oc, c, &r.x, &r.y);
-    r.a[ATTR_DEPTH] = cam_depth_key(s->cam, c);
-    r.a[ATTR_WEIGHT] = q;
-    for (k = ATTR_CARRIED; k < oc->lay.count; k++) r.a[k] = a[k - ATTR_CARRIED] * q;
-    return r;
+    memset(r, 0, sizeof *r);
+    screen_pos(oc, c, iw, &x, &y);
+    r->x = ras_snap(x);
+    r->y = ras_snap(y);
+    r->a[ATTR_DEPTH] = cam_depth_key(s->cam, c);
+    r->a[ATTR_WEIGHT] = q;
+    for (k = ATTR_CARRIED; k < oc->lay.count; k++) r->a[k] = a[k - ATTR_CARRIED] * q;
 }
 
-/* Appends r; returns its index, or -1 when out of memory or when the
- * index would not fit the 32-bit corner indices. */
-static int64_t push_vert(geo_frame *g, ras_vert r)
+/* Appends the raster vertex of clip position c carrying a[] (project);
+ * returns its index, or -1 when out of memory or when the index would
+ * not fit the 32-bit corner indices. */
+static int64_t push_vert(geo_frame *g, const obj_ctx *oc, vec4 c, const float *a)
 {
     ras_vert *v = arr_grow(g->verts, &g->cap_verts, g->nverts + 1, sizeof *v);
     if (!v || g->nverts >= NO_VERT) return -1;
     g->verts = v;
-    g->verts[g->nverts] = r;
+    project(oc, c, a, &g->verts[g->nverts]);
     return (int64_t)g->nverts++;
 }
 
@@ -242,7 +269,7 @@ static int64_t vertex_rv(geo_frame *g, obj_ctx *oc, uint32_t vi, int var)
         float a[ATTR_CLIP_MAX];
         int64_t r;
         carry(oc, vi, var, a);
-        if ((r = push_vert(g, project(oc, v->clip, a))) < 0) return -1;
+        if ((r = push_vert(g, oc, oc->clip[vi], a)) < 0) return -1;
         v->rv[var] = (uint32_t)r;
     }
     return v->rv[var];
@@ -289,7 +316,8 @@ static int reserve_index(geo_frame *g, size_t need)
  * being emitted, and its origin when asked; -1 when out of memory or past
  * the 32-bit corner offsets. Textured polygons ask for row gradients. Its
  * rows are the caller's to fill. */
-static int push_poly(geo_frame *g, const obj_ctx *oc, size_t first, size_t n, int64_t tag)
+static inline int push_poly(geo_frame *g, const obj_ctx *oc, size_t first, size_t n,
+                            int64_t tag)
 {
     ras_poly *p = arr_grow(g->polys, &g->cap_polys, g->npolys + 1, sizeof *p);
     void *tmp;
@@ -315,17 +343,20 @@ static int emit_direct(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t 
                        int flip, int64_t tag)
 {
     size_t first = g->nindex;
-    uint32_t i;
-    if (reserve_index(g, first + n)) return -1;
+    int var = variant(oc, flip);
     int32_t y0 = INT32_MAX, y1 = INT32_MIN, *rows;
+    uint32_t i, *corner;
+    if (reserve_index(g, first + n)) return -1;
+    corner = g->index + first; /* making vertices does not move it */
     for (i = 0; i < n; i++) {
-        int64_t r = vertex_rv(g, oc, idx[i], variant(oc, flip));
-        int32_t cy = oc->hot[idx[i]].cy;
+        int64_t r = vertex_rv(g, oc, idx[i], var);
+        int32_t cy = key_cy(oc->hot[idx[i]].key);
         if (r < 0) return -1;
-        g->index[g->nindex++] = (uint32_t)r;
+        corner[i] = (uint32_t)r;
         y0 = cy < y0 ? cy : y0;
         y1 = cy > y1 ? cy : y1;
     }
+    g->nindex = first + n;
     if (push_poly(g, oc, first, n, tag)) return -1;
     /* the rows ras_poly_rows would find: its box holds a centre (the
      * face was classified drawn), and the corners' clamped centres bound
@@ -352,7 +383,7 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     in = g->cbuf;
     out = in + cap;
     for (i = 0; i < n; i++) {
-        in[i].pos = oc->gv[idx[i]].clip;
+        in[i].pos = oc->clip[idx[i]];
         carry(oc, idx[i], var, in[i].a);
     }
     m = clip_polygon(in, (int)n, attr_clip_count(&oc->lay), out, out + cap);
@@ -366,7 +397,7 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
     rin.width = oc->s->width;
     rin.height = oc->s->height;
     for (j = 0; j < m; j++) {
-        int64_t r = push_vert(g, project(oc, out[j].pos, out[j].a));
+        int64_t r = push_vert(g, oc, out[j].pos, out[j].a);
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
@@ -387,7 +418,7 @@ static unsigned outside_code(const obj_ctx *oc, const uint32_t *idx, uint32_t n,
     uint32_t i;
     int behind = 1;
     for (i = 0; i < n && behind && !(all & CLIP_SIDES); i++)
-        behind = oc->gv[idx[i]].clip.w <= 0.0f;
+        behind = oc->clip[idx[i]].w <= 0.0f;
     return behind ? FACE_OUTSIDE : FACE_NEAR_FAR;
 }
 
@@ -397,100 +428,130 @@ static unsigned outside_code(const obj_ctx *oc, const uint32_t *idx, uint32_t n,
  * origin: against such a float sum it decides the facing differently only
  * for faces seen almost exactly edge-on, and changes a flat normal in its
  * last bits. */
-static void face_frame(const obj_ctx *oc, const uint32_t *idx, uint32_t n, vec3 *cen, vec3 *nrm)
+static inline void face_frame_n(const vec3 *P, const uint32_t *idx, uint32_t n, vec3 *cen,
+                                vec3 *nrm)
 {
     vec3 c = v3(0, 0, 0);
     uint32_t i;
-    for (i = 0; i < n; i++) c = v3_add(c, oc->P[idx[i]]);
-    *nrm = mesh_newell(oc->P, idx, n);
+    for (i = 0; i < n; i++) c = v3_add(c, P[idx[i]]);
+    *nrm = mesh_newell(P, idx, n);
     *cen = v3_scale(c, 1.0f / (float)n);
 }
 
-/* Classifies face f of the object: rejected, culled or drawn (FACE_*).
+/* face_frame_n, made for a constant 3 when the face is a triangle (most
+ * faces of a mesh file are), which unrolls the centroid's sum. */
+static void face_frame(const obj_ctx *oc, const uint32_t *idx, uint32_t n, vec3 *cen, vec3 *nrm)
+{
+    if (n == 3) face_frame_n(oc->P, idx, 3, cen, nrm);
+    else face_frame_n(oc->P, idx, n, cen, nrm);
+}
+
+/* Classifies the face of n corners idx of the object, whose keys are
+ * hot: rejected, culled or drawn (FACE_*).
  * The facing test is the sign of the world-space Newell normal against
  * the direction to the viewer, which stays right for faces crossing the
  * near plane. Reads only the object's vertices: faces can be classified
  * on threads. */
-static unsigned classify_face(const obj_ctx *oc, uint32_t f)
+static unsigned classify_face(const obj_ctx *oc, const ghot *hot, const uint32_t *idx,
+                              uint32_t n)
 {
-    const mesh *m = oc->o->mesh;
-    const uint32_t *idx = m->index + m->face_start[f];
-    uint32_t n = m->face_start[f + 1] - m->face_start[f], i;
-    const ghot *h;
+    uint64_t k0, all, any, diff = 0;
+    uint32_t i;
     vec3 nrm, cen;
-    unsigned all, any;
-    int32_t x0, x1, y0, y1;
     int front;
     if (n < 3) return FACE_SKIP;
-    /* The outcodes, and the box of the corners' sample centres: the box
-     * of the corners holds a centre when this one is not empty, which at
-     * small sizes most faces of a fine mesh are not, costing nothing more
-     * once rejected here (the box of a face needing clipping is not
-     * looked at). */
-    h = &oc->hot[idx[0]];
-    all = any = h->out;
-    x0 = x1 = h->cx;
-    y0 = y1 = h->cy;
+    /* The outcodes, and whether the box of the corners' sample centres
+     * is empty: the box of the corners holds a centre when this one is
+     * not, which it is when every corner has the same column centre or
+     * the same row centre. At small sizes most faces of a fine mesh are
+     * rejected so, costing nothing more (the box of a face needing
+     * clipping is not looked at). */
+    k0 = all = any = hot[idx[0]].key;
     for (i = 1; i < n; i++) {
-        h = &oc->hot[idx[i]];
-        all &= h->out;
-        any |= h->out;
-        x0 = h->cx < x0 ? h->cx : x0;
-        x1 = h->cx > x1 ? h->cx : x1;
-        y0 = h->cy < y0 ? h->cy : y0;
-        y1 = h->cy > y1 ? h->cy : y1;
+        uint64_t k = hot[idx[i]].key;
+        all &= k;
+        any |= k;
+        diff |= k ^ k0;
     }
-    if (all & CLIP_VIEW) return outside_code(oc, idx, n, all);
-    if (!(any & CLIP_CUT) && !(x0 < x1 && y0 < y1)) return FACE_SKIP;
+    if (key_out(all) & CLIP_VIEW) return outside_code(oc, idx, n, key_out(all));
+    if (!(key_out(any) & CLIP_CUT) && (!(diff & KEY_XMASK) || !(diff & KEY_YMASK)))
+        return FACE_SKIP;
     face_frame(oc, idx, n, &cen, &nrm);
     front = v3_dot(nrm, cam_toward_viewer(oc->s->cam, cen)) > 0.0f;
     if ((oc->s->cull == CULL_BACK && !front) || (oc->s->cull == CULL_FRONT && front))
         return FACE_CULLED;
     return FACE_DRAW | (!front && oc->mat->two_sided ? FACE_FLIP : 0u) |
-           (any & CLIP_CUT ? FACE_CUT : 0u);
+           (key_out(any) & CLIP_CUT ? FACE_CUT : 0u);
 }
 
 /* Classifies faces [lo, hi) of the object into oc->fcode. */
 static void classify_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
-    uint32_t f;
-    for (f = lo; f < hi; f++) oc->fcode[f] = (uint8_t)classify_face(oc, f);
+    /* locals, which the stores of the codes (bytes, which may alias
+     * anything) cannot change */
+    const uint32_t *start = oc->o->mesh->face_start, *index = oc->o->mesh->index;
+    const ghot *hot = oc->hot;
+    uint8_t *fcode = oc->fcode;
+    uint32_t f, a = start[lo], b;
+    for (f = lo; f < hi; f++, a = b) {
+        b = start[f + 1];
+        fcode[f] = (uint8_t)classify_face(oc, hot, index + a, b - a);
+    }
+}
+
+/* The first face from f on, before n, that the classifying pass did not
+ * skip: FACE_SKIP is 0, so a word of 8 skipped faces is passed over at
+ * once (at small sizes most faces of a fine mesh are skipped). */
+static uint32_t next_face(const uint8_t *fcode, uint32_t f, uint32_t n)
+{
+    uint64_t w;
+    while (f < n && fcode[f] == FACE_SKIP) {
+        if (f + 8 <= n && (memcpy(&w, fcode + f, sizeof w), w == 0)) f += 8;
+        else f++;
+    }
+    return f;
 }
 
 /* Marks the corners of the object's drawn faces with the variant they
  * are drawn in, for light_range. */
 static void mark_needed(obj_ctx *oc)
 {
-    const mesh *m = oc->o->mesh;
-    uint32_t f, i;
-    for (f = 0; f < m->nfaces; f++) {
-        unsigned code = oc->fcode[f];
+    const uint32_t *start = oc->o->mesh->face_start, *index = oc->o->mesh->index;
+    const uint8_t *fcode = oc->fcode;
+    ghot *hot = oc->hot;
+    uint32_t f, i, n = oc->o->mesh->nfaces;
+    for (f = next_face(fcode, 0, n); f < n; f = next_face(fcode, f + 1, n)) {
+        unsigned code = fcode[f];
         if (code & FACE_DRAW) {
-            uint8_t bit = (uint8_t)(1u << variant(oc, (code & FACE_FLIP) != 0));
-            for (i = m->face_start[f]; i < m->face_start[f + 1]; i++)
-                oc->hot[m->index[i]].need |= bit;
+            uint64_t bit = (uint64_t)1 << (KEY_NEED + variant(oc, (code & FACE_FLIP) != 0));
+            uint32_t end = start[f + 1];
+            for (i = start[f]; i < end; i++) hot[index[i]].key |= bit;
         }
     }
 }
 
-/* Makes the unit normal and, when the object's polygons carry a lit
- * colour, the colours of the vertices [lo, hi) of the object that drawn
- * faces use: each vertex's own, so vertices can be lit on threads before
- * the faces are emitted in order. */
+/* Sets up the vertices [lo, hi) of the object that drawn faces use: no
+ * raster vertex yet, the unit normal and, when the object's polygons
+ * carry a lit colour, the colours. Each vertex's own, so vertices can be
+ * lit on threads before the faces are emitted in order. */
 static void light_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
     uint32_t i;
     int v;
     for (i = lo; i < hi; i++) {
-        unsigned need = oc->hot[i].need;
+        unsigned need = (unsigned)(oc->hot[i].key >> KEY_NEED);
+        gvert *gv = &oc->gv[i];
         if (!need) continue;
+        gv->rv[0] = gv->rv[1] = NO_VERT;
+        gv->lit = 0;
         vertex_normal(oc, i);
         for (v = 0; v < 2 && oc->lay.colour != ATTR_NONE; v++)
             if (need & (1u << v)) vertex_colour(oc, i, v);
     }
 }
 
-/* Emits face f of the object as the classifying pass found it: counted
+/* Emits face f of the object as the classifying pass found it (not
+ * skipped, next_face): counted
  * when left out, else lit (flat: its surface, at its centroid), clipped
  * when it must be and appended. */
 static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
@@ -502,7 +563,6 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
     vec3 nrm, cen;
     int flip;
     int64_t tag;
-    if (code == FACE_SKIP) return 0;
     if (!(code & FACE_DRAW)) {
         if (code == FACE_OUTSIDE) g->outside++;
         else if (code == FACE_NEAR_FAR) g->clipped++;
@@ -536,6 +596,7 @@ static void object_ctx(obj_ctx *oc, const scn_frame *f, int i, size_t v, size_t 
     oc->lay = shade_layout(oc->mode, oc->s->want_normal, oc->textured);
     oc->surf[0] = oc->surf[1] = -1;
     oc->P = g->P + v;
+    oc->clip = g->clip + v;
     oc->gv = g->gv + v;
     oc->hot = g->hot + v;
     oc->fcode = g->fcode + fo;
@@ -611,6 +672,7 @@ static int batch_reserve(geo_frame *g, const scn_frame *f, int i0, int i1)
     g->obj_v[i1 - i0] = v;
     g->obj_f[i1 - i0] = fo;
     return ARR_RESERVE(g->gv, g->cap_gv, v + 1, tmp) ||
+           ARR_RESERVE(g->clip, g->cap_clip, v + 1, tmp) ||
            ARR_RESERVE(g->hot, g->cap_hot, v + 1, tmp) ||
            ARR_RESERVE(g->P, g->cap_P, v + 1, tmp) ||
            ARR_RESERVE(g->fcode, g->cap_fcode, fo + 1, tmp) ? -1 : 0;
@@ -636,7 +698,7 @@ static int batch_end(const scn_frame *f, int i0)
 static int emit_batch(geo_frame *g, obj_ctx *oc, const scn_frame *f, int i0, int i1)
 {
     double t0 = clk_ms(), t1;
-    uint32_t k;
+    uint32_t k, n;
     int i;
     if (batch_reserve(g, f, i0, i1)) return -1;
     run_pass(oc, f, i0, i1, 0, transform_range);
@@ -652,7 +714,8 @@ static int emit_batch(geo_frame *g, obj_ctx *oc, const scn_frame *f, int i0, int
     for (i = i0; i < i1; i++) {
         if (!drawn(f, i)) continue;
         object_ctx(oc, f, i, g->obj_v[i - i0], g->obj_f[i - i0]);
-        for (k = 0; k < oc->o->mesh->nfaces; k++)
+        n = oc->o->mesh->nfaces;
+        for (k = next_face(oc->fcode, 0, n); k < n; k = next_face(oc->fcode, k + 1, n))
             if (emit_face(g, oc, k)) return -1;
     }
     g->ms_faces += clk_ms() - t1;
@@ -700,6 +763,7 @@ void geo_free(geo_frame *g)
     mem_free(g->origin);
     mem_free(g->P);
     mem_free(g->gv);
+    mem_free(g->clip);
     mem_free(g->hot);
     mem_free(g->fcode);
     mem_free(g->obj_v);
