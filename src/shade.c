@@ -150,11 +150,11 @@ static vec3 texel(const shade_surf *sf, const ras_span *s, const cursor *c, int 
     d[1] = (float)((s->da[uv + 1] - v * dqx) * r);
     d[2] = (float)((s->dady[uv] - u * dqy) * r);
     d[3] = (float)((s->dady[uv + 1] - v * dqy) * r);
-    tex_sample(sf->mat->texture, &sf->mat->sampler, (float)u, (float)v, d[0], d[1], d[2], d[3], rgb);
+    f->lod = tex_sample(sf->mat->texture, &sf->mat->sampler, (float)u, (float)v, d[0], d[1],
+                        d[2], d[3], rgb);
     f->textured = true;
     f->u = (float)u;
     f->v = (float)v;
-    f->lod = tex_lod(sf->mat->texture, d[0], d[1], d[2], d[3]);
     f->T = v3(rgb[0], rgb[1], rgb[2]);
     return f->T;
 }

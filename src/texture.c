@@ -2,6 +2,7 @@
  * choice of decoder (texture_png.c, texture_exr.c). Coordinates are worked
  * in double so that hand-worked values come out exact and a huge u cannot
  * reach an integer conversion. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -147,10 +148,10 @@ static const tex_level *level_of(const tex *t, int level)
     return &t->level[level < 0 ? 0 : level >= t->levels ? t->levels - 1 : level];
 }
 
-/* Texel (i, j) with j counted from the bottom row. */
-static const float *texel(const tex_level *l, int i, int j)
+/* Row j of l, j counted from the bottom row. */
+static const float *row_of(const tex_level *l, int j)
 {
-    return l->rgb + 3 * ((size_t)(l->height - 1 - j) * (size_t)l->width + (size_t)i);
+    return l->rgb + 3 * (size_t)(l->height - 1 - j) * (size_t)l->width;
 }
 
 /* u brought into [0, 1] (repeat: [0, 1), give or take a rounding to 1,
@@ -163,41 +164,47 @@ static double unit_coord(double u, tex_wrap wrap)
     return u - floor(u);
 }
 
-/* Index i of a side of n texels, tiled or held at the edges. */
+/* Index i of a side of n texels, tiled or held at the edges. A unit
+ * coordinate's indices lie within -1 .. n, one step from the side at
+ * most, so tiling needs no division. */
 static int wrap_index(int i, int n, tex_wrap wrap)
 {
-    if (wrap == TEX_CLAMP) return i < 0 ? 0 : i >= n ? n - 1 : i;
-    i %= n;
-    return i < 0 ? i + n : i;
+    if (i < 0) return wrap == TEX_CLAMP ? 0 : n - 1;
+    if (i >= n) return wrap == TEX_CLAMP ? n - 1 : 0;
+    return i;
 }
 
 void tex_nearest(const tex *t, int level, float u, float v, tex_wrap wrap,
                  float rgb[3])
 {
     const tex_level *l = level_of(t, level);
-    int i = wrap_index((int)floor(unit_coord(u, wrap) * l->width), l->width, wrap);
-    int j = wrap_index((int)floor(unit_coord(v, wrap) * l->height), l->height, wrap);
-    memcpy(rgb, texel(l, i, j), 3 * sizeof *rgb);
+    int i = wrap_index((int)(unit_coord(u, wrap) * l->width), l->width, wrap);
+    int j = wrap_index((int)(unit_coord(v, wrap) * l->height), l->height, wrap);
+    memcpy(rgb, row_of(l, j) + 3 * (size_t)i, 3 * sizeof *rgb);
 }
 
-/* The two texels around coordinate u along a side of n, and how far u is
- * from the first one's centre towards the second's. */
+/* The two texels around unit coordinate u along a side of n, and how far
+ * u is from the first one's centre towards the second's. x is at least
+ * -0.5, so its floor is -1 below 0 and its truncation from there on. */
 static double lerp_pair(double u, int n, tex_wrap wrap, int pair[2])
 {
-    double x = unit_coord(u, wrap) * n - 0.5, i = floor(x);
-    pair[0] = wrap_index((int)i, n, wrap);
-    pair[1] = wrap_index((int)i + 1, n, wrap);
+    double x = u * n - 0.5;
+    int i = x < 0.0 ? -1 : (int)x;
+    pair[0] = wrap_index(i, n, wrap);
+    pair[1] = wrap_index(i + 1, n, wrap);
     return x - i;
 }
 
+/* Bilinear on level l at unit coordinates (u, v). */
 static void bilinear_at(const tex_level *l, double u, double v, tex_wrap wrap,
                         float rgb[3])
 {
     int ix[2], jy[2], c;
     double fx = lerp_pair(u, l->width, wrap, ix);
     double fy = lerp_pair(v, l->height, wrap, jy);
-    const float *a = texel(l, ix[0], jy[0]), *b = texel(l, ix[1], jy[0]);
-    const float *d = texel(l, ix[0], jy[1]), *e = texel(l, ix[1], jy[1]);
+    const float *r0 = row_of(l, jy[0]), *r1 = row_of(l, jy[1]);
+    const float *a = r0 + 3 * ix[0], *b = r0 + 3 * ix[1];
+    const float *d = r1 + 3 * ix[0], *e = r1 + 3 * ix[1];
     for (c = 0; c < 3; c++) {
         double lo = a[c] + fx * (b[c] - a[c]), hi = d[c] + fx * (e[c] - d[c]);
         rgb[c] = (float)(lo + fy * (hi - lo));
@@ -207,9 +214,10 @@ static void bilinear_at(const tex_level *l, double u, double v, tex_wrap wrap,
 void tex_bilinear(const tex *t, int level, float u, float v, tex_wrap wrap,
                   float rgb[3])
 {
-    bilinear_at(level_of(t, level), u, v, wrap, rgb);
+    bilinear_at(level_of(t, level), unit_coord(u, wrap), unit_coord(v, wrap), wrap, rgb);
 }
 
+/* Trilinear at unit coordinates (u, v). */
 static void trilinear_at(const tex *t, float lambda, double u, double v,
                          tex_wrap wrap, float rgb[3])
 {
@@ -220,7 +228,7 @@ static void trilinear_at(const tex *t, float lambda, double u, double v,
         bilinear_at(&t->level[lambda > 0.0f ? last : 0], u, v, wrap, rgb);
         return;
     }
-    k = (int)floorf(lambda);
+    k = (int)lambda;
     f = (double)lambda - k;
     bilinear_at(&t->level[k], u, v, wrap, below);
     bilinear_at(&t->level[k + 1], u, v, wrap, above);
@@ -230,7 +238,7 @@ static void trilinear_at(const tex *t, float lambda, double u, double v,
 void tex_trilinear(const tex *t, float lambda, float u, float v,
                    tex_wrap wrap, float rgb[3])
 {
-    trilinear_at(t, lambda, u, v, wrap, rgb);
+    trilinear_at(t, lambda, unit_coord(u, wrap), unit_coord(v, wrap), wrap, rgb);
 }
 
 /* The lengths in level-0 texels of the footprint's two sides. */
@@ -242,11 +250,41 @@ static void footprint(const tex *t, float dudx, float dvdx, float dudy,
     *along_y = hypot(dudy * w, dvdy * h);
 }
 
-float tex_lod(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
+/* tex_lod as its definition has it. */
+static float lod_exact(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
 {
     double lx, ly;
     footprint(t, dudx, dvdx, dudy, dvdy, &lx, &ly);
     return (float)log2(fmax(lx, ly));
+}
+
+/* How far (over 1 + |lod|) the two ways of working out a level of detail
+ * may be apart: lod_exact's hypot and log2 are within an ulp or two of
+ * the true values, and so is half log2 of the squared length; 1e-12 is a
+ * thousand times what they add up to. */
+static const double lod_slack = 1e-12;
+
+/* Half log2 of the longer side's squared length, which is one log2 and no
+ * hypot. The squares of a float times a side neither overflow nor
+ * underflow a double, so with finite derivatives this is within
+ * lod_slack of lod_exact's value, and where that whole interval rounds
+ * to one float, that float is lod_exact's. Otherwise (a value near a
+ * float's rounding boundary or near 0, or a non-finite or empty
+ * footprint) lod_exact decides. */
+float tex_lod(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
+{
+    double w = t->level[0].width, h = t->level[0].height;
+    double a = dudx * w, b = dvdx * h, c = dudy * w, d = dvdy * h;
+    double sx = a * a + b * b, sy = c * c + d * d, lod, slack;
+    float near;
+    if (!(sx <= DBL_MAX && sy <= DBL_MAX && (sx > 0.0 || sy > 0.0)))
+        return lod_exact(t, dudx, dvdx, dudy, dvdy);
+    lod = 0.5 * log2(sx > sy ? sx : sy);
+    slack = lod_slack * (1.0 + fabs(lod));
+    near = (float)lod;
+    if ((float)(lod - slack) != near || (float)(lod + slack) != near)
+        return lod_exact(t, dudx, dvdx, dudy, dvdy);
+    return near;
 }
 
 /* N = min(ceil(major / minor), max_probes): a footprint with no width
@@ -259,9 +297,11 @@ static int probe_count(double major, double minor, int max_probes)
     return ratio < max_probes ? (int)ratio : max_probes;
 }
 
-void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
-                     float dvdy, int max_probes, float u, float v,
-                     tex_wrap wrap, float rgb[3])
+/* tex_anisotropic with its footprint's level of detail lod (tex_lod)
+ * already known. */
+static void anisotropic_at(const tex *t, float lod, float dudx, float dvdx, float dudy,
+                           float dvdy, int max_probes, float u, float v,
+                           tex_wrap wrap, float rgb[3])
 {
     double lx, ly, du, dv, sum[3] = {0, 0, 0};
     float lambda, probe[3];
@@ -269,7 +309,7 @@ void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
     footprint(t, dudx, dvdx, dudy, dvdy, &lx, &ly);
     n = probe_count(fmax(lx, ly), fmin(lx, ly), max_probes);
     if (n == 1) {
-        trilinear_at(t, tex_lod(t, dudx, dvdx, dudy, dvdy), u, v, wrap, rgb);
+        trilinear_at(t, lod, unit_coord(u, wrap), unit_coord(v, wrap), wrap, rgb);
         return;
     }
     du = lx >= ly ? dudx : dudy;
@@ -277,16 +317,26 @@ void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
     lambda = (float)log2(fmax(lx, ly) / n);
     for (k = 0; k < n; k++) {
         double at = (k + 0.5) / n - 0.5;
-        trilinear_at(t, lambda, u + at * du, v + at * dv, wrap, probe);
+        trilinear_at(t, lambda, unit_coord(u + at * du, wrap), unit_coord(v + at * dv, wrap),
+                     wrap, probe);
         for (c = 0; c < 3; c++) sum[c] += probe[c];
     }
     for (c = 0; c < 3; c++) rgb[c] = (float)(sum[c] / n);
 }
 
-void tex_sample(const tex *t, const tex_sampler *s, float u, float v,
-                float dudx, float dvdx, float dudy, float dvdy,
-                float rgb[3])
+void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
+                     float dvdy, int max_probes, float u, float v,
+                     tex_wrap wrap, float rgb[3])
 {
+    anisotropic_at(t, tex_lod(t, dudx, dvdx, dudy, dvdy), dudx, dvdx, dudy, dvdy, max_probes,
+                   u, v, wrap, rgb);
+}
+
+float tex_sample(const tex *t, const tex_sampler *s, float u, float v,
+                 float dudx, float dvdx, float dudy, float dvdy,
+                 float rgb[3])
+{
+    float lod = tex_lod(t, dudx, dvdx, dudy, dvdy);
     switch (s->filter) {
     case TEX_NEAREST:
         tex_nearest(t, 0, u, v, s->wrap, rgb);
@@ -295,10 +345,11 @@ void tex_sample(const tex *t, const tex_sampler *s, float u, float v,
         tex_bilinear(t, 0, u, v, s->wrap, rgb);
         break;
     case TEX_TRILINEAR:
-        tex_trilinear(t, tex_lod(t, dudx, dvdx, dudy, dvdy), u, v, s->wrap, rgb);
+        tex_trilinear(t, lod, u, v, s->wrap, rgb);
         break;
     case TEX_ANISOTROPIC:
-        tex_anisotropic(t, dudx, dvdx, dudy, dvdy, s->max_probes, u, v, s->wrap, rgb);
+        anisotropic_at(t, lod, dudx, dvdx, dudy, dvdy, s->max_probes, u, v, s->wrap, rgb);
         break;
     }
+    return lod;
 }

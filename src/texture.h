@@ -107,9 +107,10 @@ void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
                      tex_wrap wrap, float rgb[3]);
 
 /* The shader's one call: the filter, wrap and probes of s at (u, v) with
- * the pixel's derivatives (nearest and bilinear do not need them). */
-void tex_sample(const tex *t, const tex_sampler *s, float u, float v,
-                float dudx, float dvdx, float dudy, float dvdy,
-                float rgb[3]);
+ * the pixel's derivatives (nearest and bilinear do not need them).
+ * Returns their tex_lod, which the lod view and the probe show. */
+float tex_sample(const tex *t, const tex_sampler *s, float u, float v,
+                 float dudx, float dvdx, float dudy, float dvdy,
+                 float rgb[3]);
 
 #endif

@@ -416,6 +416,43 @@ START_TEST(lod_is_log2_of_the_longer_footprint_side)
 }
 END_TEST
 
+/* The next of a fixed sequence of pseudo-random numbers in [0, 1). */
+static double next_unit(uint32_t *state)
+{
+    *state = *state * 1664525u + 1013904223u;
+    return (*state >> 8) / 16777216.0;
+}
+
+START_TEST(lod_is_bit_for_bit_its_definition)
+{
+    /* footprints of every size, many within a rounding of one texel
+     * (lod near 0, where the float steps are finest) */
+    static const float zero[64 * 32];
+    tex *t = grey_exr("lod_bits.exr", 64, 32, zero);
+    uint32_t state = 1;
+    int k, c;
+    for (k = 0; k < 300000; k++) {
+        float d[4];
+        float got, want;
+        for (c = 0; c < 4; c++) {
+            double side = c % 2 ? 32 : 64, r = next_unit(&state) * 2 - 1;
+            if (k % 3 == 0)
+                d[c] = (float)(r * ldexp(1.0, -(int)(next_unit(&state) * 20)));
+            else if (k % 3 == 1 || c > 0)
+                d[c] = (float)(r / side);
+            else
+                d[c] = (float)((1 + r * 1e-5) / side);
+        }
+        if (k % 3 == 2) d[1] = d[2] = d[3] = d[1] * 1e-3f;
+        got = tex_lod(t, d[0], d[1], d[2], d[3]);
+        want = (float)log2(fmax(hypot(d[0] * 64.0, d[1] * 32.0), hypot(d[2] * 64.0, d[3] * 32.0)));
+        ck_assert_msg(memcmp(&got, &want, sizeof got) == 0, "%a %a %a %a: lod %a, not %a", d[0],
+                      d[1], d[2], d[3], got, want);
+    }
+    tex_free(t);
+}
+END_TEST
+
 /* 64 x 64, columns alternately black and white (white at odd x). */
 static tex *stripes(void)
 {
@@ -952,6 +989,7 @@ int main(void)
     ts_add(s, "trilinear_blends_two_levels", trilinear_blends_two_levels, 0);
     ts_add(s, "trilinear_below_zero_is_bilinear_past_the_end_is_the_last",
            trilinear_below_zero_is_bilinear_past_the_end_is_the_last, 0);
+    ts_add(s, "lod_is_bit_for_bit_its_definition", lod_is_bit_for_bit_its_definition, 0);
     ts_add(s, "lod_is_log2_of_the_longer_footprint_side",
            lod_is_log2_of_the_longer_footprint_side, 0);
     ts_add(s, "anisotropic_with_one_probe_is_trilinear",
