@@ -159,9 +159,12 @@ static const float *row_of(const tex_level *l, int j)
  * small enough for an int. */
 static double unit_coord(double u, tex_wrap wrap)
 {
+    double whole;
     if (!isfinite(u)) u = 0.0;
     if (wrap == TEX_CLAMP) return u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
-    return u - floor(u);
+    if (!(fabs(u) < 0x1p52)) return 0.0; /* from 2^52 on every double is whole */
+    whole = (double)(long long)u; /* u's floor, or that plus 1 below 0 */
+    return u - (whole > u ? whole - 1.0 : whole);
 }
 
 /* Index i of a side of n texels, tiled or held at the edges. A unit
@@ -186,7 +189,7 @@ void tex_nearest(const tex *t, int level, float u, float v, tex_wrap wrap,
 /* The two texels around unit coordinate u along a side of n, and how far
  * u is from the first one's centre towards the second's. x is at least
  * -0.5, so its floor is -1 below 0 and its truncation from there on. */
-static double lerp_pair(double u, int n, tex_wrap wrap, int pair[2])
+static inline double lerp_pair(double u, int n, tex_wrap wrap, int pair[2])
 {
     double x = u * n - 0.5;
     int i = x < 0.0 ? -1 : (int)x;
@@ -195,20 +198,27 @@ static double lerp_pair(double u, int n, tex_wrap wrap, int pair[2])
     return x - i;
 }
 
+/* One channel of a bilinear blend: a to b across, d to e across, the two
+ * rows blended up. */
+static inline float blend4(float a, float b, float d, float e, double fx, double fy)
+{
+    double lo = a + fx * (b - a), hi = d + fx * (e - d);
+    return (float)(lo + fy * (hi - lo));
+}
+
 /* Bilinear on level l at unit coordinates (u, v). */
 static void bilinear_at(const tex_level *l, double u, double v, tex_wrap wrap,
                         float rgb[3])
 {
-    int ix[2], jy[2], c;
+    int ix[2], jy[2];
     double fx = lerp_pair(u, l->width, wrap, ix);
     double fy = lerp_pair(v, l->height, wrap, jy);
     const float *r0 = row_of(l, jy[0]), *r1 = row_of(l, jy[1]);
     const float *a = r0 + 3 * ix[0], *b = r0 + 3 * ix[1];
     const float *d = r1 + 3 * ix[0], *e = r1 + 3 * ix[1];
-    for (c = 0; c < 3; c++) {
-        double lo = a[c] + fx * (b[c] - a[c]), hi = d[c] + fx * (e[c] - d[c]);
-        rgb[c] = (float)(lo + fy * (hi - lo));
-    }
+    rgb[0] = blend4(a[0], b[0], d[0], e[0], fx, fy);
+    rgb[1] = blend4(a[1], b[1], d[1], e[1], fx, fy);
+    rgb[2] = blend4(a[2], b[2], d[2], e[2], fx, fy);
 }
 
 void tex_bilinear(const tex *t, int level, float u, float v, tex_wrap wrap,
@@ -345,7 +355,7 @@ float tex_sample(const tex *t, const tex_sampler *s, float u, float v,
         tex_bilinear(t, 0, u, v, s->wrap, rgb);
         break;
     case TEX_TRILINEAR:
-        tex_trilinear(t, lod, u, v, s->wrap, rgb);
+        trilinear_at(t, lod, unit_coord(u, s->wrap), unit_coord(v, s->wrap), s->wrap, rgb);
         break;
     case TEX_ANISOTROPIC:
         anisotropic_at(t, lod, dudx, dvdx, dudy, dvdy, s->max_probes, u, v, s->wrap, rgb);
