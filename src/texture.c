@@ -109,12 +109,38 @@ static void box_level(const tex_level *src, const tex_level *dst)
     }
 }
 
+/* box_level where both sides halve exactly: each texel is the mean of
+ * its 2 x 2, summed in box_level's order. Every weight there is 1/4, and
+ * scaling by a power of 2 commutes with each rounding (a texel is finite,
+ * a float, so nothing underflows a double), so the sum of the texels
+ * times 1/4 is box_level's sum bit for bit; the sum starts from +0 as
+ * box_level's does, which makes -0 texels +0 as there. */
+static void box_half(const tex_level *src, const tex_level *dst)
+{
+    size_t row = 3 * (size_t)src->width;
+    int x, y, c;
+    for (y = 0; y < dst->height; y++) {
+        const float *in = src->rgb + 2 * (size_t)y * row;
+        float *out = dst->rgb + 3 * (size_t)y * (size_t)dst->width;
+        for (x = 0; x < dst->width; x++, in += 6, out += 3)
+            for (c = 0; c < 3; c++)
+                out[c] = (float)(0.25 * ((((0.0 + in[c]) + in[c + 3]) + in[row + c]) +
+                                         in[row + c + 3]));
+    }
+}
+
 /* Rows are top-down, but splitting a side into n equal spans is the same
  * from either end, so the filter needs no flip. */
 static void build_mips(tex *t)
 {
     int k;
-    for (k = 1; k < t->levels; k++) box_level(&t->level[k - 1], &t->level[k]);
+    for (k = 1; k < t->levels; k++) {
+        const tex_level *src = &t->level[k - 1], *dst = &t->level[k];
+        if (src->width == 2 * dst->width && src->height == 2 * dst->height)
+            box_half(src, dst);
+        else
+            box_level(src, dst);
+    }
 }
 
 /* The PNG signature and the OpenEXR magic number 20000630, little-endian. */

@@ -131,20 +131,29 @@ static float *sample_values(int bits, int srgb)
     return value;
 }
 
+/* The sample value at p, of 1 byte or 2 big-endian ones. */
+static inline unsigned sample_at(const png_byte *p, int bytes)
+{
+    return bytes == 2 ? (unsigned)p[0] << 8 | p[1] : p[0];
+}
+
 /* Level 0 from the decoded rows: the first three samples of each pixel
- * (RGB after the expansion; a fourth, alpha, is skipped), big-endian when
- * 16 bits. */
+ * (RGB after the expansion; a fourth, alpha, is skipped). */
 static void png_to_level(const png_job *j, int channels, int bytes)
 {
     const tex_level *l = &j->t->level[0];
+    const float *value = j->value;
+    size_t step = (size_t)channels * (size_t)bytes;
     float *out = l->rgb;
-    int x, y, c;
-    for (y = 0; y < l->height; y++)
-        for (x = 0; x < l->width; x++)
-            for (c = 0; c < 3; c++) {
-                const png_byte *p = j->rows[y] + ((size_t)x * channels + c) * bytes;
-                *out++ = j->value[bytes == 2 ? p[0] << 8 | p[1] : p[0]];
-            }
+    int x, y;
+    for (y = 0; y < l->height; y++) {
+        const png_byte *p = j->rows[y];
+        for (x = 0; x < l->width; x++, p += step, out += 3) {
+            out[0] = value[sample_at(p, bytes)];
+            out[1] = value[sample_at(p + bytes, bytes)];
+            out[2] = value[sample_at(p + 2 * bytes, bytes)];
+        }
+    }
 }
 
 /* Everything libpng does, under png_decode's setjmp: palette and grey

@@ -366,6 +366,31 @@ START_TEST(box_filter_of_seven_covers_seven_thirds)
 }
 END_TEST
 
+START_TEST(box_filter_of_even_sides_is_the_mean_of_each_two_by_two)
+{
+    /* 4 x 2: level 1 is 2 x 1, each texel the sum of a quarter of each
+     * of its four, in double, then a float: the left one's sum rounds,
+     * the right one's four -0 make +0 */
+    static const float v[8] = {0.1f, 1e-30f, -0.0f, -0.0f, 7e7f, 1.7f, -0.0f, -0.0f};
+    tex *t = grey_exr("even.exr", 4, 2, v);
+    int i;
+    ck_assert_int_eq(t->level[1].width, 2);
+    ck_assert_int_eq(t->level[1].height, 1);
+    for (i = 0; i < 2; i++) {
+        double sum = 0.0;
+        float want, got = t->level[1].rgb[3 * i];
+        sum += 0.25 * v[2 * i];
+        sum += 0.25 * v[2 * i + 1];
+        sum += 0.25 * v[4 + 2 * i];
+        sum += 0.25 * v[4 + 2 * i + 1];
+        want = (float)sum;
+        ck_assert_msg(memcmp(&got, &want, sizeof got) == 0, "texel %d: %a, not %a", i, got,
+                      want);
+    }
+    tex_free(t);
+}
+END_TEST
+
 START_TEST(trilinear_blends_two_levels)
 {
     /* at the bottom-left centre level 0 gives 1, level 1 the mean 3.75 */
@@ -986,6 +1011,8 @@ int main(void)
            box_filter_weighs_odd_sizes_by_overlap, 0);
     ts_add(s, "box_filter_of_seven_covers_seven_thirds",
            box_filter_of_seven_covers_seven_thirds, 0);
+    ts_add(s, "box_filter_of_even_sides_is_the_mean_of_each_two_by_two",
+           box_filter_of_even_sides_is_the_mean_of_each_two_by_two, 0);
     ts_add(s, "trilinear_blends_two_levels", trilinear_blends_two_levels, 0);
     ts_add(s, "trilinear_below_zero_is_bilinear_past_the_end_is_the_last",
            trilinear_below_zero_is_bilinear_past_the_end_is_the_last, 0);
