@@ -18,27 +18,40 @@ attr_layout shade_layout(shade_mode m, bool want_normal, bool textured)
 /* Walks a span's attributes pixel by pixel: q[] at the current centre,
  * stepped by dq[] (in double, so long spans do not drift). */
 typedef struct cursor {
-    double q[ATTR_MAX], dq[ATTR_MAX];
-    int na;
+    double q[ATTR_MAX + 1], dq[ATTR_MAX + 1];
+    int n;                /* the span's attributes, rounded up to pairs */
 } cursor;
 
+/* An odd count's last pair is completed by a 0 stepped by 0, so that a
+ * step adds whole pairs, which the compiler may do two at a time. */
 static void cur_init(cursor *c, const ras_span *s)
 {
     int k;
-    c->na = s->na;
+    c->n = s->na + s->na % 2;
     for (k = 0; k < s->na; k++) { c->q[k] = s->a[k]; c->dq[k] = s->da[k]; }
+    c->q[s->na] = c->dq[s->na] = 0.0;
 }
 
 static void cur_step(cursor *c)
 {
     int k;
-    for (k = 0; k < c->na; k++) c->q[k] += c->dq[k];
+    for (k = 0; k < c->n; k += 2) {
+        c->q[k] += c->dq[k];
+        c->q[k + 1] += c->dq[k + 1];
+    }
 }
 
-/* The vec3 attribute at index k, divided by the perspective weight. */
-static vec3 cur_vec(const cursor *c, int k)
+/* The reciprocal of the perspective weight at the cursor's pixel, which
+ * every attribute there is divided by. */
+static double cur_recip(const cursor *c)
 {
-    double r = 1.0 / c->q[ATTR_WEIGHT];
+    return 1.0 / c->q[ATTR_WEIGHT];
+}
+
+/* The vec3 attribute at index k, divided by the perspective weight (r:
+ * cur_recip). */
+static vec3 cur_vec(const cursor *c, int k, double r)
+{
     return v3((float)(c->q[k] * r), (float)(c->q[k + 1] * r), (float)(c->q[k + 2] * r));
 }
 
@@ -108,12 +121,18 @@ static void probe_keep(shade_probe *p, const shade_surf *sf, const ras_span *s,
     p->z = z;
 }
 
-/* Stores one shaded sample of span s at column x, depth key z: its lit
- * colour or the view's; the probe's sample is kept for it too. */
-static void put(shade_band *b, const ras_span *s, int x, const frag *f, double z)
+/* The index in the band's buffers of the sample at column x of row y. */
+static size_t band_index(const shade_band *b, int y, int x)
+{
+    return (size_t)(y - b->y0) * (size_t)b->width + (size_t)x;
+}
+
+/* Stores one shaded sample of span s at column x, index i (band_index),
+ * depth key z: its lit colour or the view's; the probe's sample is kept
+ * for it too. */
+static void put(shade_band *b, const ras_span *s, int x, size_t i, const frag *f, double z)
 {
     int y = s->y;
-    size_t i = (size_t)(y - b->y0) * (size_t)b->width + (size_t)x;
     float *p = b->rgba + 4 * i;
     vec3 c = b->view == SL_VIEW_LIT ? f->colour : view_colour(b, f, p, z);
     p[0] = c.x;
@@ -126,24 +145,25 @@ static void put(shade_band *b, const ras_span *s, int x, const frag *f, double z
     b->pixels++;
 }
 
-/* The depth test: passes (and records z) when z is nearer than what the
- * sample holds. */
-static int depth_pass(shade_band *b, int x, int y, double z)
+/* The depth test: passes (and records z) when z is nearer than what
+ * sample i (band_index) holds. */
+static int depth_pass(shade_band *b, size_t i, double z)
 {
-    float *d = b->depth + (size_t)(y - b->y0) * (size_t)b->width + (size_t)x;
+    float *d = b->depth + i;
     float zf = (float)z;
     if (!(zf < *d)) return 0;
     *d = zf;
     return 1;
 }
 
-/* The texture colour T at the cursor's pixel: uv divided by the weight,
- * and its derivatives across and down the sample grid from the span's
- * gradients of the weighted uv and of the weight (exact: both are
- * linear in screen space over the polygon). */
-static vec3 texel(const shade_surf *sf, const ras_span *s, const cursor *c, int uv, frag *f)
+/* The texture colour T at the cursor's pixel: uv divided by the weight
+ * (r: cur_recip), and its derivatives across and down the sample grid
+ * from the span's gradients of the weighted uv and of the weight (exact:
+ * both are linear in screen space over the polygon). */
+static vec3 texel(const shade_surf *sf, const ras_span *s, const cursor *c, int uv, double r,
+                  frag *f)
 {
-    double q = c->q[ATTR_WEIGHT], r = 1.0 / q, u = c->q[uv] * r, v = c->q[uv + 1] * r;
+    double u = c->q[uv] * r, v = c->q[uv + 1] * r;
     double dqx = s->da[ATTR_WEIGHT], dqy = s->dady[ATTR_WEIGHT];
     float d[4], rgb[3];
     d[0] = (float)((s->da[uv] - u * dqx) * r);
@@ -165,13 +185,12 @@ static vec3 textured(vec3 colour, vec3 rest, vec3 T)
     return v3_add(rest, v3_mul(T, colour));
 }
 
-/* A fragment at sample x of span s, edge marked, nothing else found yet. */
-static frag frag_at(const ras_span *s, int x)
+/* f made a fragment at sample x of span s, edge marked, nothing else
+ * found yet. */
+static void frag_at(frag *f, const ras_span *s, int x)
 {
-    frag f;
-    memset(&f, 0, sizeof f);
-    f.edge = x == s->x0 || x == s->x1 - 1;
-    return f;
+    memset(f, 0, sizeof *f);
+    f->edge = x == s->x0 || x == s->x1 - 1;
 }
 
 /* One colour for the whole span; only depth is interpolated, and with a
@@ -180,16 +199,19 @@ static void shade_flat(shade_band *b, const shade_surf *sf, const ras_span *s)
 {
     const attr_layout *l = attr_layout_of(SHADE_FLAT, 1);
     cursor c;
+    size_t i = band_index(b, s->y, s->x0);
     int x;
     cur_init(&c, s);
-    for (x = s->x0; x < s->x1; x++, cur_step(&c)) {
-        frag f = frag_at(s, x);
-        if (!depth_pass(b, x, s->y, c.q[ATTR_DEPTH])) continue;
+    for (x = s->x0; x < s->x1; x++, i++, cur_step(&c)) {
+        frag f;
+        if (!depth_pass(b, i, c.q[ATTR_DEPTH])) continue;
+        frag_at(&f, s, x);
         f.normal = &sf->normal;
         f.pos = &sf->centroid;
-        f.colour = sf->textured ? textured(sf->colour, sf->rest, texel(sf, s, &c, l->uv, &f))
+        f.colour = sf->textured ? textured(sf->colour, sf->rest,
+                                           texel(sf, s, &c, l->uv, cur_recip(&c), &f))
                                 : sf->colour;
-        put(b, s, x, &f, c.q[ATTR_DEPTH]);
+        put(b, s, x, i, &f, c.q[ATTR_DEPTH]);
     }
 }
 
@@ -199,20 +221,25 @@ static void shade_gouraud(shade_band *b, const shade_surf *sf, const ras_span *s
 {
     const attr_layout *l = attr_layout_of(SHADE_GOURAUD, sf->textured);
     cursor c;
+    size_t i = band_index(b, s->y, s->x0);
     int x;
     cur_init(&c, s);
-    for (x = s->x0; x < s->x1; x++, cur_step(&c)) {
-        frag f = frag_at(s, x);
+    for (x = s->x0; x < s->x1; x++, i++, cur_step(&c)) {
+        frag f;
         vec3 n;
-        if (!depth_pass(b, x, s->y, c.q[ATTR_DEPTH])) continue;
+        double r;
+        if (!depth_pass(b, i, c.q[ATTR_DEPTH])) continue;
+        frag_at(&f, s, x);
+        r = cur_recip(&c);
         if (l->normal < s->na && l->normal != ATTR_NONE) {
-            n = v3_norm(cur_vec(&c, l->normal));
+            n = v3_norm(cur_vec(&c, l->normal, r));
             f.normal = &n;
         }
-        f.colour = cur_vec(&c, l->colour);
+        f.colour = cur_vec(&c, l->colour, r);
         if (sf->textured)
-            f.colour = textured(f.colour, cur_vec(&c, l->rest), texel(sf, s, &c, l->uv, &f));
-        put(b, s, x, &f, c.q[ATTR_DEPTH]);
+            f.colour = textured(f.colour, cur_vec(&c, l->rest, r),
+                                texel(sf, s, &c, l->uv, r, &f));
+        put(b, s, x, i, &f, c.q[ATTR_DEPTH]);
     }
 }
 
@@ -223,24 +250,28 @@ static void shade_phong(shade_band *b, const shade_surf *sf, const ras_span *s)
 {
     const attr_layout *l = attr_layout_of(SHADE_PHONG, sf->textured);
     cursor c;
+    size_t i = band_index(b, s->y, s->x0);
     int x;
     cur_init(&c, s);
-    for (x = s->x0; x < s->x1; x++, cur_step(&c)) {
-        frag f = frag_at(s, x);
+    for (x = s->x0; x < s->x1; x++, i++, cur_step(&c)) {
+        frag f;
         vec3 n, P, rest;
-        if (!depth_pass(b, x, s->y, c.q[ATTR_DEPTH])) continue;
-        n = v3_norm(cur_vec(&c, l->normal));
+        double r;
+        if (!depth_pass(b, i, c.q[ATTR_DEPTH])) continue;
+        frag_at(&f, s, x);
+        r = cur_recip(&c);
+        n = v3_norm(cur_vec(&c, l->normal, r));
         if (sf->flip) n = v3_neg(n);
         f.normal = &n;
-        P = cur_vec(&c, l->pos);
+        P = cur_vec(&c, l->pos, r);
         f.pos = &P;
         if (sf->textured) {
             light_shade_split(b->env, sf->mat, P, n, &f.colour, &rest);
-            f.colour = textured(f.colour, rest, texel(sf, s, &c, l->uv, &f));
+            f.colour = textured(f.colour, rest, texel(sf, s, &c, l->uv, r, &f));
         } else {
             f.colour = light_shade(b->env, sf->mat, P, n);
         }
-        put(b, s, x, &f, c.q[ATTR_DEPTH]);
+        put(b, s, x, i, &f, c.q[ATTR_DEPTH]);
     }
 }
 
