@@ -9,6 +9,7 @@
 #include "error.h"
 #include "lim.h"
 #include "mem.h"
+#include "pages.h"
 #include "texture_io.h"
 
 /* A side of LIM_TEXTURE_MAX texels has at most TEX_LEVELS_MAX levels. */
@@ -54,6 +55,7 @@ tex *tex_alloc(int width, int height)
         mem_free(t);
         return NULL;
     }
+    pages_advise_large(block, total * sizeof *block);
     for (k = 0; k < t->levels; k++) {
         t->level[k].rgb = block + at;
         at += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;

@@ -19,7 +19,7 @@ typedef struct png_job {
     size_t len, pos;
     int srgb;
     char msg[256];
-    png_bytep pixels;  /* the decoded image, rows top-down */
+    png_bytep pixels;  /* the decoded image, rows top-down, or one row */
     png_bytepp rows;   /* into pixels */
     float *value;      /* the linear value of each sample value */
     tex *t;
@@ -137,50 +137,55 @@ static inline unsigned sample_at(const png_byte *p, int bytes)
     return bytes == 2 ? (unsigned)p[0] << 8 | p[1] : p[0];
 }
 
-/* Level 0 from the decoded rows: the first three samples of each pixel
- * (RGB after the expansion; a fourth, alpha, is skipped). */
-static void png_to_level(const png_job *j, int channels, int bytes)
+/* Row y of level 0 from the decoded row p: the first three samples of
+ * each pixel (RGB after the expansion; a fourth, alpha, is skipped). */
+static void png_row_to_level(const png_job *j, png_uint_32 y, const png_byte *p, int channels,
+                             int bytes)
 {
     const tex_level *l = &j->t->level[0];
     const float *value = j->value;
     size_t step = (size_t)channels * (size_t)bytes;
-    float *out = l->rgb;
-    int x, y;
-    for (y = 0; y < l->height; y++) {
-        const png_byte *p = j->rows[y];
-        for (x = 0; x < l->width; x++, p += step, out += 3) {
-            out[0] = value[sample_at(p, bytes)];
-            out[1] = value[sample_at(p + bytes, bytes)];
-            out[2] = value[sample_at(p + 2 * bytes, bytes)];
-        }
+    float *out = l->rgb + 3 * (size_t)y * (size_t)l->width;
+    int x;
+    for (x = 0; x < l->width; x++, p += step, out += 3) {
+        out[0] = value[sample_at(p, bytes)];
+        out[1] = value[sample_at(p + bytes, bytes)];
+        out[2] = value[sample_at(p + 2 * bytes, bytes)];
     }
 }
 
 /* Everything libpng does, under png_decode's setjmp: palette and grey
  * below 8 bits expanded, tRNS to alpha, grey to RGB, 16 bits kept, the
- * passes of an interlaced image combined. */
+ * passes of an interlaced image combined. An interlaced image is decoded
+ * whole before its rows are taken; a plain one a row at a time into one
+ * row's buffer. */
 static void png_read_all(png_structp png, png_infop info, png_job *j)
 {
-    png_uint_32 width, height, y;
+    png_uint_32 width, height, y, kept;
     size_t rowbytes;
-    int bits;
+    int bits, passes, channels;
     png_read_info(png, info);
     png_set_expand(png);
     png_set_gray_to_rgb(png);
-    png_set_interlace_handling(png);
+    passes = png_set_interlace_handling(png);
     png_read_update_info(png, info);
     width = png_get_image_width(png, info);
     height = png_get_image_height(png, info);
     rowbytes = png_get_rowbytes(png, info);
     bits = png_get_bit_depth(png, info);
-    j->pixels = mem_malloc(rowbytes * height);
-    j->rows = mem_malloc(height * sizeof *j->rows);
+    channels = png_get_channels(png, info);
+    kept = passes > 1 ? height : 1;
+    j->pixels = mem_malloc(rowbytes * kept);
+    j->rows = mem_malloc(kept * sizeof *j->rows);
     j->value = sample_values(bits, j->srgb);
     j->t = tex_alloc((int)width, (int)height);
     if (!j->pixels || !j->rows || !j->value || !j->t) png_error(png, "out of memory");
-    for (y = 0; y < height; y++) j->rows[y] = j->pixels + y * rowbytes;
-    png_read_image(png, j->rows);
-    png_to_level(j, png_get_channels(png, info), bits / 8);
+    for (y = 0; y < kept; y++) j->rows[y] = j->pixels + y * rowbytes;
+    if (passes > 1) png_read_image(png, j->rows);
+    for (y = 0; y < height; y++) {
+        if (passes == 1) png_read_row(png, j->pixels, NULL);
+        png_row_to_level(j, y, j->rows[passes > 1 ? y : 0], channels, bits / 8);
+    }
 }
 
 /* The setjmp boundary. It has no locals that change after setjmp, so
