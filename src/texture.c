@@ -256,7 +256,7 @@ void tex_bilinear(const tex *t, int level, float u, float v, tex_wrap wrap,
 }
 
 /* Trilinear at unit coordinates (u, v). */
-static void trilinear_at(const tex *t, float lambda, double u, double v,
+static inline void trilinear_at(const tex *t, float lambda, double u, double v,
                          tex_wrap wrap, float rgb[3])
 {
     int last = t->levels - 1, k, c;
@@ -309,7 +309,7 @@ static const double lod_slack = 1e-12;
  * to one float, that float is lod_exact's. Otherwise (a value near a
  * float's rounding boundary or near 0, or a non-finite or empty
  * footprint) lod_exact decides. */
-float tex_lod(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
+static inline float lod_of(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
 {
     double w = t->level[0].width, h = t->level[0].height;
     double a = dudx * w, b = dvdx * h, c = dudy * w, d = dvdy * h;
@@ -323,6 +323,11 @@ float tex_lod(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
     if ((float)(lod - slack) != near || (float)(lod + slack) != near)
         return lod_exact(t, dudx, dvdx, dudy, dvdy);
     return near;
+}
+
+float tex_lod(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
+{
+    return lod_of(t, dudx, dvdx, dudy, dvdy);
 }
 
 /* N = min(ceil(major / minor), max_probes): a footprint with no width
@@ -374,7 +379,7 @@ float tex_sample(const tex *t, const tex_sampler *s, float u, float v,
                  float dudx, float dvdx, float dudy, float dvdy,
                  float rgb[3])
 {
-    float lod = tex_lod(t, dudx, dvdx, dudy, dvdy);
+    float lod = lod_of(t, dudx, dvdx, dudy, dvdy);
     switch (s->filter) {
     case TEX_NEAREST:
         tex_nearest(t, 0, u, v, s->wrap, rgb);
