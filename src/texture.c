@@ -27,8 +27,8 @@ int tex_check_size(const char *path, long long width, long long height,
         return err_set(err, path, 0, 0, "",
                        "texture is %lld x %lld texels; the limit is %d per side",
                        width, height, LIM_TEXTURE_MAX);
-    /* the chain, 4/3 of level 0 in RGB floats, and the decoder's rows,
-     * 16-bit RGBA at most */
+    /* at most: the chain, 4/3 of level 0 in RGB floats (a PNG's level 0
+     * is its codes, less), and a decoder's rows, 16-bit RGBA */
     return mem_afford((double)width * (double)height * (4.0 / 3 * 3 * sizeof(float) + 8), err,
                       path, "the texture of %lld x %lld texels with its mip levels", width,
                       height);
@@ -36,38 +36,63 @@ int tex_check_size(const char *path, long long width, long long height,
 
 /* Level sizes halve, rounding down, to 1 x 1: one level more than there
  * are halvings of the longer side. At the limit the chain holds 4/3 of
- * level 0, far from overflowing size_t. */
-tex *tex_alloc(int width, int height)
+ * level 0, far from overflowing size_t. The float levels' block is hinted
+ * to large pages, its first touch being most of a texture's load. */
+tex *tex_alloc(int width, int height, int code_bits)
 {
     tex *t = mem_calloc(1, sizeof *t);
-    size_t total = 0, at = 0;
-    float *block;
-    int k;
+    size_t floats = 0, at = 0, n0 = (size_t)width * (size_t)height * 3, bytes;
+    int k, first = code_bits ? 1 : 0;
     if (!t) return NULL;
     for (t->levels = 1; width >> t->levels || height >> t->levels; t->levels++)
         continue;
     for (k = 0; k < t->levels; k++) {
         t->level[k].width = width >> k > 1 ? width >> k : 1;
         t->level[k].height = height >> k > 1 ? height >> k : 1;
-        total += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
+        if (k >= first) floats += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
-    if (!(block = mem_calloc(total, sizeof *block))) {
+    /* the float levels, then the codes' values, then level 0's codes */
+    bytes = floats * sizeof(float) + (code_bits ? n0 * (size_t)(code_bits / 8) : 0) +
+            (code_bits ? ((size_t)1 << code_bits) * sizeof(float) : 0);
+    if (!(t->block = mem_calloc(1, bytes))) {
         mem_free(t);
         return NULL;
     }
-    pages_advise_large(block, total * sizeof *block);
-    for (k = 0; k < t->levels; k++) {
-        t->level[k].rgb = block + at;
+    pages_advise_large(t->block, bytes);
+    for (k = first; k < t->levels; k++) {
+        t->level[k].rgb = t->block + at;
         at += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
+    if (code_bits) t->level[0].value = t->block + floats;
+    if (code_bits == 8) t->level[0].code8 = (uint8_t *)(t->level[0].value + 256);
+    if (code_bits == 16) t->level[0].code16 = (uint16_t *)(t->level[0].value + 65536);
     return t;
 }
 
 void tex_free(tex *t)
 {
     if (!t) return;
-    mem_free(t->level[0].rgb);
+    mem_free(t->block);
     mem_free(t);
+}
+
+/* Texel at of level l (its first channel's index: 3 * (row * width +
+ * column)) into rgb, from whichever form the level holds. */
+static inline void texel_at(const tex_level *l, size_t at, float rgb[3])
+{
+    if (l->rgb) {
+        rgb[0] = l->rgb[at];
+        rgb[1] = l->rgb[at + 1];
+        rgb[2] = l->rgb[at + 2];
+    } else if (l->code8) {
+        rgb[0] = l->value[l->code8[at]];
+        rgb[1] = l->value[l->code8[at + 1]];
+        rgb[2] = l->value[l->code8[at + 2]];
+    } else {
+        rgb[0] = l->value[l->code16[at]];
+        rgb[1] = l->value[l->code16[at + 1]];
+        rgb[2] = l->value[l->code16[at + 2]];
+    }
 }
 
 /* The source texels that dest texel i of n covers along a side of w, and
@@ -102,8 +127,9 @@ static void box_level(const tex_level *src, const tex_level *dst)
             nx = box_taps(x, src->width, dst->width, &x0, wx);
             for (ty = 0; ty < ny; ty++)
                 for (tx = 0; tx < nx; tx++) {
-                    const float *in = src->rgb + 3 * ((size_t)(y0 + ty) * (size_t)src->width +
-                                                      (size_t)(x0 + tx));
+                    float in[3];
+                    texel_at(src, 3 * ((size_t)(y0 + ty) * (size_t)src->width + (size_t)(x0 + tx)),
+                             in);
                     for (c = 0; c < 3; c++) sum[c] += wy[ty] * wx[tx] * in[c];
                 }
             for (c = 0; c < 3; c++) out[c] = (float)sum[c];
@@ -122,12 +148,17 @@ static void box_half(const tex_level *src, const tex_level *dst)
     size_t row = 3 * (size_t)src->width;
     int x, y, c;
     for (y = 0; y < dst->height; y++) {
-        const float *in = src->rgb + 2 * (size_t)y * row;
+        size_t at = 2 * (size_t)y * row;
         float *out = dst->rgb + 3 * (size_t)y * (size_t)dst->width;
-        for (x = 0; x < dst->width; x++, in += 6, out += 3)
+        for (x = 0; x < dst->width; x++, at += 6, out += 3) {
+            float a[3], b[3], d[3], e[3];
+            texel_at(src, at, a);
+            texel_at(src, at + 3, b);
+            texel_at(src, at + row, d);
+            texel_at(src, at + row + 3, e);
             for (c = 0; c < 3; c++)
-                out[c] = (float)(0.25 * ((((0.0 + in[c]) + in[c + 3]) + in[row + c]) +
-                                         in[row + c + 3]));
+                out[c] = (float)(0.25 * ((((0.0 + a[c]) + b[c]) + d[c]) + e[c]));
+        }
     }
 }
 
@@ -176,10 +207,11 @@ static const tex_level *level_of(const tex *t, int level)
     return &t->level[level < 0 ? 0 : level >= t->levels ? t->levels - 1 : level];
 }
 
-/* Row j of l, j counted from the bottom row. */
-static const float *row_of(const tex_level *l, int j)
+/* The index (as texel_at takes it) of row j of l, j counted from the
+ * bottom row. */
+static size_t row_of(const tex_level *l, int j)
 {
-    return l->rgb + 3 * (size_t)(l->height - 1 - j) * (size_t)l->width;
+    return 3 * (size_t)(l->height - 1 - j) * (size_t)l->width;
 }
 
 /* u brought into [0, 1] (repeat: [0, 1), give or take a rounding to 1,
@@ -205,13 +237,19 @@ static int wrap_index(int i, int n, tex_wrap wrap)
     return i;
 }
 
+void tex_texel(const tex *t, int level, int i, int j, float rgb[3])
+{
+    const tex_level *l = level_of(t, level);
+    texel_at(l, row_of(l, j) + 3 * (size_t)i, rgb);
+}
+
 void tex_nearest(const tex *t, int level, float u, float v, tex_wrap wrap,
                  float rgb[3])
 {
     const tex_level *l = level_of(t, level);
     int i = wrap_index((int)(unit_coord(u, wrap) * l->width), l->width, wrap);
     int j = wrap_index((int)(unit_coord(v, wrap) * l->height), l->height, wrap);
-    memcpy(rgb, row_of(l, j) + 3 * (size_t)i, 3 * sizeof *rgb);
+    tex_texel(t, level, i, j, rgb);
 }
 
 /* The two texels around unit coordinate u along a side of n, and how far
@@ -241,9 +279,12 @@ static void bilinear_at(const tex_level *l, double u, double v, tex_wrap wrap,
     int ix[2], jy[2];
     double fx = lerp_pair(u, l->width, wrap, ix);
     double fy = lerp_pair(v, l->height, wrap, jy);
-    const float *r0 = row_of(l, jy[0]), *r1 = row_of(l, jy[1]);
-    const float *a = r0 + 3 * ix[0], *b = r0 + 3 * ix[1];
-    const float *d = r1 + 3 * ix[0], *e = r1 + 3 * ix[1];
+    size_t r0 = row_of(l, jy[0]), r1 = row_of(l, jy[1]);
+    float a[3], b[3], d[3], e[3];
+    texel_at(l, r0 + 3 * (size_t)ix[0], a);
+    texel_at(l, r0 + 3 * (size_t)ix[1], b);
+    texel_at(l, r1 + 3 * (size_t)ix[0], d);
+    texel_at(l, r1 + 3 * (size_t)ix[1], e);
     rgb[0] = blend4(a[0], b[0], d[0], e[0], fx, fy);
     rgb[1] = blend4(a[1], b[1], d[1], e[1], fx, fy);
     rgb[2] = blend4(a[2], b[2], d[2], e[2], fx, fy);

@@ -6,27 +6,36 @@
 #ifndef SL_TEXTURE_H
 #define SL_TEXTURE_H
 
+#include <stdint.h>
 #include "scanlit.h"
 
 /* The most levels a chain has: a side of LIM_TEXTURE_MAX = 2^14 texels
  * halves 14 times down to 1 (texture.c asserts that it fits). */
 #define TEX_LEVELS_MAX 15
 
-/* One level: width * height linear RGB triples, rows top-down as in the
- * file (the samplers turn j from the bottom into the row). */
+/* One level: width * height texels of three channels, linear R, G and B,
+ * rows top-down as in the file (the samplers turn j from the bottom into
+ * the row). Exactly one of rgb, code8 and code16 is set: the channels as
+ * floats, or (level 0 of a PNG) the file's 8- or 16-bit sample codes,
+ * channel code c standing for value[c]; a quarter or half the memory of
+ * floats for the same values. */
 typedef struct tex_level {
     int width, height;
     float *rgb;
+    uint8_t *code8;
+    uint16_t *code16;
+    float *value;         /* with codes: 2^8 or 2^16 linear values */
 } tex_level;
 
 /* Level 0 is the image; level k is max(1, W >> k) x max(1, H >> k), each
  * texel the exact box-filtered average of the area it covers in level
  * k - 1 (odd sides weighted by overlap), down to 1 x 1, which is level
  * levels - 1. Read-only once loaded, so any number of threads may sample
- * it at once. The levels share one block of memory. */
+ * it at once. The float levels share one block of memory. */
 typedef struct tex {
     int levels;
     tex_level level[TEX_LEVELS_MAX];
+    float *block;         /* the float levels' memory */
 } tex;
 
 /* What lies beyond [0, 1]: the image tiled, or the edge texels' centres
@@ -56,7 +65,8 @@ typedef struct tex_sampler {
  * are not consulted, the scene says. OpenEXR: part 0, scanline or tiled
  * (level 0 of a mip or rip map), channels R, G, B (a missing one is 0) or,
  * without those, Y as grey; half, float or uint; always linear. Alpha is
- * ignored. A side over LIM_TEXTURE_MAX is refused before anything is
+ * ignored. A PNG's level 0 is its sample codes and their values
+ * (tex_level). A side over LIM_TEXTURE_MAX is refused before anything is
  * allocated for the texels.
  * Returns 0 with *out a texture the caller owns (tex_free), or -1 with
  * *out NULL, err filled (the file, and what is wrong: the system's,
@@ -70,6 +80,10 @@ void tex_free(tex *t);
 /* The samplers below write the linear RGB they find into rgb and allocate
  * nothing. A level outside 0 .. levels - 1 is clamped to that range. A u
  * or v that is NaN or infinite is read as 0. */
+
+/* Texel (i, j) of level, j counted from the bottom row; i and j must be
+ * within the level. */
+void tex_texel(const tex *t, int level, int i, int j, float rgb[3]);
 
 /* The texel of level whose area holds (u * W, v * H), W x H being that
  * level's size: with TEX_REPEAT u = 1 is the first column again, with

@@ -333,7 +333,7 @@ static int exr_read_part(const char *path, exr_const_context_t ctxt,
         exr_check_data(path, ctxt, (long long)dw.max.x - dw.min.x + 1,
                        (long long)dw.max.y - dw.min.y + 1, src->len, err) != 0)
         return -1;
-    if (!(t = tex_alloc(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1)))
+    if (!(t = tex_alloc(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1, 0)))
         return err_set(err, path, 0, 0, "", "out of memory");
     plan.scratch = NULL;
     plan.l = &t->level[0];

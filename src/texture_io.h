@@ -14,8 +14,10 @@ int tex_check_size(const char *path, long long width, long long height,
                    sl_error *err);
 
 /* A chain for a width x height image that passed tex_check_size, every
- * level sized and zeroed; NULL when out of memory. */
-tex *tex_alloc(int width, int height);
+ * level sized and zeroed: level 0 floats when code_bits is 0, else codes
+ * of code_bits (8 or 16) with room for their values (level 0's value,
+ * not filled); NULL when out of memory. */
+tex *tex_alloc(int width, int height, int code_bits);
 
 /* Decode the file f, read from path, into level 0 of a new chain (the
  * other levels are left to tex_load). Return 0 with *out owned by the

@@ -19,9 +19,7 @@ typedef struct png_job {
     size_t len, pos;
     int srgb;
     char msg[256];
-    png_bytep pixels;  /* the decoded image, rows top-down, or one row */
-    png_bytepp rows;   /* into pixels */
-    float *value;      /* the linear value of each sample value */
+    png_bytepp rows;   /* into level 0's codes, top-down */
     tex *t;
 } png_job;
 
@@ -117,75 +115,56 @@ static double srgb_decode(double e)
     return e <= 0.04045 ? e / 12.92 : pow((e + 0.055) / 1.055, 2.4);
 }
 
-/* The linear value of each of the 2^bits sample values: a table, as a
- * 16-bit image may hold far more samples than there are values. */
-static float *sample_values(int bits, int srgb)
+/* The linear value of each of the 2^bits sample values into value: the
+ * table that level 0's codes stand for. */
+static void sample_values(int bits, int srgb, float *value)
 {
     size_t n = (size_t)1 << bits, v;
-    float *value = mem_malloc(n * sizeof *value);
-    if (!value) return NULL;
     for (v = 0; v < n; v++) {
         double e = (double)v / (double)(n - 1);
         value[v] = (float)(srgb ? srgb_decode(e) : e);
     }
-    return value;
 }
 
-/* The sample value at p, of 1 byte or 2 big-endian ones. */
-static inline unsigned sample_at(const png_byte *p, int bytes)
+/* Whether this machine stores the low byte of a 16-bit value first. */
+static int little_endian(void)
 {
-    return bytes == 2 ? (unsigned)p[0] << 8 | p[1] : p[0];
-}
-
-/* Row y of level 0 from the decoded row p: the first three samples of
- * each pixel (RGB after the expansion; a fourth, alpha, is skipped). */
-static void png_row_to_level(const png_job *j, png_uint_32 y, const png_byte *p, int channels,
-                             int bytes)
-{
-    const tex_level *l = &j->t->level[0];
-    const float *value = j->value;
-    size_t step = (size_t)channels * (size_t)bytes;
-    float *out = l->rgb + 3 * (size_t)y * (size_t)l->width;
-    int x;
-    for (x = 0; x < l->width; x++, p += step, out += 3) {
-        out[0] = value[sample_at(p, bytes)];
-        out[1] = value[sample_at(p + bytes, bytes)];
-        out[2] = value[sample_at(p + 2 * bytes, bytes)];
-    }
+    const uint16_t one = 1;
+    return *(const unsigned char *)&one == 1;
 }
 
 /* Everything libpng does, under png_decode's setjmp: palette and grey
- * below 8 bits expanded, tRNS to alpha, grey to RGB, 16 bits kept, the
- * passes of an interlaced image combined. An interlaced image is decoded
- * whole before its rows are taken; a plain one a row at a time into one
- * row's buffer. */
+ * below 8 bits expanded, tRNS to alpha, grey to RGB, alpha stripped, 16
+ * bits kept in this machine's byte order, the passes of an interlaced
+ * image combined. What is left is three 8- or 16-bit samples a pixel,
+ * level 0's codes as they are: libpng decodes into them. */
 static void png_read_all(png_structp png, png_infop info, png_job *j)
 {
-    png_uint_32 width, height, y, kept;
-    size_t rowbytes;
-    int bits, passes, channels;
+    png_uint_32 width, height, y;
+    int bits;
+    tex_level *l;
     png_read_info(png, info);
     png_set_expand(png);
     png_set_gray_to_rgb(png);
-    passes = png_set_interlace_handling(png);
+    png_set_strip_alpha(png);
+    if (little_endian()) png_set_swap(png);
+    png_set_interlace_handling(png);
     png_read_update_info(png, info);
     width = png_get_image_width(png, info);
     height = png_get_image_height(png, info);
-    rowbytes = png_get_rowbytes(png, info);
     bits = png_get_bit_depth(png, info);
-    channels = png_get_channels(png, info);
-    kept = passes > 1 ? height : 1;
-    j->pixels = mem_malloc(rowbytes * kept);
-    j->rows = mem_malloc(kept * sizeof *j->rows);
-    j->value = sample_values(bits, j->srgb);
-    j->t = tex_alloc((int)width, (int)height);
-    if (!j->pixels || !j->rows || !j->value || !j->t) png_error(png, "out of memory");
-    for (y = 0; y < kept; y++) j->rows[y] = j->pixels + y * rowbytes;
-    if (passes > 1) png_read_image(png, j->rows);
-    for (y = 0; y < height; y++) {
-        if (passes == 1) png_read_row(png, j->pixels, NULL);
-        png_row_to_level(j, y, j->rows[passes > 1 ? y : 0], channels, bits / 8);
-    }
+    if ((bits != 8 && bits != 16) || png_get_channels(png, info) != 3 ||
+        png_get_rowbytes(png, info) != 3 * (size_t)width * (size_t)(bits / 8))
+        png_error(png, "no RGB of 8 or 16 bits after the transforms");
+    j->rows = mem_malloc(height * sizeof *j->rows);
+    j->t = tex_alloc((int)width, (int)height, bits);
+    if (!j->rows || !j->t) png_error(png, "out of memory");
+    l = &j->t->level[0];
+    sample_values(bits, j->srgb, l->value);
+    for (y = 0; y < height; y++)
+        j->rows[y] = bits == 8 ? l->code8 + 3 * (size_t)y * width
+                               : (png_bytep)(l->code16 + 3 * (size_t)y * width);
+    png_read_image(png, j->rows);
 }
 
 /* The setjmp boundary. It has no locals that change after setjmp, so
@@ -224,9 +203,7 @@ int tex_png_decode(const char *path, const file_buf *f, int srgb, tex **out,
         rc = png_decode(png, info, &j);
     }
     png_destroy_read_struct(&png, &info, NULL);
-    mem_free(j.pixels);
     mem_free(j.rows);
-    mem_free(j.value);
     if (rc == 0) {
         *out = j.t;
         return 0;

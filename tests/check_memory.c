@@ -37,8 +37,9 @@ START_TEST(a_scene_counts_what_its_load_kept)
     sl_diag d;
     sl_scene *s = load("scenes/textured.json", 0, 0, &d);
     ck_assert_ptr_nonnull(s);
-    /* the 512 x 256 texture's chain alone is 2 MiB of floats */
-    ck_assert_uint_gt(sl_scene_memory(s), 2 * MiB);
+    /* the 512 x 256 PNG texture's chain alone is most of 1 MiB: level 0's
+     * 8-bit codes and the float levels above it */
+    ck_assert_uint_gt(sl_scene_memory(s), 3 * MiB / 4);
     ck_assert_uint_lt(sl_scene_memory(s), 8 * MiB);
     sl_scene_free(s);
     sl_diag_free(&d);
@@ -125,8 +126,8 @@ static void keep_error(void *ctx, const sl_task_result *r)
     if (r->failed) snprintf(ctx, sizeof r->error.message, "%s", r->error.message);
 }
 
-/* The scene's own memory counts too: 3 MiB of texture and a 3 MiB frame
- * do not fit in 5 MiB, though each would. */
+/* The scene's own memory counts too: nearly 1 MiB of texture and a
+ * frame of nearly 3 MiB do not fit in 3.5 MiB, though each would. */
 START_TEST(a_run_counts_its_scenes_against_its_limit)
 {
     sl_run_options opt;
@@ -142,7 +143,7 @@ START_TEST(a_run_counts_its_scenes_against_its_limit)
     t.output = out;
     memset(&opt, 0, sizeof opt);
     opt.threads = 1;
-    opt.max_memory = 5 * MiB;
+    opt.max_memory = 7 * MiB / 2;
     opt.done = keep_error;
     opt.ctx = msg;
     ck_assert_int_eq(sl_run(&t, 1, &opt), 1);

@@ -146,7 +146,7 @@ static void one_texel_png(const char *name, int color_type, int bits,
     tex *t;
     write_png(scratch(name, path, sizeof path), 1, 1, color_type, bits, data);
     t = load(path, srgb);
-    memcpy(rgb, t->level[0].rgb, 3 * sizeof *rgb);
+    tex_texel(t, 0, 0, 0, rgb);
     tex_free(t);
 }
 
@@ -632,7 +632,8 @@ START_TEST(grey_under_8_bits_expands)
     write_png(scratch("grey2.png", path, sizeof path), 4, 1, PNG_COLOR_TYPE_GRAY, 2, px);
     t = load(path, 0);
     for (i = 0; i < 4; i++) {
-        const float *p = t->level[0].rgb + 3 * i;
+        float p[3];
+        tex_texel(t, 0, i, 0, p);
         expect_rgb(p, i / 3.0, i / 3.0, i / 3.0, 1e-7);
     }
     tex_free(t);
@@ -645,8 +646,10 @@ START_TEST(interlaced_png_reads_like_a_plain_one)
     char plain[600], adam7[600];
     tp_png p;
     tex *a, *b;
-    size_t i;
-    for (i = 0; i < sizeof px; i++) px[i] = (uint8_t)(i * 37 % 251);
+    float ta[3], tb[3];
+    size_t k;
+    int i, j;
+    for (k = 0; k < sizeof px; k++) px[k] = (uint8_t)(k * 37 % 251);
     memset(&p, 0, sizeof p);
     p.width = 9;
     p.height = 7;
@@ -658,9 +661,15 @@ START_TEST(interlaced_png_reads_like_a_plain_one)
     ck_assert_int_eq(tp_write_png(scratch("adam7.png", adam7, sizeof adam7), &p), 0);
     a = load(plain, 1);
     b = load(adam7, 1);
-    ck_assert(memcmp(a->level[0].rgb, b->level[0].rgb, sizeof(float) * 9 * 7 * 3) == 0);
-    ck_assert_double_eq_tol(a->level[0].rgb[3], pow((px[3] / 255.0 + 0.055) / 1.055, 2.4),
-                            1e-6);
+    for (j = 0; j < 7; j++)
+        for (i = 0; i < 9; i++) {
+            tex_texel(a, 0, i, j, ta);
+            tex_texel(b, 0, i, j, tb);
+            ck_assert(memcmp(ta, tb, sizeof ta) == 0);
+        }
+    /* the first row's second texel, j counted from the bottom */
+    tex_texel(a, 0, 1, 6, ta);
+    ck_assert_double_eq_tol(ta[0], pow((px[3] / 255.0 + 0.055) / 1.055, 2.4), 1e-6);
     tex_free(a);
     tex_free(b);
 }
@@ -761,11 +770,13 @@ START_TEST(format_follows_the_content_not_the_name)
     char png_named_exr[600], exr_named_png[600];
     tx_plane plane = {"Y", EXR_PIXEL_FLOAT, one};
     tex *t;
+    float rgb[3];
     write_png(scratch("image.exr", png_named_exr, sizeof png_named_exr), 1, 1,
               PNG_COLOR_TYPE_RGB, 8, px);
     tx_write(scratch("image.png", exr_named_png, sizeof exr_named_png), 1, 1, &plane, 1, 0);
     t = load(png_named_exr, 0);
-    expect_rgb(t->level[0].rgb, 0, 0.2, 1, 1e-7);
+    tex_texel(t, 0, 0, 0, rgb);
+    expect_rgb(rgb, 0, 0.2, 1, 1e-7);
     tex_free(t);
     t = load(exr_named_png, 1);
     expect_rgb(t->level[0].rgb, 2, 2, 2, 0);
