@@ -36,12 +36,13 @@ int tex_check_size(const char *path, long long width, long long height,
 
 /* Level sizes halve, rounding down, to 1 x 1: one level more than there
  * are halvings of the longer side. At the limit the chain holds 4/3 of
- * level 0, far from overflowing size_t. The float levels' block is hinted
- * to large pages, its first touch being most of a texture's load. */
+ * level 0, far from overflowing size_t. The one block is hinted to large
+ * pages, its first touch being most of a texture's load. */
 tex *tex_alloc(int width, int height, int code_bits)
 {
     tex *t = mem_calloc(1, sizeof *t);
-    size_t floats = 0, at = 0, n0 = (size_t)width * (size_t)height * 3, bytes;
+    size_t floats = 0, n0 = (size_t)width * (size_t)height * 3, values, bytes;
+    float *f;
     int k, first = code_bits ? 1 : 0;
     if (!t) return NULL;
     for (t->levels = 1; width >> t->levels || height >> t->levels; t->levels++)
@@ -51,21 +52,25 @@ tex *tex_alloc(int width, int height, int code_bits)
         t->level[k].height = height >> k > 1 ? height >> k : 1;
         if (k >= first) floats += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
-    /* the float levels, then the codes' values, then level 0's codes */
-    bytes = floats * sizeof(float) + (code_bits ? n0 * (size_t)(code_bits / 8) : 0) +
-            (code_bits ? ((size_t)1 << code_bits) * sizeof(float) : 0);
+    /* the float levels, the codes' values, then level 0's codes (at a
+     * multiple of a float, so aligned for any code) */
+    values = code_bits ? (size_t)1 << code_bits : 0;
+    bytes = (floats + values) * sizeof(float) + n0 * (size_t)(code_bits / 8);
     if (!(t->block = mem_calloc(1, bytes))) {
         mem_free(t);
         return NULL;
     }
     pages_advise_large(t->block, bytes);
+    f = t->block;
     for (k = first; k < t->levels; k++) {
-        t->level[k].rgb = t->block + at;
-        at += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
+        t->level[k].rgb = f;
+        f += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
-    if (code_bits) t->level[0].value = t->block + floats;
-    if (code_bits == 8) t->level[0].code8 = (uint8_t *)(t->level[0].value + 256);
-    if (code_bits == 16) t->level[0].code16 = (uint16_t *)(t->level[0].value + 65536);
+    if (code_bits) t->level[0].value = f;
+    if (code_bits == 8) t->level[0].code8 = (uint8_t *)t->block + (floats + values) * sizeof(float);
+    if (code_bits == 16)
+        t->level[0].code16 = (uint16_t *)(void *)((unsigned char *)t->block +
+                                                  (floats + values) * sizeof(float));
     return t;
 }
 

@@ -31,11 +31,11 @@ typedef struct tex_level {
  * texel the exact box-filtered average of the area it covers in level
  * k - 1 (odd sides weighted by overlap), down to 1 x 1, which is level
  * levels - 1. Read-only once loaded, so any number of threads may sample
- * it at once. The float levels share one block of memory. */
+ * it at once. The levels share one block of memory. */
 typedef struct tex {
     int levels;
     tex_level level[TEX_LEVELS_MAX];
-    float *block;         /* the float levels' memory */
+    void *block;          /* the memory of every level and table */
 } tex;
 
 /* What lies beyond [0, 1]: the image tiled, or the edge texels' centres
