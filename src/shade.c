@@ -130,7 +130,7 @@ static size_t band_index(const shade_band *b, int y, int x)
 /* Stores one shaded sample of span s at column x, index i (band_index),
  * depth key z: its lit colour or the view's; the probe's sample is kept
  * for it too. */
-static void put(shade_band *b, const ras_span *s, int x, size_t i, const frag *f, double z)
+static inline void put(shade_band *b, const ras_span *s, int x, size_t i, const frag *f, double z)
 {
     int y = s->y;
     float *p = b->rgba + 4 * i;
