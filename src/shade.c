@@ -160,8 +160,8 @@ static int depth_pass(shade_band *b, size_t i, double z)
  * (r: cur_recip), and its derivatives across and down the sample grid
  * from the span's gradients of the weighted uv and of the weight (exact:
  * both are linear in screen space over the polygon). */
-static vec3 texel(const shade_surf *sf, const ras_span *s, const cursor *c, int uv, double r,
-                  frag *f)
+static inline vec3 texel(const shade_surf *sf, const ras_span *s, const cursor *c, int uv,
+                         double r, frag *f)
 {
     double u = c->q[uv] * r, v = c->q[uv + 1] * r;
     double dqx = s->da[ATTR_WEIGHT], dqy = s->dady[ATTR_WEIGHT];
