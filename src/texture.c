@@ -303,9 +303,9 @@ void tex_bilinear(const tex *t, int level, float u, float v, tex_wrap wrap,
 
 /* Trilinear at unit coordinates (u, v). */
 static inline void trilinear_at(const tex *t, float lambda, double u, double v,
-                         tex_wrap wrap, float rgb[3])
+                                tex_wrap wrap, float rgb[3])
 {
-    int last = t->levels - 1, k, c;
+    int last = t->levels - 1, k;
     float below[3], above[3];
     double f;
     if (!(lambda > 0.0f) || lambda >= (float)last) {
@@ -316,7 +316,9 @@ static inline void trilinear_at(const tex *t, float lambda, double u, double v,
     f = (double)lambda - k;
     bilinear_at(&t->level[k], u, v, wrap, below);
     bilinear_at(&t->level[k + 1], u, v, wrap, above);
-    for (c = 0; c < 3; c++) rgb[c] = (float)(below[c] + f * (above[c] - below[c]));
+    rgb[0] = (float)(below[0] + f * (above[0] - below[0]));
+    rgb[1] = (float)(below[1] + f * (above[1] - below[1]));
+    rgb[2] = (float)(below[2] + f * (above[2] - below[2]));
 }
 
 void tex_trilinear(const tex *t, float lambda, float u, float v,
