@@ -2,12 +2,14 @@
  * choice of decoder (texture_png.c, texture_exr.c). Coordinates are worked
  * in double so that hand-worked values come out exact and a huge u cannot
  * reach an integer conversion. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
 #include "lim.h"
 #include "mem.h"
+#include "pages.h"
 #include "texture_io.h"
 
 /* A side of LIM_TEXTURE_MAX texels has at most TEX_LEVELS_MAX levels. */
@@ -25,8 +27,8 @@ int tex_check_size(const char *path, long long width, long long height,
         return err_set(err, path, 0, 0, "",
                        "texture is %lld x %lld texels; the limit is %d per side",
                        width, height, LIM_TEXTURE_MAX);
-    /* the chain, 4/3 of level 0 in RGB floats, and the decoder's rows,
-     * 16-bit RGBA at most */
+    /* at most: the chain, 4/3 of level 0 in RGB floats (a PNG's level 0
+     * is its codes, less), and a decoder's rows, 16-bit RGBA */
     return mem_afford((double)width * (double)height * (4.0 / 3 * 3 * sizeof(float) + 8), err,
                       path, "the texture of %lld x %lld texels with its mip levels", width,
                       height);
@@ -34,37 +36,68 @@ int tex_check_size(const char *path, long long width, long long height,
 
 /* Level sizes halve, rounding down, to 1 x 1: one level more than there
  * are halvings of the longer side. At the limit the chain holds 4/3 of
- * level 0, far from overflowing size_t. */
-tex *tex_alloc(int width, int height)
+ * level 0, far from overflowing size_t. The one block is hinted to large
+ * pages, its first touch being most of a texture's load. */
+tex *tex_alloc(int width, int height, int code_bits)
 {
     tex *t = mem_calloc(1, sizeof *t);
-    size_t total = 0, at = 0;
-    float *block;
-    int k;
+    size_t floats = 0, n0 = (size_t)width * (size_t)height * 3, values, bytes;
+    float *f;
+    int k, first = code_bits ? 1 : 0;
     if (!t) return NULL;
     for (t->levels = 1; width >> t->levels || height >> t->levels; t->levels++)
         continue;
     for (k = 0; k < t->levels; k++) {
         t->level[k].width = width >> k > 1 ? width >> k : 1;
         t->level[k].height = height >> k > 1 ? height >> k : 1;
-        total += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
+        if (k >= first) floats += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
-    if (!(block = mem_calloc(total, sizeof *block))) {
+    /* the float levels, the codes' values, then level 0's codes (at a
+     * multiple of a float, so aligned for any code) */
+    values = code_bits ? (size_t)1 << code_bits : 0;
+    bytes = (floats + values) * sizeof(float) + n0 * (size_t)(code_bits / 8);
+    if (!(t->block = mem_calloc(1, bytes))) {
         mem_free(t);
         return NULL;
     }
-    for (k = 0; k < t->levels; k++) {
-        t->level[k].rgb = block + at;
-        at += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
+    pages_advise_large(t->block, bytes);
+    f = t->block;
+    for (k = first; k < t->levels; k++) {
+        t->level[k].rgb = f;
+        f += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
+    if (code_bits) t->level[0].value = f;
+    if (code_bits == 8) t->level[0].code8 = (uint8_t *)t->block + (floats + values) * sizeof(float);
+    if (code_bits == 16)
+        t->level[0].code16 = (uint16_t *)(void *)((unsigned char *)t->block +
+                                                  (floats + values) * sizeof(float));
     return t;
 }
 
 void tex_free(tex *t)
 {
     if (!t) return;
-    mem_free(t->level[0].rgb);
+    mem_free(t->block);
     mem_free(t);
+}
+
+/* Texel at of level l (its first channel's index: 3 * (row * width +
+ * column)) into rgb, from whichever form the level holds. */
+static inline void texel_at(const tex_level *l, size_t at, float rgb[3])
+{
+    if (l->rgb) {
+        rgb[0] = l->rgb[at];
+        rgb[1] = l->rgb[at + 1];
+        rgb[2] = l->rgb[at + 2];
+    } else if (l->code8) {
+        rgb[0] = l->value[l->code8[at]];
+        rgb[1] = l->value[l->code8[at + 1]];
+        rgb[2] = l->value[l->code8[at + 2]];
+    } else {
+        rgb[0] = l->value[l->code16[at]];
+        rgb[1] = l->value[l->code16[at + 1]];
+        rgb[2] = l->value[l->code16[at + 2]];
+    }
 }
 
 /* The source texels that dest texel i of n covers along a side of w, and
@@ -99,11 +132,37 @@ static void box_level(const tex_level *src, const tex_level *dst)
             nx = box_taps(x, src->width, dst->width, &x0, wx);
             for (ty = 0; ty < ny; ty++)
                 for (tx = 0; tx < nx; tx++) {
-                    const float *in = src->rgb + 3 * ((size_t)(y0 + ty) * (size_t)src->width +
-                                                      (size_t)(x0 + tx));
+                    float in[3];
+                    texel_at(src, 3 * ((size_t)(y0 + ty) * (size_t)src->width + (size_t)(x0 + tx)),
+                             in);
                     for (c = 0; c < 3; c++) sum[c] += wy[ty] * wx[tx] * in[c];
                 }
             for (c = 0; c < 3; c++) out[c] = (float)sum[c];
+        }
+    }
+}
+
+/* box_level where both sides halve exactly: each texel is the mean of
+ * its 2 x 2, summed in box_level's order. Every weight there is 1/4, and
+ * scaling by a power of 2 commutes with each rounding (a texel is finite,
+ * a float, so nothing underflows a double), so the sum of the texels
+ * times 1/4 is box_level's sum bit for bit; the sum starts from +0 as
+ * box_level's does, which makes -0 texels +0 as there. */
+static void box_half(const tex_level *src, const tex_level *dst)
+{
+    size_t row = 3 * (size_t)src->width;
+    int x, y, c;
+    for (y = 0; y < dst->height; y++) {
+        size_t at = 2 * (size_t)y * row;
+        float *out = dst->rgb + 3 * (size_t)y * (size_t)dst->width;
+        for (x = 0; x < dst->width; x++, at += 6, out += 3) {
+            float a[3], b[3], d[3], e[3];
+            texel_at(src, at, a);
+            texel_at(src, at + 3, b);
+            texel_at(src, at + row, d);
+            texel_at(src, at + row + 3, e);
+            for (c = 0; c < 3; c++)
+                out[c] = (float)(0.25 * ((((0.0 + a[c]) + b[c]) + d[c]) + e[c]));
         }
     }
 }
@@ -113,7 +172,13 @@ static void box_level(const tex_level *src, const tex_level *dst)
 static void build_mips(tex *t)
 {
     int k;
-    for (k = 1; k < t->levels; k++) box_level(&t->level[k - 1], &t->level[k]);
+    for (k = 1; k < t->levels; k++) {
+        const tex_level *src = &t->level[k - 1], *dst = &t->level[k];
+        if (src->width == 2 * dst->width && src->height == 2 * dst->height)
+            box_half(src, dst);
+        else
+            box_level(src, dst);
+    }
 }
 
 /* The PNG signature and the OpenEXR magic number 20000630, little-endian. */
@@ -147,10 +212,11 @@ static const tex_level *level_of(const tex *t, int level)
     return &t->level[level < 0 ? 0 : level >= t->levels ? t->levels - 1 : level];
 }
 
-/* Texel (i, j) with j counted from the bottom row. */
-static const float *texel(const tex_level *l, int i, int j)
+/* The index (as texel_at takes it) of row j of l, j counted from the
+ * bottom row. */
+static size_t row_of(const tex_level *l, int j)
 {
-    return l->rgb + 3 * ((size_t)(l->height - 1 - j) * (size_t)l->width + (size_t)i);
+    return 3 * (size_t)(l->height - 1 - j) * (size_t)l->width;
 }
 
 /* u brought into [0, 1] (repeat: [0, 1), give or take a rounding to 1,
@@ -158,79 +224,107 @@ static const float *texel(const tex_level *l, int i, int j)
  * small enough for an int. */
 static double unit_coord(double u, tex_wrap wrap)
 {
+    double whole;
     if (!isfinite(u)) u = 0.0;
     if (wrap == TEX_CLAMP) return u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
-    return u - floor(u);
+    if (!(fabs(u) < 0x1p52)) return 0.0; /* from 2^52 on every double is whole */
+    whole = (double)(long long)u; /* u's floor, or that plus 1 below 0 */
+    return u - (whole > u ? whole - 1.0 : whole);
 }
 
-/* Index i of a side of n texels, tiled or held at the edges. */
+/* Index i of a side of n texels, tiled or held at the edges. A unit
+ * coordinate's indices lie within -1 .. n, one step from the side at
+ * most, so tiling needs no division. */
 static int wrap_index(int i, int n, tex_wrap wrap)
 {
-    if (wrap == TEX_CLAMP) return i < 0 ? 0 : i >= n ? n - 1 : i;
-    i %= n;
-    return i < 0 ? i + n : i;
+    if (i < 0) return wrap == TEX_CLAMP ? 0 : n - 1;
+    if (i >= n) return wrap == TEX_CLAMP ? n - 1 : 0;
+    return i;
+}
+
+void tex_texel(const tex *t, int level, int i, int j, float rgb[3])
+{
+    const tex_level *l = level_of(t, level);
+    texel_at(l, row_of(l, j) + 3 * (size_t)i, rgb);
 }
 
 void tex_nearest(const tex *t, int level, float u, float v, tex_wrap wrap,
                  float rgb[3])
 {
     const tex_level *l = level_of(t, level);
-    int i = wrap_index((int)floor(unit_coord(u, wrap) * l->width), l->width, wrap);
-    int j = wrap_index((int)floor(unit_coord(v, wrap) * l->height), l->height, wrap);
-    memcpy(rgb, texel(l, i, j), 3 * sizeof *rgb);
+    int i = wrap_index((int)(unit_coord(u, wrap) * l->width), l->width, wrap);
+    int j = wrap_index((int)(unit_coord(v, wrap) * l->height), l->height, wrap);
+    tex_texel(t, level, i, j, rgb);
 }
 
-/* The two texels around coordinate u along a side of n, and how far u is
- * from the first one's centre towards the second's. */
-static double lerp_pair(double u, int n, tex_wrap wrap, int pair[2])
+/* The two texels around unit coordinate u along a side of n, and how far
+ * u is from the first one's centre towards the second's. x is at least
+ * -0.5, so its floor is -1 below 0 and its truncation from there on. */
+static inline double lerp_pair(double u, int n, tex_wrap wrap, int pair[2])
 {
-    double x = unit_coord(u, wrap) * n - 0.5, i = floor(x);
-    pair[0] = wrap_index((int)i, n, wrap);
-    pair[1] = wrap_index((int)i + 1, n, wrap);
+    double x = u * n - 0.5;
+    int i = x < 0.0 ? -1 : (int)x;
+    pair[0] = wrap_index(i, n, wrap);
+    pair[1] = wrap_index(i + 1, n, wrap);
     return x - i;
 }
 
+/* One channel of a bilinear blend: a to b across, d to e across, the two
+ * rows blended up. */
+static inline float blend4(float a, float b, float d, float e, double fx, double fy)
+{
+    double lo = a + fx * (b - a), hi = d + fx * (e - d);
+    return (float)(lo + fy * (hi - lo));
+}
+
+/* Bilinear on level l at unit coordinates (u, v). */
 static void bilinear_at(const tex_level *l, double u, double v, tex_wrap wrap,
                         float rgb[3])
 {
-    int ix[2], jy[2], c;
+    int ix[2], jy[2];
     double fx = lerp_pair(u, l->width, wrap, ix);
     double fy = lerp_pair(v, l->height, wrap, jy);
-    const float *a = texel(l, ix[0], jy[0]), *b = texel(l, ix[1], jy[0]);
-    const float *d = texel(l, ix[0], jy[1]), *e = texel(l, ix[1], jy[1]);
-    for (c = 0; c < 3; c++) {
-        double lo = a[c] + fx * (b[c] - a[c]), hi = d[c] + fx * (e[c] - d[c]);
-        rgb[c] = (float)(lo + fy * (hi - lo));
-    }
+    size_t r0 = row_of(l, jy[0]), r1 = row_of(l, jy[1]);
+    float a[3], b[3], d[3], e[3];
+    texel_at(l, r0 + 3 * (size_t)ix[0], a);
+    texel_at(l, r0 + 3 * (size_t)ix[1], b);
+    texel_at(l, r1 + 3 * (size_t)ix[0], d);
+    texel_at(l, r1 + 3 * (size_t)ix[1], e);
+    rgb[0] = blend4(a[0], b[0], d[0], e[0], fx, fy);
+    rgb[1] = blend4(a[1], b[1], d[1], e[1], fx, fy);
+    rgb[2] = blend4(a[2], b[2], d[2], e[2], fx, fy);
 }
 
 void tex_bilinear(const tex *t, int level, float u, float v, tex_wrap wrap,
                   float rgb[3])
 {
-    bilinear_at(level_of(t, level), u, v, wrap, rgb);
+    bilinear_at(level_of(t, level), unit_coord(u, wrap), unit_coord(v, wrap), wrap, rgb);
 }
 
-static void trilinear_at(const tex *t, float lambda, double u, double v,
-                         tex_wrap wrap, float rgb[3])
+/* Trilinear at unit coordinates (u, v). */
+static inline void trilinear_at(const tex *t, float lambda, double u, double v,
+                                tex_wrap wrap, float rgb[3])
 {
-    int last = t->levels - 1, k, c;
+    int last = t->levels - 1, k;
     float below[3], above[3];
     double f;
     if (!(lambda > 0.0f) || lambda >= (float)last) {
         bilinear_at(&t->level[lambda > 0.0f ? last : 0], u, v, wrap, rgb);
         return;
     }
-    k = (int)floorf(lambda);
+    k = (int)lambda;
     f = (double)lambda - k;
     bilinear_at(&t->level[k], u, v, wrap, below);
     bilinear_at(&t->level[k + 1], u, v, wrap, above);
-    for (c = 0; c < 3; c++) rgb[c] = (float)(below[c] + f * (above[c] - below[c]));
+    rgb[0] = (float)(below[0] + f * (above[0] - below[0]));
+    rgb[1] = (float)(below[1] + f * (above[1] - below[1]));
+    rgb[2] = (float)(below[2] + f * (above[2] - below[2]));
 }
 
 void tex_trilinear(const tex *t, float lambda, float u, float v,
                    tex_wrap wrap, float rgb[3])
 {
-    trilinear_at(t, lambda, u, v, wrap, rgb);
+    trilinear_at(t, lambda, unit_coord(u, wrap), unit_coord(v, wrap), wrap, rgb);
 }
 
 /* The lengths in level-0 texels of the footprint's two sides. */
@@ -242,11 +336,46 @@ static void footprint(const tex *t, float dudx, float dvdx, float dudy,
     *along_y = hypot(dudy * w, dvdy * h);
 }
 
-float tex_lod(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
+/* tex_lod as its definition has it. */
+static float lod_exact(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
 {
     double lx, ly;
     footprint(t, dudx, dvdx, dudy, dvdy, &lx, &ly);
     return (float)log2(fmax(lx, ly));
+}
+
+/* How far (over 1 + |lod|) the two ways of working out a level of detail
+ * may be apart: lod_exact's hypot and log2 are within an ulp or two of
+ * the true values, and so is half log2 of the squared length; 1e-12 is a
+ * thousand times what they add up to. */
+static const double lod_slack = 1e-12;
+
+/* Half log2 of the longer side's squared length, which is one log2 and no
+ * hypot. The squares of a float times a side neither overflow nor
+ * underflow a double, so with finite derivatives this is within
+ * lod_slack of lod_exact's value, and where that whole interval rounds
+ * to one float, that float is lod_exact's. Otherwise (a value near a
+ * float's rounding boundary or near 0, or a non-finite or empty
+ * footprint) lod_exact decides. */
+static inline float lod_of(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
+{
+    double w = t->level[0].width, h = t->level[0].height;
+    double a = dudx * w, b = dvdx * h, c = dudy * w, d = dvdy * h;
+    double sx = a * a + b * b, sy = c * c + d * d, lod, slack;
+    float near;
+    if (!(sx <= DBL_MAX && sy <= DBL_MAX && (sx > 0.0 || sy > 0.0)))
+        return lod_exact(t, dudx, dvdx, dudy, dvdy);
+    lod = 0.5 * log2(sx > sy ? sx : sy);
+    slack = lod_slack * (1.0 + fabs(lod));
+    near = (float)lod;
+    if ((float)(lod - slack) != near || (float)(lod + slack) != near)
+        return lod_exact(t, dudx, dvdx, dudy, dvdy);
+    return near;
+}
+
+float tex_lod(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
+{
+    return lod_of(t, dudx, dvdx, dudy, dvdy);
 }
 
 /* N = min(ceil(major / minor), max_probes): a footprint with no width
@@ -259,9 +388,11 @@ static int probe_count(double major, double minor, int max_probes)
     return ratio < max_probes ? (int)ratio : max_probes;
 }
 
-void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
-                     float dvdy, int max_probes, float u, float v,
-                     tex_wrap wrap, float rgb[3])
+/* tex_anisotropic with its footprint's level of detail lod (tex_lod)
+ * already known. */
+static void anisotropic_at(const tex *t, float lod, float dudx, float dvdx, float dudy,
+                           float dvdy, int max_probes, float u, float v,
+                           tex_wrap wrap, float rgb[3])
 {
     double lx, ly, du, dv, sum[3] = {0, 0, 0};
     float lambda, probe[3];
@@ -269,7 +400,7 @@ void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
     footprint(t, dudx, dvdx, dudy, dvdy, &lx, &ly);
     n = probe_count(fmax(lx, ly), fmin(lx, ly), max_probes);
     if (n == 1) {
-        trilinear_at(t, tex_lod(t, dudx, dvdx, dudy, dvdy), u, v, wrap, rgb);
+        trilinear_at(t, lod, unit_coord(u, wrap), unit_coord(v, wrap), wrap, rgb);
         return;
     }
     du = lx >= ly ? dudx : dudy;
@@ -277,16 +408,26 @@ void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
     lambda = (float)log2(fmax(lx, ly) / n);
     for (k = 0; k < n; k++) {
         double at = (k + 0.5) / n - 0.5;
-        trilinear_at(t, lambda, u + at * du, v + at * dv, wrap, probe);
+        trilinear_at(t, lambda, unit_coord(u + at * du, wrap), unit_coord(v + at * dv, wrap),
+                     wrap, probe);
         for (c = 0; c < 3; c++) sum[c] += probe[c];
     }
     for (c = 0; c < 3; c++) rgb[c] = (float)(sum[c] / n);
 }
 
-void tex_sample(const tex *t, const tex_sampler *s, float u, float v,
-                float dudx, float dvdx, float dudy, float dvdy,
-                float rgb[3])
+void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
+                     float dvdy, int max_probes, float u, float v,
+                     tex_wrap wrap, float rgb[3])
 {
+    anisotropic_at(t, tex_lod(t, dudx, dvdx, dudy, dvdy), dudx, dvdx, dudy, dvdy, max_probes,
+                   u, v, wrap, rgb);
+}
+
+float tex_sample(const tex *t, const tex_sampler *s, float u, float v,
+                 float dudx, float dvdx, float dudy, float dvdy,
+                 float rgb[3])
+{
+    float lod = lod_of(t, dudx, dvdx, dudy, dvdy);
     switch (s->filter) {
     case TEX_NEAREST:
         tex_nearest(t, 0, u, v, s->wrap, rgb);
@@ -295,10 +436,11 @@ void tex_sample(const tex *t, const tex_sampler *s, float u, float v,
         tex_bilinear(t, 0, u, v, s->wrap, rgb);
         break;
     case TEX_TRILINEAR:
-        tex_trilinear(t, tex_lod(t, dudx, dvdx, dudy, dvdy), u, v, s->wrap, rgb);
+        trilinear_at(t, lod, unit_coord(u, s->wrap), unit_coord(v, s->wrap), s->wrap, rgb);
         break;
     case TEX_ANISOTROPIC:
-        tex_anisotropic(t, dudx, dvdx, dudy, dvdy, s->max_probes, u, v, s->wrap, rgb);
+        anisotropic_at(t, lod, dudx, dvdx, dudy, dvdy, s->max_probes, u, v, s->wrap, rgb);
         break;
     }
+    return lod;
 }

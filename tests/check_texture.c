@@ -146,7 +146,7 @@ static void one_texel_png(const char *name, int color_type, int bits,
     tex *t;
     write_png(scratch(name, path, sizeof path), 1, 1, color_type, bits, data);
     t = load(path, srgb);
-    memcpy(rgb, t->level[0].rgb, 3 * sizeof *rgb);
+    tex_texel(t, 0, 0, 0, rgb);
     tex_free(t);
 }
 
@@ -366,6 +366,31 @@ START_TEST(box_filter_of_seven_covers_seven_thirds)
 }
 END_TEST
 
+START_TEST(box_filter_of_even_sides_is_the_mean_of_each_two_by_two)
+{
+    /* 4 x 2: level 1 is 2 x 1, each texel the sum of a quarter of each
+     * of its four, in double, then a float: the left one's sum rounds,
+     * the right one's four -0 make +0 */
+    static const float v[8] = {0.1f, 1e-30f, -0.0f, -0.0f, 7e7f, 1.7f, -0.0f, -0.0f};
+    tex *t = grey_exr("even.exr", 4, 2, v);
+    int i;
+    ck_assert_int_eq(t->level[1].width, 2);
+    ck_assert_int_eq(t->level[1].height, 1);
+    for (i = 0; i < 2; i++) {
+        double sum = 0.0;
+        float want, got = t->level[1].rgb[3 * i];
+        sum += 0.25 * v[2 * i];
+        sum += 0.25 * v[2 * i + 1];
+        sum += 0.25 * v[4 + 2 * i];
+        sum += 0.25 * v[4 + 2 * i + 1];
+        want = (float)sum;
+        ck_assert_msg(memcmp(&got, &want, sizeof got) == 0, "texel %d: %a, not %a", i, got,
+                      want);
+    }
+    tex_free(t);
+}
+END_TEST
+
 START_TEST(trilinear_blends_two_levels)
 {
     /* at the bottom-left centre level 0 gives 1, level 1 the mean 3.75 */
@@ -412,6 +437,43 @@ START_TEST(lod_is_log2_of_the_longer_footprint_side)
     /* y: (1.2, -1.6) texels, 2 long; x: none */
     ck_assert_double_eq_tol(tex_lod(t, 0, 0, 1.2f / 64, -1.6f / 32), 1, 1e-6);
     ck_assert(isinf(tex_lod(t, 0, 0, 0, 0)) && tex_lod(t, 0, 0, 0, 0) < 0);
+    tex_free(t);
+}
+END_TEST
+
+/* The next of a fixed sequence of pseudo-random numbers in [0, 1). */
+static double next_unit(uint32_t *state)
+{
+    *state = *state * 1664525u + 1013904223u;
+    return (*state >> 8) / 16777216.0;
+}
+
+START_TEST(lod_is_bit_for_bit_its_definition)
+{
+    /* footprints of every size, many within a rounding of one texel
+     * (lod near 0, where the float steps are finest) */
+    static const float zero[64 * 32];
+    tex *t = grey_exr("lod_bits.exr", 64, 32, zero);
+    uint32_t state = 1;
+    int k, c;
+    for (k = 0; k < 300000; k++) {
+        float d[4];
+        float got, want;
+        for (c = 0; c < 4; c++) {
+            double side = c % 2 ? 32 : 64, r = next_unit(&state) * 2 - 1;
+            if (k % 3 == 0)
+                d[c] = (float)(r * ldexp(1.0, -(int)(next_unit(&state) * 20)));
+            else if (k % 3 == 1 || c > 0)
+                d[c] = (float)(r / side);
+            else
+                d[c] = (float)((1 + r * 1e-5) / side);
+        }
+        if (k % 3 == 2) d[1] = d[2] = d[3] = d[1] * 1e-3f;
+        got = tex_lod(t, d[0], d[1], d[2], d[3]);
+        want = (float)log2(fmax(hypot(d[0] * 64.0, d[1] * 32.0), hypot(d[2] * 64.0, d[3] * 32.0)));
+        ck_assert_msg(memcmp(&got, &want, sizeof got) == 0, "%a %a %a %a: lod %a, not %a", d[0],
+                      d[1], d[2], d[3], got, want);
+    }
     tex_free(t);
 }
 END_TEST
@@ -570,7 +632,8 @@ START_TEST(grey_under_8_bits_expands)
     write_png(scratch("grey2.png", path, sizeof path), 4, 1, PNG_COLOR_TYPE_GRAY, 2, px);
     t = load(path, 0);
     for (i = 0; i < 4; i++) {
-        const float *p = t->level[0].rgb + 3 * i;
+        float p[3];
+        tex_texel(t, 0, i, 0, p);
         expect_rgb(p, i / 3.0, i / 3.0, i / 3.0, 1e-7);
     }
     tex_free(t);
@@ -583,8 +646,10 @@ START_TEST(interlaced_png_reads_like_a_plain_one)
     char plain[600], adam7[600];
     tp_png p;
     tex *a, *b;
-    size_t i;
-    for (i = 0; i < sizeof px; i++) px[i] = (uint8_t)(i * 37 % 251);
+    float ta[3], tb[3];
+    size_t k;
+    int i, j;
+    for (k = 0; k < sizeof px; k++) px[k] = (uint8_t)(k * 37 % 251);
     memset(&p, 0, sizeof p);
     p.width = 9;
     p.height = 7;
@@ -596,9 +661,15 @@ START_TEST(interlaced_png_reads_like_a_plain_one)
     ck_assert_int_eq(tp_write_png(scratch("adam7.png", adam7, sizeof adam7), &p), 0);
     a = load(plain, 1);
     b = load(adam7, 1);
-    ck_assert(memcmp(a->level[0].rgb, b->level[0].rgb, sizeof(float) * 9 * 7 * 3) == 0);
-    ck_assert_double_eq_tol(a->level[0].rgb[3], pow((px[3] / 255.0 + 0.055) / 1.055, 2.4),
-                            1e-6);
+    for (j = 0; j < 7; j++)
+        for (i = 0; i < 9; i++) {
+            tex_texel(a, 0, i, j, ta);
+            tex_texel(b, 0, i, j, tb);
+            ck_assert(memcmp(ta, tb, sizeof ta) == 0);
+        }
+    /* the first row's second texel, j counted from the bottom */
+    tex_texel(a, 0, 1, 6, ta);
+    ck_assert_double_eq_tol(ta[0], pow((px[3] / 255.0 + 0.055) / 1.055, 2.4), 1e-6);
     tex_free(a);
     tex_free(b);
 }
@@ -699,11 +770,13 @@ START_TEST(format_follows_the_content_not_the_name)
     char png_named_exr[600], exr_named_png[600];
     tx_plane plane = {"Y", EXR_PIXEL_FLOAT, one};
     tex *t;
+    float rgb[3];
     write_png(scratch("image.exr", png_named_exr, sizeof png_named_exr), 1, 1,
               PNG_COLOR_TYPE_RGB, 8, px);
     tx_write(scratch("image.png", exr_named_png, sizeof exr_named_png), 1, 1, &plane, 1, 0);
     t = load(png_named_exr, 0);
-    expect_rgb(t->level[0].rgb, 0, 0.2, 1, 1e-7);
+    tex_texel(t, 0, 0, 0, rgb);
+    expect_rgb(rgb, 0, 0.2, 1, 1e-7);
     tex_free(t);
     t = load(exr_named_png, 1);
     expect_rgb(t->level[0].rgb, 2, 2, 2, 0);
@@ -949,9 +1022,12 @@ int main(void)
            box_filter_weighs_odd_sizes_by_overlap, 0);
     ts_add(s, "box_filter_of_seven_covers_seven_thirds",
            box_filter_of_seven_covers_seven_thirds, 0);
+    ts_add(s, "box_filter_of_even_sides_is_the_mean_of_each_two_by_two",
+           box_filter_of_even_sides_is_the_mean_of_each_two_by_two, 0);
     ts_add(s, "trilinear_blends_two_levels", trilinear_blends_two_levels, 0);
     ts_add(s, "trilinear_below_zero_is_bilinear_past_the_end_is_the_last",
            trilinear_below_zero_is_bilinear_past_the_end_is_the_last, 0);
+    ts_add(s, "lod_is_bit_for_bit_its_definition", lod_is_bit_for_bit_its_definition, 0);
     ts_add(s, "lod_is_log2_of_the_longer_footprint_side",
            lod_is_log2_of_the_longer_footprint_side, 0);
     ts_add(s, "anisotropic_with_one_probe_is_trilinear",
