@@ -8,6 +8,7 @@
 #include "mem.h"
 #include "mesh.h"
 #include "mesh_io.h"
+#include "pages.h"
 #include "pool.h"
 
 #define NONE UINT32_MAX
@@ -27,8 +28,11 @@ void mesh_free(mesh *m)
  * always means out of memory. */
 static void *alloc_n(size_t n, size_t size)
 {
+    void *p;
     if (n > SIZE_MAX / size) return NULL;
-    return mem_malloc((n ? n : 1) * size);
+    /* a large mesh's arrays are filled front to back as it loads */
+    if ((p = mem_malloc((n ? n : 1) * size))) pages_advise_large(p, n * size);
+    return p;
 }
 
 /* A vertex's position, normal and uv, a face's start and a corner's
