@@ -424,14 +424,19 @@ START_TEST(snap_centre_is_the_centre_of_the_snap)
     static const double odd[] = {NAN, INFINITY, -INFINITY, 1e300, -1e300, 1e9, -1e9,
                                  0.5, 0.5 - 1.0 / 512, 0.5 + 1.0 / 512, -0.0, 0.0};
     size_t k, i;
+    long j;
     for (k = 0; k < sizeof sizes / sizeof *sizes; k++) {
         int n = sizes[k];
-        double lo = n > 64 ? n - 3.0 : -3.0;
-        double p;
-        for (p = lo; p <= n + 3.0; p += 1.0 / 1024)
+        double lo = n > 64 ? n - 3.0 : -3.0, p;
+        /* steps of 1/1024 (exact in a double), counted in integers */
+        for (j = 0; lo + j / 1024.0 <= n + 3.0; j++) {
+            p = lo + j / 1024.0;
             ck_assert_int_eq(ras_snap_centre(p, n), ras_centre_in(ras_snap(p), n));
-        for (p = -3.0; p <= 3.0; p += 1.0 / 1024)
+        }
+        for (j = -3 * 1024; j <= 3 * 1024; j++) {
+            p = j / 1024.0;
             ck_assert_int_eq(ras_snap_centre(p, n), ras_centre_in(ras_snap(p), n));
+        }
         for (i = 0; i < sizeof odd / sizeof *odd; i++) {
             p = odd[i];
             ck_assert_int_eq(ras_snap_centre(p, n), ras_centre_in(ras_snap(p), n));
