@@ -141,9 +141,9 @@ static int task_rows(void *ctx, const img_format *fmt, int width, int height, in
                      const unsigned char *levels, size_t stride)
 {
     task_stream *ts = ctx;
+    (void)y0; /* the bands come in order */
     if (!ts->s && !(ts->s = img_stream_open(ts->path, width, height, fmt, &ts->err)))
         return ts->failed = 1;
-    (void)y0;
     return ts->failed = img_stream_rows(ts->s, levels, stride, n, &ts->err) != 0;
 }
 
@@ -152,10 +152,10 @@ static int task_rows(void *ctx, const img_format *fmt, int width, int height, in
 static int task_write(const sl_task *t, task_stream *ts, const struct sl_image *im, int threads,
                       sl_error *err)
 {
-    if (!ts->s) return img_write(&im->im, t->output, &im->fmt, threads, err);
-    ts->failed = img_stream_commit(ts->s, err) != 0;
+    img_stream *s = ts->s;
+    if (!s) return img_write(&im->im, t->output, &im->fmt, threads, err);
     ts->s = NULL;
-    return ts->failed ? -1 : 0;
+    return img_stream_commit(s, err);
 }
 
 /* Renders and writes task i into res, probing its frame into probe when

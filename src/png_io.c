@@ -50,7 +50,7 @@ typedef struct png_slot {
     int z_ready;
     unsigned char *out;
     size_t cap, len;
-    unsigned char *cur, *above, *filt;
+    unsigned char *block, *cur, *above, *filt; /* the rows, in one block */
     uLong adler;
     size_t raw;
     int failed;         /* a zlib error, Z_MEM_ERROR when out of memory */
@@ -174,7 +174,8 @@ static void png_up(unsigned char *out, const unsigned char *cur, const unsigned 
 static int slot_init(png_slot *s, size_t rowbytes)
 {
     memset(s, 0, sizeof *s);
-    if (!(s->cur = mem_malloc(3 * rowbytes + 1))) return -1;
+    if (!(s->block = mem_malloc(3 * rowbytes + 1))) return -1;
+    s->cur = s->block;
     s->above = s->cur + rowbytes;
     s->filt = s->above + rowbytes;
     memset(s->above, 0, rowbytes);
@@ -184,7 +185,7 @@ static int slot_init(png_slot *s, size_t rowbytes)
 static void slot_free(png_slot *s)
 {
     if (s->z_ready) deflateEnd(&s->z);
-    mem_free(s->cur < s->above ? s->cur : s->above);
+    mem_free(s->block);
     mem_free(s->out);
     memset(s, 0, sizeof *s);
 }
