@@ -8,40 +8,13 @@
 #include "geometry.h"
 #include "mem.h"
 #include "pool.h"
+#include "xform.h"
 
-/* What every face reads of each of its corners before it is drawn or
- * rejected, in an array of its own and packed in 8 bytes, so that the
- * rejection of a face is a few bitwise operations on one word per corner:
- * bits KEY_X and KEY_Y on are the first sample centre at or right of
- * (below) its snapped screen position, clamped to the grid
- * (ras_snap_centre), 0 when its outcode has a CLIP_CUT bit; bits KEY_OUT on
- * its clip outcode; bits KEY_NEED on, bit v: a drawn polygon uses it in
- * variant v (set after the faces are classified). */
-struct ghot {
-    uint64_t key;
-};
-typedef struct ghot ghot;
-
-enum { KEY_X = 0, KEY_Y = 20, KEY_OUT = 40, KEY_NEED = 56 };
-#define KEY_CELL_MASK ((1u << KEY_Y) - 1u)
-#define KEY_XMASK ((uint64_t)KEY_CELL_MASK << KEY_X)
-#define KEY_YMASK ((uint64_t)KEY_CELL_MASK << KEY_Y)
-/* A centre is at most the sample grid's side, and the outcode's planes
- * end below the need bits. */
-LIM_ASSERT(key_cells_fit, (long long)LIM_IMAGE_MAX * LIM_SAMPLES_MAX <= KEY_CELL_MASK);
-LIM_ASSERT(key_outcode_fits, KEY_OUT + CLIP_NPLANES <= KEY_NEED);
-
-/* The outcode in key k. */
-static inline unsigned key_out(uint64_t k)
-{
-    return (unsigned)(k >> KEY_OUT) & ((1u << CLIP_NPLANES) - 1u);
-}
-
-/* The row centre in key k. */
-static inline int32_t key_cy(uint64_t k)
-{
-    return (int32_t)((k >> KEY_Y) & KEY_CELL_MASK);
-}
+/* Each mesh vertex's key (xform.h) is all a face reads of its corners
+ * before it is drawn or rejected, in an array of its own (geo_frame.hot),
+ * so that the rejection of a face is a few bitwise operations on one word
+ * per corner. The classifying pass sets its need bits: bit v on, a drawn
+ * polygon uses the vertex in variant v. */
 
 /* The rest of one mesh vertex of the object being set up, made only for
  * the vertices drawn faces use (light_range); its world position, clip
@@ -95,7 +68,7 @@ typedef struct obj_ctx {
     vec3 *P;            /* g->P, clip, gv and hot while the object is set up */
     vec4 *clip;
     gvert *gv;
-    ghot *hot;
+    uint64_t *hot;
     uint8_t *fcode;     /* per face, the classifying pass's FACE_* */
     geo_frame *g;
     double half_w, half_h; /* half the sample grid's size */
@@ -123,45 +96,18 @@ static int reserve_frame(geo_frame *g, const scn_frame *f)
            ARR_RESERVE(g->surfs, g->cap_surfs, 2 * (size_t)f->nobjects + 1, tmp) ? -1 : 0;
 }
 
-/* Perspective divide, by iw = 1.0 / c.w, and viewport mapping of c into
- * pixel coordinates (pixel centres at +0.5, NDC y = +1 on row 0).
- * Halving is exact, so (t * 0.5) * width is t * half_w. */
-static inline void screen_pos(const obj_ctx *oc, vec4 c, double iw, double *x, double *y)
-{
-    *x = (c.x * iw + 1.0) * oc->half_w;
-    *y = (1.0 - c.y * iw) * oc->half_h;
-}
-
-/* Transforms vertices [lo, hi) of the object: world and clip position,
- * outcode, and the sample centres of its screen position when it needs
- * no clipping (the rest of a vertex is set up by light_range, for the
+/* Transforms vertices [lo, hi) of the object: world and clip position
+ * and key (the rest of a vertex is set up by light_range, for the
  * vertices drawn faces use). */
 static void transform_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
-    const mesh *m = oc->o->mesh;
-    const geo_setup *s = oc->s;
-    const mat4 *model = &oc->o->model, *vp = &s->cam->view_proj;
-    const int width = s->width, height = s->height;
-    vec3 *P = oc->P;
-    uint32_t i;
-    for (i = lo; i < hi; i++) {
-        vec4 *c = &oc->clip[i];
-        unsigned out;
-        uint64_t key;
-        vec4 p;
-        P[i] = m4_point(model, m->pos[i]);
-        p.x = P[i].x; p.y = P[i].y; p.z = P[i].z; p.w = 1.0f;
-        *c = m4_apply(vp, p);
-        out = clip_outcode(*c);
-        key = (uint64_t)out << KEY_OUT;
-        if (!(out & CLIP_CUT)) {
-            double x, y;
-            screen_pos(oc, *c, 1.0 / c->w, &x, &y);
-            key |= (uint64_t)ras_snap_centre(x, width) << KEY_X |
-                   (uint64_t)ras_snap_centre(y, height) << KEY_Y;
-        }
-        oc->hot[i].key = key;
-    }
+    xf_setup x;
+    x.model = &oc->o->model;
+    x.view_proj = &oc->s->cam->view_proj;
+    x.width = oc->s->width;
+    x.height = oc->s->height;
+    xf_vertices(&x, XF_BEST, oc->o->mesh->pos + lo, hi - lo, oc->P + lo, oc->clip + lo,
+                oc->hot + lo);
 }
 
 /* The unit world normal of vertex vi, made the first time a drawn
@@ -233,7 +179,7 @@ static void project(const obj_ctx *oc, vec4 c, const float *a, ras_vert *r)
     float q = s->perspective_correct ? (float)iw : 1.0f;
     int k;
     memset(r, 0, sizeof *r);
-    screen_pos(oc, c, iw, &x, &y);
+    xf_screen(c, iw, oc->half_w, oc->half_h, &x, &y);
     r->x = ras_snap(x);
     r->y = ras_snap(y);
     r->a[ATTR_DEPTH] = cam_depth_key(s->cam, c);
@@ -350,7 +296,7 @@ static int emit_direct(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t 
     corner = g->index + first; /* making vertices does not move it */
     for (i = 0; i < n; i++) {
         int64_t r = vertex_rv(g, oc, idx[i], var);
-        int32_t cy = key_cy(oc->hot[idx[i]].key);
+        int32_t cy = xf_key_cy(oc->hot[idx[i]]);
         if (r < 0) return -1;
         corner[i] = (uint32_t)r;
         y0 = cy < y0 ? cy : y0;
@@ -452,10 +398,10 @@ static void face_frame(const obj_ctx *oc, const uint32_t *idx, uint32_t n, vec3 
  * the direction to the viewer, which stays right for faces crossing the
  * near plane. Reads only the object's vertices: faces can be classified
  * on threads. */
-static unsigned classify_face(const obj_ctx *oc, const ghot *hot, const uint32_t *idx,
+static unsigned classify_face(const obj_ctx *oc, const uint64_t *hot, const uint32_t *idx,
                               uint32_t n)
 {
-    uint64_t k0, all, any, diff = 0;
+    uint64_t k0, k1, k2, all, any, diff;
     uint32_t i;
     vec3 nrm, cen;
     int front;
@@ -465,23 +411,29 @@ static unsigned classify_face(const obj_ctx *oc, const ghot *hot, const uint32_t
      * not, which it is when every corner has the same column centre or
      * the same row centre. At small sizes most faces of a fine mesh are
      * rejected so, costing nothing more (the box of a face needing
-     * clipping is not looked at). */
-    k0 = all = any = hot[idx[0]].key;
-    for (i = 1; i < n; i++) {
-        uint64_t k = hot[idx[i]].key;
+     * clipping is not looked at). The first three corners are unrolled:
+     * most faces are triangles or quadrilaterals. */
+    k0 = hot[idx[0]];
+    k1 = hot[idx[1]];
+    k2 = hot[idx[2]];
+    all = k0 & k1 & k2;
+    any = k0 | k1 | k2;
+    diff = (k1 ^ k0) | (k2 ^ k0);
+    for (i = 3; i < n; i++) {
+        uint64_t k = hot[idx[i]];
         all &= k;
         any |= k;
         diff |= k ^ k0;
     }
-    if (key_out(all) & CLIP_VIEW) return outside_code(oc, idx, n, key_out(all));
-    if (!(key_out(any) & CLIP_CUT) && (!(diff & KEY_XMASK) || !(diff & KEY_YMASK)))
+    if (xf_key_out(all) & CLIP_VIEW) return outside_code(oc, idx, n, xf_key_out(all));
+    if (!(xf_key_out(any) & CLIP_CUT) && (!(diff & XF_KEY_XMASK) || !(diff & XF_KEY_YMASK)))
         return FACE_SKIP;
     face_frame(oc, idx, n, &cen, &nrm);
     front = v3_dot(nrm, cam_toward_viewer(oc->s->cam, cen)) > 0.0f;
     if ((oc->s->cull == CULL_BACK && !front) || (oc->s->cull == CULL_FRONT && front))
         return FACE_CULLED;
     return FACE_DRAW | (!front && oc->mat->two_sided ? FACE_FLIP : 0u) |
-           (key_out(any) & CLIP_CUT ? FACE_CUT : 0u);
+           (xf_key_out(any) & CLIP_CUT ? FACE_CUT : 0u);
 }
 
 /* Classifies faces [lo, hi) of the object into oc->fcode. */
@@ -490,7 +442,7 @@ static void classify_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
     /* locals, which the stores of the codes (bytes, which may alias
      * anything) cannot change */
     const uint32_t *start = oc->o->mesh->face_start, *index = oc->o->mesh->index;
-    const ghot *hot = oc->hot;
+    const uint64_t *hot = oc->hot;
     uint8_t *fcode = oc->fcode;
     uint32_t f, a = start[lo], b;
     for (f = lo; f < hi; f++, a = b) {
@@ -518,14 +470,14 @@ static void mark_needed(obj_ctx *oc)
 {
     const uint32_t *start = oc->o->mesh->face_start, *index = oc->o->mesh->index;
     const uint8_t *fcode = oc->fcode;
-    ghot *hot = oc->hot;
+    uint64_t *hot = oc->hot;
     uint32_t f, i, n = oc->o->mesh->nfaces;
     for (f = next_face(fcode, 0, n); f < n; f = next_face(fcode, f + 1, n)) {
         unsigned code = fcode[f];
         if (code & FACE_DRAW) {
-            uint64_t bit = (uint64_t)1 << (KEY_NEED + variant(oc, (code & FACE_FLIP) != 0));
+            uint64_t bit = (uint64_t)1 << (XF_KEY_NEED + variant(oc, (code & FACE_FLIP) != 0));
             uint32_t end = start[f + 1];
-            for (i = start[f]; i < end; i++) hot[index[i]].key |= bit;
+            for (i = start[f]; i < end; i++) hot[index[i]] |= bit;
         }
     }
 }
@@ -539,7 +491,7 @@ static void light_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
     uint32_t i;
     int v;
     for (i = lo; i < hi; i++) {
-        unsigned need = (unsigned)(oc->hot[i].key >> KEY_NEED);
+        unsigned need = (unsigned)(oc->hot[i] >> XF_KEY_NEED);
         gvert *gv = &oc->gv[i];
         if (!need) continue;
         gv->rv[0] = gv->rv[1] = NO_VERT;

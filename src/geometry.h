@@ -59,8 +59,7 @@ typedef struct geo_frame {
     size_t cap_clip;
     struct gvert *gv;          /* per mesh vertex drawn: normal, colours... */
     size_t cap_gv;
-    struct ghot *hot;          /* per mesh vertex: outcode, sample centres,
-                                * packed */
+    uint64_t *hot;             /* per mesh vertex: its key (xform.h) */
     size_t cap_hot;
     uint8_t *fcode;            /* per face: what the classifying pass found */
     size_t cap_fcode;

@@ -8,6 +8,9 @@
 #include <string.h>
 #include <strings.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include "cli.h"
 
 enum {
@@ -632,12 +635,26 @@ static int load_all(const cli *c, sl_scene **scenes, sl_diag *diags)
     return bad ? -1 : 0;
 }
 
+/* One malloc arena for the whole process (glibc's M_ARENA_MAX): the
+ * memory a scene's loading frees (file text, JSON trees) is then what the
+ * render workers reuse for their frames' scratch, rather than each worker
+ * thread faulting in fresh pages in an arena of its own while that memory
+ * lies idle. The library allocates little outside loading and a frame's
+ * setup, so the workers do not queue on the one arena's lock. */
+static void cli_one_arena(void)
+{
+#if defined(__GLIBC__) && defined(M_ARENA_MAX)
+    (void)mallopt(M_ARENA_MAX, 1);
+#endif
+}
+
 int main(int argc, char **argv)
 {
     cli c;
     sl_scene **scenes = NULL;
     sl_diag *diags = NULL;
     int i, status = EXIT_USAGE, r;
+    cli_one_arena();
     memset(&c, 0, sizeof c);
     r = parse_args(&c, argc, argv);
     if (r == 2) {
