@@ -264,9 +264,26 @@ START_TEST(max_memory_option_fails_the_frame_naming_the_buffer)
     snprintf(cmd, sizeof cmd, "--max-memory 10M -s 1920x1080 --samples 4 -o %s/big.png "
              "scenes/shading.json", ts_dir("memory", tmp, sizeof tmp));
     ck_assert_int_eq(scanlit(cmd), 1);
-    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 13 MiB, "
+    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 18 MiB, "
                               "more than the memory limit of 10 MiB allows"),
                   "%s", err);
+}
+END_TEST
+
+START_TEST(max_memory_streamed_frame_is_charged_no_frame_buffer)
+{
+    /* On one thread the PNG's rows go to the file as the bands make them:
+     * the frame needs its band (5.3 MiB here) and no image, which the 4
+     * bytes a pixel of 1920x1080 (7.9 MiB) would not fit beside. */
+    char cmd[1024], tmp[512];
+    snprintf(cmd, sizeof cmd, "-j 1 --max-memory 6M -s 1920x1080 --samples 4 -o %s/streamed.png "
+             "scenes/shading.json", ts_dir("memory", tmp, sizeof tmp));
+    ck_assert_msg(scanlit(cmd) == 0, "%s", err);
+    snprintf(cmd, sizeof cmd, "-j 1 --max-memory 5M -s 1920x1080 --samples 4 -o %s/streamed.png "
+             "scenes/shading.json", ts_dir("memory", tmp, sizeof tmp));
+    ck_assert_int_eq(scanlit(cmd), 1);
+    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 5.3 MiB"), "%s",
+                  err);
 }
 END_TEST
 
@@ -298,6 +315,7 @@ int main(void)
     ts_add(s, "pool_workers", pool_workers_take_the_callers_budget, 0);
     ts_add(s, "mesh_named", a_mesh_file_past_the_limit_is_named_with_its_counts, 0);
     ts_add(s, "cli_frame_named", max_memory_option_fails_the_frame_naming_the_buffer, 0);
+    ts_add(s, "cli_streamed", max_memory_streamed_frame_is_charged_no_frame_buffer, 0);
     ts_add(s, "cli_units", max_memory_option_takes_sizes_with_units, 0);
     return ts_run(s);
 }
