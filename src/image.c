@@ -504,12 +504,19 @@ int img_stream_rows(img_stream *s, const unsigned char *levels, size_t stride, i
     return err_set(err, s->f.path, 0, 0, NULL, "cannot write PNG: %s", msg);
 }
 
-int img_stream_commit(img_stream *s, sl_error *err)
+int img_stream_finish(img_stream *s, sl_error *err)
 {
     char msg[512] = "";
-    int rc = img_png_end(s->png, msg, sizeof msg);
-    if (rc != 0) err_set(err, s->f.path, 0, 0, NULL, "cannot write PNG: %s", msg);
-    rc = img_file_close(&s->f, rc, err);
+    int rc = s->png ? img_png_end(s->png, msg, sizeof msg) : 0;
+    if (rc != 0) return err_set(err, s->f.path, 0, 0, NULL, "cannot write PNG: %s", msg);
+    img_png_free(s->png);
+    s->png = NULL;
+    return 0;
+}
+
+int img_stream_commit(img_stream *s, sl_error *err)
+{
+    int rc = img_file_close(&s->f, img_stream_finish(s, err), err);
     img_png_free(s->png);
     mem_free(s);
     return rc;

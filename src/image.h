@@ -125,15 +125,18 @@ int img_write(const img *im, const char *path, const img_format *fmt, int thread
 /* An 8-bit PNG written to path as its rows are made (the bytes img_write
  * would write of the whole image): open makes the temporary file and
  * sends the header, rows the next n rows of 8-bit levels (img_levels_row,
- * stride bytes apart), commit the rest once every row was given, and puts
- * the file in place as img_write does; abort removes it. open returns
- * NULL, rows and commit -1, with err filled; commit and abort free the
- * stream, on every path. */
+ * stride bytes apart), finish the rest once every row was given and frees
+ * the encoder, commit finishes when that was not done and puts the file
+ * in place as img_write does (flushed to disk, renamed); abort removes it.
+ * open returns NULL, rows, finish and commit -1, with err filled (after a
+ * failed finish, abort); commit and abort free the stream, on every
+ * path. */
 typedef struct img_stream img_stream;
 img_stream *img_stream_open(const char *path, int width, int height, const img_format *fmt,
                             sl_error *err);
 int img_stream_rows(img_stream *s, const unsigned char *levels, size_t stride, int n,
                     sl_error *err);
+int img_stream_finish(img_stream *s, sl_error *err);
 int img_stream_commit(img_stream *s, sl_error *err);
 void img_stream_abort(img_stream *s);
 

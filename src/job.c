@@ -18,15 +18,35 @@
 #include "render.h"
 
 
+/* A frame whose PNG is whole in its temporary file, waiting to be put in
+ * place, and its task's result, reported once it is. */
+typedef struct job_commit {
+    img_stream *s;
+    sl_task_result res;
+} job_commit;
+
+/* At most this many frames wait for their commit: a worker that would
+ * add one more waits for room. */
+enum { JOB_COMMITS_MAX = 8 };
+
 typedef struct job_run {
     const sl_task *tasks;
     size_t n;
     const sl_run_options *opt;
     sl_render_options render;
-    pthread_mutex_t lock;   /* guards next, failed and the done callback */
+    pthread_mutex_t lock;   /* guards next, failed, the done callback and
+                             * the commits */
     size_t next;
     long failed;
     mem_scope memory;       /* the run's budget */
+    /* Frames streamed to their files are committed (flushed to disk and
+     * renamed, which mostly waits on the disk) by a thread of their own,
+     * in order, while the workers render on: when committer is set. */
+    int committer, closing;
+    pthread_t commit_thread;
+    pthread_cond_t commit_ready, commit_room;
+    job_commit commits[JOB_COMMITS_MAX]; /* a ring from first_commit */
+    int first_commit, ncommits;
 } job_run;
 
 static int cancelled(const job_run *r)
@@ -162,10 +182,11 @@ static int task_write(const sl_task *t, task_stream *ts, const struct sl_image *
  * the run asks. An 8-bit PNG needs no floats, its levels being made in
  * the bands; when the frame has one band thread (frames run side by
  * side) they go to the file as they are made, so that no frame buffer is
- * held at all. A run cancelled during the frame writes nothing and is not
- * reported as a failure. */
+ * held at all. With a committing thread, such a frame is handed back in
+ * *later, its file whole but not yet in place. A run cancelled during the
+ * frame writes nothing and is not reported as a failure. */
 static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
-                     sl_task_result *res)
+                     sl_task_result *res, img_stream **later)
 {
     const sl_task *t = &r->tasks[i];
     task_stream ts = {t->output, NULL, {0}, 0};
@@ -195,7 +216,13 @@ static void job_task(job_run *r, size_t i, render_scratch *rs, sl_probe *probe,
     if (res->failed && ts.failed) res->error = ts.err;
     if (!res->failed && !cancelled(r)) {
         double t0 = clk_ms();
-        res->failed = task_write(t, &ts, &im, o.threads, &res->error) != 0;
+        if (ts.s && r->committer && !o.probe) {
+            /* the committing thread puts it in place */
+            res->failed = img_stream_finish(ts.s, &res->error) != 0;
+            if (!res->failed) *later = ts.s, ts.s = NULL;
+        } else {
+            res->failed = task_write(t, &ts, &im, o.threads, &res->error) != 0;
+        }
         res->stats.ms_write += clk_ms() - t0;
     }
     img_stream_abort(ts.s);
@@ -216,6 +243,58 @@ static int job_take(job_run *r, size_t *i)
     return ok ? 0 : -1;
 }
 
+/* Counts and reports a finished task. */
+static void job_report(job_run *r, sl_task_result *res)
+{
+    if (res->failed) mem_scope_explain(&r->memory, res->error.message, sizeof res->error.message);
+    pthread_mutex_lock(&r->lock);
+    r->failed += res->failed;
+    if (r->opt->done) r->opt->done(r->opt->ctx, res);
+    pthread_mutex_unlock(&r->lock);
+}
+
+/* Queues stream s of the task of res for the committing thread, waiting
+ * for room. */
+static void job_defer(job_run *r, img_stream *s, const sl_task_result *res)
+{
+    job_commit *c;
+    pthread_mutex_lock(&r->lock);
+    while (r->ncommits == JOB_COMMITS_MAX) pthread_cond_wait(&r->commit_room, &r->lock);
+    c = &r->commits[(r->first_commit + r->ncommits++) % JOB_COMMITS_MAX];
+    c->s = s;
+    c->res = *res;
+    pthread_cond_signal(&r->commit_ready);
+    pthread_mutex_unlock(&r->lock);
+}
+
+/* The committing thread: puts each queued frame in place and reports its
+ * task, in the order they came, until the run closes and none is left.
+ * A frame rendered whole is committed even when the run was cancelled
+ * meanwhile. */
+static void *job_committer(void *arg)
+{
+    job_run *r = arg;
+    pthread_mutex_lock(&r->lock);
+    for (;;) {
+        job_commit c;
+        double t0;
+        while (r->ncommits == 0 && !r->closing) pthread_cond_wait(&r->commit_ready, &r->lock);
+        if (r->ncommits == 0) break;
+        c = r->commits[r->first_commit];
+        r->first_commit = (r->first_commit + 1) % JOB_COMMITS_MAX;
+        r->ncommits--;
+        pthread_cond_signal(&r->commit_room);
+        pthread_mutex_unlock(&r->lock);
+        t0 = clk_ms();
+        c.res.failed = img_stream_commit(c.s, &c.res.error) != 0;
+        c.res.stats.ms_write += clk_ms() - t0;
+        job_report(r, &c.res);
+        pthread_mutex_lock(&r->lock);
+    }
+    pthread_mutex_unlock(&r->lock);
+    return NULL;
+}
+
 /* Takes tasks until none is left, keeping its render memory from one
  * frame to the next (without it, every frame renders in its own). */
 static void *job_worker(void *arg)
@@ -226,16 +305,44 @@ static void *job_worker(void *arg)
     size_t i;
     while (job_take(r, &i) == 0) {
         sl_task_result res;
-        job_task(r, i, rs, &probe, &res);
+        img_stream *later = NULL;
+        job_task(r, i, rs, &probe, &res, &later);
+        if (later) job_defer(r, later, &res);
         if (cancelled(r)) break;
-        if (res.failed) mem_scope_explain(&r->memory, res.error.message, sizeof res.error.message);
-        pthread_mutex_lock(&r->lock);
-        r->failed += res.failed;
-        if (r->opt->done) r->opt->done(r->opt->ctx, &res);
-        pthread_mutex_unlock(&r->lock);
+        if (!later) job_report(r, &res);
     }
     render_scratch_free(rs);
     return NULL;
+}
+
+/* Starts r's committing thread when frames are streamed one after another
+ * (more than one task); without it (or when it cannot start) the workers
+ * commit their own frames. */
+static void job_commits_begin(job_run *r)
+{
+    if (r->n < 2) return;
+    if (pthread_cond_init(&r->commit_ready, NULL) != 0) return;
+    if (pthread_cond_init(&r->commit_room, NULL) != 0) goto ready;
+    if (pthread_create(&r->commit_thread, NULL, job_committer, r) == 0) {
+        r->committer = 1;
+        return;
+    }
+    pthread_cond_destroy(&r->commit_room);
+ready:
+    pthread_cond_destroy(&r->commit_ready);
+}
+
+/* Lets r's committing thread finish what is queued, and ends it. */
+static void job_commits_end(job_run *r)
+{
+    if (!r->committer) return;
+    pthread_mutex_lock(&r->lock);
+    r->closing = 1;
+    pthread_cond_signal(&r->commit_ready);
+    pthread_mutex_unlock(&r->lock);
+    pthread_join(r->commit_thread, NULL);
+    pthread_cond_destroy(&r->commit_room);
+    pthread_cond_destroy(&r->commit_ready);
 }
 
 /* The length of path's directory, with its '/' (0 for none). */
@@ -290,7 +397,9 @@ long sl_run(const sl_task *tasks, size_t n, const sl_run_options *opt)
     if (pthread_mutex_init(&r.lock, NULL) != 0) return (long)n;
     job_remove_leftovers(tasks, n);
     mem_scope_begin(&r.memory, opt->max_memory, scenes_bytes(tasks, n), 0);
+    job_commits_begin(&r);
     pool_run(frames, job_worker, &r);
+    job_commits_end(&r);
     mem_scope_end(&r.memory);
     pthread_mutex_destroy(&r.lock);
     return cancelled(&r) ? -1 : r.failed;

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <errno.h>
 #include <sys/stat.h>
 #include "image.h"
@@ -271,6 +272,76 @@ START_TEST(run_goes_on_after_a_failed_frame)
     ck_assert_ptr_nonnull(strstr(seen[1].error.message, strerror(EACCES)));
     ck_assert_int_eq(stat(out[0], &st), 0);
     ck_assert_int_eq(stat(out[2], &st), 0);
+    sl_scene_free(s);
+    sl_diag_free(&d);
+}
+END_TEST
+
+/* The number of temporary image files (".NAME.tmp-...") in dir. */
+static int temporaries_in(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    ck_assert_ptr_nonnull(d);
+    while ((e = readdir(d))) n += e->d_name[0] == '.' && strstr(e->d_name, ".tmp-") != NULL;
+    closedir(d);
+    return n;
+}
+
+/* img_sync_hook: the flush of frame 1's temporary file fails. */
+static int fail_frame_1_flush(const char *path)
+{
+    if (!strstr(path, "/.1.png.tmp")) return 0;
+    errno = EIO;
+    return -1;
+}
+
+/* Frames rendered side by side stream their files, and a thread of the
+ * run's own flushes and renames them while the next are rendered: four
+ * frames on two threads, the second of which cannot be flushed. It alone
+ * fails, with the reason, nothing of it is left, and every task is
+ * reported once. */
+START_TEST(run_commits_streamed_frames_and_reports_a_failed_flush)
+{
+    char dir[512], out[4][700];
+    sl_task tasks[4];
+    sl_task_result seen[4];
+    sl_run_options opt;
+    sl_diag d;
+    sl_scene *s;
+    struct stat st;
+    int i;
+    ts_dir("tmp/api/commit", dir, sizeof dir);
+    sl_diag_init(&d);
+    s = sl_scene_load("tests/scenes/small.json", NULL, &d);
+    ck_assert_ptr_nonnull(s);
+    for (i = 0; i < 4; i++) {
+        snprintf(out[i], sizeof out[i], "%s/%d.png", dir, i);
+        remove(out[i]);
+        tasks[i].scene = s;
+        tasks[i].job = 0;
+        tasks[i].frame = 1;
+        tasks[i].output = out[i];
+    }
+    memset(seen, 0, sizeof seen);
+    for (i = 0; i < 4; i++) seen[i].index = 99;
+    memset(&opt, 0, sizeof opt);
+    opt.threads = 2;
+    opt.done = record_result;
+    opt.ctx = seen;
+    img_sync_hook = fail_frame_1_flush;
+    ck_assert_int_eq(sl_run(tasks, 4, &opt), 1);
+    img_sync_hook = NULL;
+    for (i = 0; i < 4; i++) ck_assert_uint_eq(seen[i].index, (size_t)i);
+    ck_assert(!seen[0].failed && seen[1].failed && !seen[2].failed && !seen[3].failed);
+    ck_assert_msg(strstr(seen[1].error.message, "cannot flush") &&
+                      strstr(seen[1].error.message, strerror(EIO)),
+                  "%s", seen[1].error.message);
+    ck_assert_int_ne(stat(out[1], &st), 0);
+    for (i = 0; i < 4; i++)
+        if (i != 1) ck_assert_int_eq(stat(out[i], &st), 0);
+    ck_assert_int_eq(temporaries_in(dir), 0);
     sl_scene_free(s);
     sl_diag_free(&d);
 }
@@ -560,6 +631,7 @@ int main(void)
     ts_add(s, "string_scene", string_scene_resolves_paths_from_its_base_dir, 0);
     ts_add(s, "string_scene_errors", string_scene_errors_carry_its_name, 0);
     ts_add(s, "run_goes_on", run_goes_on_after_a_failed_frame, 0);
+    ts_add(s, "run_commits", run_commits_streamed_frames_and_reports_a_failed_flush, 0);
     ts_add(s, "encode", encode_sends_what_the_file_holds, 0);
     ts_add(s, "encode_fails", encode_reports_a_failed_write, 0);
     ts_add(s, "fit", fit_frames_an_object_off_to_the_side, 0);
