@@ -11,13 +11,22 @@ float light_pow(float base, float p)
     return powf(base > 0.0f ? base : 0.0f, p);
 }
 
+/* light_attenuation, light_spot and light_specular, which the tests pin,
+ * call the inline bodies that light_terms uses: lighting a pixel makes no
+ * calls but powf's. */
+
 /* The distance factor 1 / (c + l d + q d^2); directional lights are at
  * infinity and do not fall off. A zero denominator gives +inf, as the
  * formula does: keeping c + l d + q d^2 positive is the scene's business. */
-float light_attenuation(const light *l, float d)
+static inline float attenuation(const light *l, float d)
 {
     if (l->type == LIGHT_DIRECTIONAL) return 1.0f;
     return 1.0f / (l->att[0] + (l->att[1] + l->att[2] * d) * d);
+}
+
+float light_attenuation(const light *l, float d)
+{
+    return attenuation(l, d);
 }
 
 /* smoothstep(e0, e1, x) of GLSL; an edge width of zero or less (an inner
@@ -34,7 +43,7 @@ static float smoothstep(float e0, float e1, float x)
 /* The spot factor: t = max(-L.D, 0) is the cosine of the angle between the
  * spot's axis and the ray to the surface; outside the cone (t below
  * cos(cutoff)) there is no light at all. */
-float light_spot(const light *l, vec3 L)
+static inline float spot_factor(const light *l, vec3 L)
 {
     float t, s;
     if (l->type != LIGHT_SPOT) return 1.0f;
@@ -46,9 +55,14 @@ float light_spot(const light *l, vec3 L)
     return s;
 }
 
+float light_spot(const light *l, vec3 L)
+{
+    return spot_factor(l, L);
+}
+
 /* The specular term s. A surface facing away from the light gets none, so
  * a highlight can never show through from behind. */
-float light_specular(spec_model m, vec3 N, vec3 L, vec3 V, float p)
+static inline float specular(spec_model m, vec3 N, vec3 L, vec3 V, float p)
 {
     float ndl = v3_dot(N, L);
     float c;
@@ -62,11 +76,16 @@ float light_specular(spec_model m, vec3 N, vec3 L, vec3 V, float p)
     return light_pow(c, p);
 }
 
+float light_specular(spec_model m, vec3 N, vec3 L, vec3 V, float p)
+{
+    return specular(m, N, L, V, p);
+}
+
 /* The unit vector from P towards the light, with the distance to it in *d
  * (0 for directional lights, where only the direction matters). One sqrt
  * serves both. A point exactly at the light gets L = 0: no diffuse, no
  * specular, and outside any spot cone. */
-static vec3 light_dir(const light *l, vec3 P, float *d)
+static inline vec3 light_dir(const light *l, vec3 P, float *d)
 {
     vec3 to;
     if (l->type == LIGHT_DIRECTIONAL) {
@@ -83,18 +102,18 @@ static vec3 light_dir(const light *l, vec3 P, float *d)
  * probe; the product is the same either way). Returns 0 when P is outside
  * a spot's cone: nothing of l arrives, and the powf of the specular term
  * is skipped. */
-static int light_terms(const light_env *env, const material *mat,
+static inline int light_terms(const light_env *env, const material *mat,
                        const light *l, vec3 P, vec3 N, vec3 V, vec3 t[3],
                        float *att, float *spot)
 {
     float d, ndl, s;
     vec3 L = light_dir(l, P, &d);
-    *spot = light_spot(l, L);
-    *att = light_attenuation(l, d);
+    *spot = spot_factor(l, L);
+    *att = attenuation(l, d);
     if (*spot == 0.0f) return 0;
     ndl = v3_dot(N, L);
     ndl = ndl > 0.0f ? ndl : 0.0f;
-    s = light_specular(env->specular, N, L, V, mat->shininess);
+    s = specular(env->specular, N, L, V, mat->shininess);
     t[0] = v3_mul(mat->ka, l->ia);
     t[1] = v3_scale(v3_mul(mat->kd, l->id), ndl);
     t[2] = v3_scale(v3_mul(mat->ks, l->is), s);
