@@ -13,7 +13,13 @@ float light_pow(float base, float p)
 
 /* light_attenuation, light_spot and light_specular, which the tests pin,
  * call the inline bodies that light_terms uses: lighting a pixel makes no
- * calls but powf's. */
+ * calls but powf's. light_terms itself, which runs for every light at
+ * every pixel, is inlined into each caller past GCC's size limits. */
+#if defined(__GNUC__)
+#define LIGHT_INLINE __attribute__((always_inline)) inline
+#else
+#define LIGHT_INLINE inline
+#endif
 
 /* The distance factor 1 / (c + l d + q d^2); directional lights are at
  * infinity and do not fall off. A zero denominator gives +inf, as the
@@ -102,7 +108,7 @@ static inline vec3 light_dir(const light *l, vec3 P, float *d)
  * probe; the product is the same either way). Returns 0 when P is outside
  * a spot's cone: nothing of l arrives, and the powf of the specular term
  * is skipped. */
-static inline int light_terms(const light_env *env, const material *mat,
+static LIGHT_INLINE int light_terms(const light_env *env, const material *mat,
                        const light *l, vec3 P, vec3 N, vec3 V, vec3 t[3],
                        float *att, float *spot)
 {
