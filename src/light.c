@@ -2,6 +2,7 @@
  * scene-format.md): pure functions of their arguments, float maths, no
  * allocation, so light_shade can run once per pixel on many threads. */
 #include <string.h>
+#include "hot.h"
 #include "light.h"
 
 /* base^p with a negative base taken as 0. C99 Annex F defines pow(x, 0) as
@@ -13,13 +14,8 @@ float light_pow(float base, float p)
 
 /* light_attenuation, light_spot and light_specular, which the tests pin,
  * call the inline bodies that light_terms uses: lighting a pixel makes no
- * calls but powf's. light_terms itself, which runs for every light at
- * every pixel, is inlined into each caller past GCC's size limits. */
-#if defined(__GNUC__)
-#define LIGHT_INLINE __attribute__((always_inline)) inline
-#else
-#define LIGHT_INLINE inline
-#endif
+ * calls but powf's (light_terms is HOT_INLINE: it runs for every light at
+ * every pixel). */
 
 /* The distance factor 1 / (c + l d + q d^2); directional lights are at
  * infinity and do not fall off. A zero denominator gives +inf, as the
@@ -108,7 +104,7 @@ static inline vec3 light_dir(const light *l, vec3 P, float *d)
  * probe; the product is the same either way). Returns 0 when P is outside
  * a spot's cone: nothing of l arrives, and the powf of the specular term
  * is skipped. */
-static LIGHT_INLINE int light_terms(const light_env *env, const material *mat,
+static HOT_INLINE int light_terms(const light_env *env, const material *mat,
                        const light *l, vec3 P, vec3 N, vec3 V, vec3 t[3],
                        float *att, float *spot)
 {
