@@ -419,7 +419,8 @@ typedef struct sl_run_options {
     int resume;         /* skip tasks whose output file exists */
     const sl_cancel *cancel; /* non-NULL: stop soon once requested */
     sl_view view;       /* what every frame shows */
-    /* Called once for each finished task, never two at a time. */
+    /* Called once for each finished task, never two at a time, on one of
+     * the run's threads, after the task's file is in place. */
     void (*done)(void *ctx, const sl_task_result *r);
     void *ctx;
     /* Non-zero: probe pixel (probe_x, probe_y) of every frame, reported
