@@ -23,13 +23,23 @@
  * vertex rather than a cache line. */
 struct gvert {
     vec3 N;             /* world space, unit */
-    vec3 C[2];          /* Gouraud colour lit with N / -N; textured, the
-                         * part the texture multiplies, and R[] the rest */
-    vec3 R[2];
+    vec3 C;             /* Gouraud colour lit with N; textured, the part
+                         * the texture multiplies */
     uint32_t rv[2];     /* its raster vertex per variant, NO_VERT until made */
-    unsigned char lit;  /* bit v: C[v] computed; NORMAL_MADE: N */
+    unsigned char lit;  /* bit v: colour v computed; NORMAL_MADE: N */
 };
 typedef struct gvert gvert;
+
+/* What a vertex of a two-sided or textured object has besides its gvert,
+ * in an array that exists only for batches holding such objects (most
+ * meshes are neither, and their vertices then take half the room): the
+ * colour lit with -N, and textured, the rest of each colour that the
+ * texture does not multiply. */
+struct gside {
+    vec3 C1;
+    vec3 R[2];
+};
+typedef struct gside gside;
 
 #define NO_VERT UINT32_MAX
 #define NORMAL_MADE 4u
@@ -65,9 +75,11 @@ typedef struct obj_ctx {
     bool textured;      /* its material has a texture and its mesh uvs */
     attr_layout lay;    /* what its polygons carry */
     int64_t surf[2];    /* smooth surface per facing, -1 until made */
-    vec3 *P;            /* g->P, clip, gv and hot while the object is set up */
+    vec3 *P;            /* g->P, clip, gv, gs and hot while the object is set
+                         * up (gs NULL when the batch needs none) */
     vec4 *clip;
     gvert *gv;
+    gside *gs;
     uint64_t *hot;
     uint8_t *fcode;     /* per face, the classifying pass's FACE_* */
     geo_frame *g;
@@ -124,20 +136,27 @@ static inline vec3 vertex_normal(const obj_ctx *oc, uint32_t vi)
     return v->N;
 }
 
+/* Where vertex vi's colour lit with N (variant 0) or -N (1) is kept. */
+static inline vec3 *colour_slot(const obj_ctx *oc, uint32_t vi, int variant)
+{
+    return variant ? &oc->gs[vi].C1 : &oc->gv[vi].C;
+}
+
 /* The Gouraud colour of vertex vi lit with N (variant 0) or -N (1),
  * evaluated the first time a drawn polygon needs it. */
 static inline vec3 vertex_colour(const obj_ctx *oc, uint32_t vi, int variant)
 {
     gvert *v = &oc->gv[vi];
+    vec3 *c = colour_slot(oc, vi, variant);
     if (!(v->lit & (1u << variant))) {
         vec3 N = variant ? v3_neg(vertex_normal(oc, vi)) : vertex_normal(oc, vi);
         if (oc->textured)
-            light_shade_split(oc->s->env, oc->mat, oc->P[vi], N, &v->C[variant], &v->R[variant]);
+            light_shade_split(oc->s->env, oc->mat, oc->P[vi], N, c, &oc->gs[vi].R[variant]);
         else
-            v->C[variant] = light_shade(oc->s->env, oc->mat, oc->P[vi], N);
+            *c = light_shade(oc->s->env, oc->mat, oc->P[vi], N);
         v->lit |= (unsigned char)(1u << variant);
     }
-    return v->C[variant];
+    return *c;
 }
 
 /* Stores v as the attribute at raster slot at into the carried floats a[]
@@ -159,7 +178,7 @@ static void carry(const obj_ctx *oc, uint32_t vi, int variant, float *a)
     const attr_layout *l = &oc->lay;
     vec3 N = vertex_normal(oc, vi);
     if (l->colour != ATTR_NONE) carry3(a, l->colour, vertex_colour(oc, vi, variant));
-    if (l->rest != ATTR_NONE) carry3(a, l->rest, oc->gv[vi].R[variant]);
+    if (l->rest != ATTR_NONE) carry3(a, l->rest, oc->gs[vi].R[variant]);
     carry3(a, l->pos, oc->P[vi]);
     carry3(a, l->normal, variant ? v3_neg(N) : N);
     if (l->uv != ATTR_NONE) {
@@ -550,6 +569,7 @@ static void object_ctx(obj_ctx *oc, const scn_frame *f, int i, size_t v, size_t 
     oc->P = g->P + v;
     oc->clip = g->clip + v;
     oc->gv = g->gv + v;
+    oc->gs = g->gs_used ? g->gs + v : NULL;
     oc->hot = g->hot + v;
     oc->fcode = g->fcode + fo;
 }
@@ -610,19 +630,24 @@ static int batch_reserve(geo_frame *g, const scn_frame *f, int i0, int i1)
 {
     size_t v = 0, fo = 0;
     void *tmp;
-    int i;
+    int i, side = 0;
     if (ARR_RESERVE(g->obj_v, g->cap_obj_v, (size_t)(i1 - i0) + 1, tmp) ||
         ARR_RESERVE(g->obj_f, g->cap_obj_f, (size_t)(i1 - i0) + 1, tmp))
         return -1;
     for (i = i0; i < i1; i++) {
+        const scn_object *o = &f->objects[i];
         g->obj_v[i - i0] = v;
         g->obj_f[i - i0] = fo;
         if (!drawn(f, i)) continue;
-        v += f->objects[i].mesh->nverts;
-        fo += f->objects[i].mesh->nfaces;
+        v += o->mesh->nverts;
+        fo += o->mesh->nfaces;
+        side |= o->mat->two_sided || (o->mat->texture && o->mesh->uv);
     }
     g->obj_v[i1 - i0] = v;
     g->obj_f[i1 - i0] = fo;
+    /* gs stays as it was when not needed: only its presence is read */
+    g->gs_used = side;
+    if (side && ARR_RESERVE(g->gs, g->cap_gs, v + 1, tmp)) return -1;
     return ARR_RESERVE(g->gv, g->cap_gv, v + 1, tmp) ||
            ARR_RESERVE(g->clip, g->cap_clip, v + 1, tmp) ||
            ARR_RESERVE(g->hot, g->cap_hot, v + 1, tmp) ||
@@ -715,6 +740,7 @@ void geo_free(geo_frame *g)
     mem_free(g->origin);
     mem_free(g->P);
     mem_free(g->gv);
+    mem_free(g->gs);
     mem_free(g->clip);
     mem_free(g->hot);
     mem_free(g->fcode);
