@@ -86,6 +86,18 @@ typedef struct obj_ctx {
     double half_w, half_h; /* half the sample grid's size */
 } obj_ctx;
 
+/* Room for n vertices vstride bytes apart, and a whole ras_vert past
+ * the last one's start (ras_input.verts); NULL when out of memory or
+ * when the size does not fit. */
+static unsigned char *verts_reserve(geo_frame *g, size_t n)
+{
+    unsigned char *v;
+    if (n > (SIZE_MAX - sizeof(ras_vert)) / g->vstride) return NULL;
+    v = arr_grow(g->verts, &g->cap_verts, n * g->vstride + sizeof(ras_vert), 1);
+    if (v) g->verts = v;
+    return v;
+}
+
 /* Reserves the upper bounds a frame can reach without clipping: one
  * polygon per face, its corners, a vertex per mesh vertex. */
 static int reserve_frame(geo_frame *g, const scn_frame *f)
@@ -101,7 +113,7 @@ static int reserve_frame(geo_frame *g, const scn_frame *f)
         faces += m->nfaces;
     }
     g->faces_in = (long long)faces;
-    return ARR_RESERVE(g->verts, g->cap_verts, verts + 1, tmp) ||
+    return !verts_reserve(g, verts + 1) ||
            ARR_RESERVE(g->index, g->cap_index, corners + 1, tmp) ||
            ARR_RESERVE(g->polys, g->cap_polys, faces + 1, tmp) ||
            ARR_RESERVE(g->rows, g->cap_rows, 2 * faces + 2, tmp) ||
@@ -197,7 +209,7 @@ static void project(const obj_ctx *oc, vec4 c, const float *a, ras_vert *r)
     double iw = 1.0 / c.w, x, y;
     float q = s->perspective_correct ? (float)iw : 1.0f;
     int k;
-    memset(r, 0, sizeof *r);
+    memset(r, 0, oc->g->vstride);
     xf_screen(c, iw, oc->half_w, oc->half_h, &x, &y);
     r->x = ras_snap(x);
     r->y = ras_snap(y);
@@ -211,10 +223,8 @@ static void project(const obj_ctx *oc, vec4 c, const float *a, ras_vert *r)
  * not fit the 32-bit corner indices. */
 static int64_t push_vert(geo_frame *g, const obj_ctx *oc, vec4 c, const float *a)
 {
-    ras_vert *v = arr_grow(g->verts, &g->cap_verts, g->nverts + 1, sizeof *v);
-    if (!v || g->nverts >= NO_VERT) return -1;
-    g->verts = v;
-    project(oc, c, a, &g->verts[g->nverts]);
+    if (g->nverts >= NO_VERT || !verts_reserve(g, g->nverts + 1)) return -1;
+    project(oc, c, a, (ras_vert *)(void *)(g->verts + g->nverts * g->vstride));
     return (int64_t)g->nverts++;
 }
 
@@ -366,7 +376,8 @@ static int emit_clipped(geo_frame *g, obj_ctx *oc, const uint32_t *idx, uint32_t
         if (r < 0) return -1;
         g->index[g->nindex++] = (uint32_t)r;
     }
-    rin.verts = g->verts;
+    rin.verts = (const ras_vert *)(const void *)g->verts;
+    rin.vstride = g->vstride;
     rin.index = g->index;
     if (push_poly(g, oc, first, (size_t)m, tag)) return -1;
     ras_poly_rows(&rin, &g->polys[g->npolys - 1], g->rows + 2 * (g->npolys - 1));
@@ -552,9 +563,27 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
                            : emit_direct(g, oc, idx, n, flip, tag);
 }
 
+/* The shading of object o: a mesh without normals is shaded flat, smooth
+ * shading having nothing to interpolate. */
+static shade_mode object_mode(const scn_object *o)
+{
+    return o->mesh->nrm ? o->shading : SHADE_FLAT;
+}
+
+/* Whether object o is textured: its material has a texture, its mesh uvs. */
+static bool object_textured(const scn_object *o)
+{
+    return o->mat->texture && o->mesh->uv;
+}
+
+/* What object o's polygons carry. */
+static attr_layout object_layout(const scn_object *o, const geo_setup *s)
+{
+    return shade_layout(object_mode(o), s->want_normal, object_textured(o));
+}
+
 /* Points oc at object i of f, the batch's scratch from vertex offset v and
- * face offset fo: its material, shading and layout. A mesh without
- * normals is shaded flat: smooth shading has nothing to interpolate. */
+ * face offset fo: its material, shading and layout. */
 static void object_ctx(obj_ctx *oc, const scn_frame *f, int i, size_t v, size_t fo)
 {
     const scn_object *o = &f->objects[i];
@@ -562,9 +591,9 @@ static void object_ctx(obj_ctx *oc, const scn_frame *f, int i, size_t v, size_t 
     oc->o = o;
     oc->origin.object = (uint32_t)i;
     oc->mat = o->mat;
-    oc->mode = o->mesh->nrm ? o->shading : SHADE_FLAT;
-    oc->textured = o->mat->texture && o->mesh->uv;
-    oc->lay = shade_layout(oc->mode, oc->s->want_normal, oc->textured);
+    oc->mode = object_mode(o);
+    oc->textured = object_textured(o);
+    oc->lay = object_layout(o, oc->s);
     oc->surf[0] = oc->surf[1] = -1;
     oc->P = g->P + v;
     oc->clip = g->clip + v;
@@ -641,7 +670,7 @@ static int batch_reserve(geo_frame *g, const scn_frame *f, int i0, int i1)
         if (!drawn(f, i)) continue;
         v += o->mesh->nverts;
         fo += o->mesh->nfaces;
-        side |= o->mat->two_sided || (o->mat->texture && o->mesh->uv);
+        side |= o->mat->two_sided || object_textured(o);
     }
     g->obj_v[i1 - i0] = v;
     g->obj_f[i1 - i0] = fo;
@@ -699,6 +728,21 @@ static int emit_batch(geo_frame *g, obj_ctx *oc, const scn_frame *f, int i0, int
     return 0;
 }
 
+/* The vertex stride of frame f: room for the most attributes one of its
+ * objects carries (Gouraud's 5 take 28 bytes, a textured Phong
+ * object's 13 all 60). */
+static size_t frame_vstride(const scn_frame *f, const geo_setup *s)
+{
+    int i, na = ATTR_CARRIED;
+    for (i = 0; i < f->nobjects; i++) {
+        int n;
+        if (!drawn(f, i)) continue;
+        n = object_layout(&f->objects[i], s).count;
+        if (n > na) na = n;
+    }
+    return RAS_VSTRIDE(na);
+}
+
 int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
 {
     obj_ctx oc;
@@ -711,6 +755,7 @@ int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
     oc.g = g;
     oc.half_w = 0.5 * s->width;
     oc.half_h = 0.5 * s->height;
+    g->vstride = frame_vstride(f, s);
     if (reserve_frame(g, f)) goto fail;
     for (i = 0; i < f->nobjects; i = end) {
         end = batch_end(f, i);
@@ -753,7 +798,8 @@ void geo_free(geo_frame *g)
 ras_input geo_raster_input(const geo_frame *g, const geo_setup *s, int band_rows)
 {
     ras_input in;
-    in.verts = g->verts;
+    in.verts = (const ras_vert *)(const void *)g->verts;
+    in.vstride = g->vstride;
     in.index = g->index;
     in.polys = g->polys;
     in.npolys = g->npolys;

@@ -39,8 +39,10 @@ typedef struct geo_origin {
  * new corners of clipped polygons; polygon records index them and carry
  * a surface index as their tag. Owns its arrays. */
 typedef struct geo_frame {
-    ras_vert *verts;
-    size_t nverts, cap_verts;
+    unsigned char *verts;      /* ras_verts, vstride bytes apart */
+    size_t nverts, cap_verts;  /* vertices; bytes */
+    size_t vstride;            /* RAS_VSTRIDE of the most attributes an
+                                * object of the frame carries */
     uint32_t *index;
     size_t nindex, cap_index;
     ras_poly *polys;

@@ -40,7 +40,7 @@ void ras_poly_rows(const ras_input *in, const ras_poly *p, int32_t *rows)
     rows[0] = rows[1] = 0;
     if (p->n < 3) return;
     for (i = 0; i < p->n; i++) {
-        const ras_vert *v = &in->verts[in->index[p->first + i]];
+        const ras_vert *v = ras_vert_at(in, in->index[p->first + i]);
         if (v->x < xlo) xlo = v->x;
         if (v->x > xhi) xhi = v->x;
         if (v->y < ylo) ylo = v->y;
@@ -229,8 +229,8 @@ static int activate(const ras_table *t, ras_work *w, uint32_t pi, int row, int r
     if (work_reserve(w, p->n)) return -1;
     for (i = 0; i < p->n; i++) {
         /* the next corner, the first after the last: no division */
-        const ras_vert *a = &in->verts[in->index[p->first + i]];
-        const ras_vert *b = &in->verts[in->index[p->first + (i + 1 < p->n ? i + 1 : 0)]];
+        const ras_vert *a = ras_vert_at(in, in->index[p->first + i]);
+        const ras_vert *b = ras_vert_at(in, in->index[p->first + (i + 1 < p->n ? i + 1 : 0)]);
         const ras_vert *top = a->y < b->y ? a : b, *bot = a->y < b->y ? b : a;
         int64_t ys = ceil_div(top->y, RAS_SUB), ye = ceil_div(bot->y, RAS_SUB);
         if (ys < row) ys = row;

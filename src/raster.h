@@ -28,11 +28,17 @@
  * that guard-band clipped corners fit and that no edge product overflows. */
 #define RAS_LIMIT LIM_COORD_MAX
 
-/* A projected vertex: snapped position and attributes (attr.h). */
+/* A projected vertex: snapped position and attributes (attr.h). In an
+ * input's vertex array they lie ras_input.vstride bytes apart, which may
+ * be less than the struct: only the attributes the frame's polygons
+ * carry are stored (RAS_VSTRIDE). */
 typedef struct ras_vert {
     int32_t x, y;
     float a[ATTR_MAX];
 } ras_vert;
+
+/* The bytes apart that vertices carrying na attributes may lie. */
+#define RAS_VSTRIDE(na) (offsetof(ras_vert, a) + (size_t)(na) * sizeof(float))
 
 /* A polygon: corners index[first .. first+n-1] into the vertex array, na
  * (at most ATTR_MAX) attributes to interpolate, and a tag handed back with
@@ -48,7 +54,9 @@ typedef struct ras_poly {
  * (samples), cut into bands of band_rows rows. The arrays stay owned by
  * the caller and must outlive the table. */
 typedef struct ras_input {
-    const ras_vert *verts;
+    const ras_vert *verts;  /* vstride bytes apart; a whole ras_vert may be
+                             * read at the last one */
+    size_t vstride;
     const uint32_t *index;
     const ras_poly *polys;
     size_t npolys;
@@ -58,6 +66,12 @@ typedef struct ras_input {
                              * finds them (known to the caller as it made
                              * the polygon), or NULL: the table finds them */
 } ras_input;
+
+/* Vertex i of in. */
+static inline const ras_vert *ras_vert_at(const ras_input *in, uint32_t i)
+{
+    return (const ras_vert *)(const void *)((const char *)in->verts + (size_t)i * in->vstride);
+}
 
 /* The edge table: for each row the polygons whose first covered row it
  * is, and for each band the polygons that started in an earlier band and

@@ -74,6 +74,7 @@ static ras_input input_of(const soup *s, int width, int height, int band_rows)
 {
     ras_input in;
     in.verts = s->v;
+    in.vstride = sizeof *s->v;
     in.index = s->idx;
     in.polys = s->p;
     in.npolys = (size_t)s->np;
