@@ -5,13 +5,6 @@
 #include "hot.h"
 #include "light.h"
 
-/* base^p with a negative base taken as 0. C99 Annex F defines pow(x, 0) as
- * 1 for every x, which gives the format's 0^0 = 1 without a branch. */
-float light_pow(float base, float p)
-{
-    return powf(base > 0.0f ? base : 0.0f, p);
-}
-
 /* light_attenuation, light_spot and light_specular, which the tests pin,
  * call the inline bodies that light_terms uses: lighting a pixel makes no
  * calls but powf's (light_terms is HOT_INLINE: it runs for every light at

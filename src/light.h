@@ -2,6 +2,7 @@
 #ifndef SL_LIGHT_H
 #define SL_LIGHT_H
 
+#include <math.h>
 #include <stdbool.h>
 #include "texture.h"
 #include "vec.h"
@@ -43,8 +44,14 @@ typedef struct light_env {
     vec3 eye;             /* world-space eye point (local viewer) */
 } light_env;
 
-/* base^p with 0^0 = 1 and a negative base taken as 0. */
-float light_pow(float base, float p);
+/* base^p with 0^0 = 1 and a negative base taken as 0. C99 Annex F
+ * defines pow(x, 0) as 1 for every x, which gives the format's 0^0 = 1
+ * without a branch. Inline: it runs per light at every sample, in
+ * light.c and light4.c. */
+static inline float light_pow(float base, float p)
+{
+    return powf(base > 0.0f ? base : 0.0f, p);
+}
 /* 1 / (c + l d + q d^2) for point and spot lights, 1 for directional. */
 float light_attenuation(const light *l, float d);
 /* The spot factor for unit L pointing from the surface to the light;
@@ -60,6 +67,13 @@ vec3 light_shade(const light_env *env, const material *mat, vec3 P, vec3 N);
  * (through k_a and k_d), add the emission and the specular terms. */
 void light_shade_split(const light_env *env, const material *mat, vec3 P,
                        vec3 N, vec3 *mul, vec3 *add);
+
+/* light_shade of the four points P[k] with unit normals N[k] into out[k];
+ * with add non-NULL light_shade_split instead, mul into out[k] and add
+ * into add[k]. The bits four calls give, found four at a time
+ * (light4.c). */
+void light_shade4(const light_env *env, const material *mat, const vec3 P[4], const vec3 N[4],
+                  vec3 out[4], vec3 add[4]);
 
 /* One light's part of the colour at a point, as the probe shows it: its
  * ambient, diffuse and specular terms each already times att * spot, so

@@ -243,36 +243,70 @@ static void shade_gouraud(shade_band *b, const shade_surf *sf, const ras_span *s
     }
 }
 
-/* The lighting equation per pixel with the renormalised, interpolated
- * normal at the interpolated world position; with a texture split into
- * the two parts T joins. */
+/* Samples of a Phong span that passed the depth test and wait to be lit
+ * four at a time (light_shade4): each one's fragment, normal, point,
+ * column, index and depth key. */
+typedef struct phong_batch {
+    int n;
+    frag f[4];
+    vec3 N[4], P[4];
+    int x[4];
+    size_t i[4];
+    double z[4];
+} phong_batch;
+
+/* Lights the batch's samples (the first one's point stands in for any
+ * lanes left over) and stores them. */
+static void phong_flush(shade_band *b, const shade_surf *sf, const ras_span *s, phong_batch *q)
+{
+    vec3 mul[4], rest[4];
+    int k;
+    if (q->n == 0) return;
+    for (k = q->n; k < 4; k++) {
+        q->N[k] = q->N[0];
+        q->P[k] = q->P[0];
+    }
+    light_shade4(b->env, sf->mat, q->P, q->N, mul, sf->textured ? rest : NULL);
+    for (k = 0; k < q->n; k++) {
+        frag *f = &q->f[k];
+        f->normal = &q->N[k];
+        f->pos = &q->P[k];
+        f->colour = sf->textured ? textured(mul[k], rest[k], f->T) : mul[k];
+        put(b, s, q->x[k], q->i[k], f, q->z[k]);
+    }
+    q->n = 0;
+}
+
+/* The lighting equation per sample with the renormalised, interpolated
+ * normal at the interpolated world position (textured: split into the
+ * two parts T joins). Normal, point and texture are found where the
+ * cursor is; the lighting is done four samples at a time. */
 static void shade_phong(shade_band *b, const shade_surf *sf, const ras_span *s)
 {
     const attr_layout *l = attr_layout_of(SHADE_PHONG, sf->textured);
     cursor c;
+    phong_batch q;
     size_t i = band_index(b, s->y, s->x0);
     int x;
+    q.n = 0;
     cur_init(&c, s);
     for (x = s->x0; x < s->x1; x++, i++, cur_step(&c)) {
-        frag f;
-        vec3 n, P, rest;
+        frag *f = &q.f[q.n];
         double r;
+        vec3 n;
         if (!depth_pass(b, i, c.q[ATTR_DEPTH])) continue;
-        frag_at(&f, s, x);
+        frag_at(f, s, x);
         r = cur_recip(&c);
         n = v3_norm(cur_vec(&c, l->normal, r));
-        if (sf->flip) n = v3_neg(n);
-        f.normal = &n;
-        P = cur_vec(&c, l->pos, r);
-        f.pos = &P;
-        if (sf->textured) {
-            light_shade_split(b->env, sf->mat, P, n, &f.colour, &rest);
-            f.colour = textured(f.colour, rest, texel(sf, s, &c, l->uv, r, &f));
-        } else {
-            f.colour = light_shade(b->env, sf->mat, P, n);
-        }
-        put(b, s, x, i, &f, c.q[ATTR_DEPTH]);
+        q.N[q.n] = sf->flip ? v3_neg(n) : n;
+        q.P[q.n] = cur_vec(&c, l->pos, r);
+        if (sf->textured) texel(sf, s, &c, l->uv, r, f);
+        q.x[q.n] = x;
+        q.i[q.n] = i;
+        q.z[q.n] = c.q[ATTR_DEPTH];
+        if (++q.n == 4) phong_flush(b, sf, s, &q);
     }
+    phong_flush(b, sf, s, &q);
 }
 
 void shade_span(void *ctx, const ras_span *s)

@@ -1,6 +1,8 @@
 /* Unit tests of the lighting equation (src/light.c). Every expected value is
  * worked by hand in the comment above its assertion. */
 #include <check.h>
+#include <math.h>
+#include <stdint.h>
 #include "light.h"
 #include "testsuite.h"
 
@@ -295,6 +297,76 @@ START_TEST(lights_sum_linearly)
 }
 END_TEST
 
+/* The next of a fixed sequence (a 64-bit LCG), in [-r, r]. */
+static float next(uint64_t *state, float r)
+{
+    *state = *state * 6364136223846793005ull + 1442695040888963407ull;
+    return r * ((float)(*state >> 40) / (float)(1u << 23) - 1.0f);
+}
+
+static vec3 next3(uint64_t *state, float r)
+{
+    float x = next(state, r), y = next(state, r);
+    return v3(x, y, next(state, r));
+}
+
+/* Four lights of every kind, coloured and falling off, a material with
+ * every term: light_shade4 against four light_shade (and split) calls,
+ * compared as bytes, for both specular models over points near and far,
+ * normals of any length and facing, a point at a light and at the eye, a
+ * normal that is not a number. */
+START_TEST(four_points_at_once_give_the_bits_of_four_calls)
+{
+    light ls[4];
+    material m = plain(0.3f, 0.7f, 0.45f, 37.0f);
+    light_env e;
+    uint64_t st = 99;
+    int model, i, k, split;
+    ls[0] = make_light(LIGHT_POINT);
+    ls[0].position = v3(2, 3, 4);
+    ls[0].att[1] = 0.05f;
+    ls[0].att[2] = 0.01f;
+    ls[0].ia = v3(0.1f, 0.2f, 0.05f);
+    ls[1] = directional(v3(-0.3f, -1, -0.4f));
+    ls[1].id = v3(0.9f, 0.8f, 0.7f);
+    ls[2] = spot(v3(-3, 4, 2), v3(1, -1.2f, -0.5f), 35, 12);
+    ls[2].has_inner = true;
+    ls[2].cos_inner = cosf(deg2rad(20));
+    ls[3] = spot(v3(0, 5, 0), v3(0, -1, 0), 60, 3);
+    ls[3].has_inner = true; /* wider than the cutoff: a hard edge */
+    ls[3].cos_inner = cosf(deg2rad(70));
+    m.emission = v3(0.01f, 0.02f, 0.03f);
+    m.kd = v3(0.7f, 0.5f, 0.2f);
+    e = env_of(ls, 4, v3(0.5f, 1.5f, 6));
+    e.ambient = v3(0.05f, 0.06f, 0.07f);
+    for (model = 0; model < 2; model++)
+        for (i = 0; i < 4000; i++) {
+            vec3 P[4], N[4], out[4], add[4], want, want_add;
+            e.specular = model ? SPEC_PHONG : SPEC_BLINN_PHONG;
+            for (k = 0; k < 4; k++) {
+                P[k] = next3(&st, i % 3 ? 3.0f : 40.0f);
+                N[k] = i % 7 ? v3_norm(next3(&st, 1.0f)) : next3(&st, 2.0f);
+            }
+            if (i == 1) P[0] = ls[0].position;
+            if (i == 2) P[1] = e.eye;
+            if (i == 3) N[2] = v3(0, 0, 0);
+            if (i == 4) N[3] = v3(NAN, 0, 1);
+            for (split = 0; split < 2; split++) {
+                light_shade4(&e, &m, P, N, out, split ? add : NULL);
+                for (k = 0; k < 4; k++) {
+                    if (split) {
+                        light_shade_split(&e, &m, P[k], N[k], &want, &want_add);
+                        ck_assert_mem_eq(&add[k], &want_add, sizeof want_add);
+                    } else {
+                        want = light_shade(&e, &m, P[k], N[k]);
+                    }
+                    ck_assert_mem_eq(&out[k], &want, sizeof want);
+                }
+            }
+        }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("light");
@@ -314,5 +386,6 @@ int main(void)
     ts_add(s, "light_ambient_scaled_by_att_and_spot",
            light_ambient_scaled_by_att_and_spot, 0);
     ts_add(s, "lights_sum_linearly", lights_sum_linearly, 0);
+    ts_add(s, "four_at_once", four_points_at_once_give_the_bits_of_four_calls, 0);
     return ts_run(s);
 }
