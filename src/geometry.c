@@ -512,24 +512,64 @@ static void mark_needed(obj_ctx *oc)
     }
 }
 
+/* Colours waiting to be lit four at a time (light_shade4): each one's
+ * vertex, variant, point and normal. */
+typedef struct colour_batch {
+    int n;
+    uint32_t vi[4];
+    int var[4];
+    vec3 P[4], N[4];
+} colour_batch;
+
+/* Lights the batch's colours (the first one's point and normal standing
+ * in for lanes left over) into their vertices. */
+static void colour_flush(const obj_ctx *oc, colour_batch *q)
+{
+    vec3 mul[4], rest[4];
+    int k;
+    if (q->n == 0) return;
+    for (k = q->n; k < 4; k++) {
+        q->P[k] = q->P[0];
+        q->N[k] = q->N[0];
+    }
+    light_shade4(oc->s->env, oc->mat, q->P, q->N, mul, oc->textured ? rest : NULL);
+    for (k = 0; k < q->n; k++) {
+        uint32_t vi = q->vi[k];
+        *colour_slot(oc, vi, q->var[k]) = mul[k];
+        if (oc->textured) oc->gs[vi].R[q->var[k]] = rest[k];
+        oc->gv[vi].lit |= (unsigned char)(1u << q->var[k]);
+    }
+    q->n = 0;
+}
+
 /* Sets up the vertices [lo, hi) of the object that drawn faces use: no
  * raster vertex yet, the unit normal and, when the object's polygons
- * carry a lit colour, the colours. Each vertex's own, so vertices can be
- * lit on threads before the faces are emitted in order. */
+ * carry a lit colour, the colours, four at a time. Each vertex's own, so
+ * vertices can be lit on threads before the faces are emitted in order. */
 static void light_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
+    colour_batch q;
     uint32_t i;
     int v;
+    q.n = 0;
     for (i = lo; i < hi; i++) {
         unsigned need = (unsigned)(oc->hot[i] >> XF_KEY_NEED);
         gvert *gv = &oc->gv[i];
+        vec3 N;
         if (!need) continue;
         gv->rv[0] = gv->rv[1] = NO_VERT;
         gv->lit = 0;
-        vertex_normal(oc, i);
-        for (v = 0; v < 2 && oc->lay.colour != ATTR_NONE; v++)
-            if (need & (1u << v)) vertex_colour(oc, i, v);
+        N = vertex_normal(oc, i);
+        for (v = 0; v < 2 && oc->lay.colour != ATTR_NONE; v++) {
+            if (!(need & (1u << v))) continue;
+            q.vi[q.n] = i;
+            q.var[q.n] = v;
+            q.P[q.n] = oc->P[i];
+            q.N[q.n] = v ? v3_neg(N) : N;
+            if (++q.n == 4) colour_flush(oc, &q);
+        }
     }
+    colour_flush(oc, &q);
 }
 
 /* Emits face f of the object as the classifying pass found it (not
