@@ -521,18 +521,13 @@ typedef struct colour_batch {
     vec3 P[4], N[4];
 } colour_batch;
 
-/* Lights the batch's colours (the first one's point and normal standing
- * in for lanes left over) into their vertices. */
+/* Lights the batch's colours into their vertices. */
 static void colour_flush(const obj_ctx *oc, colour_batch *q)
 {
     vec3 mul[4], rest[4];
     int k;
     if (q->n == 0) return;
-    for (k = q->n; k < 4; k++) {
-        q->P[k] = q->P[0];
-        q->N[k] = q->N[0];
-    }
-    light_shade4(oc->s->env, oc->mat, q->P, q->N, mul, oc->textured ? rest : NULL);
+    light_shade4(oc->s->env, oc->mat, q->n, q->P, q->N, mul, oc->textured ? rest : NULL);
     for (k = 0; k < q->n; k++) {
         uint32_t vi = q->vi[k];
         *colour_slot(oc, vi, q->var[k]) = mul[k];

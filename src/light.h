@@ -68,12 +68,12 @@ vec3 light_shade(const light_env *env, const material *mat, vec3 P, vec3 N);
 void light_shade_split(const light_env *env, const material *mat, vec3 P,
                        vec3 N, vec3 *mul, vec3 *add);
 
-/* light_shade of the four points P[k] with unit normals N[k] into out[k];
- * with add non-NULL light_shade_split instead, mul into out[k] and add
- * into add[k]. The bits four calls give, found four at a time
- * (light4.c). */
-void light_shade4(const light_env *env, const material *mat, const vec3 P[4], const vec3 N[4],
-                  vec3 out[4], vec3 add[4]);
+/* light_shade of the count (1 to 4) points P[k] with unit normals N[k]
+ * into out[k]; with add non-NULL light_shade_split instead, mul into
+ * out[k] and add into add[k]. The bits count calls give, found four at a
+ * time (light4.c). */
+void light_shade4(const light_env *env, const material *mat, int count, const vec3 *P,
+                  const vec3 *N, vec3 *out, vec3 *add);
 
 /* One light's part of the colour at a point, as the probe shows it: its
  * ambient, diffuse and specular terms each already times att * spot, so

@@ -7,7 +7,7 @@
  * bits the scalar functions give (tests/check_light.c compares them). A
  * branch of the scalar code becomes a select of the lane's value; powf
  * and the spot factor stay scalar, per lane, and only for lanes that use
- * them. Elsewhere the four points go through the scalar functions. */
+ * them. Elsewhere the points go through the scalar functions. */
 #include "light.h"
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -17,12 +17,14 @@ typedef struct v3x4 {
     __m128 x, y, z;
 } v3x4;
 
-static inline v3x4 lanes(const vec3 v[4])
+/* v[0 .. n-1] in lanes 0 .. n-1, the first again in the lanes after. */
+static inline v3x4 lanes(const vec3 *v, int n)
 {
+    const vec3 *a = &v[0], *b = &v[n > 1], *c = &v[n > 2 ? 2 : 0], *d = &v[n > 3 ? 3 : 0];
     v3x4 r;
-    r.x = _mm_setr_ps(v[0].x, v[1].x, v[2].x, v[3].x);
-    r.y = _mm_setr_ps(v[0].y, v[1].y, v[2].y, v[3].y);
-    r.z = _mm_setr_ps(v[0].z, v[1].z, v[2].z, v[3].z);
+    r.x = _mm_setr_ps(a->x, b->x, c->x, d->x);
+    r.y = _mm_setr_ps(a->y, b->y, c->y, d->y);
+    r.z = _mm_setr_ps(a->z, b->z, c->z, d->z);
     return r;
 }
 
@@ -35,14 +37,15 @@ static inline v3x4 all(vec3 v)
     return r;
 }
 
-static inline void unlanes(v3x4 a, vec3 out[4])
+/* Lanes 0 .. n-1 of a into out. */
+static inline void unlanes(v3x4 a, vec3 *out, int n)
 {
     float x[4], y[4], z[4];
     int k;
     _mm_storeu_ps(x, a.x);
     _mm_storeu_ps(y, a.y);
     _mm_storeu_ps(z, a.z);
-    for (k = 0; k < 4; k++) out[k] = v3(x[k], y[k], z[k]);
+    for (k = 0; k < n; k++) out[k] = v3(x[k], y[k], z[k]);
 }
 
 static inline v3x4 add3(v3x4 a, v3x4 b)
@@ -203,10 +206,10 @@ static void lane_add(const material *mat, const light *l, const lane_light *q, v
     }
 }
 
-void light_shade4(const light_env *env, const material *mat, const vec3 P[4], const vec3 N[4],
-                  vec3 out[4], vec3 add[4])
+void light_shade4(const light_env *env, const material *mat, int count, const vec3 *P,
+                  const vec3 *N, vec3 *out, vec3 *add)
 {
-    v3x4 p = lanes(P), n = lanes(N), V = norm3(sub3(all(env->eye), p), NULL);
+    v3x4 p = lanes(P, count), n = lanes(N, count), V = norm3(sub3(all(env->eye), p), NULL);
     v3x4 c = all(add ? v3_mul(mat->ka, env->ambient)
                      : v3_add(mat->emission, v3_mul(mat->ka, env->ambient)));
     v3x4 a = all(mat->emission);
@@ -219,17 +222,17 @@ void light_shade4(const light_env *env, const material *mat, const vec3 P[4], co
         for (i = 0; i < n1; i++) lane_powers(mat, &l[i], &q[i]);
         for (i = 0; i < n1; i++) lane_add(mat, &l[i], &q[i], &c, add ? &a : NULL);
     }
-    unlanes(c, out);
-    if (add) unlanes(a, add);
+    unlanes(c, out, count);
+    if (add) unlanes(a, add, count);
 }
 
 #else
 
-void light_shade4(const light_env *env, const material *mat, const vec3 P[4], const vec3 N[4],
-                  vec3 out[4], vec3 add[4])
+void light_shade4(const light_env *env, const material *mat, int count, const vec3 *P,
+                  const vec3 *N, vec3 *out, vec3 *add)
 {
     int k;
-    for (k = 0; k < 4; k++) {
+    for (k = 0; k < count; k++) {
         if (add) light_shade_split(env, mat, P[k], N[k], &out[k], &add[k]);
         else out[k] = light_shade(env, mat, P[k], N[k]);
     }

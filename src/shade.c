@@ -255,18 +255,13 @@ typedef struct phong_batch {
     double z[4];
 } phong_batch;
 
-/* Lights the batch's samples (the first one's point stands in for any
- * lanes left over) and stores them. */
+/* Lights the batch's samples and stores them. */
 static void phong_flush(shade_band *b, const shade_surf *sf, const ras_span *s, phong_batch *q)
 {
     vec3 mul[4], rest[4];
     int k;
     if (q->n == 0) return;
-    for (k = q->n; k < 4; k++) {
-        q->N[k] = q->N[0];
-        q->P[k] = q->P[0];
-    }
-    light_shade4(b->env, sf->mat, q->P, q->N, mul, sf->textured ? rest : NULL);
+    light_shade4(b->env, sf->mat, q->n, q->P, q->N, mul, sf->textured ? rest : NULL);
     for (k = 0; k < q->n; k++) {
         frag *f = &q->f[k];
         f->normal = &q->N[k];

@@ -226,6 +226,20 @@ static void record_result(void *ctx, const sl_task_result *r)
     ((sl_task_result *)ctx)[r->index] = *r;
 }
 
+/* tasks[0 .. n-1]: frame 1 of s's first job, into out[i], which is
+ * removed first. */
+static void frame_tasks(sl_scene *s, char (*out)[700], int n, sl_task *tasks)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        remove(out[i]);
+        tasks[i].scene = s;
+        tasks[i].job = 0;
+        tasks[i].frame = 1;
+        tasks[i].output = out[i];
+    }
+}
+
 /* The directory img_create_hook keeps from being made. */
 static char refused[600];
 
@@ -253,14 +267,9 @@ START_TEST(run_goes_on_after_a_failed_frame)
     sl_diag_init(&d);
     s = sl_scene_load("tests/scenes/small.json", NULL, &d);
     ck_assert_ptr_nonnull(s);
-    for (i = 0; i < 3; i++) {
+    for (i = 0; i < 3; i++)
         snprintf(out[i], sizeof out[i], "%s/%s%d.png", dir, i == 1 ? "refused/" : "", i);
-        remove(out[i]);
-        tasks[i].scene = s;
-        tasks[i].job = 0;
-        tasks[i].frame = 1;
-        tasks[i].output = out[i];
-    }
+    frame_tasks(s, out, 3, tasks);
     memset(&opt, 0, sizeof opt);
     opt.threads = 1;
     opt.done = record_result;
@@ -316,14 +325,8 @@ START_TEST(run_commits_streamed_frames_and_reports_a_failed_flush)
     sl_diag_init(&d);
     s = sl_scene_load("tests/scenes/small.json", NULL, &d);
     ck_assert_ptr_nonnull(s);
-    for (i = 0; i < 4; i++) {
-        snprintf(out[i], sizeof out[i], "%s/%d.png", dir, i);
-        remove(out[i]);
-        tasks[i].scene = s;
-        tasks[i].job = 0;
-        tasks[i].frame = 1;
-        tasks[i].output = out[i];
-    }
+    for (i = 0; i < 4; i++) snprintf(out[i], sizeof out[i], "%s/%d.png", dir, i);
+    frame_tasks(s, out, 4, tasks);
     memset(seen, 0, sizeof seen);
     for (i = 0; i < 4; i++) seen[i].index = 99;
     memset(&opt, 0, sizeof opt);

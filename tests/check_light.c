@@ -314,7 +314,7 @@ static vec3 next3(uint64_t *state, float r)
  * every term: light_shade4 against four light_shade (and split) calls,
  * compared as bytes, for both specular models over points near and far,
  * normals of any length and facing, a point at a light and at the eye, a
- * normal that is not a number. */
+ * normal that is not a number, and one to four points a call. */
 START_TEST(four_points_at_once_give_the_bits_of_four_calls)
 {
     light ls[4];
@@ -350,10 +350,11 @@ START_TEST(four_points_at_once_give_the_bits_of_four_calls)
             if (i == 1) P[0] = ls[0].position;
             if (i == 2) P[1] = e.eye;
             if (i == 3) N[2] = v3(0, 0, 0);
-            if (i == 4) N[3] = v3(NAN, 0, 1);
+            if (i == 4) N[0] = v3(NAN, 0, 1);
             for (split = 0; split < 2; split++) {
-                light_shade4(&e, &m, P, N, out, split ? add : NULL);
-                for (k = 0; k < 4; k++) {
+                int count = 1 + i % 4;
+                light_shade4(&e, &m, count, P, N, out, split ? add : NULL);
+                for (k = 0; k < count; k++) {
                     if (split) {
                         light_shade_split(&e, &m, P[k], N[k], &want, &want_add);
                         ck_assert_mem_eq(&add[k], &want_add, sizeof want_add);
