@@ -60,12 +60,6 @@ static inline v3x4 sub3(v3x4 a, v3x4 b)
     return r;
 }
 
-static inline v3x4 mul3(v3x4 a, v3x4 b)
-{
-    v3x4 r = {_mm_mul_ps(a.x, b.x), _mm_mul_ps(a.y, b.y), _mm_mul_ps(a.z, b.z)};
-    return r;
-}
-
 static inline v3x4 scale3(v3x4 a, __m128 s)
 {
     v3x4 r = {_mm_mul_ps(a.x, s), _mm_mul_ps(a.y, s), _mm_mul_ps(a.z, s)};
