@@ -1,6 +1,7 @@
 /* The batch runner (job_): a job's frame evaluated and rendered, and a
  * pool of threads that take tasks from a shared
- * counter, render them and write them. Frames run in parallel; when there
+ * counter, render them and write them, and a thread that puts the frames
+ * they stream to their files in place. Frames run in parallel; when there
  * are fewer frames than threads, the spare threads go to the bands of each
  * frame. Nothing here decides pixels, so the bytes written do not depend on
  * the number of threads. */
@@ -16,7 +17,6 @@
 #include "pool.h"
 #include "probe.h"
 #include "render.h"
-
 
 /* A frame whose PNG is whole in its temporary file, waiting to be put in
  * place, and its task's result, reported once it is. */
