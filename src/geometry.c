@@ -76,7 +76,7 @@ typedef struct obj_ctx {
     attr_layout lay;    /* what its polygons carry */
     int64_t surf[2];    /* smooth surface per facing, -1 until made */
     vec3 *P;            /* g->P, clip, gv, gs and hot while the object is set
-                         * up (gs NULL when the batch needs none) */
+                         * up (gs NULL when the object needs none) */
     vec4 *clip;
     gvert *gv;
     gside *gs;
@@ -611,6 +611,12 @@ static bool object_textured(const scn_object *o)
     return o->mat->texture && o->mesh->uv;
 }
 
+/* Whether object o's vertices need a gside: two-sided or textured. */
+static bool object_sided(const scn_object *o)
+{
+    return o->mat->two_sided || object_textured(o);
+}
+
 /* What object o's polygons carry. */
 static attr_layout object_layout(const scn_object *o, const geo_setup *s)
 {
@@ -633,7 +639,7 @@ static void object_ctx(obj_ctx *oc, const scn_frame *f, int i, size_t v, size_t 
     oc->P = g->P + v;
     oc->clip = g->clip + v;
     oc->gv = g->gv + v;
-    oc->gs = g->gs_used ? g->gs + v : NULL;
+    oc->gs = object_sided(o) ? g->gs + v : NULL;
     oc->hot = g->hot + v;
     oc->fcode = g->fcode + fo;
 }
@@ -705,12 +711,10 @@ static int batch_reserve(geo_frame *g, const scn_frame *f, int i0, int i1)
         if (!drawn(f, i)) continue;
         v += o->mesh->nverts;
         fo += o->mesh->nfaces;
-        side |= o->mat->two_sided || object_textured(o);
+        side |= object_sided(o);
     }
     g->obj_v[i1 - i0] = v;
     g->obj_f[i1 - i0] = fo;
-    /* gs stays as it was when not needed: only its presence is read */
-    g->gs_used = side;
     if (side && ARR_RESERVE(g->gs, g->cap_gs, v + 1, tmp)) return -1;
     return ARR_RESERVE(g->gv, g->cap_gv, v + 1, tmp) ||
            ARR_RESERVE(g->clip, g->cap_clip, v + 1, tmp) ||

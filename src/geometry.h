@@ -62,9 +62,8 @@ typedef struct geo_frame {
     struct gvert *gv;          /* per mesh vertex drawn: normal, colours... */
     size_t cap_gv;
     struct gside *gs;          /* and the rest, for two-sided or textured
-                                * objects: when gs_used */
+                                * objects (made for batches holding any) */
     size_t cap_gs;
-    int gs_used;
     uint64_t *hot;             /* per mesh vertex: its key (xform.h) */
     size_t cap_hot;
     uint8_t *fcode;            /* per face: what the classifying pass found */

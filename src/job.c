@@ -43,6 +43,7 @@ typedef struct job_run {
      * renamed, which mostly waits on the disk) by a thread of their own,
      * in order, while the workers render on: when committer is set. */
     int committer, closing;
+    mem_budget *commit_budget; /* the run's, which the thread charges */
     pthread_t commit_thread;
     pthread_cond_t commit_ready, commit_room;
     job_commit commits[JOB_COMMITS_MAX]; /* a ring from first_commit */
@@ -268,12 +269,14 @@ static void job_defer(job_run *r, img_stream *s, const sl_task_result *res)
 }
 
 /* The committing thread: puts each queued frame in place and reports its
- * task, in the order they came, until the run closes and none is left.
- * A frame rendered whole is committed even when the run was cancelled
- * meanwhile. */
+ * task, in the order they came, until the run closes and none is left,
+ * charging the run's memory budget as the workers do (the streams it
+ * frees were allocated on them). A frame rendered whole is committed
+ * even when the run was cancelled meanwhile. */
 static void *job_committer(void *arg)
 {
     job_run *r = arg;
+    mem_enter(r->commit_budget);
     pthread_mutex_lock(&r->lock);
     for (;;) {
         job_commit c;
@@ -323,6 +326,7 @@ static void job_commits_begin(job_run *r)
     if (r->n < 2) return;
     if (pthread_cond_init(&r->commit_ready, NULL) != 0) return;
     if (pthread_cond_init(&r->commit_room, NULL) != 0) goto ready;
+    r->commit_budget = mem_current();
     if (pthread_create(&r->commit_thread, NULL, job_committer, r) == 0) {
         r->committer = 1;
         return;

@@ -245,13 +245,12 @@ static void shade_gouraud(shade_band *b, const shade_surf *sf, const ras_span *s
 
 /* Samples of a Phong span that passed the depth test and wait to be lit
  * four at a time (light_shade4): each one's fragment, normal, point,
- * column, index and depth key. */
+ * column and depth key. */
 typedef struct phong_batch {
     int n;
     frag f[4];
     vec3 N[4], P[4];
     int x[4];
-    size_t i[4];
     double z[4];
 } phong_batch;
 
@@ -267,7 +266,7 @@ static void phong_flush(shade_band *b, const shade_surf *sf, const ras_span *s, 
         f->normal = &q->N[k];
         f->pos = &q->P[k];
         f->colour = sf->textured ? textured(mul[k], rest[k], f->T) : mul[k];
-        put(b, s, q->x[k], q->i[k], f, q->z[k]);
+        put(b, s, q->x[k], band_index(b, s->y, q->x[k]), f, q->z[k]);
     }
     q->n = 0;
 }
@@ -297,7 +296,6 @@ static void shade_phong(shade_band *b, const shade_surf *sf, const ras_span *s)
         q.P[q.n] = cur_vec(&c, l->pos, r);
         if (sf->textured) texel(sf, s, &c, l->uv, r, f);
         q.x[q.n] = x;
-        q.i[q.n] = i;
         q.z[q.n] = c.q[ATTR_DEPTH];
         if (++q.n == 4) phong_flush(b, sf, s, &q);
     }
