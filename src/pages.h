@@ -7,8 +7,11 @@
 
 /* Buffers of at least this many bytes are worth the hint: a frame's
  * geometry, edge table and image at 1080p are tens of megabytes, first
- * touched page by page within the frame, and each small page is a fault. */
-#define PAGES_LARGE ((size_t)4 << 20)
+ * touched page by page within the frame, and each small page is a fault.
+ * One large page (2 MiB on x86-64) is the least that can gain; a buffer
+ * of a few of them may end with one only partly used, the price in
+ * resident memory for a fault per 2 MiB instead of per 4 KiB. */
+#define PAGES_LARGE ((size_t)2 << 20)
 
 /* Asks that the whole pages inside the n bytes at p be backed by
  * transparent huge pages when they are first touched (Linux's

@@ -25,7 +25,7 @@ static void *load_texture(ast_entry *e)
 {
     tex *t = NULL;
     sl_error why;
-    if (tex_load(e->path, e->opt.srgb, &t, &why) == 0) return t;
+    if (tex_load(e->path, e->opt.srgb, e->threads, &t, &why) == 0) return t;
     err_set(&e->failure, NULL, 0, 0, NULL, "texture '%s': %s", e->path, why.message);
     return NULL;
 }

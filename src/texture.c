@@ -9,7 +9,9 @@
 #include "error.h"
 #include "lim.h"
 #include "mem.h"
+#include "hot.h"
 #include "pages.h"
+#include "pool.h"
 #include "texture_io.h"
 
 /* A side of LIM_TEXTURE_MAX texels has at most TEX_LEVELS_MAX levels. */
@@ -81,23 +83,37 @@ void tex_free(tex *t)
     mem_free(t);
 }
 
+/* The three forms a level's texels take (tex_level). */
+enum { FORM_RGB, FORM_CODE8, FORM_CODE16 };
+
+/* Channel value at of level l, held in form (a constant where this is
+ * inlined, so that the choice is made once per row, not per texel). */
+static HOT_INLINE float texel_as(const tex_level *l, size_t at, int form)
+{
+    return form == FORM_RGB     ? l->rgb[at]
+           : form == FORM_CODE8 ? l->value[l->code8[at]]
+                                : l->value[l->code16[at]];
+}
+
+/* The form level l holds. */
+static inline int form_of(const tex_level *l)
+{
+    return l->rgb ? FORM_RGB : l->code8 ? FORM_CODE8 : FORM_CODE16;
+}
+
 /* Texel at of level l (its first channel's index: 3 * (row * width +
- * column)) into rgb, from whichever form the level holds. */
+ * column)) into rgb, l's texels being in form. */
+static HOT_INLINE void texel_as3(const tex_level *l, size_t at, int form, float rgb[3])
+{
+    rgb[0] = texel_as(l, at, form);
+    rgb[1] = texel_as(l, at + 1, form);
+    rgb[2] = texel_as(l, at + 2, form);
+}
+
+/* texel_as3 in whichever form l holds. */
 static inline void texel_at(const tex_level *l, size_t at, float rgb[3])
 {
-    if (l->rgb) {
-        rgb[0] = l->rgb[at];
-        rgb[1] = l->rgb[at + 1];
-        rgb[2] = l->rgb[at + 2];
-    } else if (l->code8) {
-        rgb[0] = l->value[l->code8[at]];
-        rgb[1] = l->value[l->code8[at + 1]];
-        rgb[2] = l->value[l->code8[at + 2]];
-    } else {
-        rgb[0] = l->value[l->code16[at]];
-        rgb[1] = l->value[l->code16[at + 1]];
-        rgb[2] = l->value[l->code16[at + 2]];
-    }
+    texel_as3(l, at, form_of(l), rgb);
 }
 
 /* The source texels that dest texel i of n covers along a side of w, and
@@ -142,40 +158,69 @@ static void box_level(const tex_level *src, const tex_level *dst)
     }
 }
 
+/* Rows of a level halved per piece of work: a 1024-texel side's level 1
+ * is 512 rows of 512, so pieces of 16 rows share it out in 32 parts. */
+#define MIP_ROWS_GRAIN 16
+
+/* Row y of dst from rows 2y and 2y + 1 of src, whose texels are in form
+ * (box_half). */
+static HOT_INLINE void half_row_as(const tex_level *src, const tex_level *dst, int y,
+                                   int form)
+{
+    size_t row = 3 * (size_t)src->width, at = 2 * (size_t)y * row;
+    float *out = dst->rgb + 3 * (size_t)y * (size_t)dst->width;
+    int x, c;
+    for (x = 0; x < dst->width; x++, at += 6, out += 3)
+        for (c = 0; c < 3; c++) {
+            double sum = 0.0 + texel_as(src, at + c, form);
+            sum += texel_as(src, at + 3 + c, form);
+            sum += texel_as(src, at + row + c, form);
+            sum += texel_as(src, at + row + 3 + c, form);
+            out[c] = (float)(0.25 * sum);
+        }
+}
+
+/* A level halved, for pool_for: its source and destination. */
+typedef struct half_job {
+    const tex_level *src, *dst;
+} half_job;
+
+/* Rows [lo, hi) of a half_job. */
+static void half_rows(void *ctx, size_t lo, size_t hi)
+{
+    const half_job *h = ctx;
+    int y;
+    for (y = (int)lo; y < (int)hi; y++) switch (form_of(h->src)) {
+        case FORM_RGB: half_row_as(h->src, h->dst, y, FORM_RGB); break;
+        case FORM_CODE8: half_row_as(h->src, h->dst, y, FORM_CODE8); break;
+        default: half_row_as(h->src, h->dst, y, FORM_CODE16); break;
+        }
+}
+
 /* box_level where both sides halve exactly: each texel is the mean of
  * its 2 x 2, summed in box_level's order. Every weight there is 1/4, and
  * scaling by a power of 2 commutes with each rounding (a texel is finite,
  * a float, so nothing underflows a double), so the sum of the texels
  * times 1/4 is box_level's sum bit for bit; the sum starts from +0 as
- * box_level's does, which makes -0 texels +0 as there. */
-static void box_half(const tex_level *src, const tex_level *dst)
+ * box_level's does, which makes -0 texels +0 as there. Rows are
+ * independent, so any number of threads make the same level. */
+static void box_half(const tex_level *src, const tex_level *dst, int threads)
 {
-    size_t row = 3 * (size_t)src->width;
-    int x, y, c;
-    for (y = 0; y < dst->height; y++) {
-        size_t at = 2 * (size_t)y * row;
-        float *out = dst->rgb + 3 * (size_t)y * (size_t)dst->width;
-        for (x = 0; x < dst->width; x++, at += 6, out += 3) {
-            float a[3], b[3], d[3], e[3];
-            texel_at(src, at, a);
-            texel_at(src, at + 3, b);
-            texel_at(src, at + row, d);
-            texel_at(src, at + row + 3, e);
-            for (c = 0; c < 3; c++)
-                out[c] = (float)(0.25 * ((((0.0 + a[c]) + b[c]) + d[c]) + e[c]));
-        }
-    }
+    half_job h;
+    h.src = src;
+    h.dst = dst;
+    pool_for(threads, (size_t)dst->height, MIP_ROWS_GRAIN, half_rows, &h);
 }
 
 /* Rows are top-down, but splitting a side into n equal spans is the same
  * from either end, so the filter needs no flip. */
-static void build_mips(tex *t)
+static void build_mips(tex *t, int threads)
 {
     int k;
     for (k = 1; k < t->levels; k++) {
         const tex_level *src = &t->level[k - 1], *dst = &t->level[k];
         if (src->width == 2 * dst->width && src->height == 2 * dst->height)
-            box_half(src, dst);
+            box_half(src, dst, threads);
         else
             box_level(src, dst);
     }
@@ -185,7 +230,7 @@ static void build_mips(tex *t)
 static const unsigned char png_magic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 static const unsigned char exr_magic[4] = {0x76, 0x2f, 0x31, 0x01};
 
-int tex_load(const char *path, int srgb, tex **out, sl_error *err)
+int tex_load(const char *path, int srgb, int threads, tex **out, sl_error *err)
 {
     file_buf f;
     int rc;
@@ -198,7 +243,7 @@ int tex_load(const char *path, int srgb, tex **out, sl_error *err)
     else
         rc = err_set(err, path, 0, 0, "", "not a PNG or OpenEXR image");
     file_free(&f);
-    if (rc == 0) build_mips(*out);
+    if (rc == 0) build_mips(*out, threads);
     return rc;
 }
 
@@ -277,22 +322,35 @@ static inline float blend4(float a, float b, float d, float e, double fx, double
     return (float)(lo + fy * (hi - lo));
 }
 
-/* Bilinear on level l at unit coordinates (u, v). */
-static void bilinear_at(const tex_level *l, double u, double v, tex_wrap wrap,
-                        float rgb[3])
+/* Bilinear on level l, whose texels are in form, at unit coordinates
+ * (u, v). */
+static HOT_INLINE void bilinear_as(const tex_level *l, double u, double v, tex_wrap wrap,
+                                   int form, float rgb[3])
 {
     int ix[2], jy[2];
     double fx = lerp_pair(u, l->width, wrap, ix);
     double fy = lerp_pair(v, l->height, wrap, jy);
     size_t r0 = row_of(l, jy[0]), r1 = row_of(l, jy[1]);
     float a[3], b[3], d[3], e[3];
-    texel_at(l, r0 + 3 * (size_t)ix[0], a);
-    texel_at(l, r0 + 3 * (size_t)ix[1], b);
-    texel_at(l, r1 + 3 * (size_t)ix[0], d);
-    texel_at(l, r1 + 3 * (size_t)ix[1], e);
+    texel_as3(l, r0 + 3 * (size_t)ix[0], form, a);
+    texel_as3(l, r0 + 3 * (size_t)ix[1], form, b);
+    texel_as3(l, r1 + 3 * (size_t)ix[0], form, d);
+    texel_as3(l, r1 + 3 * (size_t)ix[1], form, e);
     rgb[0] = blend4(a[0], b[0], d[0], e[0], fx, fy);
     rgb[1] = blend4(a[1], b[1], d[1], e[1], fx, fy);
     rgb[2] = blend4(a[2], b[2], d[2], e[2], fx, fy);
+}
+
+/* Bilinear on level l at unit coordinates (u, v): the form chosen once
+ * for the four texels. */
+static void bilinear_at(const tex_level *l, double u, double v, tex_wrap wrap,
+                        float rgb[3])
+{
+    switch (form_of(l)) {
+    case FORM_RGB: bilinear_as(l, u, v, wrap, FORM_RGB, rgb); break;
+    case FORM_CODE8: bilinear_as(l, u, v, wrap, FORM_CODE8, rgb); break;
+    default: bilinear_as(l, u, v, wrap, FORM_CODE16, rgb); break;
+    }
 }
 
 void tex_bilinear(const tex *t, int level, float u, float v, tex_wrap wrap,

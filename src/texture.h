@@ -67,12 +67,14 @@ typedef struct tex_sampler {
  * without those, Y as grey; half, float or uint; always linear. Alpha is
  * ignored. A PNG's level 0 is its sample codes and their values
  * (tex_level). A side over LIM_TEXTURE_MAX is refused before anything is
- * allocated for the texels.
+ * allocated for the texels. The mip levels that halve both sides are
+ * built on up to threads threads (1: the caller's alone), the same
+ * texels on any number.
  * Returns 0 with *out a texture the caller owns (tex_free), or -1 with
  * *out NULL, err filled (the file, and what is wrong: the system's,
  * libpng's or OpenEXR's reason, or the size, the format, the channels)
  * and nothing left allocated. */
-int tex_load(const char *path, int srgb, tex **out, sl_error *err);
+int tex_load(const char *path, int srgb, int threads, tex **out, sl_error *err);
 
 /* Frees t and its levels; NULL is fine. */
 void tex_free(tex *t);

@@ -31,7 +31,7 @@ static tex *load(const char *path, int srgb)
 {
     sl_error err;
     tex *t = NULL;
-    int rc = tex_load(path, srgb, &t, &err);
+    int rc = tex_load(path, srgb, 1, &t, &err);
     ck_assert_msg(rc == 0, "%s: %s", path, rc ? err.message : "");
     ck_assert_ptr_nonnull(t);
     return t;
@@ -45,7 +45,7 @@ static void expect_error(const char *path, const char *want)
     sl_error err;
     tex *t = &dummy; /* anything but NULL, to see it cleared */
     memset(&err, 0, sizeof err);
-    ck_assert_int_eq(tex_load(path, 1, &t, &err), -1);
+    ck_assert_int_eq(tex_load(path, 1, 1, &t, &err), -1);
     ck_assert_ptr_null(t);
     ck_assert_str_eq(err.file, path);
     ck_assert_msg(strstr(err.message, want), "message \"%s\" lacks \"%s\"",
@@ -388,6 +388,83 @@ START_TEST(box_filter_of_even_sides_is_the_mean_of_each_two_by_two)
                       want);
     }
     tex_free(t);
+}
+END_TEST
+
+/* A texture of width x height texels of bits (8 or 16) whose sample
+ * codes are pseudo-random, loaded on threads threads. */
+static tex *noise_png(const char *name, int width, int height, int bits, int threads)
+{
+    size_t n = (size_t)width * height * 3 * (size_t)(bits / 8), i;
+    uint8_t *data = malloc(n);
+    uint32_t state = 12345;
+    char path[600];
+    sl_error err;
+    tex *t = NULL;
+    ck_assert_ptr_nonnull(data);
+    for (i = 0; i < n; i++) {
+        state = state * 1664525u + 1013904223u;
+        data[i] = (uint8_t)(state >> 24);
+    }
+    write_png(scratch(name, path, sizeof path), width, height, PNG_COLOR_TYPE_RGB, bits, data);
+    free(data);
+    ck_assert_int_eq(tex_load(path, 1, threads, &t, &err), 0);
+    return t;
+}
+
+START_TEST(png_level_one_is_the_mean_of_its_codes_values)
+{
+    /* level 0 held as codes: level 1's texel is the box sum of the four
+     * values they stand for, rounded once to a float */
+    static const int bits[2] = {8, 16};
+    int b, i, j, c;
+    for (b = 0; b < 2; b++) {
+        tex *t = noise_png(bits[b] == 8 ? "noise8.png" : "noise16.png", 6, 4, bits[b], 1);
+        for (j = 0; j < 2; j++)
+            for (i = 0; i < 3; i++) {
+                float p[4][3], got[3];
+                tex_texel(t, 0, 2 * i, 2 * j, p[0]);
+                tex_texel(t, 0, 2 * i + 1, 2 * j, p[1]);
+                tex_texel(t, 0, 2 * i, 2 * j + 1, p[2]);
+                tex_texel(t, 0, 2 * i + 1, 2 * j + 1, p[3]);
+                tex_texel(t, 1, i, j, got);
+                for (c = 0; c < 3; c++) {
+                    /* level 0's rows are top-down: texel row 2j + 1 of
+                     * the two is the upper one, summed first */
+                    double sum = 0.0 + p[2][c];
+                    float want;
+                    sum += p[3][c];
+                    sum += p[0][c];
+                    sum += p[1][c];
+                    want = (float)(0.25 * sum);
+                    ck_assert_msg(memcmp(&got[c], &want, sizeof want) == 0,
+                                  "%d bits, texel (%d, %d) channel %d: %a, not %a", bits[b], i,
+                                  j, c, got[c], want);
+                }
+            }
+        tex_free(t);
+    }
+}
+END_TEST
+
+START_TEST(mip_levels_are_the_same_on_any_number_of_threads)
+{
+    /* 1000 x 600 halves exactly three times (to 125 x 75), then by
+     * overlap: both kinds of level, from 8-bit and 16-bit codes */
+    static const int bits[2] = {8, 16};
+    int b, k;
+    for (b = 0; b < 2; b++) {
+        tex *one = noise_png("noise_one.png", 1000, 600, bits[b], 1);
+        tex *four = noise_png("noise_four.png", 1000, 600, bits[b], 4);
+        ck_assert_int_eq(one->levels, four->levels);
+        for (k = 1; k < one->levels; k++) {
+            size_t n = 3 * (size_t)one->level[k].width * (size_t)one->level[k].height;
+            ck_assert_msg(memcmp(one->level[k].rgb, four->level[k].rgb, n * sizeof(float)) == 0,
+                          "%d bits: level %d differs", bits[b], k);
+        }
+        tex_free(one);
+        tex_free(four);
+    }
 }
 END_TEST
 
@@ -856,7 +933,7 @@ START_TEST(png_over_the_limit_is_refused)
     expect_error(path, "texture is 10 x 16385 texels; the limit is 16384 per side");
     /* the header alone, within the limit, is a PNG that ends early */
     ck_assert_int_eq(tp_write_png_header(path, 10, 10), 0);
-    ck_assert_int_eq(tex_load(path, 1, &t, &err), -1);
+    ck_assert_int_eq(tex_load(path, 1, 1, &t, &err), -1);
     ck_assert_msg(strstr(err.message, "cannot decode PNG: "), "%s", err.message);
 }
 END_TEST
@@ -877,7 +954,7 @@ START_TEST(png_header_promising_more_than_the_file_holds_is_refused)
     expect_error(path, want);
     /* the most a file of its size can hold is left to libpng */
     ck_assert_int_eq(tp_write_png_header(path, 100, 100), 0);
-    ck_assert_int_eq(tex_load(path, 1, &t, &err), -1);
+    ck_assert_int_eq(tex_load(path, 1, 1, &t, &err), -1);
     ck_assert_msg(strstr(err.message, "cannot decode PNG: "), "%s", err.message);
 }
 END_TEST
@@ -1024,6 +1101,10 @@ int main(void)
            box_filter_of_seven_covers_seven_thirds, 0);
     ts_add(s, "box_filter_of_even_sides_is_the_mean_of_each_two_by_two",
            box_filter_of_even_sides_is_the_mean_of_each_two_by_two, 0);
+    ts_add(s, "png_level_one_is_the_mean_of_its_codes_values",
+           png_level_one_is_the_mean_of_its_codes_values, 0);
+    ts_add(s, "mip_levels_are_the_same_on_any_number_of_threads",
+           mip_levels_are_the_same_on_any_number_of_threads, 0);
     ts_add(s, "trilinear_blends_two_levels", trilinear_blends_two_levels, 0);
     ts_add(s, "trilinear_below_zero_is_bilinear_past_the_end_is_the_last",
            trilinear_below_zero_is_bilinear_past_the_end_is_the_last, 0);
