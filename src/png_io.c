@@ -11,6 +11,7 @@
  * several at once on threads (img_png_write) or one after the other as
  * the rows are rendered (img_png_stream). */
 #include <errno.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -42,18 +43,23 @@ typedef struct png_layout {
     int per_piece, pieces;
 } png_layout;
 
-/* What deflates one piece at a time: its stream, the piece's deflated
- * bytes, the row being filtered (cur), the one above it, the filtered
- * row (one byte longer), and the piece's Adler-32 and length. */
+/* A piece deflated: its bytes, the Adler-32 of the filtered bytes they
+ * stand for, and how many those are. */
+typedef struct png_deflated {
+    unsigned char *out;
+    size_t cap, len;
+    uLong adler;
+    size_t raw;
+} png_deflated;
+
+/* What deflates one piece at a time: its stream, the piece so far, the
+ * row being filtered (cur), the one above it and the filtered row (one
+ * byte longer). */
 typedef struct png_slot {
     z_stream z;
     int z_ready;
-    unsigned char *out;
-    size_t cap, len;
+    png_deflated d;
     unsigned char *block, *cur, *above, *filt; /* the rows, in one block */
-    uLong adler;
-    size_t raw;
-    int failed;         /* a zlib error, Z_MEM_ERROR when out of memory */
 } png_slot;
 
 /* The sink, what went wrong on it, and the bytes gathered for it: small
@@ -140,12 +146,13 @@ static int png_deflate(png_slot *s, const unsigned char *data, size_t n, int flu
     s->z.next_in = (Bytef *)data;
     s->z.avail_in = (uInt)n;
     do {
-        if (s->cap - s->len < 64 && ARR_RESERVE(s->out, s->cap, s->len + PNG_PIECE_BYTES / 8, tmp))
+        png_deflated *d = &s->d;
+        if (d->cap - d->len < 64 && ARR_RESERVE(d->out, d->cap, d->len + PNG_PIECE_BYTES / 8, tmp))
             return Z_MEM_ERROR;
-        s->z.next_out = s->out + s->len;
-        s->z.avail_out = (uInt)(s->cap - s->len);
+        s->z.next_out = d->out + d->len;
+        s->z.avail_out = (uInt)(d->cap - d->len);
         rc = deflate(&s->z, flush);
-        s->len = s->cap - s->z.avail_out;
+        d->len = d->cap - s->z.avail_out;
         if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) return rc;
     } while (s->z.avail_out == 0 || s->z.avail_in > 0 || (flush == Z_FINISH && rc != Z_STREAM_END));
     return Z_OK;
@@ -186,7 +193,7 @@ static void slot_free(png_slot *s)
 {
     if (s->z_ready) deflateEnd(&s->z);
     mem_free(s->block);
-    mem_free(s->out);
+    mem_free(s->d.out);
     memset(s, 0, sizeof *s);
 }
 
@@ -194,9 +201,9 @@ static void slot_free(png_slot *s)
  * Returns Z_OK or a zlib error. */
 static int slot_begin(png_slot *s)
 {
-    s->len = 0;
-    s->raw = 0;
-    s->adler = adler32(0L, Z_NULL, 0);
+    s->d.len = 0;
+    s->d.raw = 0;
+    s->d.adler = adler32(0L, Z_NULL, 0);
     if (s->z_ready) return deflateReset(&s->z);
     s->z.zalloc = png_zalloc;
     s->z.zfree = png_zfree;
@@ -213,8 +220,8 @@ static int slot_row(png_slot *s, size_t n, int flush)
     unsigned char *swap = s->cur;
     s->filt[0] = PNG_FILTER_UP;
     png_up(s->filt + 1, s->cur, s->above, n);
-    s->adler = adler32(s->adler, s->filt, (uInt)(n + 1));
-    s->raw += n + 1;
+    s->d.adler = adler32(s->d.adler, s->filt, (uInt)(n + 1));
+    s->d.raw += n + 1;
     s->cur = s->above;
     s->above = swap;
     return png_deflate(s, s->filt, n + 1, flush);
@@ -311,22 +318,22 @@ static void png_head(png_out *o, const png_layout *l, const img_format *fmt)
     }
 }
 
-/* The IDAT chunk of piece p, deflated in s: the zlib header before the
+/* The IDAT chunk of piece p, deflated as d: the zlib header before the
  * first piece, the Adler-32 of all (*adler, that of the pieces before,
  * combined with this one's) after the last. */
-static void png_idat(png_out *o, const png_layout *l, int p, const png_slot *s, uLong *adler)
+static void png_idat(png_out *o, const png_layout *l, int p, const png_deflated *d, uLong *adler)
 {
     const unsigned char *part[3];
     unsigned char tail[4];
     size_t len[3];
     int k = 0;
-    *adler = adler32_combine(*adler, s->adler, (z_off_t)s->raw);
+    *adler = adler32_combine(*adler, d->adler, (z_off_t)d->raw);
     if (p == 0) {
         part[k] = png_zlib_header;
         len[k++] = sizeof png_zlib_header;
     }
-    part[k] = s->out;
-    len[k++] = s->len;
+    part[k] = d->out;
+    len[k++] = d->len;
     if (p + 1 == l->pieces) {
         png_be32(tail, *adler);
         part[k] = tail;
@@ -349,15 +356,23 @@ static int png_failed(int zrc, const png_out *o, char *msg, size_t size)
 
 /* ---- a whole image, its pieces deflated several at once ---- */
 
-/* One image's encoding: a slot for each piece of a wave (the pieces
- * deflated at once), first the wave's first piece. */
+/* One image's encoding on threads: the pieces are taken in order, each
+ * deflated by whichever thread took it, and sent in order, each as soon
+ * as those before it are out, so that only a few deflated pieces (about
+ * one a thread) wait. Taking, the waiting pieces and the sink are
+ * guarded by lock. */
 typedef struct png_job {
     const img *im;
     const img_format *fmt;
     const img_srgb8 *srgb8;
     png_layout l;
-    int first;
-    png_slot *slots;
+    png_out *o;
+    pthread_mutex_t lock;
+    int next, sent;       /* the next piece to take, the pieces out */
+    png_deflated *done;   /* per piece: its bytes, once deflated */
+    unsigned char *ready; /* per piece: deflated */
+    uLong adler;          /* of the pieces out */
+    int failed;           /* a zlib error, Z_OK while none */
 } png_job;
 
 /* Row y of the image as PNG samples: its levels, or its floats
@@ -386,40 +401,49 @@ static int png_piece(const png_job *j, int p, png_slot *s)
     return rc;
 }
 
-/* pool_for's piece of a wave: pieces first+lo .. first+hi, slot lo .. hi. */
-static void png_wave(void *ctx, size_t lo, size_t hi)
+/* Under the lock: keeps piece p, deflated in s (which grows new bytes
+ * for its next piece), and sends the pieces that are next in order. */
+static void png_keep(png_job *j, int p, png_slot *s)
 {
-    png_job *j = ctx;
-    size_t i;
-    for (i = lo; i < hi; i++) j->slots[i].failed = png_piece(j, j->first + (int)i, &j->slots[i]);
-}
-
-/* Deflates the pieces wave by wave, as many at once as there are
- * threads, and writes each wave's IDAT chunks in order. Returns Z_OK, or
- * a zlib error. */
-static int png_body(png_job *j, int wave, png_out *o)
-{
-    uLong adler = adler32(0L, Z_NULL, 0);
-    int i;
-    for (j->first = 0; j->first < j->l.pieces && !o->failed; j->first += wave) {
-        int n = j->l.pieces - j->first < wave ? j->l.pieces - j->first : wave;
-        pool_for(wave, (size_t)n, 1, png_wave, j);
-        for (i = 0; i < n; i++) {
-            if (j->slots[i].failed) return j->slots[i].failed;
-            png_idat(o, &j->l, j->first + i, &j->slots[i], &adler);
-        }
+    j->done[p] = s->d;
+    memset(&s->d, 0, sizeof s->d);
+    j->ready[p] = 1;
+    for (; j->sent < j->l.pieces && j->ready[j->sent]; j->sent++) {
+        png_idat(j->o, &j->l, j->sent, &j->done[j->sent], &j->adler);
+        mem_free(j->done[j->sent].out);
+        j->done[j->sent].out = NULL;
     }
-    return Z_OK;
 }
 
-/* Owns the slots and their streams for one write; all are released on
+/* pool_run's worker: a slot of its own, pieces taken until none is left
+ * or something failed (a piece, or the sink). */
+static void *png_worker(void *arg)
+{
+    png_job *j = arg;
+    png_slot s;
+    int p, rc = slot_init(&s, j->l.rowbytes) == 0 ? Z_OK : Z_MEM_ERROR;
+    pthread_mutex_lock(&j->lock);
+    while (rc == Z_OK && j->failed == Z_OK && !j->o->failed && j->next < j->l.pieces) {
+        p = j->next++;
+        pthread_mutex_unlock(&j->lock);
+        rc = png_piece(j, p, &s);
+        pthread_mutex_lock(&j->lock);
+        if (rc == Z_OK) png_keep(j, p, &s);
+    }
+    if (rc != Z_OK && j->failed == Z_OK) j->failed = rc;
+    pthread_mutex_unlock(&j->lock);
+    slot_free(&s);
+    return NULL;
+}
+
+/* Owns the job's lists and lock for one write; all are released on
  * every path. */
 int img_png_write(const img *im, const img_format *fmt, int threads, const img_sink *out,
                   char *msg, size_t size)
 {
     png_job j;
     png_out o;
-    int wave, i, made = 0, rc = Z_MEM_ERROR;
+    int i, rc = Z_MEM_ERROR;
     memset(&j, 0, sizeof j);
     o.sink = out;
     o.failed = 0;
@@ -428,18 +452,23 @@ int img_png_write(const img *im, const img_format *fmt, int threads, const img_s
     j.im = im;
     j.fmt = fmt;
     j.srgb8 = img_srgb8_for(fmt);
-    wave = threads < 1 ? 1 : threads < j.l.pieces ? threads : j.l.pieces;
-    if ((j.slots = mem_calloc((size_t)wave, sizeof *j.slots))) {
-        while (made < wave && slot_init(&j.slots[made], j.l.rowbytes) == 0) made++;
-        if (made == wave) {
-            png_head(&o, &j.l, fmt);
-            rc = png_body(&j, wave, &o);
+    j.o = &o;
+    j.adler = adler32(0L, Z_NULL, 0);
+    j.done = mem_calloc((size_t)j.l.pieces, sizeof *j.done);
+    j.ready = mem_calloc((size_t)j.l.pieces, 1);
+    if (j.done && j.ready && pthread_mutex_init(&j.lock, NULL) == 0) {
+        png_head(&o, &j.l, fmt);
+        pool_run(threads < 1 ? 1 : threads < j.l.pieces ? threads : j.l.pieces, png_worker, &j);
+        pthread_mutex_destroy(&j.lock);
+        rc = j.failed;
+        if (rc == Z_OK) {
             png_chunk(&o, "IEND", NULL, NULL, 0);
             png_flush(&o);
         }
-        for (i = 0; i < made; i++) slot_free(&j.slots[i]);
-        mem_free(j.slots);
     }
+    for (i = 0; j.done && i < j.l.pieces; i++) mem_free(j.done[i].out);
+    mem_free(j.done);
+    mem_free(j.ready);
     return png_failed(rc, &o, msg, size);
 }
 
@@ -490,7 +519,7 @@ int img_png_rows(img_png_stream *s, const unsigned char *levels, size_t stride, 
         if (s->y % s->l.per_piece == 0 && (s->failed = slot_begin(&s->slot)) != Z_OK) break;
         png_level_row(levels + (size_t)i * stride, s->l.width, s->fmt.alpha, s->slot.cur);
         s->failed = slot_row(&s->slot, s->l.rowbytes, piece_flush(&s->l, p, s->y, end));
-        if (s->failed == Z_OK && s->y + 1 == end) png_idat(&s->o, &s->l, p, &s->slot, &s->adler);
+        if (s->failed == Z_OK && s->y + 1 == end) png_idat(&s->o, &s->l, p, &s->slot.d, &s->adler);
     }
     return png_failed(s->failed, &s->o, msg, size);
 }
