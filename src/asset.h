@@ -24,6 +24,7 @@ typedef struct ast_entry {
     char *real;           /* the file's realpath, or path when it has none */
     ast_options opt;
     int threads;          /* the registry's, for its loader */
+    int ahead;            /* loaded by ast_prefetch, not yet asked for */
     void *data;
     sl_error failure;
 } ast_entry;
@@ -51,6 +52,29 @@ void ast_free(ast_registry *r);
  * caller. Returns NULL only when out of memory. */
 ast_entry *ast_get(ast_registry *r, ast_kind kind, const char *path,
                          const ast_options *opt, ast_load_fn load, int *added);
+
+/* A file to load ahead: what ast_get would be given for it. */
+typedef struct ast_request {
+    ast_kind kind;
+    char *path;
+    ast_options opt;
+    ast_load_fn load;
+} ast_request;
+
+/* Loads the n requested files that have no entry yet side by side, each
+ * on one of the registry's threads, so that a scene's textures and mesh
+ * files decode at once rather than one after another. Each that loads
+ * becomes an entry that ast_get then finds as if it had just added it
+ * (*added 1); one that fails is dropped, for ast_get to load again and
+ * report as it would have (a failure found with other loads running,
+ * out of memory say, is not kept). Nothing is done unless the registry
+ * has two threads or more and two files or more are new: a file alone
+ * loads on all the threads inside its loader. Out of memory, the files
+ * are left to ast_get. */
+void ast_prefetch(ast_registry *r, const ast_request *req, size_t n);
+
+/* Frees the entries ast_prefetch loaded that no ast_get asked for. */
+void ast_drop_unclaimed(ast_registry *r);
 
 /* The i-th distinct file (several entries of one file with different
  * options count once), NULL past the end. */

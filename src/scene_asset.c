@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "array.h"
 #include "mem.h"
 #include "scene_int.h"
 #include "texture.h"
@@ -30,12 +31,26 @@ static void *load_texture(ast_entry *e)
     return NULL;
 }
 
-const ast_entry *scn_texture(scn_ctx *c, const char *keypath, const char *rel, int srgb)
+/* The key of a texture decoded from sRGB when srgb is non-zero. */
+static ast_options texture_options(int srgb)
 {
     ast_options opt;
     memset(&opt, 0, sizeof opt);
     opt.srgb = srgb;
+    return opt;
+}
+
+const ast_entry *scn_texture(scn_ctx *c, const char *keypath, const char *rel, int srgb)
+{
+    ast_options opt = texture_options(srgb);
     return scn_asset(c, AST_TEXTURE, keypath, rel, &opt, load_texture, "texture");
+}
+
+void scn_texture_ahead(scn_ctx *c, scn_ahead *a, const char *keypath, const char *rel,
+                       int srgb)
+{
+    ast_options opt = texture_options(srgb);
+    scn_ahead_add(c, a, AST_TEXTURE, keypath, rel, &opt, load_texture);
 }
 
 /* The folder of the file that holds the key at keypath: an include's own,
@@ -48,16 +63,24 @@ static char *naming_dir(const scn_ctx *c, const char *keypath)
     return scn_file_dir(c->doc, o.kind == ORG_SET ? 0 : o.file);
 }
 
+/* rel joined to the folder of the file that holds keypath (malloc'd;
+ * NULL when out of memory). */
+static char *resolve(const scn_ctx *c, const char *keypath, const char *rel)
+{
+    char *dir = naming_dir(c, keypath), *full = dir ? scn_path_join(dir, rel) : NULL;
+    mem_free(dir);
+    return full;
+}
+
 const ast_entry *scn_asset(scn_ctx *c, ast_kind kind, const char *keypath,
                            const char *rel, const ast_options *opt,
                            ast_load_fn load, const char *what)
 {
-    char *dir = naming_dir(c, keypath), *full = dir ? scn_path_join(dir, rel) : NULL;
+    char *full = resolve(c, keypath, rel);
     ast_entry *e = NULL;
     int added = 0;
     size_t before = sl_diag_errors(c->diag);
     if (full) e = ast_get(&c->loading->model->assets, kind, full, opt, load, &added);
-    mem_free(dir);
     mem_free(full);
     if (!e || !added || e->data) return e;
     if (e->failure.file[0]) {
@@ -72,4 +95,30 @@ const ast_entry *scn_asset(scn_ctx *c, ast_kind kind, const char *keypath,
     }
     c->loading->deferred += sl_diag_errors(c->diag) - before;
     return e;
+}
+
+void scn_ahead_add(scn_ctx *c, scn_ahead *a, ast_kind kind, const char *keypath,
+                   const char *rel, const ast_options *opt, ast_load_fn load)
+{
+    char *full = resolve(c, keypath, rel);
+    void *tmp;
+    ast_request *q;
+    if (!full || ARR_RESERVE(a->req, a->cap, a->n + 1, tmp)) {
+        mem_free(full);
+        return;
+    }
+    q = &a->req[a->n++];
+    q->kind = kind;
+    q->path = full;
+    q->opt = *opt;
+    q->load = load;
+}
+
+void scn_ahead_load(scn_ctx *c, scn_ahead *a)
+{
+    size_t i;
+    ast_prefetch(&c->loading->model->assets, a->req, a->n);
+    for (i = 0; i < a->n; i++) mem_free(a->req[i].path);
+    mem_free(a->req);
+    memset(a, 0, sizeof *a);
 }

@@ -95,6 +95,35 @@ static void load_named_meshes(scn_ctx *c, const cJSON *root)
     }
 }
 
+/* Loads the files root's meshes, materials and objects name side by
+ * side, ahead of compiling them (ast_prefetch), which then finds them
+ * loaded. */
+static void load_ahead(scn_ctx *c, const cJSON *root)
+{
+    char p[256], q[256];
+    const cJSON *meshes = scn_item(root, "meshes"), *mats = scn_item(root, "materials");
+    const cJSON *objs = scn_item(root, "objects"), *e;
+    scn_ahead a;
+    int i = 0;
+    memset(&a, 0, sizeof a);
+    if (cJSON_IsObject(meshes))
+        cJSON_ArrayForEach(e, meshes)
+            scn_mesh_ahead(c, e, scn_join(c, p, sizeof p, "meshes", e->string), &a);
+    if (cJSON_IsObject(mats))
+        cJSON_ArrayForEach(e, mats)
+            scn_material_ahead(c, e, scn_join(c, p, sizeof p, "materials", e->string), &a);
+    if (cJSON_IsArray(objs))
+        cJSON_ArrayForEach(e, objs) {
+            scn_joini(c, p, sizeof p, "objects", i++);
+            if (cJSON_IsObject(scn_item(e, "mesh")))
+                scn_mesh_ahead(c, scn_item(e, "mesh"), scn_join(c, q, sizeof q, p, "mesh"), &a);
+            if (cJSON_IsObject(scn_item(e, "material")))
+                scn_material_ahead(c, scn_item(e, "material"),
+                                   scn_join(c, q, sizeof q, p, "material"), &a);
+        }
+    scn_ahead_load(c, &a);
+}
+
 /* The object's mesh: a name or an inline spec. */
 static int read_object_mesh(scn_ctx *c, const cJSON *root, const cJSON *v,
                             const char *path, scn_object_def *out)
@@ -297,8 +326,12 @@ int scn_compile_view(scn_ctx *c, const scn_scene *shared, scn_view *out)
         out->objects = shared->view.objects;
         out->nobjects = shared->view.nobjects;
     } else {
+        int failed;
+        if (c->loading) load_ahead(c, root);
         load_named_meshes(c, root);
-        if (read_objects(c, root, out)) return -1;
+        failed = read_objects(c, root, out);
+        if (c->loading) ast_drop_unclaimed(&c->loading->model->assets);
+        if (failed) return -1;
     }
     if (shares(root, shared, light_sections, COUNT(light_sections))) {
         out->lights = shared->view.lights;

@@ -303,6 +303,27 @@ const ast_entry *scn_asset(scn_ctx *c, ast_kind kind, const char *keypath,
  * non-zero, through scn_asset. */
 const ast_entry *scn_texture(scn_ctx *c, const char *keypath, const char *rel, int srgb);
 
+/* Files to load ahead of compiling (ast_prefetch): each one as scn_asset
+ * would resolve and key it. */
+typedef struct scn_ahead {
+    ast_request *req;
+    size_t n, cap;
+} scn_ahead;
+/* Adds the file rel named at keypath, as scn_asset would ask for it;
+ * nothing when out of memory (compiling loads it then). */
+void scn_ahead_add(scn_ctx *c, scn_ahead *a, ast_kind kind, const char *keypath,
+                   const char *rel, const ast_options *opt, ast_load_fn load);
+/* The texture rel named at keypath, as scn_texture would ask for it. */
+void scn_texture_ahead(scn_ctx *c, scn_ahead *a, const char *keypath, const char *rel,
+                       int srgb);
+/* Loads a's files side by side into the model's registry, and empties a. */
+void scn_ahead_load(scn_ctx *c, scn_ahead *a);
+/* The mesh file of the mesh spec at path, when it names one with options
+ * read as scn_mesh_spec would read them (else nothing: compiling decides). */
+void scn_mesh_ahead(scn_ctx *c, const cJSON *spec, const char *path, scn_ahead *a);
+/* The texture of the material v at path, likewise. */
+void scn_material_ahead(scn_ctx *c, const cJSON *v, const char *path, scn_ahead *a);
+
 /* ---- scene_frame.c: a tree into a view ---- */
 
 /* Checks the top-level keys and the version of root (an included file

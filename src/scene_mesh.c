@@ -37,6 +37,10 @@
 #include "lim.h"
 #include "scene_int.h"
 
+/* smooth_angle: its default (every edge smooth) and its largest value. */
+#define SMOOTH_DEFAULT 180.0f
+#define SMOOTH_MAX 180.0
+
 #define COUNT(a) (sizeof(a) / sizeof(a)[0])
 
 enum { P_SPHERE, P_ICOSPHERE, P_CUBE, P_PLANE, P_CYLINDER, P_CONE, P_TORUS };
@@ -285,12 +289,12 @@ static int read_inline(scn_ctx *c, const cJSON *spec, const char *path,
 static int read_params(scn_ctx *c, const cJSON *spec, const char *path,
                        mesh_params *p)
 {
-    static const scn_range angle = {0.0, 180.0, 0};
+    static const scn_range angle = {0.0, SMOOTH_MAX, 0};
     const char *saved = c->no_anim;
     int has = !!scn_item(spec, "primitive") + !!scn_item(spec, "file") +
               !!scn_item(spec, "positions");
     int r;
-    float smooth = 180.0f;
+    float smooth = SMOOTH_DEFAULT;
     default_params(p, 0);
     if (has == 0)
         return scn_err(c, path, 0, "a mesh needs 'primitive', 'file' or 'positions'");
@@ -374,22 +378,43 @@ static void *load_mesh_file(ast_entry *e)
 }
 
 
+/* The key of a mesh file whose normals are made at smooth, and the key
+ * path (into fp) of its name in the spec at path. */
+static ast_options file_options(float smooth, const char *path, char *fp, size_t size)
+{
+    ast_options opt;
+    memset(&opt, 0, sizeof opt);
+    opt.smooth_angle = smooth;
+    snprintf(fp, size, "%s.file", path);
+    return opt;
+}
+
 /* The mesh file of the spec at path, through the registry (scn_asset).
  * Returns 0, or -1 when out of memory. */
 static int file_mesh(scn_ctx *c, const mesh_params *p, const char *path,
                      scn_spec *sp)
 {
     char fp[256];
-    ast_options opt;
+    ast_options opt = file_options(p->smooth, path, fp, sizeof fp);
     const ast_entry *e;
-    memset(&opt, 0, sizeof opt);
-    opt.smooth_angle = p->smooth;
-    snprintf(fp, sizeof fp, "%s.file", path);
     if (!(e = scn_asset(c, AST_MESH, fp, p->file, &opt, load_mesh_file, "mesh file")))
         return -1;
     sp->m = e->data;
     sp->failure = e->data ? NULL : &e->failure;
     return 0;
+}
+
+void scn_mesh_ahead(scn_ctx *c, const cJSON *spec, const char *path, scn_ahead *a)
+{
+    const cJSON *file = scn_item(spec, "file"), *angle = scn_item(spec, "smooth_angle");
+    char fp[256];
+    ast_options opt;
+    if (!cJSON_IsString(file) ||
+        (angle && !(cJSON_IsNumber(angle) && angle->valuedouble >= 0.0 &&
+                    angle->valuedouble <= SMOOTH_MAX)))
+        return;
+    opt = file_options(angle ? (float)angle->valuedouble : SMOOTH_DEFAULT, path, fp, sizeof fp);
+    scn_ahead_add(c, a, AST_MESH, fp, file->valuestring, &opt, load_mesh_file);
 }
 
 /* Builds the primitive or inline mesh p describes, with vertex normals,

@@ -256,6 +256,21 @@ static int read_texture(scn_ctx *c, const cJSON *v, const char *path,
     return 0;
 }
 
+void scn_material_ahead(scn_ctx *c, const cJSON *v, const char *path, scn_ahead *a)
+{
+    const cJSON *file = scn_item(v, "texture"), *enc = scn_item(v, "texture_encoding");
+    char p[256];
+    int srgb = 1;
+    if (!cJSON_IsString(file)) return;
+    if (enc) {
+        if (!cJSON_IsString(enc)) return;
+        if (strcmp(enc->valuestring, encodings[0]) == 0) srgb = 1;
+        else if (strcmp(enc->valuestring, encodings[1]) == 0) srgb = 0;
+        else return;
+    }
+    scn_texture_ahead(c, a, scn_join(c, p, sizeof p, path, "texture"), file->valuestring, srgb);
+}
+
 int scn_read_material(scn_ctx *c, const cJSON *v, const char *path,
                       scn_material_def *out)
 {

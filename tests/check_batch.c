@@ -207,6 +207,39 @@ START_TEST(a_missing_mesh_is_reported_once_for_all_its_frames)
 }
 END_TEST
 
+START_TEST(files_loaded_side_by_side_fail_as_one_at_a_time)
+{
+    /* Two mesh files and two textures, one of each missing: on -j2 the
+     * four load side by side, and the messages are those of -j1, each
+     * once, at the key that named it; what loads is used. */
+    static const uint8_t rgb[4 * 3] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255};
+    static const char scene[] =
+        "{\"materials\": {\"m\": {\"texture\": \"t.png\"}, \"n\": {\"texture\": \"gone.png\"}},\n"
+        " \"meshes\": {\"a\": {\"file\": \"a.obj\"}, \"b\": {\"file\": \"gone.obj\"}},\n"
+        " \"objects\": [{\"mesh\": \"a\", \"material\": \"m\"}, {\"mesh\": \"a\", \"material\": \"n\"},\n"
+        "             {\"mesh\": \"b\"}],\n"
+        " \"jobs\": [{\"output\": \"f.png\", \"render\": {\"width\": 32, \"height\": 24}}]}\n";
+    char one[sizeof err];
+    ck_assert_int_eq(tp_write(at("ahead/a.obj"), "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvt 0 0\nvt 1 0\n"
+                                                 "vt 0 1\nf 1/1 2/2 3/3\n"), 0);
+    ck_assert_int_eq(tp_write_rgb8(at("ahead/t.png"), 2, 2, rgb), 0);
+    ck_assert_int_eq(tp_write(at("ahead/s.json"), scene), 0);
+    ck_assert_int_eq(run_in("ahead", "-j1 --check s.json"), 2);
+    snprintf(one, sizeof one, "%s", err);
+    ck_assert_int_eq(tp_count(one, "gone.png"), 1);
+    ck_assert_int_eq(tp_count(one, "gone.obj"), 1);
+    ck_assert_ptr_nonnull(strstr(one, "s.json:1:60: error: texture 'gone.png': cannot read"));
+    ck_assert_ptr_nonnull(strstr(one, "s.json:2:51: error: cannot read mesh file 'gone.obj'"));
+    ck_assert_int_eq(run_in("ahead", "-j2 --check s.json"), 2);
+    ck_assert_str_eq(err, one);
+    /* the job needs the missing files: it fails as on one thread */
+    ck_assert_int_eq(run_in("ahead", "-j1 s.json"), 1);
+    snprintf(one, sizeof one, "%s", err);
+    ck_assert_int_eq(run_in("ahead", "-j2 s.json"), 1);
+    ck_assert_str_eq(err, one);
+}
+END_TEST
+
 START_TEST(an_unreadable_mesh_fails_only_the_jobs_that_need_it)
 {
     /* The job list's second job renders a scene whose mesh file is
@@ -398,5 +431,7 @@ int main(void)
     ts_add(s, "sigkill",
            sigkill_leaves_whole_images_and_temporaries_the_next_run_removes, TIMEOUT);
     ts_add(s, "xargs", xargs_runs_the_shards_in_parallel, TIMEOUT);
+    ts_add(s, "files_loaded_side_by_side_fail_as_one_at_a_time",
+           files_loaded_side_by_side_fail_as_one_at_a_time, TIMEOUT);
     return ts_run(s);
 }
