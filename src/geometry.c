@@ -63,6 +63,14 @@ enum {
  * busy on a batch. */
 enum { GEO_BATCH_VERTS = 16384, GEO_GRAIN = 4096 };
 
+/* The most per-vertex scratch kept from one frame for the next: a batch
+ * of GEO_BATCH_VERTS takes under 2 MiB. Only an object larger than a
+ * batch makes more, and then its scratch (tens of megabytes for a mesh
+ * of a million faces) would sit unused beside the frame's raster input
+ * while the bands fill, so it is freed once the faces are emitted; the
+ * next frame allocates it again, a small cost beside such a mesh's. */
+#define GEO_SCRATCH_KEEP ((size_t)4 << 20)
+
 /* The object being set up; its scratch memory is the frame's (g->P, gv,
  * hot, fcode and cbuf), its part of the batch's, reused across batches
  * and frames. */
@@ -782,6 +790,28 @@ static size_t frame_vstride(const scn_frame *f, const geo_setup *s)
     return RAS_VSTRIDE(na);
 }
 
+/* Frees the per-vertex scratch when it is larger than GEO_SCRATCH_KEEP. */
+static void trim_scratch(geo_frame *g)
+{
+    size_t bytes = g->cap_P * sizeof *g->P + g->cap_clip * sizeof *g->clip +
+                   g->cap_gv * sizeof *g->gv + g->cap_gs * sizeof *g->gs +
+                   g->cap_hot * sizeof *g->hot + g->cap_fcode * sizeof *g->fcode;
+    if (bytes <= GEO_SCRATCH_KEEP) return;
+    mem_free(g->P);
+    mem_free(g->clip);
+    mem_free(g->gv);
+    mem_free(g->gs);
+    mem_free(g->hot);
+    mem_free(g->fcode);
+    g->P = NULL;
+    g->clip = NULL;
+    g->gv = NULL;
+    g->gs = NULL;
+    g->hot = NULL;
+    g->fcode = NULL;
+    g->cap_P = g->cap_clip = g->cap_gv = g->cap_gs = g->cap_hot = g->cap_fcode = 0;
+}
+
 int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
 {
     obj_ctx oc;
@@ -800,6 +830,7 @@ int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
         end = batch_end(f, i);
         if (emit_batch(g, &oc, f, i, end)) goto fail;
     }
+    trim_scratch(g);
     return 0;
 fail:
     g->nverts = g->nindex = g->npolys = g->nsurfs = 0;

@@ -54,7 +54,8 @@ typedef struct geo_frame {
     geo_origin *origin;        /* per polygon when want_origin, else unused */
     size_t cap_origin;
     long long faces_in;        /* faces submitted */
-    /* scratch of the object being set up, kept for the next */
+    /* scratch of the object being set up, kept for the next (and the
+     * next frame, when it is small: GEO_SCRATCH_KEEP) */
     vec3 *P;                   /* world position of each mesh vertex */
     size_t cap_P;
     vec4 *clip;                /* per mesh vertex: clip position */

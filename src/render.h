@@ -19,7 +19,9 @@ int render_frame(const scn_frame *f, const sl_render_options *opt, img *out,
 /* What a thread that renders frames one after another keeps between
  * them: the geometry, the edge table and one band filler's buffers, grown
  * to the largest frame seen, so that a frame after the first allocates
- * (and faults in) almost nothing. */
+ * (and faults in) almost nothing; only an object too large for one batch
+ * of the geometry has its per-vertex scratch made again each frame
+ * (geometry.c, GEO_SCRATCH_KEEP). */
 typedef struct render_scratch render_scratch;
 
 /* A new, empty scratch; NULL when out of memory. */
