@@ -4,6 +4,7 @@
  * reach an integer conversion. */
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
@@ -13,6 +14,9 @@
 #include "pages.h"
 #include "pool.h"
 #include "texture_io.h"
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 /* A side of LIM_TEXTURE_MAX texels has at most TEX_LEVELS_MAX levels. */
 LIM_ASSERT(levels_fit, LIM_TEXTURE_MAX < (1L << TEX_LEVELS_MAX));
@@ -55,9 +59,11 @@ tex *tex_alloc(int width, int height, int code_bits)
         if (k >= first) floats += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
     /* the float levels, the codes' values, then level 0's codes (at a
-     * multiple of a float, so aligned for any code) */
+     * multiple of a float, so aligned for any code), then a float of
+     * padding, so that four floats read from any texel's first lie in
+     * the block (texel4_as) */
     values = code_bits ? (size_t)1 << code_bits : 0;
-    bytes = (floats + values) * sizeof(float) + n0 * (size_t)(code_bits / 8);
+    bytes = (floats + values) * sizeof(float) + n0 * (size_t)(code_bits / 8) + sizeof(float);
     if (!(t->block = mem_calloc(1, bytes))) {
         mem_free(t);
         return NULL;
@@ -379,10 +385,243 @@ static inline void trilinear_at(const tex *t, float lambda, double u, double v,
     rgb[2] = (float)(below[2] + f * (above[2] - below[2]));
 }
 
+/* ---- the SSE2 path (tex_path) ---- */
+
+#if defined(__SSE2__)
+LIM_ASSERT(level_sides_adjacent,
+           offsetof(tex_level, height) == offsetof(tex_level, width) + sizeof(int));
+
+/* The width and height of l in lanes 0 and 1, read as one 64-bit pair. */
+static inline __m128i sides(const tex_level *l)
+{
+    return _mm_loadl_epi64((const __m128i *)(const void *)&l->width);
+}
+
+/* unit_coord of u in lane 0 and of v in lane 1. Repeat takes the floor
+ * by rounding to a whole number with copysign(2^52, u) added and taken
+ * away (exact below 2^52, where doubles are 1 apart), less 1 where that
+ * went up: the same whole number as unit_coord's, never -0, so u less it
+ * is unit_coord's difference. */
+static inline __m128d unit_pair(double u, double v, tex_wrap wrap)
+{
+    const __m128d sign = _mm_set1_pd(-0.0), one = _mm_set1_pd(1.0);
+    __m128d x = _mm_setr_pd(u, v), mag = _mm_andnot_pd(sign, x), whole;
+    if (wrap == TEX_CLAMP) {
+        x = _mm_and_pd(x, _mm_cmplt_pd(mag, _mm_set1_pd(INFINITY)));
+        return _mm_min_pd(one, _mm_max_pd(_mm_setzero_pd(), x));
+    }
+    x = _mm_and_pd(x, _mm_cmplt_pd(mag, _mm_set1_pd(0x1p52)));
+    whole = _mm_or_pd(_mm_and_pd(sign, x), _mm_set1_pd(0x1p52));
+    whole = _mm_sub_pd(_mm_add_pd(x, whole), whole);
+    whole = _mm_sub_pd(whole, _mm_and_pd(_mm_cmpgt_pd(whole, x), one));
+    return _mm_sub_pd(x, whole);
+}
+
+/* The corners of the bilinear blends on levels l0 and l1 at unit
+ * coordinates uv, found as bilinear_as finds them, with x of both levels
+ * in the lanes of one vector and y in another: at[m] holds the indices
+ * (as texel_at takes them) of level m's corners a, b, d and e
+ * (bilinear_as), frac[0] the two levels' fx and frac[1] their fy. A unit
+ * coordinate's indices are -1 .. n - 1 and 0 .. n (lerp_pair), so
+ * wrapping moves the first up from -1 and the second down from n, by n
+ * (repeat) or 1 (clamp). */
+static HOT_INLINE void corners(const tex_level *l0, const tex_level *l1, __m128d uv,
+                               tex_wrap wrap, __m128i at[2], __m128d frac[2])
+{
+    const __m128i n = _mm_unpacklo_epi32(sides(l0), sides(l1)); /* w0, w1, h0, h1 */
+    const __m128i one = _mm_set1_epi32(1), step = wrap == TEX_CLAMP ? one : n;
+    const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd();
+    __m128d w = _mm_cvtepi32_pd(n), h = _mm_cvtepi32_pd(_mm_unpackhi_epi64(n, n));
+    __m128d x = _mm_sub_pd(_mm_mul_pd(_mm_unpacklo_pd(uv, uv), w), half);
+    __m128d y = _mm_sub_pd(_mm_mul_pd(_mm_unpackhi_pd(uv, uv), h), half);
+    __m128i below = _mm_castps_si128(_mm_shuffle_ps(_mm_castpd_ps(_mm_cmplt_pd(x, zero)),
+                                                    _mm_castpd_ps(_mm_cmplt_pd(y, zero)),
+                                                    _MM_SHUFFLE(2, 0, 2, 0)));
+    __m128i i0 = _mm_add_epi32(_mm_unpacklo_epi64(_mm_cvttpd_epi32(x), _mm_cvttpd_epi32(y)), below);
+    __m128i i1 = _mm_add_epi32(i0, one), col, row;
+    frac[0] = _mm_sub_pd(x, _mm_cvtepi32_pd(i0));
+    frac[1] = _mm_sub_pd(y, _mm_cvtepi32_pd(_mm_unpackhi_epi64(i0, i0)));
+    i0 = _mm_add_epi32(i0, _mm_and_si128(below, step));
+    i1 = _mm_sub_epi32(i1, _mm_and_si128(_mm_cmpeq_epi32(i1, n), step));
+    /* ix[0] and ix[1] of level 0, then of level 1; the rows from the top,
+     * h - 1 - jy, likewise, times w: each factor is below 2^15 in the low
+     * half of its lane, 0 above, so madd's sum of 16-bit products is the
+     * product (under 2^28) */
+    col = _mm_unpacklo_epi32(i0, i1);
+    row = _mm_unpackhi_epi32(_mm_sub_epi32(_mm_sub_epi32(n, one), i0),
+                             _mm_sub_epi32(_mm_sub_epi32(n, one), i1));
+    row = _mm_madd_epi16(row, _mm_shuffle_epi32(n, _MM_SHUFFLE(1, 1, 0, 0)));
+    col = _mm_add_epi32(_mm_add_epi32(col, col), col);
+    row = _mm_add_epi32(_mm_add_epi32(row, row), row);
+    at[0] = _mm_add_epi32(_mm_shuffle_epi32(row, _MM_SHUFFLE(1, 1, 0, 0)),
+                          _mm_shuffle_epi32(col, _MM_SHUFFLE(1, 0, 1, 0)));
+    at[1] = _mm_add_epi32(_mm_shuffle_epi32(row, _MM_SHUFFLE(3, 3, 2, 2)),
+                          _mm_shuffle_epi32(col, _MM_SHUFFLE(3, 2, 3, 2)));
+}
+
+/* Texel at of level l, held in form, in lanes 0 .. 2. Floats are read
+ * four at a time, the fourth (another texel's, or the block's padding:
+ * tex_alloc) never used. */
+static HOT_INLINE __m128 texel4_as(const tex_level *l, size_t at, int form)
+{
+    if (form == FORM_RGB) return _mm_loadu_ps(l->rgb + at);
+    return _mm_setr_ps(texel_as(l, at, form), texel_as(l, at + 1, form), texel_as(l, at + 2, form),
+                       0.0f);
+}
+
+/* Lane k of v, as an index. */
+static inline size_t lane(__m128i v, int k)
+{
+    return (uint32_t)_mm_cvtsi128_si32(k == 0 ? v : k == 1 ? _mm_shuffle_epi32(v, 1)
+                                                  : k == 2 ? _mm_shuffle_epi32(v, 2)
+                                                           : _mm_shuffle_epi32(v, 3));
+}
+
+/* The four corners of level l at indices at (corners), whose texels are
+ * in form. */
+static HOT_INLINE void quad_as(const tex_level *l, __m128i at, int form, __m128 q[4])
+{
+    q[0] = texel4_as(l, lane(at, 0), form);
+    q[1] = texel4_as(l, lane(at, 1), form);
+    q[2] = texel4_as(l, lane(at, 2), form);
+    q[3] = texel4_as(l, lane(at, 3), form);
+}
+
+/* quad_as in whichever form l holds, chosen once for the four. */
+static HOT_INLINE void quad_at(const tex_level *l, __m128i at, __m128 q[4])
+{
+    switch (form_of(l)) {
+    case FORM_RGB: quad_as(l, at, FORM_RGB, q); break;
+    case FORM_CODE8: quad_as(l, at, FORM_CODE8, q); break;
+    default: quad_as(l, at, FORM_CODE16, q); break;
+    }
+}
+
+/* A colour of each of two levels, in the three vectors SSE2 blends them
+ * in: rg0 channels 0 and 1 of the first, rg1 those of the second, b
+ * channel 2 of the first (lane 0) and of the second (lane 1). */
+typedef struct colour2 {
+    __m128d rg0, rg1, b;
+} colour2;
+
+/* Texel q0 of one level and q1 of the other, widened to double. */
+static inline colour2 widen(__m128 q0, __m128 q1)
+{
+    colour2 c;
+    c.rg0 = _mm_cvtps_pd(q0);
+    c.rg1 = _mm_cvtps_pd(q1);
+    c.b = _mm_cvtps_pd(_mm_unpackhi_ps(q0, q1));
+    return c;
+}
+
+/* blend4's a + fx * (b - a) on both levels, b - a in float: a0 and b0
+ * the first level's texels, a1 and b1 the second's, f their fx. */
+static inline colour2 along(__m128 a0, __m128 b0, __m128 a1, __m128 b1, colour2 f)
+{
+    colour2 a = widen(a0, a1), d = widen(_mm_sub_ps(b0, a0), _mm_sub_ps(b1, a1));
+    a.rg0 = _mm_add_pd(a.rg0, _mm_mul_pd(f.rg0, d.rg0));
+    a.rg1 = _mm_add_pd(a.rg1, _mm_mul_pd(f.rg1, d.rg1));
+    a.b = _mm_add_pd(a.b, _mm_mul_pd(f.b, d.b));
+    return a;
+}
+
+/* blend4's lo + fy * (hi - lo), in double, rounded to float. */
+static inline __m128 up(__m128d lo, __m128d hi, __m128d fy)
+{
+    return _mm_cvtpd_ps(_mm_add_pd(lo, _mm_mul_pd(fy, _mm_sub_pd(hi, lo))));
+}
+
+/* The two levels' fractions f (level 0 in lane 0) in the vectors of
+ * colour2. */
+static inline colour2 spread(__m128d f)
+{
+    colour2 c;
+    c.rg0 = _mm_unpacklo_pd(f, f);
+    c.rg1 = _mm_unpackhi_pd(f, f);
+    c.b = f;
+    return c;
+}
+
+/* bilinear_as on levels l0 and l1 at unit coordinates uv, as floats in
+ * the vectors of colour2: rgb[0] channels 0 and 1 of l0, rgb[1] those of
+ * l1, rgb[2] channel 2 of both (lanes 0 and 1 of each). */
+static HOT_INLINE void bilinear2(const tex_level *l0, const tex_level *l1, __m128d uv,
+                                 tex_wrap wrap, __m128 rgb[3])
+{
+    __m128i at[2];
+    __m128d frac[2];
+    __m128 q0[4], q1[4];
+    colour2 fx, fy, lo, hi;
+    corners(l0, l1, uv, wrap, at, frac);
+    quad_at(l0, at[0], q0);
+    quad_at(l1, at[1], q1);
+    fx = spread(frac[0]);
+    fy = spread(frac[1]);
+    lo = along(q0[0], q0[1], q1[0], q1[1], fx);
+    hi = along(q0[2], q0[3], q1[2], q1[3], fx);
+    rgb[0] = up(lo.rg0, hi.rg0, fy.rg0);
+    rgb[1] = up(lo.rg1, hi.rg1, fy.rg1);
+    rgb[2] = up(lo.b, hi.b, fy.b);
+}
+
+/* trilinear_at's blend of below (lanes 0 of bl) and above (lanes 1) by
+ * f, above - below in float, into rgb. */
+static inline void blend_levels(const __m128 bl[3], double f, float rgb[3])
+{
+    const __m128d ff = _mm_set1_pd(f);
+    __m128 above_b = _mm_shuffle_ps(bl[2], bl[2], _MM_SHUFFLE(3, 2, 0, 1));
+    __m128d d_rg = _mm_cvtps_pd(_mm_sub_ps(bl[1], bl[0]));
+    __m128d d_b = _mm_cvtps_pd(_mm_sub_ps(above_b, bl[2]));
+    __m128d rg = _mm_add_pd(_mm_cvtps_pd(bl[0]), _mm_mul_pd(ff, d_rg));
+    __m128d b = _mm_add_pd(_mm_cvtps_pd(bl[2]), _mm_mul_pd(ff, d_b));
+    _mm_storel_pi((__m64 *)(void *)rgb, _mm_cvtpd_ps(rg));
+    _mm_store_ss(rgb + 2, _mm_cvtpd_ps(b));
+}
+
+/* trilinear_at at coordinates (u, v), on SSE2: where trilinear_at takes
+ * one level, that level blended with itself and only its lanes kept. */
+static void trilinear_sse2(const tex *t, float lambda, double u, double v, tex_wrap wrap,
+                           float rgb[3])
+{
+    int last = t->levels - 1, one = !(lambda > 0.0f) || lambda >= (float)last;
+    int k = one ? (lambda > 0.0f ? last : 0) : (int)lambda;
+    __m128 bl[3];
+    bilinear2(&t->level[k], &t->level[k + !one], unit_pair(u, v, wrap), wrap, bl);
+    if (one) {
+        _mm_storel_pi((__m64 *)(void *)rgb, bl[0]);
+        _mm_store_ss(rgb + 2, bl[2]);
+    } else {
+        blend_levels(bl, (double)lambda - k, rgb);
+    }
+}
+#endif
+
+int tex_has(tex_path p)
+{
+#if defined(__SSE2__)
+    if (p == TEX_PATH_SSE2) return 1;
+#endif
+    return p == TEX_PATH_BEST || p == TEX_PATH_PORTABLE;
+}
+
+/* trilinear_at at coordinates (u, v) by path p (tex_path). */
+static HOT_INLINE void trilinear_by(const tex *t, tex_path p, float lambda, double u, double v,
+                                    tex_wrap wrap, float rgb[3])
+{
+#if defined(__SSE2__)
+    if (p == TEX_PATH_BEST || p == TEX_PATH_SSE2) {
+        trilinear_sse2(t, lambda, u, v, wrap, rgb);
+        return;
+    }
+#endif
+    (void)p;
+    trilinear_at(t, lambda, unit_coord(u, wrap), unit_coord(v, wrap), wrap, rgb);
+}
+
 void tex_trilinear(const tex *t, float lambda, float u, float v,
                    tex_wrap wrap, float rgb[3])
 {
-    trilinear_at(t, lambda, unit_coord(u, wrap), unit_coord(v, wrap), wrap, rgb);
+    trilinear_by(t, TEX_PATH_BEST, lambda, u, v, wrap, rgb);
 }
 
 /* The lengths in level-0 texels of the footprint's two sides. */
@@ -408,6 +647,32 @@ static float lod_exact(const tex *t, float dudx, float dvdx, float dudy, float d
  * thousand times what they add up to. */
 static const double lod_slack = 1e-12;
 
+/* The squared lengths in level-0 texels of the footprint's two sides
+ * (footprint), by path p: on SSE2 both sides in the lanes of one vector,
+ * with the same operations. */
+static HOT_INLINE void squares(const tex *t, tex_path p, float dudx, float dvdx, float dudy,
+                               float dvdy, double *sx, double *sy)
+{
+    double w, h, a, b, c, d;
+#if defined(__SSE2__)
+    if (p == TEX_PATH_BEST || p == TEX_PATH_SSE2) {
+        __m128d wh = _mm_cvtepi32_pd(sides(&t->level[0]));
+        __m128d x = _mm_mul_pd(_mm_setr_pd(dudx, dudy), _mm_unpacklo_pd(wh, wh));
+        __m128d y = _mm_mul_pd(_mm_setr_pd(dvdx, dvdy), _mm_unpackhi_pd(wh, wh));
+        __m128d sq = _mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y));
+        _mm_storel_pd(sx, sq);
+        _mm_storeh_pd(sy, sq);
+        return;
+    }
+#endif
+    (void)p;
+    w = t->level[0].width;
+    h = t->level[0].height;
+    a = dudx * w, b = dvdx * h, c = dudy * w, d = dvdy * h;
+    *sx = a * a + b * b;
+    *sy = c * c + d * d;
+}
+
 /* Half log2 of the longer side's squared length, which is one log2 and no
  * hypot. The squares of a float times a side neither overflow nor
  * underflow a double, so with finite derivatives this is within
@@ -415,12 +680,12 @@ static const double lod_slack = 1e-12;
  * to one float, that float is lod_exact's. Otherwise (a value near a
  * float's rounding boundary or near 0, or a non-finite or empty
  * footprint) lod_exact decides. */
-static inline float lod_of(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
+static HOT_INLINE float lod_of(const tex *t, tex_path p, float dudx, float dvdx, float dudy,
+                               float dvdy)
 {
-    double w = t->level[0].width, h = t->level[0].height;
-    double a = dudx * w, b = dvdx * h, c = dudy * w, d = dvdy * h;
-    double sx = a * a + b * b, sy = c * c + d * d, lod, slack;
+    double sx, sy, lod, slack;
     float near;
+    squares(t, p, dudx, dvdx, dudy, dvdy, &sx, &sy);
     if (!(sx <= DBL_MAX && sy <= DBL_MAX && (sx > 0.0 || sy > 0.0)))
         return lod_exact(t, dudx, dvdx, dudy, dvdy);
     lod = 0.5 * log2(sx > sy ? sx : sy);
@@ -433,7 +698,7 @@ static inline float lod_of(const tex *t, float dudx, float dvdx, float dudy, flo
 
 float tex_lod(const tex *t, float dudx, float dvdx, float dudy, float dvdy)
 {
-    return lod_of(t, dudx, dvdx, dudy, dvdy);
+    return lod_of(t, TEX_PATH_BEST, dudx, dvdx, dudy, dvdy);
 }
 
 /* N = min(ceil(major / minor), max_probes): a footprint with no width
@@ -446,10 +711,10 @@ static int probe_count(double major, double minor, int max_probes)
     return ratio < max_probes ? (int)ratio : max_probes;
 }
 
-/* tex_anisotropic with its footprint's level of detail lod (tex_lod)
- * already known. */
-static void anisotropic_at(const tex *t, float lod, float dudx, float dvdx, float dudy,
-                           float dvdy, int max_probes, float u, float v,
+/* tex_anisotropic by path p with its footprint's level of detail lod
+ * (tex_lod) already known. */
+static void anisotropic_at(const tex *t, tex_path p, float lod, float dudx, float dvdx,
+                           float dudy, float dvdy, int max_probes, float u, float v,
                            tex_wrap wrap, float rgb[3])
 {
     double lx, ly, du, dv, sum[3] = {0, 0, 0};
@@ -458,7 +723,7 @@ static void anisotropic_at(const tex *t, float lod, float dudx, float dvdx, floa
     footprint(t, dudx, dvdx, dudy, dvdy, &lx, &ly);
     n = probe_count(fmax(lx, ly), fmin(lx, ly), max_probes);
     if (n == 1) {
-        trilinear_at(t, lod, unit_coord(u, wrap), unit_coord(v, wrap), wrap, rgb);
+        trilinear_by(t, p, lod, u, v, wrap, rgb);
         return;
     }
     du = lx >= ly ? dudx : dudy;
@@ -466,8 +731,7 @@ static void anisotropic_at(const tex *t, float lod, float dudx, float dvdx, floa
     lambda = (float)log2(fmax(lx, ly) / n);
     for (k = 0; k < n; k++) {
         double at = (k + 0.5) / n - 0.5;
-        trilinear_at(t, lambda, unit_coord(u + at * du, wrap), unit_coord(v + at * dv, wrap),
-                     wrap, probe);
+        trilinear_by(t, p, lambda, u + at * du, v + at * dv, wrap, probe);
         for (c = 0; c < 3; c++) sum[c] += probe[c];
     }
     for (c = 0; c < 3; c++) rgb[c] = (float)(sum[c] / n);
@@ -477,15 +741,16 @@ void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
                      float dvdy, int max_probes, float u, float v,
                      tex_wrap wrap, float rgb[3])
 {
-    anisotropic_at(t, tex_lod(t, dudx, dvdx, dudy, dvdy), dudx, dvdx, dudy, dvdy, max_probes,
-                   u, v, wrap, rgb);
+    anisotropic_at(t, TEX_PATH_BEST, tex_lod(t, dudx, dvdx, dudy, dvdy), dudx, dvdx, dudy, dvdy,
+                   max_probes, u, v, wrap, rgb);
 }
 
-float tex_sample(const tex *t, const tex_sampler *s, float u, float v,
-                 float dudx, float dvdx, float dudy, float dvdy,
-                 float rgb[3])
+/* tex_sample by path p. */
+static HOT_INLINE float sample_by(const tex *t, tex_path p, const tex_sampler *s, float u,
+                                  float v, float dudx, float dvdx, float dudy, float dvdy,
+                                  float rgb[3])
 {
-    float lod = lod_of(t, dudx, dvdx, dudy, dvdy);
+    float lod = lod_of(t, p, dudx, dvdx, dudy, dvdy);
     switch (s->filter) {
     case TEX_NEAREST:
         tex_nearest(t, 0, u, v, s->wrap, rgb);
@@ -494,11 +759,24 @@ float tex_sample(const tex *t, const tex_sampler *s, float u, float v,
         tex_bilinear(t, 0, u, v, s->wrap, rgb);
         break;
     case TEX_TRILINEAR:
-        trilinear_at(t, lod, unit_coord(u, s->wrap), unit_coord(v, s->wrap), s->wrap, rgb);
+        trilinear_by(t, p, lod, u, v, s->wrap, rgb);
         break;
     case TEX_ANISOTROPIC:
-        anisotropic_at(t, lod, dudx, dvdx, dudy, dvdy, s->max_probes, u, v, s->wrap, rgb);
+        anisotropic_at(t, p, lod, dudx, dvdx, dudy, dvdy, s->max_probes, u, v, s->wrap, rgb);
         break;
     }
     return lod;
+}
+
+float tex_sample(const tex *t, const tex_sampler *s, float u, float v,
+                 float dudx, float dvdx, float dudy, float dvdy,
+                 float rgb[3])
+{
+    return sample_by(t, TEX_PATH_BEST, s, u, v, dudx, dvdx, dudy, dvdy, rgb);
+}
+
+float tex_sample_by(const tex *t, tex_path p, const tex_sampler *s, float u, float v,
+                    float dudx, float dvdx, float dudy, float dvdy, float rgb[3])
+{
+    return sample_by(t, p, s, u, v, dudx, dvdx, dudy, dvdy, rgb);
 }

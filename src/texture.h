@@ -104,6 +104,24 @@ void tex_bilinear(const tex *t, int level, float u, float v, tex_wrap wrap,
 void tex_trilinear(const tex *t, float lambda, float u, float v,
                    tex_wrap wrap, float rgb[3]);
 
+/* Trilinear filtering, which the trilinear and anisotropic filters come
+ * down to, has two paths that give the same bits: portable C, and SSE2
+ * wherever the compiler targets it (every x86-64 build, with no flags),
+ * which works both coordinates and both levels at once. The SSE2 path
+ * performs the portable path's floating-point operations one for one, in
+ * the same order and the same types (the build does not contract a * b +
+ * c), so the images do not depend on the path; tests/check_texture.c
+ * runs both on the same samples. */
+typedef enum {
+    TEX_PATH_BEST = 0,    /* the fastest path the build has */
+    TEX_PATH_PORTABLE,
+    TEX_PATH_SSE2
+} tex_path;
+
+/* Whether this build has path p (TEX_PATH_BEST and TEX_PATH_PORTABLE
+ * always). */
+int tex_has(tex_path p);
+
 /* The level of detail of a pixel whose uv changes by (dudx, dvdx) one
  * pixel right and (dudy, dvdy) one pixel up or down: log2 of the longer
  * of the two vectors measured in level-0 texels (OpenGL 2.1 §3.8.8).
@@ -128,5 +146,10 @@ void tex_anisotropic(const tex *t, float dudx, float dvdx, float dudy,
 float tex_sample(const tex *t, const tex_sampler *s, float u, float v,
                  float dudx, float dvdx, float dudy, float dvdy,
                  float rgb[3]);
+
+/* tex_sample by path p, which must be one tex_has accepts (else the
+ * portable one is taken). */
+float tex_sample_by(const tex *t, tex_path p, const tex_sampler *s, float u, float v,
+                    float dudx, float dvdx, float dudy, float dvdy, float rgb[3]);
 
 #endif

@@ -618,6 +618,124 @@ START_TEST(anisotropic_clamped_probes_raise_the_level)
 }
 END_TEST
 
+/* ---- the SSE2 path against the portable one ---- */
+
+/* The next of a fixed sequence (a 64-bit LCG), in [0, 1). */
+static double next_real(uint64_t *state)
+{
+    *state = *state * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(*state >> 11) / 9007199254740992.0;
+}
+
+/* A coordinate for t: mostly anywhere in a few tiles either side; often a
+ * texel's centre or edge on some level, where the fractions are 0 or 1/2
+ * and the neighbours wrap; now and then a value at an edge of what the
+ * coordinates take (a rounding below 0, past 2^52, not finite). */
+static float coordinate(const tex *t, uint64_t *state, int axis)
+{
+    static const float special[] = {0.0f, -0.0f, 1.0f, -1e-30f, 1.0f - 0x1p-24f, 0x1p-24f,
+                                    -0.5f, 1e10f, 0x1p52f, -0x1p53f, 3e38f, -3e38f,
+                                    NAN, INFINITY, -INFINITY};
+    double pick = next_real(state);
+    if (pick < 0.05) return special[(int)(next_real(state) * 15)];
+    if (pick < 0.4) {
+        const tex_level *l = &t->level[(int)(next_real(state) * t->levels)];
+        int side = axis ? l->height : l->width;
+        int k = (int)(next_real(state) * (side + 3)) - 1;
+        return (float)((k + 0.5 * (next_real(state) < 0.5)) / side);
+    }
+    return (float)(next_real(state) * 6 - 2.5);
+}
+
+/* A derivative for t along axis (0 u, 1 v): a level of detail from below
+ * 0 to past the last level, whole ones (powers of 2) among them, and now
+ * and then 0 or a value not finite. */
+static float derivative(const tex *t, uint64_t *state, int axis)
+{
+    static const float special[] = {0.0f, -0.0f, NAN, INFINITY, -1e38f};
+    double pick = next_real(state), side = axis ? t->level[0].height : t->level[0].width;
+    double lod = next_real(state) * (t->levels + 6) - 4, sign = next_real(state) < 0.5 ? -1 : 1;
+    if (pick < 0.03) return special[(int)(next_real(state) * 5)];
+    if (pick < 0.2) return (float)(sign * ldexp(1.0, (int)floor(lod)) / side);
+    return (float)(sign * ldexp(0.5 + next_real(state), (int)floor(lod)) / side);
+}
+
+/* n samples of t by each path with sampler s, compared as bytes (the
+ * colour and the level of detail); returns how many blended two levels
+ * (a level of detail strictly between 0 and the last). */
+static int compare_paths(const tex *t, const tex_sampler *s, int n, uint64_t *state)
+{
+    int k, c, blended = 0;
+    for (k = 0; k < n; k++) {
+        float u = coordinate(t, state, 0), v = coordinate(t, state, 1), d[4], rgb[2][3], lod[2];
+        for (c = 0; c < 4; c++) d[c] = derivative(t, state, c % 2);
+        lod[0] = tex_sample_by(t, TEX_PATH_PORTABLE, s, u, v, d[0], d[1], d[2], d[3], rgb[0]);
+        lod[1] = tex_sample_by(t, TEX_PATH_SSE2, s, u, v, d[0], d[1], d[2], d[3], rgb[1]);
+        ck_assert_msg(!memcmp(rgb[0], rgb[1], sizeof rgb[0]) &&
+                          !memcmp(&lod[0], &lod[1], sizeof lod[0]),
+                      "filter %d wrap %d at (%a, %a) d (%a, %a, %a, %a): portable %a %a %a lod %a, "
+                      "sse2 %a %a %a lod %a",
+                      (int)s->filter, (int)s->wrap, u, v, d[0], d[1], d[2], d[3], rgb[0][0],
+                      rgb[0][1], rgb[0][2], lod[0], rgb[1][0], rgb[1][1], rgb[1][2], lod[1]);
+        blended += lod[0] > 0.0f && lod[0] < t->levels - 1;
+    }
+    return blended;
+}
+
+/* An OpenEXR of width x height whose channels are random in [-2, 2],
+ * some -0. */
+static tex *noise_exr(const char *name, int width, int height)
+{
+    size_t n = 3 * (size_t)width * (size_t)height, i;
+    float *rgb = malloc(n * sizeof *rgb);
+    uint64_t state = 99;
+    char path[600];
+    tex *t;
+    ck_assert_ptr_nonnull(rgb);
+    for (i = 0; i < n; i++) rgb[i] = i % 11 == 0 ? -0.0f : (float)(next_real(&state) * 4 - 2);
+    write_exr_rgb(scratch(name, path, sizeof path), width, height, rgb, EXR_PIXEL_FLOAT, 0);
+    free(rgb);
+    t = load(path, 1);
+    return t;
+}
+
+START_TEST(sse2_path_gives_the_portable_bits)
+{
+    /* level 0 as 8-bit and 16-bit codes and as floats, sides odd, even,
+     * thin and of one texel; both wraps; trilinear, and anisotropic with
+     * one probe to many (probes off the float grid) */
+    tex *t[5];
+    static const int probes[] = {1, 4, 16};
+    uint64_t state = 2024;
+    int i, w, p, blended = 0, samples = 0;
+    t[0] = noise_png("paths8.png", 37, 23, 8, 1);
+    t[1] = noise_png("paths16.png", 64, 16, 16, 1);
+    t[2] = noise_exr("paths.exr", 16, 48);
+    t[3] = noise_exr("paths_thin.exr", 1, 7);
+    t[4] = noise_exr("paths_one.exr", 1, 1);
+    for (i = 0; i < 5; i++)
+        for (w = 0; w < 2; w++) {
+            tex_sampler s;
+            s.wrap = w ? TEX_CLAMP : TEX_REPEAT;
+            s.filter = TEX_TRILINEAR;
+            s.max_probes = 1;
+            blended += compare_paths(t[i], &s, 40000, &state);
+            samples += 40000;
+            s.filter = TEX_ANISOTROPIC;
+            for (p = 0; p < 3; p++) {
+                s.max_probes = probes[p];
+                blended += compare_paths(t[i], &s, 5000, &state);
+                samples += 5000;
+            }
+        }
+    /* the samples reach what they are meant to: two levels blended, and
+     * one level alone below 0 and past the last */
+    ck_assert_int_gt(blended, samples / 4);
+    ck_assert_int_lt(blended, samples * 3 / 4);
+    for (i = 0; i < 5; i++) tex_free(t[i]);
+}
+END_TEST
+
 /* ---- PNG ---- */
 
 START_TEST(srgb_png_decodes_exactly)
@@ -1117,6 +1235,11 @@ int main(void)
            anisotropic_keeps_stripes_trilinear_blurs, 0);
     ts_add(s, "anisotropic_clamped_probes_raise_the_level",
            anisotropic_clamped_probes_raise_the_level, 0);
+    if (tex_has(TEX_PATH_SSE2))
+        ts_add(s, "sse2_path_gives_the_portable_bits", sse2_path_gives_the_portable_bits, 0);
+    else
+        ts_skip("sse2_path_gives_the_portable_bits", 1,
+                "this build has no SSE2 path (not an x86 target)");
     ts_add(s, "srgb_png_decodes_exactly", srgb_png_decodes_exactly, 0);
     ts_add(s, "linear_png_divides_by_the_largest_value",
            linear_png_divides_by_the_largest_value, 0);
