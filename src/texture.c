@@ -1,6 +1,7 @@
-/* Textures: the mip chain, its box filter, the samplers, and tex_load's
- * choice of decoder (texture_png.c, texture_exr.c). Coordinates are worked
- * in double so that hand-worked values come out exact and a huge u cannot
+/* Textures: the mip chain, its box filter, the samplers (trilinear and
+ * the level of detail also on SSE2: tex_path), and tex_load's choice of
+ * decoder (texture_png.c, texture_exr.c). Coordinates are worked in
+ * double so that hand-worked values come out exact and a huge u cannot
  * reach an integer conversion. */
 #include <float.h>
 #include <math.h>
@@ -564,6 +565,14 @@ static HOT_INLINE void bilinear2(const tex_level *l0, const tex_level *l1, __m12
     rgb[2] = up(lo.b, hi.b, fy.b);
 }
 
+/* Channels 0 and 1 from lanes 0 and 1 of rg, channel 2 from lane 0 of b,
+ * into rgb. */
+static inline void store_rgb(__m128 rg, __m128 b, float rgb[3])
+{
+    _mm_storel_pi((__m64 *)(void *)rgb, rg);
+    _mm_store_ss(rgb + 2, b);
+}
+
 /* trilinear_at's blend of below (lanes 0 of bl) and above (lanes 1) by
  * f, above - below in float, into rgb. */
 static inline void blend_levels(const __m128 bl[3], double f, float rgb[3])
@@ -574,25 +583,22 @@ static inline void blend_levels(const __m128 bl[3], double f, float rgb[3])
     __m128d d_b = _mm_cvtps_pd(_mm_sub_ps(above_b, bl[2]));
     __m128d rg = _mm_add_pd(_mm_cvtps_pd(bl[0]), _mm_mul_pd(ff, d_rg));
     __m128d b = _mm_add_pd(_mm_cvtps_pd(bl[2]), _mm_mul_pd(ff, d_b));
-    _mm_storel_pi((__m64 *)(void *)rgb, _mm_cvtpd_ps(rg));
-    _mm_store_ss(rgb + 2, _mm_cvtpd_ps(b));
+    store_rgb(_mm_cvtpd_ps(rg), _mm_cvtpd_ps(b), rgb);
 }
 
 /* trilinear_at at coordinates (u, v), on SSE2: where trilinear_at takes
  * one level, that level blended with itself and only its lanes kept. */
-static void trilinear_sse2(const tex *t, float lambda, double u, double v, tex_wrap wrap,
-                           float rgb[3])
+static HOT_INLINE void trilinear_sse2(const tex *t, float lambda, double u, double v,
+                                      tex_wrap wrap, float rgb[3])
 {
     int last = t->levels - 1, one = !(lambda > 0.0f) || lambda >= (float)last;
     int k = one ? (lambda > 0.0f ? last : 0) : (int)lambda;
     __m128 bl[3];
     bilinear2(&t->level[k], &t->level[k + !one], unit_pair(u, v, wrap), wrap, bl);
-    if (one) {
-        _mm_storel_pi((__m64 *)(void *)rgb, bl[0]);
-        _mm_store_ss(rgb + 2, bl[2]);
-    } else {
+    if (one)
+        store_rgb(bl[0], bl[2], rgb);
+    else
         blend_levels(bl, (double)lambda - k, rgb);
-    }
 }
 #endif
 

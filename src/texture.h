@@ -104,10 +104,11 @@ void tex_bilinear(const tex *t, int level, float u, float v, tex_wrap wrap,
 void tex_trilinear(const tex *t, float lambda, float u, float v,
                    tex_wrap wrap, float rgb[3]);
 
-/* Trilinear filtering, which the trilinear and anisotropic filters come
- * down to, has two paths that give the same bits: portable C, and SSE2
- * wherever the compiler targets it (every x86-64 build, with no flags),
- * which works both coordinates and both levels at once. The SSE2 path
+/* Trilinear filtering (what the trilinear and anisotropic filters come
+ * down to) and the level of detail have two paths that give the same
+ * bits: portable C, and SSE2 wherever the compiler targets it (every
+ * x86-64 build, with no flags), which works u and v, both levels, and
+ * the footprint's two sides at once. The SSE2 path
  * performs the portable path's floating-point operations one for one, in
  * the same order and the same types (the build does not contract a * b +
  * c), so the images do not depend on the path; tests/check_texture.c
