@@ -418,19 +418,15 @@ static inline __m128d unit_pair(double u, double v, tex_wrap wrap)
     return _mm_sub_pd(x, whole);
 }
 
-/* The corners of the bilinear blends on levels l0 and l1 at unit
- * coordinates uv, found as bilinear_as finds them, with x of both levels
- * in the lanes of one vector and y in another: at[m] holds the indices
- * (as texel_at takes them) of level m's corners a, b, d and e
- * (bilinear_as), frac[0] the two levels' fx and frac[1] their fy. A unit
- * coordinate's indices are -1 .. n - 1 and 0 .. n (lerp_pair), so
- * wrapping moves the first up from -1 and the second down from n, by n
- * (repeat) or 1 (clamp). */
-static HOT_INLINE void corners(const tex_level *l0, const tex_level *l1, __m128d uv,
-                               tex_wrap wrap, __m128i at[2], __m128d frac[2])
+/* lerp_pair's floors and fractions for x and y of levels l0 and l1 at
+ * unit coordinates uv, in the lanes of vectors: the floors ix of l0 and
+ * l1, then jy of l0 and l1, returned; frac[0] the fx of both, frac[1]
+ * the fy. x is at least -0.5, so its floor is its truncation less 1
+ * where it is below 0. */
+static HOT_INLINE __m128i floors(const tex_level *l0, const tex_level *l1, __m128d uv,
+                                 __m128d frac[2])
 {
     const __m128i n = _mm_unpacklo_epi32(sides(l0), sides(l1)); /* w0, w1, h0, h1 */
-    const __m128i one = _mm_set1_epi32(1), step = wrap == TEX_CLAMP ? one : n;
     const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd();
     __m128d w = _mm_cvtepi32_pd(n), h = _mm_cvtepi32_pd(_mm_unpackhi_epi64(n, n));
     __m128d x = _mm_sub_pd(_mm_mul_pd(_mm_unpacklo_pd(uv, uv), w), half);
@@ -438,26 +434,45 @@ static HOT_INLINE void corners(const tex_level *l0, const tex_level *l1, __m128d
     __m128i below = _mm_castps_si128(_mm_shuffle_ps(_mm_castpd_ps(_mm_cmplt_pd(x, zero)),
                                                     _mm_castpd_ps(_mm_cmplt_pd(y, zero)),
                                                     _MM_SHUFFLE(2, 0, 2, 0)));
-    __m128i i0 = _mm_add_epi32(_mm_unpacklo_epi64(_mm_cvttpd_epi32(x), _mm_cvttpd_epi32(y)), below);
-    __m128i i1 = _mm_add_epi32(i0, one), col, row;
-    frac[0] = _mm_sub_pd(x, _mm_cvtepi32_pd(i0));
-    frac[1] = _mm_sub_pd(y, _mm_cvtepi32_pd(_mm_unpackhi_epi64(i0, i0)));
-    i0 = _mm_add_epi32(i0, _mm_and_si128(below, step));
-    i1 = _mm_sub_epi32(i1, _mm_and_si128(_mm_cmpeq_epi32(i1, n), step));
-    /* ix[0] and ix[1] of level 0, then of level 1; the rows from the top,
-     * h - 1 - jy, likewise, times w: each factor is below 2^15 in the low
-     * half of its lane, 0 above, so madd's sum of 16-bit products is the
-     * product (under 2^28) */
-    col = _mm_unpacklo_epi32(i0, i1);
-    row = _mm_unpackhi_epi32(_mm_sub_epi32(_mm_sub_epi32(n, one), i0),
-                             _mm_sub_epi32(_mm_sub_epi32(n, one), i1));
-    row = _mm_madd_epi16(row, _mm_shuffle_epi32(n, _MM_SHUFFLE(1, 1, 0, 0)));
-    col = _mm_add_epi32(_mm_add_epi32(col, col), col);
-    row = _mm_add_epi32(_mm_add_epi32(row, row), row);
-    at[0] = _mm_add_epi32(_mm_shuffle_epi32(row, _MM_SHUFFLE(1, 1, 0, 0)),
-                          _mm_shuffle_epi32(col, _MM_SHUFFLE(1, 0, 1, 0)));
-    at[1] = _mm_add_epi32(_mm_shuffle_epi32(row, _MM_SHUFFLE(3, 3, 2, 2)),
-                          _mm_shuffle_epi32(col, _MM_SHUFFLE(3, 2, 3, 2)));
+    __m128i i = _mm_add_epi32(_mm_unpacklo_epi64(_mm_cvttpd_epi32(x), _mm_cvttpd_epi32(y)), below);
+    frac[0] = _mm_sub_pd(x, _mm_cvtepi32_pd(i));
+    frac[1] = _mm_sub_pd(y, _mm_cvtepi32_pd(_mm_unpackhi_epi64(i, i)));
+    return i;
+}
+
+/* Lane k of v. */
+static inline int lane(__m128i v, int k)
+{
+    return _mm_cvtsi128_si32(k == 0 ? v : k == 1 ? _mm_shuffle_epi32(v, 1)
+                                      : k == 2 ? _mm_shuffle_epi32(v, 2)
+                                               : _mm_shuffle_epi32(v, 3));
+}
+
+/* lerp_pair's pair from floor i along a side of n, wrapped as
+ * wrap_index wraps it, times step, into p. Of a unit coordinate's pair
+ * only the first can lie off the side, at -1, and only the second, at n,
+ * so each takes one test. In scalar registers: the integer units are
+ * idle while the vector ones blend. The products are under 2^30 (sides
+ * of LIM_TEXTURE_MAX), unsigned so that no sign is extended. */
+static inline void pair_at(int i, int n, tex_wrap wrap, unsigned step, unsigned p[2])
+{
+    int repeat = wrap == TEX_REPEAT;
+    p[0] = step * (unsigned)(i < 0 ? (repeat ? n - 1 : 0) : i);
+    p[1] = step * (unsigned)(i + 1 == n ? (repeat ? 0 : n - 1) : i + 1);
+}
+
+/* The indices (as texel_at takes them) of level l's corners a, b, d and e
+ * (bilinear_as) for the floors ix and jy (lerp_pair), rows counted from
+ * the top as row_of does. */
+static HOT_INLINE void corners(const tex_level *l, int ix, int jy, tex_wrap wrap, size_t at[4])
+{
+    unsigned col[2], row[2], top = 3 * (unsigned)(l->height - 1) * (unsigned)l->width;
+    pair_at(ix, l->width, wrap, 3, col);
+    pair_at(jy, l->height, wrap, 3 * (unsigned)l->width, row);
+    at[0] = top - row[0] + col[0];
+    at[1] = top - row[0] + col[1];
+    at[2] = top - row[1] + col[0];
+    at[3] = top - row[1] + col[1];
 }
 
 /* Texel at of level l, held in form, in lanes 0 .. 2. Floats are read
@@ -470,26 +485,18 @@ static HOT_INLINE __m128 texel4_as(const tex_level *l, size_t at, int form)
                        0.0f);
 }
 
-/* Lane k of v, as an index. */
-static inline size_t lane(__m128i v, int k)
-{
-    return (uint32_t)_mm_cvtsi128_si32(k == 0 ? v : k == 1 ? _mm_shuffle_epi32(v, 1)
-                                                  : k == 2 ? _mm_shuffle_epi32(v, 2)
-                                                           : _mm_shuffle_epi32(v, 3));
-}
-
 /* The four corners of level l at indices at (corners), whose texels are
  * in form. */
-static HOT_INLINE void quad_as(const tex_level *l, __m128i at, int form, __m128 q[4])
+static HOT_INLINE void quad_as(const tex_level *l, const size_t at[4], int form, __m128 q[4])
 {
-    q[0] = texel4_as(l, lane(at, 0), form);
-    q[1] = texel4_as(l, lane(at, 1), form);
-    q[2] = texel4_as(l, lane(at, 2), form);
-    q[3] = texel4_as(l, lane(at, 3), form);
+    q[0] = texel4_as(l, at[0], form);
+    q[1] = texel4_as(l, at[1], form);
+    q[2] = texel4_as(l, at[2], form);
+    q[3] = texel4_as(l, at[3], form);
 }
 
 /* quad_as in whichever form l holds, chosen once for the four. */
-static HOT_INLINE void quad_at(const tex_level *l, __m128i at, __m128 q[4])
+static HOT_INLINE void quad_at(const tex_level *l, const size_t at[4], __m128 q[4])
 {
     switch (form_of(l)) {
     case FORM_RGB: quad_as(l, at, FORM_RGB, q); break;
@@ -549,13 +556,17 @@ static inline colour2 spread(__m128d f)
 static HOT_INLINE void bilinear2(const tex_level *l0, const tex_level *l1, __m128d uv,
                                  tex_wrap wrap, __m128 rgb[3])
 {
-    __m128i at[2];
+    size_t at0[4], at1[4];
     __m128d frac[2];
+    __m128i i = floors(l0, l1, uv, frac);
     __m128 q0[4], q1[4];
     colour2 fx, fy, lo, hi;
-    corners(l0, l1, uv, wrap, at, frac);
-    quad_at(l0, at[0], q0);
-    quad_at(l1, at[1], q1);
+    /* each level's texels read as soon as its corners are known, which
+     * frees their registers */
+    corners(l0, lane(i, 0), lane(i, 2), wrap, at0);
+    quad_at(l0, at0, q0);
+    corners(l1, lane(i, 1), lane(i, 3), wrap, at1);
+    quad_at(l1, at1, q1);
     fx = spread(frac[0]);
     fy = spread(frac[1]);
     lo = along(q0[0], q0[1], q1[0], q1[1], fx);
