@@ -21,3 +21,9 @@ void pages_advise_large(void *p, size_t n)
     (void)n;
 #endif
 }
+
+void *pages_align(void *p)
+{
+    uintptr_t a = (uintptr_t)p;
+    return (char *)p + (PAGES_ALIGN - a % PAGES_ALIGN) % PAGES_ALIGN;
+}

@@ -13,11 +13,21 @@
  * resident memory for a fault per 2 MiB instead of per 4 KiB. */
 #define PAGES_LARGE ((size_t)2 << 20)
 
+/* A buffer that is filled whole and worth every fault saved (a texture's
+ * levels) is allocated this much larger and starts at the first multiple
+ * of it inside (pages_align): then none of it falls in a partial large
+ * page at its head, which small pages back. The unused head is never
+ * touched, so it takes no memory. */
+#define PAGES_ALIGN PAGES_LARGE
+
 /* Asks that the whole pages inside the n bytes at p be backed by
  * transparent huge pages when they are first touched (Linux's
  * madvise(MADV_HUGEPAGE)); nothing on a system without them or for n
  * under PAGES_LARGE. Only a hint: contents and failure behaviour are
  * unchanged, and an error is ignored. */
 void pages_advise_large(void *p, size_t n);
+
+/* The first multiple of PAGES_ALIGN at p or after it. */
+void *pages_align(void *p);
 
 #endif

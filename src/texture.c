@@ -35,7 +35,8 @@ int tex_check_size(const char *path, long long width, long long height,
                        "texture is %lld x %lld texels; the limit is %d per side",
                        width, height, LIM_TEXTURE_MAX);
     /* at most: the chain, 4/3 of level 0 in RGB floats (a PNG's level 0
-     * is its codes, less), and a decoder's rows, 16-bit RGBA */
+     * is its codes, less), and a decoder's rows, 16-bit RGBA; a large
+     * chain's alignment (tex_alloc) is charged when it is made */
     return mem_afford((double)width * (double)height * (4.0 / 3 * 3 * sizeof(float) + 8), err,
                       path, "the texture of %lld x %lld texels with its mip levels", width,
                       height);
@@ -44,11 +45,12 @@ int tex_check_size(const char *path, long long width, long long height,
 /* Level sizes halve, rounding down, to 1 x 1: one level more than there
  * are halvings of the longer side. At the limit the chain holds 4/3 of
  * level 0, far from overflowing size_t. The one block is hinted to large
- * pages, its first touch being most of a texture's load. */
+ * pages, and the levels start at a large page's start (pages_align), its
+ * first touch being most of a texture's load. */
 tex *tex_alloc(int width, int height, int code_bits)
 {
     tex *t = mem_calloc(1, sizeof *t);
-    size_t floats = 0, n0 = (size_t)width * (size_t)height * 3, values, bytes;
+    size_t floats = 0, n0 = (size_t)width * (size_t)height * 3, values, bytes, pad;
     float *f;
     int k, first = code_bits ? 1 : 0;
     if (!t) return NULL;
@@ -65,21 +67,20 @@ tex *tex_alloc(int width, int height, int code_bits)
      * the block (texel4_as) */
     values = code_bits ? (size_t)1 << code_bits : 0;
     bytes = (floats + values) * sizeof(float) + n0 * (size_t)(code_bits / 8) + sizeof(float);
-    if (!(t->block = mem_calloc(1, bytes))) {
+    pad = bytes >= PAGES_LARGE ? PAGES_ALIGN : 0;
+    if (!(t->block = mem_calloc(1, bytes + pad))) {
         mem_free(t);
         return NULL;
     }
-    pages_advise_large(t->block, bytes);
-    f = t->block;
+    pages_advise_large(t->block, bytes + pad);
+    f = pad ? pages_align(t->block) : t->block;
     for (k = first; k < t->levels; k++) {
         t->level[k].rgb = f;
         f += (size_t)t->level[k].width * (size_t)t->level[k].height * 3;
     }
     if (code_bits) t->level[0].value = f;
-    if (code_bits == 8) t->level[0].code8 = (uint8_t *)t->block + (floats + values) * sizeof(float);
-    if (code_bits == 16)
-        t->level[0].code16 = (uint16_t *)(void *)((unsigned char *)t->block +
-                                                  (floats + values) * sizeof(float));
+    if (code_bits == 8) t->level[0].code8 = (uint8_t *)(f + values);
+    if (code_bits == 16) t->level[0].code16 = (uint16_t *)(void *)(f + values);
     return t;
 }
 
