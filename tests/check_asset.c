@@ -122,6 +122,21 @@ static ast_request mesh_request(char *buf, size_t size, const char *name)
     return q;
 }
 
+/* Mesh files a and b written into tmp, their paths into p and their
+ * requests into q; the counters zeroed and r a new registry of threads
+ * threads. */
+static void two_files(ast_registry *r, int threads, const char *a, const char *b,
+                      char p[2][600], ast_request q[2])
+{
+    ck_assert_int_eq(tp_write(at(p[0], sizeof p[0], a), "v 0 0 0\n"), 0);
+    ck_assert_int_eq(tp_write(at(p[1], sizeof p[1], b), "v 0 0 0\n"), 0);
+    q[0] = mesh_request(p[0], sizeof p[0], a);
+    q[1] = mesh_request(p[1], sizeof p[1], b);
+    loads = frees = 0;
+    ast_init(r, free_copy);
+    r->threads = threads;
+}
+
 START_TEST(files_loaded_ahead_are_found_as_just_added)
 {
     /* three requests, two of them one file spelt two ways: two loads;
@@ -131,14 +146,8 @@ START_TEST(files_loaded_ahead_are_found_as_just_added)
     ast_entry *e;
     int added;
     char p[3][600];
-    ck_assert_int_eq(tp_write(at(p[0], sizeof p[0], "ahead/a.obj"), "v 0 0 0\n"), 0);
-    ck_assert_int_eq(tp_write(at(p[1], sizeof p[1], "ahead/b.obj"), "v 0 0 0\n"), 0);
-    q[0] = mesh_request(p[0], sizeof p[0], "ahead/a.obj");
-    q[1] = mesh_request(p[1], sizeof p[1], "ahead/b.obj");
+    two_files(&r, 2, "ahead/a.obj", "ahead/b.obj", p, q);
     q[2] = mesh_request(p[2], sizeof p[2], "ahead/../ahead/a.obj");
-    loads = frees = 0;
-    ast_init(&r, free_copy);
-    r.threads = 2;
     ast_prefetch(&r, q, 3);
     ck_assert_int_eq(loads, 2);
     ck_assert_uint_eq(r.n, 2);
@@ -162,12 +171,7 @@ START_TEST(a_file_that_fails_ahead_is_loaded_again_when_asked_for)
     ast_entry *e;
     int added;
     char p[2][600];
-    ck_assert_int_eq(tp_write(at(p[0], sizeof p[0], "ahead/c.obj"), "v 0 0 0\n"), 0);
-    q[0] = mesh_request(p[0], sizeof p[0], "ahead/c.obj");
-    q[1] = mesh_request(p[1], sizeof p[1], "ahead/bad.obj");
-    loads = frees = 0;
-    ast_init(&r, free_copy);
-    r.threads = 2;
+    two_files(&r, 2, "ahead/c.obj", "ahead/bad.obj", p, q);
     ast_prefetch(&r, q, 2);
     ck_assert_int_eq(loads, 2);
     ck_assert_uint_eq(r.n, 1);
@@ -186,13 +190,7 @@ START_TEST(files_loaded_ahead_and_never_asked_for_are_dropped)
     ast_request q[2];
     int added;
     char p[2][600];
-    ck_assert_int_eq(tp_write(at(p[0], sizeof p[0], "ahead/d.obj"), "v 0 0 0\n"), 0);
-    ck_assert_int_eq(tp_write(at(p[1], sizeof p[1], "ahead/e.obj"), "v 0 0 0\n"), 0);
-    q[0] = mesh_request(p[0], sizeof p[0], "ahead/d.obj");
-    q[1] = mesh_request(p[1], sizeof p[1], "ahead/e.obj");
-    loads = frees = 0;
-    ast_init(&r, free_copy);
-    r.threads = 2;
+    two_files(&r, 2, "ahead/d.obj", "ahead/e.obj", p, q);
     ast_prefetch(&r, q, 2);
     ast_get(&r, AST_MESH, p[1], &smooth180, load_copy, &added);
     ast_drop_unclaimed(&r);
@@ -212,13 +210,7 @@ START_TEST(loading_ahead_needs_two_threads_and_two_new_files)
     ast_request q[2];
     int added;
     char p[2][600];
-    ck_assert_int_eq(tp_write(at(p[0], sizeof p[0], "ahead/f.obj"), "v 0 0 0\n"), 0);
-    ck_assert_int_eq(tp_write(at(p[1], sizeof p[1], "ahead/g.obj"), "v 0 0 0\n"), 0);
-    q[0] = mesh_request(p[0], sizeof p[0], "ahead/f.obj");
-    q[1] = mesh_request(p[1], sizeof p[1], "ahead/g.obj");
-    loads = frees = 0;
-    ast_init(&r, free_copy);
-    r.threads = 1;
+    two_files(&r, 1, "ahead/f.obj", "ahead/g.obj", p, q);
     ast_prefetch(&r, q, 2);
     ck_assert_int_eq(loads, 0);
     ck_assert_uint_eq(r.n, 0);
