@@ -327,10 +327,10 @@ int scn_compile_view(scn_ctx *c, const scn_scene *shared, scn_view *out)
         out->nobjects = shared->view.nobjects;
     } else {
         int failed;
-        if (c->loading) load_ahead(c, root);
+        load_ahead(c, root);
         load_named_meshes(c, root);
         failed = read_objects(c, root, out);
-        if (c->loading) ast_drop_unclaimed(&c->loading->model->assets);
+        ast_drop_unclaimed(&c->loading->model->assets);
         if (failed) return -1;
     }
     if (shares(root, shared, light_sections, COUNT(light_sections))) {
