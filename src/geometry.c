@@ -790,13 +790,9 @@ static size_t frame_vstride(const scn_frame *f, const geo_setup *s)
     return RAS_VSTRIDE(na);
 }
 
-/* Frees the per-vertex scratch when it is larger than GEO_SCRATCH_KEEP. */
-static void trim_scratch(geo_frame *g)
+/* Frees the per-vertex scratch, leaving it empty. */
+static void scratch_free(geo_frame *g)
 {
-    size_t bytes = g->cap_P * sizeof *g->P + g->cap_clip * sizeof *g->clip +
-                   g->cap_gv * sizeof *g->gv + g->cap_gs * sizeof *g->gs +
-                   g->cap_hot * sizeof *g->hot + g->cap_fcode * sizeof *g->fcode;
-    if (bytes <= GEO_SCRATCH_KEEP) return;
     mem_free(g->P);
     mem_free(g->clip);
     mem_free(g->gv);
@@ -810,6 +806,15 @@ static void trim_scratch(geo_frame *g)
     g->hot = NULL;
     g->fcode = NULL;
     g->cap_P = g->cap_clip = g->cap_gv = g->cap_gs = g->cap_hot = g->cap_fcode = 0;
+}
+
+/* Frees the per-vertex scratch when it is larger than GEO_SCRATCH_KEEP. */
+static void trim_scratch(geo_frame *g)
+{
+    size_t bytes = g->cap_P * sizeof *g->P + g->cap_clip * sizeof *g->clip +
+                   g->cap_gv * sizeof *g->gv + g->cap_gs * sizeof *g->gs +
+                   g->cap_hot * sizeof *g->hot + g->cap_fcode * sizeof *g->fcode;
+    if (bytes > GEO_SCRATCH_KEEP) scratch_free(g);
 }
 
 int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
@@ -853,12 +858,7 @@ void geo_free(geo_frame *g)
     mem_free(g->rows);
     mem_free(g->surfs);
     mem_free(g->origin);
-    mem_free(g->P);
-    mem_free(g->gv);
-    mem_free(g->gs);
-    mem_free(g->clip);
-    mem_free(g->hot);
-    mem_free(g->fcode);
+    scratch_free(g);
     mem_free(g->obj_v);
     mem_free(g->obj_f);
     mem_free(g->cbuf);

@@ -369,8 +369,8 @@ typedef struct png_job {
     png_out *o;
     pthread_mutex_t lock;
     int next, sent;       /* the next piece to take, the pieces out */
-    png_deflated *done;   /* per piece: its bytes, once deflated */
-    unsigned char *ready; /* per piece: deflated */
+    png_deflated *done;   /* per piece: its bytes, deflated and not yet
+                           * sent (out not NULL) */
     uLong adler;          /* of the pieces out */
     int failed;           /* a zlib error, Z_OK while none */
 } png_job;
@@ -407,8 +407,7 @@ static void png_keep(png_job *j, int p, png_slot *s)
 {
     j->done[p] = s->d;
     memset(&s->d, 0, sizeof s->d);
-    j->ready[p] = 1;
-    for (; j->sent < j->l.pieces && j->ready[j->sent]; j->sent++) {
+    for (; j->sent < j->l.pieces && j->done[j->sent].out; j->sent++) {
         png_idat(j->o, &j->l, j->sent, &j->done[j->sent], &j->adler);
         mem_free(j->done[j->sent].out);
         j->done[j->sent].out = NULL;
@@ -455,8 +454,7 @@ int img_png_write(const img *im, const img_format *fmt, int threads, const img_s
     j.o = &o;
     j.adler = adler32(0L, Z_NULL, 0);
     j.done = mem_calloc((size_t)j.l.pieces, sizeof *j.done);
-    j.ready = mem_calloc((size_t)j.l.pieces, 1);
-    if (j.done && j.ready && pthread_mutex_init(&j.lock, NULL) == 0) {
+    if (j.done && pthread_mutex_init(&j.lock, NULL) == 0) {
         png_head(&o, &j.l, fmt);
         pool_run(threads < 1 ? 1 : threads < j.l.pieces ? threads : j.l.pieces, png_worker, &j);
         pthread_mutex_destroy(&j.lock);
@@ -468,7 +466,6 @@ int img_png_write(const img *im, const img_format *fmt, int threads, const img_s
     }
     for (i = 0; j.done && i < j.l.pieces; i++) mem_free(j.done[i].out);
     mem_free(j.done);
-    mem_free(j.ready);
     return png_failed(rc, &o, msg, size);
 }
 
