@@ -78,6 +78,7 @@ typedef struct obj_ctx {
     const geo_setup *s;
     const scn_object *o;
     geo_origin origin;  /* of the face being emitted */
+    uint32_t face0;     /* its mesh's face 0 in the frame's object (a slice) */
     const material *mat;
     shade_mode mode;
     bool textured;      /* its material has a texture and its mesh uvs */
@@ -106,26 +107,23 @@ static unsigned char *verts_reserve(geo_frame *g, size_t n)
     return v;
 }
 
-/* Reserves the upper bounds a frame can reach without clipping: one
- * polygon per face, its corners, a vertex per mesh vertex. */
-static int reserve_frame(geo_frame *g, const scn_frame *f)
+/* What a part or a batch holds: its faces, their corners, a bound on
+ * the vertices they use and the objects they belong to. */
+typedef struct geo_count {
+    size_t faces, corners, verts, objects;
+} geo_count;
+
+/* Reserves the upper bounds a part of count c can reach without
+ * clipping: one polygon per face, its corners, a vertex per mesh vertex,
+ * two smooth surfaces per object. */
+static int reserve_part(geo_frame *g, const geo_count *c)
 {
-    size_t verts = 0, corners = 0, faces = 0;
     void *tmp;
-    int i;
-    for (i = 0; i < f->nobjects; i++) {
-        const mesh *m = f->objects[i].mesh;
-        if (!m) continue;
-        verts += m->nverts;
-        corners += m->face_start[m->nfaces];
-        faces += m->nfaces;
-    }
-    g->faces_in = (long long)faces;
-    return !verts_reserve(g, verts + 1) ||
-           ARR_RESERVE(g->index, g->cap_index, corners + 1, tmp) ||
-           ARR_RESERVE(g->polys, g->cap_polys, faces + 1, tmp) ||
-           ARR_RESERVE(g->rows, g->cap_rows, 2 * faces + 2, tmp) ||
-           ARR_RESERVE(g->surfs, g->cap_surfs, 2 * (size_t)f->nobjects + 1, tmp) ? -1 : 0;
+    return !verts_reserve(g, c->verts + 1) ||
+           ARR_RESERVE(g->index, g->cap_index, c->corners + 1, tmp) ||
+           ARR_RESERVE(g->polys, g->cap_polys, c->faces + 1, tmp) ||
+           ARR_RESERVE(g->rows, g->cap_rows, 2 * c->faces + 2, tmp) ||
+           ARR_RESERVE(g->surfs, g->cap_surfs, 2 * c->objects + 1, tmp) ? -1 : 0;
 }
 
 /* Transforms vertices [lo, hi) of the object: world and clip position
@@ -597,7 +595,7 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
     idx = m->index + m->face_start[f];
     n = m->face_start[f + 1] - m->face_start[f];
     nrm = cen = v3(0, 0, 0);
-    oc->origin.face = f;
+    oc->origin.face = oc->face0 + f;
     flip = (code & FACE_FLIP) != 0;
     if (oc->mode == SHADE_FLAT) face_frame(oc, idx, n, &cen, &nrm);
     tag = face_surface(g, oc, flip, cen, v3_norm(nrm));
@@ -631,14 +629,41 @@ static attr_layout object_layout(const scn_object *o, const geo_setup *s)
     return shade_layout(object_mode(o), s->want_normal, object_textured(o));
 }
 
-/* Points oc at object i of f, the batch's scratch from vertex offset v and
- * face offset fo: its material, shading and layout. */
-static void object_ctx(obj_ctx *oc, const scn_frame *f, int i, size_t v, size_t fo)
+/* One object of a batch: the frame's own, or a slice of one (geo_slice),
+ * and where its polygons come from. */
+typedef struct geo_item {
+    const scn_object *o;
+    uint32_t object;    /* its index in the frame */
+    uint32_t face0;     /* its mesh's face 0 in the frame object's mesh */
+} geo_item;
+
+/* A slice of an object with more faces than a part holds: faces [f0, f1)
+ * of its mesh with the vertices they use, gathered into a mesh of their
+ * own in the order the faces first use them, so that the slice's scratch
+ * is as large as the slice however its mesh orders its vertices. The
+ * arrays are kept for the next slice. */
+typedef struct geo_slice {
+    mesh m;
+    scn_object o;           /* the object, with m as its mesh */
+    uint32_t *map;          /* per vertex of the mesh from the slice's
+                             * least: its slice vertex + 1, or 0 */
+    size_t cap_map;
+    uint32_t *from;         /* per slice vertex: its mesh vertex */
+    vec3 *pos, *nrm;
+    vec2 *uv;
+    uint32_t *start, *index;
+    size_t cap_from, cap_pos, cap_nrm, cap_uv, cap_start, cap_index;
+} geo_slice;
+
+/* Points oc at item it, the batch's scratch from vertex offset v and face
+ * offset fo: its material, shading and layout. */
+static void object_ctx(obj_ctx *oc, const geo_item *it, size_t v, size_t fo)
 {
-    const scn_object *o = &f->objects[i];
+    const scn_object *o = it->o;
     geo_frame *g = oc->g;
     oc->o = o;
-    oc->origin.object = (uint32_t)i;
+    oc->origin.object = it->object;
+    oc->face0 = it->face0;
     oc->mat = o->mat;
     oc->mode = object_mode(o);
     oc->textured = object_textured(o);
@@ -652,77 +677,77 @@ static void object_ctx(obj_ctx *oc, const scn_frame *f, int i, size_t v, size_t 
     oc->fcode = g->fcode + fo;
 }
 
-/* Whether object i of f is drawn: the frame builder always gives an
- * object a mesh and a material. */
-static int drawn(const scn_frame *f, int i)
+/* Whether object o is drawn: the frame builder always gives an object a
+ * mesh and a material. */
+static int drawn(const scn_object *o)
 {
-    return f->objects[i].mesh && f->objects[i].mat;
+    return o->mesh && o->mat;
 }
 
-/* A pass over a batch of objects [i0, i1) of f: run on pieces of the
- * batch's vertices (faces when faces is set), the offsets of its objects'
- * vertices and faces in g->obj_v and g->obj_f. */
+/* A pass over a batch of n items: run on pieces of the batch's vertices
+ * (faces when faces is set), the offsets of its items' vertices and
+ * faces in g->obj_v and g->obj_f. */
 typedef struct geo_pass {
     obj_ctx base;
-    const scn_frame *f;
-    int i0, i1;
+    const geo_item *items;
+    int n;
     int faces;
     void (*run)(obj_ctx *oc, uint32_t lo, uint32_t hi);
 } geo_pass;
 
-/* Runs the pass on the batch's items [lo, hi), object by object. */
+/* Runs the pass on the batch's items [lo, hi), item by item. */
 static void pass_piece(void *ctx, size_t lo, size_t hi)
 {
     const geo_pass *p = ctx;
-    const size_t *off = p->faces ? p->base.g->obj_f : p->base.g->obj_v;
+    const geo_frame *g = p->base.g;
+    const size_t *off = p->faces ? g->obj_f : g->obj_v;
     obj_ctx oc = p->base;
     int i;
-    for (i = p->i0; i < p->i1 && lo < hi; i++) {
-        size_t a = off[i - p->i0], b = off[i - p->i0 + 1];
-        if (b <= lo || !drawn(p->f, i)) continue;
+    for (i = 0; i < p->n && lo < hi; i++) {
+        size_t a = off[i], b = off[i + 1];
+        if (b <= lo || !drawn(p->items[i].o)) continue;
         if (b > hi) b = hi;
-        object_ctx(&oc, p->f, i, p->base.g->obj_v[i - p->i0], p->base.g->obj_f[i - p->i0]);
+        object_ctx(&oc, &p->items[i], g->obj_v[i], g->obj_f[i]);
         p->run(&oc, (uint32_t)(lo - a), (uint32_t)(b - a));
         lo = b;
     }
 }
 
 /* Runs run over every vertex (faces: face) of the batch, on threads. */
-static void run_pass(obj_ctx *oc, const scn_frame *f, int i0, int i1, int faces,
+static void run_pass(obj_ctx *oc, const geo_item *items, int n, int faces,
                      void (*run)(obj_ctx *, uint32_t, uint32_t))
 {
     geo_pass p;
     const size_t *off = faces ? oc->g->obj_f : oc->g->obj_v;
     p.base = *oc;
-    p.f = f;
-    p.i0 = i0;
-    p.i1 = i1;
+    p.items = items;
+    p.n = n;
     p.faces = faces;
     p.run = run;
-    pool_for(oc->s->threads, off[i1 - i0], GEO_GRAIN, pass_piece, &p);
+    pool_for(oc->s->threads, off[n], GEO_GRAIN, pass_piece, &p);
 }
 
-/* Sets up objects [i0, i1) of f: the offsets of their vertices and faces
+/* Sets up the batch's n items: the offsets of their vertices and faces
  * in the batch's scratch, reserved. Returns 0, or -1 (out of memory). */
-static int batch_reserve(geo_frame *g, const scn_frame *f, int i0, int i1)
+static int batch_reserve(geo_frame *g, const geo_item *items, int n)
 {
     size_t v = 0, fo = 0;
     void *tmp;
     int i, side = 0;
-    if (ARR_RESERVE(g->obj_v, g->cap_obj_v, (size_t)(i1 - i0) + 1, tmp) ||
-        ARR_RESERVE(g->obj_f, g->cap_obj_f, (size_t)(i1 - i0) + 1, tmp))
+    if (ARR_RESERVE(g->obj_v, g->cap_obj_v, (size_t)n + 1, tmp) ||
+        ARR_RESERVE(g->obj_f, g->cap_obj_f, (size_t)n + 1, tmp))
         return -1;
-    for (i = i0; i < i1; i++) {
-        const scn_object *o = &f->objects[i];
-        g->obj_v[i - i0] = v;
-        g->obj_f[i - i0] = fo;
-        if (!drawn(f, i)) continue;
+    for (i = 0; i < n; i++) {
+        const scn_object *o = items[i].o;
+        g->obj_v[i] = v;
+        g->obj_f[i] = fo;
+        if (!drawn(o)) continue;
         v += o->mesh->nverts;
         fo += o->mesh->nfaces;
         side |= object_sided(o);
     }
-    g->obj_v[i1 - i0] = v;
-    g->obj_f[i1 - i0] = fo;
+    g->obj_v[n] = v;
+    g->obj_f[n] = fo;
     if (side && ARR_RESERVE(g->gs, g->cap_gs, v + 1, tmp)) return -1;
     return ARR_RESERVE(g->gv, g->cap_gv, v + 1, tmp) ||
            ARR_RESERVE(g->clip, g->cap_clip, v + 1, tmp) ||
@@ -731,48 +756,179 @@ static int batch_reserve(geo_frame *g, const scn_frame *f, int i0, int i1)
            ARR_RESERVE(g->fcode, g->cap_fcode, fo + 1, tmp) ? -1 : 0;
 }
 
-/* The end of the batch that starts at object i0: objects up to
- * GEO_BATCH_VERTS vertices in all, at least one. */
-static int batch_end(const scn_frame *f, int i0)
-{
-    size_t v = 0;
-    int i = i0;
-    for (; i < f->nobjects; i++) {
-        size_t n = drawn(f, i) ? f->objects[i].mesh->nverts : 0;
-        if (i > i0 && v + n > GEO_BATCH_VERTS) break;
-        v += n;
-    }
-    return i;
-}
-
-/* Sets up and emits objects [i0, i1): vertices transformed, faces
+/* Sets up and emits the batch's n items: vertices transformed, faces
  * classified and the vertices they need lit, on threads; then, on this
  * thread and in order, every face emitted. */
-static int emit_batch(geo_frame *g, obj_ctx *oc, const scn_frame *f, int i0, int i1)
+static int emit_batch(geo_frame *g, obj_ctx *oc, const geo_item *items, int n)
 {
     double t0 = clk_ms(), t1;
-    uint32_t k, n;
+    uint32_t k, nf;
     int i;
-    if (batch_reserve(g, f, i0, i1)) return -1;
-    run_pass(oc, f, i0, i1, 0, transform_range);
+    if (batch_reserve(g, items, n)) return -1;
+    run_pass(oc, items, n, 0, transform_range);
     t1 = clk_ms();
     g->ms_vertices += t1 - t0;
-    run_pass(oc, f, i0, i1, 1, classify_range);
-    for (i = i0; i < i1; i++)
-        if (drawn(f, i)) {
-            object_ctx(oc, f, i, g->obj_v[i - i0], g->obj_f[i - i0]);
+    run_pass(oc, items, n, 1, classify_range);
+    for (i = 0; i < n; i++)
+        if (drawn(items[i].o)) {
+            object_ctx(oc, &items[i], g->obj_v[i], g->obj_f[i]);
             mark_needed(oc);
         }
-    run_pass(oc, f, i0, i1, 0, light_range);
-    for (i = i0; i < i1; i++) {
-        if (!drawn(f, i)) continue;
-        object_ctx(oc, f, i, g->obj_v[i - i0], g->obj_f[i - i0]);
-        n = oc->o->mesh->nfaces;
-        for (k = next_face(oc->fcode, 0, n); k < n; k = next_face(oc->fcode, k + 1, n))
+    run_pass(oc, items, n, 0, light_range);
+    for (i = 0; i < n; i++) {
+        if (!drawn(items[i].o)) continue;
+        object_ctx(oc, &items[i], g->obj_v[i], g->obj_f[i]);
+        nf = oc->o->mesh->nfaces;
+        for (k = next_face(oc->fcode, 0, nf); k < nf; k = next_face(oc->fcode, k + 1, nf))
             if (emit_face(g, oc, k)) return -1;
     }
     g->ms_faces += clk_ms() - t1;
     return 0;
+}
+
+/* The least and one past the greatest vertex the nc corners idx use. */
+static void corner_span(const uint32_t *idx, uint32_t nc, uint32_t *lo, uint32_t *hi)
+{
+    uint32_t a = UINT32_MAX, b = 0, c;
+    for (c = 0; c < nc; c++) {
+        a = idx[c] < a ? idx[c] : a;
+        b = idx[c] > b ? idx[c] : b;
+    }
+    *lo = nc ? a : 0;
+    *hi = nc ? b + 1 : 0;
+}
+
+/* Makes g's slice faces [f0, f1) of object o (geo_slice). Returns 0, or
+ * -1 (out of memory) with the slice's arrays kept. */
+static int slice_make(geo_frame *g, const scn_object *o, uint32_t f0, uint32_t f1)
+{
+    const mesh *m = o->mesh;
+    uint32_t c0 = m->face_start[f0], nc = m->face_start[f1] - c0, nv = 0, c, k, lo, hi;
+    size_t most = nc < m->nverts ? nc : m->nverts;
+    geo_slice *sl = g->slice;
+    void *tmp;
+    if (!sl && !(sl = g->slice = mem_calloc(1, sizeof *sl))) return -1;
+    corner_span(m->index + c0, nc, &lo, &hi);
+    if (ARR_RESERVE(sl->map, sl->cap_map, (size_t)(hi - lo), tmp) ||
+        ARR_RESERVE(sl->from, sl->cap_from, most, tmp) ||
+        ARR_RESERVE(sl->pos, sl->cap_pos, most, tmp) ||
+        (m->nrm && ARR_RESERVE(sl->nrm, sl->cap_nrm, most, tmp)) ||
+        (m->uv && ARR_RESERVE(sl->uv, sl->cap_uv, most, tmp)) ||
+        ARR_RESERVE(sl->start, sl->cap_start, (size_t)(f1 - f0) + 1, tmp) ||
+        ARR_RESERVE(sl->index, sl->cap_index, nc, tmp))
+        return -1;
+    memset(sl->map, 0, (size_t)(hi - lo) * sizeof *sl->map);
+    for (c = 0; c < nc; c++) {
+        uint32_t vi = m->index[c0 + c];
+        if (!sl->map[vi - lo]) {
+            sl->from[nv] = vi;
+            sl->map[vi - lo] = ++nv;
+        }
+        sl->index[c] = sl->map[vi - lo] - 1;
+    }
+    for (k = 0; k <= f1 - f0; k++) sl->start[k] = m->face_start[f0 + k] - c0;
+    for (k = 0; k < nv; k++) {
+        uint32_t vi = sl->from[k];
+        sl->pos[k] = m->pos[vi];
+        if (m->nrm) sl->nrm[k] = m->nrm[vi];
+        if (m->uv) sl->uv[k] = m->uv[vi];
+    }
+    sl->m.nverts = nv;
+    sl->m.pos = sl->pos;
+    sl->m.nrm = m->nrm ? sl->nrm : NULL;
+    sl->m.uv = m->uv ? sl->uv : NULL;
+    sl->m.nfaces = f1 - f0;
+    sl->m.face_start = sl->start;
+    sl->m.index = sl->index;
+    sl->o = *o;
+    sl->o.mesh = &sl->m;
+    return 0;
+}
+
+static void slice_free(geo_slice *sl)
+{
+    if (!sl) return;
+    mem_free(sl->map);
+    mem_free(sl->from);
+    mem_free(sl->pos);
+    mem_free(sl->nrm);
+    mem_free(sl->uv);
+    mem_free(sl->start);
+    mem_free(sl->index);
+    mem_free(sl);
+}
+
+/* The batch that starts at face f of object i of g's frame: objects
+ * [i0, i1) whole, up to GEO_BATCH_VERTS vertices (at least one object)
+ * and g->part_faces faces in all; or, when object i has more faces than
+ * a part holds (i1 == i0), its faces [f0, f1) as a slice. What follows
+ * it starts at face next_f of object next_i. */
+typedef struct geo_step {
+    int i0, i1;
+    uint32_t f0, f1;
+    geo_count n;
+    int next_i;
+    uint32_t next_f;
+} geo_step;
+
+/* The slice step of faces from f on of object i (mesh m). */
+static void slice_step(const geo_frame *g, const mesh *m, int i, uint32_t f, geo_step *st)
+{
+    uint32_t room = m->nfaces - f;
+    st->f1 = f + (room < g->part_faces ? room : (uint32_t)g->part_faces);
+    st->n.faces = st->f1 - f;
+    st->n.corners = m->face_start[st->f1] - m->face_start[f];
+    st->n.verts = st->n.corners < m->nverts ? st->n.corners : m->nverts;
+    st->n.objects = 1;
+    st->next_i = st->f1 == m->nfaces ? i + 1 : i;
+    st->next_f = st->f1 == m->nfaces ? 0 : st->f1;
+}
+
+/* The step at face f of object i of g's frame (geo_step). */
+static void step_at(const geo_frame *g, int i, uint32_t f, geo_step *st)
+{
+    const scn_frame *fr = g->f;
+    memset(st, 0, sizeof *st);
+    st->i0 = st->i1 = i;
+    st->f0 = f;
+    if (drawn(&fr->objects[i]) && fr->objects[i].mesh->nfaces > g->part_faces) {
+        slice_step(g, fr->objects[i].mesh, i, f, st);
+        return;
+    }
+    for (; st->i1 < fr->nobjects; st->i1++) {
+        const mesh *m = drawn(&fr->objects[st->i1]) ? fr->objects[st->i1].mesh : NULL;
+        size_t nv = m ? m->nverts : 0, nf = m ? m->nfaces : 0;
+        if (st->i1 > i && (st->n.verts + nv > GEO_BATCH_VERTS || st->n.faces + nf > g->part_faces))
+            break;
+        st->n.verts += nv;
+        st->n.faces += nf;
+        st->n.corners += m ? m->face_start[m->nfaces] : 0;
+        st->n.objects++;
+    }
+    st->next_i = st->i1;
+    st->next_f = 0;
+}
+
+/* Makes g->items the items of step st. Returns their count, or -1 (out
+ * of memory). */
+static int step_items(geo_frame *g, const geo_step *st)
+{
+    int i, n = st->i1 > st->i0 ? st->i1 - st->i0 : 1;
+    void *tmp;
+    if (ARR_RESERVE(g->items, g->cap_items, (size_t)n, tmp)) return -1;
+    if (st->i1 == st->i0) {
+        if (slice_make(g, &g->f->objects[st->i0], st->f0, st->f1)) return -1;
+        g->items[0].o = &g->slice->o;
+        g->items[0].object = (uint32_t)st->i0;
+        g->items[0].face0 = st->f0;
+        return 1;
+    }
+    for (i = st->i0; i < st->i1; i++) {
+        g->items[i - st->i0].o = &g->f->objects[i];
+        g->items[i - st->i0].object = (uint32_t)i;
+        g->items[i - st->i0].face0 = 0;
+    }
+    return n;
 }
 
 /* The vertex stride of frame f: room for the most attributes one of its
@@ -783,7 +939,7 @@ static size_t frame_vstride(const scn_frame *f, const geo_setup *s)
     int i, na = ATTR_CARRIED;
     for (i = 0; i < f->nobjects; i++) {
         int n;
-        if (!drawn(f, i)) continue;
+        if (!drawn(&f->objects[i])) continue;
         n = object_layout(&f->objects[i], s).count;
         if (n > na) na = n;
     }
@@ -817,29 +973,96 @@ static void trim_scratch(geo_frame *g)
     if (bytes > GEO_SCRATCH_KEEP) scratch_free(g);
 }
 
-int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
+void geo_begin(geo_frame *g, const scn_frame *f, const geo_setup *s, size_t part_faces)
 {
-    obj_ctx oc;
-    int i, end;
     g->nverts = g->nindex = g->npolys = g->nsurfs = 0;
     g->outside = g->clipped = g->culled = 0;
+    g->faces_in = 0;
     g->ms_vertices = g->ms_faces = 0;
-    memset(&oc, 0, sizeof oc);
-    oc.s = s;
-    oc.g = g;
-    oc.half_w = 0.5 * s->width;
-    oc.half_h = 0.5 * s->height;
+    g->f = f;
+    g->s = s;
+    g->part_faces = part_faces ? part_faces : 1;
+    g->at_object = 0;
+    g->at_face = 0;
     g->vstride = frame_vstride(f, s);
-    if (reserve_frame(g, f)) goto fail;
-    for (i = 0; i < f->nobjects; i = end) {
-        end = batch_end(f, i);
-        if (emit_batch(g, &oc, f, i, end)) goto fail;
+}
+
+/* The end of the part that starts at g's cursor, into *i and *f, and
+ * what it holds, into c. */
+static void part_extent(const geo_frame *g, int *i, uint32_t *f, geo_count *c)
+{
+    geo_step st;
+    memset(c, 0, sizeof *c);
+    *i = g->at_object;
+    *f = g->at_face;
+    while (*i < g->f->nobjects) {
+        step_at(g, *i, *f, &st);
+        if (c->faces && c->faces + st.n.faces > g->part_faces) break;
+        c->faces += st.n.faces;
+        c->corners += st.n.corners;
+        c->verts += st.n.verts;
+        c->objects += st.n.objects;
+        *i = st.next_i;
+        *f = st.next_f;
     }
-    trim_scratch(g);
-    return 0;
+}
+
+int geo_part(geo_frame *g)
+{
+    obj_ctx oc;
+    geo_step st;
+    geo_count c;
+    int end_i, n;
+    uint32_t end_f;
+    g->nverts = g->nindex = g->npolys = g->nsurfs = 0;
+    part_extent(g, &end_i, &end_f, &c);
+    if (end_i == g->at_object && end_f == g->at_face) {
+        trim_scratch(g);
+        return 0;
+    }
+    g->faces_in += (long long)c.faces;
+    memset(&oc, 0, sizeof oc);
+    oc.s = g->s;
+    oc.g = g;
+    oc.half_w = 0.5 * g->s->width;
+    oc.half_h = 0.5 * g->s->height;
+    if (reserve_part(g, &c)) goto fail;
+    while (g->at_object != end_i || g->at_face != end_f) {
+        step_at(g, g->at_object, g->at_face, &st);
+        if ((n = step_items(g, &st)) < 0 || emit_batch(g, &oc, g->items, n)) goto fail;
+        g->at_object = st.next_i;
+        g->at_face = st.next_f;
+    }
+    return 1;
 fail:
     g->nverts = g->nindex = g->npolys = g->nsurfs = 0;
     return -1;
+}
+
+double geo_whole_bytes(const scn_frame *f, const geo_setup *s, size_t *faces)
+{
+    const double per_vert = sizeof(gvert) + sizeof(vec3) + sizeof(vec4) + sizeof(uint64_t);
+    const double per_face = sizeof(ras_poly) + 2 * sizeof(int32_t) + sizeof(uint8_t);
+    double stride = (double)frame_vstride(f, s), bytes = 0, scratch = 0;
+    int i;
+    *faces = 0;
+    for (i = 0; i < f->nobjects; i++) {
+        const mesh *m = f->objects[i].mesh;
+        if (!drawn(&f->objects[i])) continue;
+        *faces += m->nfaces;
+        bytes += m->nverts * stride + m->face_start[m->nfaces] * (double)sizeof(uint32_t) +
+                 m->nfaces * per_face;
+        if (m->nverts * per_vert > scratch) scratch = m->nverts * per_vert;
+    }
+    return bytes + scratch;
+}
+
+int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
+{
+    geo_begin(g, f, s, SIZE_MAX);
+    if (geo_part(g) < 0) return -1;
+    trim_scratch(g);
+    return 0;
 }
 
 int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s)
@@ -862,6 +1085,8 @@ void geo_free(geo_frame *g)
     mem_free(g->obj_v);
     mem_free(g->obj_f);
     mem_free(g->cbuf);
+    mem_free(g->items);
+    slice_free(g->slice);
     memset(g, 0, sizeof *g);
 }
 

@@ -74,6 +74,16 @@ typedef struct geo_frame {
     size_t cap_obj_v, cap_obj_f;
     clip_vert *cbuf;           /* a polygon being clipped */
     size_t cap_cbuf;
+    struct geo_item *items;    /* the objects of the batch being set up */
+    size_t cap_items;
+    struct geo_slice *slice;   /* a slice of an object cut into parts, or
+                                * NULL until one is */
+    /* the frame being made (geo_begin) and where its next part starts */
+    const scn_frame *f;
+    const geo_setup *s;
+    size_t part_faces;
+    int at_object;
+    uint32_t at_face;
     long long outside, clipped, culled; /* faces left out, by reason (sl_stats) */
     double ms_vertices, ms_faces; /* the time the two passes took (sl_stats) */
 } geo_frame;
@@ -89,6 +99,24 @@ int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s);
  * but keeps its memory (geo_free frees it). */
 int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s);
 void geo_free(geo_frame *g);
+
+/* The frame made in parts, so that the geometry alive at once is one
+ * part's, not the frame's: geo_begin starts frame f (which, with s, must
+ * outlive the parts) in g, built before or zeroed; each geo_part then
+ * replaces g's polygons and surfaces with the next part's. The parts
+ * hold the frame's polygons in the order geo_rebuild makes them, each
+ * from faces of at most part_faces in all: whole objects, or slices of
+ * an object that has more (its faces in order, with the vertices they
+ * use). The counters (faces_in, outside, clipped, culled and the times)
+ * add up over the parts. geo_part returns 1 (a part made), 0 (none
+ * left; the scratch is trimmed as after geo_rebuild) or -1 (out of
+ * memory, or past the 32-bit limits), g then holding no polygons. */
+void geo_begin(geo_frame *g, const scn_frame *f, const geo_setup *s, size_t part_faces);
+int geo_part(geo_frame *g);
+/* About the most memory geo_rebuild takes for frame f at once, clipping
+ * aside: the raster input of every face and the per-vertex scratch of
+ * its largest object; its faces into *faces. */
+double geo_whole_bytes(const scn_frame *f, const geo_setup *s, size_t *faces);
 
 /* The ras_input over g for a band height of band_rows sample rows. */
 ras_input geo_raster_input(const geo_frame *g, const geo_setup *s, int band_rows);

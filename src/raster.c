@@ -350,3 +350,12 @@ int ras_band(const ras_table *t, int b, ras_work *w, ras_span_fn fn, void *ctx)
     }
     return 0;
 }
+
+int ras_band_empty(const ras_table *t, int b)
+{
+    int r0 = b * t->in.band_rows, r1 = r0 + t->in.band_rows;
+    if (b < 0 || b >= t->nbands) return 1;
+    if (r1 > t->in.height) r1 = t->in.height;
+    return t->carry_start[b] == t->carry_start[b + 1] &&
+           t->row_start[r0] == t->row_start[r1];
+}

@@ -227,4 +227,8 @@ void ras_work_free(ras_work *w);
  * not grow (out of memory), the band then being incomplete. */
 int ras_band(const ras_table *t, int b, ras_work *w, ras_span_fn fn, void *ctx);
 
+/* Whether band b of t has no polygon to fill (none starts in it, none
+ * reaches into it from above). */
+int ras_band_empty(const ras_table *t, int b);
+
 #endif

@@ -22,6 +22,20 @@
 /* Sample rows per band, about: bands hold whole output rows. */
 enum { BAND_SAMPLES = 32 };
 
+/* A frame of one sample a pixel made as 8-bit levels whose polygons
+ * would take more than PART_GAIN times the memory of a frame-wide depth
+ * buffer is made in parts of PART_FACES faces (geo_part): each part's
+ * polygons are filled into the frame's depth and levels before the next
+ * part is made, so that the geometry alive at once is one part's. A
+ * sample's depth test sees the same fragments in the same order as in a
+ * frame made whole, but for polygons of different parts at exactly the
+ * same depth, which are taken in the order of their parts. */
+enum { PART_FACES = 16384, PART_GAIN = 4 };
+
+/* The alpha of a band's sample that no polygon of the part being filled
+ * has written: a shaded sample's is 1. */
+#define UNWRITTEN (-1.0f)
+
 /* One band filler's buffers; a thread would own one. */
 typedef struct band_buf {
     float *rgba, *depth;
@@ -30,6 +44,7 @@ typedef struct band_buf {
     unsigned char *lv;      /* the band's levels, when rows takes them */
     size_t cap_rgba, cap_depth, cap_normal, cap_row, cap_lv;
     ras_work work;
+    int fresh;              /* the last band filled was its first fill */
     long long spans, pixels;
     double ms;              /* spent in its bands */
     double ms_rows;         /* in rows, the levels' consumer, apart */
@@ -56,6 +71,12 @@ typedef struct frame_ctx {
     const render_levels *levels; /* out's colour as levels, or NULL */
     shade_probe *probe; /* NULL: no probe; written by its sample's band */
     double ms_table;    /* building the edge table took */
+    long long polys;    /* polygons drawn */
+    /* made in parts: the frame's depth, and per band whether it has been
+     * filled (cleared, filled with a part's spans and resolved) once;
+     * both NULL when the frame is made whole */
+    float *depth;
+    unsigned char *filled;
 } frame_ctx;
 
 /* Releases bb's buffers, leaving it empty. */
@@ -89,8 +110,8 @@ static int band_reserve(band_buf *bb, const frame_ctx *fc)
 }
 
 /* Clears the first count samples to the background (nothing, for a
- * view) at infinite depth. */
-static void band_clear(const frame_ctx *fc, band_buf *bb, size_t count)
+ * view) and their depth to infinity. */
+static void band_clear(const frame_ctx *fc, band_buf *bb, float *depth, size_t count)
 {
     static const float none[4] = {0, 0, 0, 0};
     const float *bg = fc->view == SL_VIEW_LIT ? fc->f->render.background : none;
@@ -101,7 +122,7 @@ static void band_clear(const frame_ctx *fc, band_buf *bb, size_t count)
         p[1] = g;
         p[2] = b;
         p[3] = a;
-        bb->depth[i] = INFINITY;
+        depth[i] = INFINITY;
     }
     if (fc->out->normal)
         for (i = 0; i < count; i++) bb->normal[i] = v3(0, 0, 0);
@@ -147,49 +168,64 @@ static void resolve_row_1(const frame_ctx *fc, const band_buf *bb, int oy, float
 }
 
 /* Where output row y of the band that starts at row y0 gets its levels:
- * the image's, or the band's own when they go to a consumer. */
+ * the image's, or the band's own when they go to a consumer one band at
+ * a time (a frame made in parts hands them over once it is whole). */
 static unsigned char *levels_row(const frame_ctx *fc, const band_buf *bb, int y, int y0)
 {
-    if (fc->levels->rows) return bb->lv + (size_t)(y - y0) * 4 * (size_t)fc->out->width;
+    if (fc->levels->rows && !fc->depth)
+        return bb->lv + (size_t)(y - y0) * 4 * (size_t)fc->out->width;
     return fc->out->levels + (size_t)y * fc->out->stride;
 }
 
-/* Hands the band's levels, rows y0 .. y1, to the consumer; the time it
- * takes is counted apart. Returns 0, or 3 (it stopped the frame). */
-static int hand_rows(const frame_ctx *fc, band_buf *bb, int y0, int y1)
+/* Marks the first count samples of bb unwritten, for a part's fill of a
+ * band filled before. */
+static void band_unwritten(band_buf *bb, size_t count)
+{
+    size_t i;
+    for (i = 0; i < count; i++) bb->rgba[4 * i + 3] = UNWRITTEN;
+}
+
+/* The levels of the samples of band row oy (one a pixel) that the part
+ * wrote, into output row y; the others keep theirs. */
+static void levels_written(const frame_ctx *fc, const band_buf *bb, int oy, int y)
+{
+    size_t w = (size_t)fc->out->width, x = 0, x0;
+    const float *src = bb->rgba + 4 * (size_t)oy * w;
+    unsigned char *dst = fc->out->levels + (size_t)y * fc->out->stride;
+    while (x < w) {
+        for (; x < w && src[4 * x + 3] == UNWRITTEN; x++) {}
+        for (x0 = x; x < w && src[4 * x + 3] != UNWRITTEN; x++) {}
+        if (x > x0)
+            img_levels_row(src + 4 * x0, (int)(x - x0), &fc->levels->fmt, dst + 4 * x0);
+    }
+}
+
+/* Hands the levels of rows y0 .. y1 (stride bytes a row) to the
+ * consumer; the time it takes is added to *ms. Returns 0, or 3 (it
+ * stopped the frame). */
+static int hand_rows(const frame_ctx *fc, const unsigned char *levels, size_t stride, int y0,
+                     int y1, double *ms)
 {
     const render_levels *lv = fc->levels;
     double t0 = clk_ms();
     int stop = lv->rows(lv->rows_ctx, &lv->fmt, fc->out->width, fc->out->height, y0, y1 - y0,
-                        bb->lv, 4 * (size_t)fc->out->width);
-    bb->ms_rows += clk_ms() - t0;
+                        levels, stride);
+    *ms += clk_ms() - t0;
     return stop ? 3 : 0;
 }
 
-/* Renders band b: clears bb, fills it with every span of the band and
- * resolves it into the band's output rows. Reads only fc. Returns 0, 1
- * (out of memory) or 3 (the consumer of levels stopped the frame). */
-static int render_band(const frame_ctx *fc, int b, band_buf *bb)
+/* Resolves band rows y0 .. y1 of bb into the output rows: all of them
+ * the first time the band is filled, afterwards (a frame made in parts)
+ * the levels of the samples the part wrote. */
+static void resolve_band(const frame_ctx *fc, const band_buf *bb, int y0, int y1)
 {
-    int y0 = b * fc->out_rows, y1 = y0 + fc->out_rows, x, y;
-    double t0 = clk_ms();
-    shade_band sb;
-    if (y1 > fc->out->height) y1 = fc->out->height;
-    band_clear(fc, bb, (size_t)(y1 - y0) * (size_t)fc->n * (size_t)fc->setup.width);
-    sb.surfs = fc->geo->surfs;
-    sb.env = &fc->env;
-    sb.cam = &fc->cam;
-    sb.view = fc->view;
-    sb.width = fc->setup.width;
-    sb.y0 = y0 * fc->n;
-    sb.rgba = bb->rgba;
-    sb.depth = bb->depth;
-    sb.normal = fc->out->normal ? bb->normal : NULL;
-    sb.probe = fc->probe && fc->probe->y >= sb.y0 && fc->probe->y < y1 * fc->n ? fc->probe : NULL;
-    sb.spans = sb.pixels = 0;
-    if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return 1;
+    int x, y;
     for (y = y0; y < y1; y++) {
         float *dst = fc->levels ? bb->row : fc->out->rgba + 4 * (size_t)y * (size_t)fc->out->width;
+        if (!bb->fresh) {
+            levels_written(fc, bb, y - y0, y);
+            continue;
+        }
         if (fc->n == 1 && !fc->out->depth && !fc->out->normal)
             resolve_row_1(fc, bb, y - y0, dst);
         else
@@ -197,10 +233,46 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
         if (fc->levels)
             img_levels_row(dst, fc->out->width, &fc->levels->fmt, levels_row(fc, bb, y, y0));
     }
+}
+
+/* Renders band b: clears bb (the first time, in a frame made in parts;
+ * afterwards marks it unwritten), fills it with every span of the band
+ * and resolves it into the band's output rows. Reads only fc, and of a
+ * frame in parts writes the band's depth and filled mark. Returns 0, 1
+ * (out of memory) or 3 (the consumer of levels stopped the frame). */
+static int render_band(const frame_ctx *fc, int b, band_buf *bb)
+{
+    int y0 = b * fc->out_rows, y1 = y0 + fc->out_rows;
+    size_t count;
+    double t0 = clk_ms();
+    float *depth = fc->depth ? fc->depth + (size_t)y0 * (size_t)fc->setup.width : bb->depth;
+    shade_band sb;
+    if (y1 > fc->out->height) y1 = fc->out->height;
+    count = (size_t)(y1 - y0) * (size_t)fc->n * (size_t)fc->setup.width;
+    bb->fresh = !fc->filled || !fc->filled[b];
+    if (!bb->fresh && ras_band_empty(fc->table, b)) return 0;
+    if (bb->fresh) band_clear(fc, bb, depth, count);
+    else band_unwritten(bb, count);
+    if (fc->filled) fc->filled[b] = 1;
+    sb.surfs = fc->geo->surfs;
+    sb.env = &fc->env;
+    sb.cam = &fc->cam;
+    sb.view = fc->view;
+    sb.width = fc->setup.width;
+    sb.y0 = y0 * fc->n;
+    sb.rgba = bb->rgba;
+    sb.depth = depth;
+    sb.normal = fc->out->normal ? bb->normal : NULL;
+    sb.probe = fc->probe && fc->probe->y >= sb.y0 && fc->probe->y < y1 * fc->n ? fc->probe : NULL;
+    sb.spans = sb.pixels = 0;
+    if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return 1;
+    resolve_band(fc, bb, y0, y1);
     bb->spans += sb.spans;
     bb->pixels += sb.pixels;
     bb->ms += clk_ms() - t0;
-    return fc->levels && fc->levels->rows ? hand_rows(fc, bb, y0, y1) : 0;
+    return fc->levels && fc->levels->rows && !fc->depth
+               ? hand_rows(fc, bb->lv, 4 * (size_t)fc->out->width, y0, y1, &bb->ms_rows)
+               : 0;
 }
 
 /* Samples per pixel along each axis. */
@@ -209,16 +281,22 @@ static int samples_of(const render_settings *r)
     return r->samples < 1 ? 1 : r->samples > LIM_SAMPLES_MAX ? LIM_SAMPLES_MAX : r->samples;
 }
 
-/* Camera, lights, geometry and edge table of frame f for an image out
- * already allocated. The probe, when there is one, needs every polygon's
- * origin and Gouraud's normal, which only adds attributes: no pixel
- * changes. Returns 0, or -1 (out of memory). */
-static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
+/* Whether fc's frame is made in parts (PART_FACES). */
+static bool in_parts(const frame_ctx *fc)
+{
+    size_t faces;
+    double whole = geo_whole_bytes(fc->f, &fc->setup, &faces);
+    return fc->levels && fc->n == 1 && fc->view == SL_VIEW_LIT && faces > PART_FACES &&
+           whole > PART_GAIN * sizeof(float) * (double)fc->setup.width * fc->setup.height;
+}
+
+/* Camera, lights and geometry setup of frame f for the image out, and
+ * whether it is made in parts (*parts). The probe, when there is one,
+ * needs every polygon's origin and Gouraud's normal, which only adds
+ * attributes: no pixel changes. */
+static void frame_plan(frame_ctx *fc, const scn_frame *f, img *out, bool *parts)
 {
     const render_settings *r = &f->render;
-    ras_input in;
-    double t0;
-    int failed;
     fc->f = f;
     fc->out = out;
     fc->n = samples_of(r);
@@ -237,7 +315,36 @@ static int frame_setup(frame_ctx *fc, const scn_frame *f, img *out)
     fc->setup.perspective_correct = r->perspective_correct;
     fc->setup.want_normal = (r->aovs & AOV_NORMAL) != 0 || fc->view == SL_VIEW_NORMAL || fc->probe;
     fc->setup.want_origin = fc->probe != NULL;
-    if (geo_rebuild(fc->geo, f, &fc->setup)) return -1;
+    *parts = in_parts(fc);
+}
+
+/* The bands of fc's frame. */
+static int frame_bands(const frame_ctx *fc)
+{
+    int rows = fc->out_rows * fc->n;
+    return (fc->setup.height + rows - 1) / rows;
+}
+
+/* The geometry and edge table of fc's frame for an image already
+ * allocated: whole, or, in parts, the frame's depth and filled marks
+ * with the first part still to be made. Returns 0, or -1 (out of
+ * memory). */
+static int frame_setup(frame_ctx *fc, bool parts)
+{
+    size_t samples = (size_t)fc->setup.width * (size_t)fc->setup.height;
+    ras_input in;
+    double t0;
+    int failed;
+    if (parts) {
+        fc->depth = mem_malloc(samples * sizeof *fc->depth);
+        fc->filled = mem_calloc((size_t)frame_bands(fc), 1);
+        if (!fc->depth || !fc->filled) return -1;
+        pages_advise_large(fc->depth, samples * sizeof *fc->depth);
+        geo_begin(fc->geo, fc->f, &fc->setup, PART_FACES);
+        return 0;
+    }
+    if (geo_rebuild(fc->geo, fc->f, &fc->setup)) return -1;
+    fc->polys = (long long)fc->geo->npolys;
     in = geo_raster_input(fc->geo, &fc->setup, fc->out_rows * fc->n);
     t0 = clk_ms();
     failed = ras_table_rebuild(fc->table, &in);
@@ -252,6 +359,9 @@ typedef struct band_pool {
     void *band_ctx;
     int bands_done;
     band_buf *kept;         /* buffers kept across frames, for one worker */
+    int kept_taken;
+    band_buf *spare;        /* nspare more kept across the parts of a frame */
+    int nspare, spare_taken;
     const sl_cancel *cancel;
     pthread_mutex_t lock;   /* guards next, the totals and failed */
     int next;
@@ -272,18 +382,19 @@ static int pool_take(band_pool *p)
     return b;
 }
 
-/* Counts a band filled and tells the caller, one call at a time. */
-static void band_finished(band_pool *p)
+/* Counts a band filled for the first time and tells the caller, one call
+ * at a time. */
+static void band_finished(band_pool *p, const band_buf *bb)
 {
-    if (!p->band_done) return;
+    if (!p->band_done || !bb->fresh) return;
     pthread_mutex_lock(&p->lock);
     p->bands_done++;
-    p->band_done(p->band_ctx, p->bands_done, p->fc->table->nbands);
+    p->band_done(p->band_ctx, p->bands_done, frame_bands(p->fc));
     pthread_mutex_unlock(&p->lock);
 }
 
-/* A band filler: the kept buffers when it is the first to ask, else its
- * own; bands from the pool until none is left. */
+/* A band filler: the kept buffers when it is the first to ask, else a
+ * spare or its own; bands from the pool until none is left. */
 static void *band_worker(void *arg)
 {
     band_pool *p = arg;
@@ -291,12 +402,13 @@ static void *band_worker(void *arg)
     int b, failed;
     memset(&own, 0, sizeof own);
     pthread_mutex_lock(&p->lock);
-    bb = p->kept ? p->kept : &own;
-    p->kept = NULL;
+    if (p->kept && !p->kept_taken) bb = p->kept;
+    else bb = p->spare_taken < p->nspare ? &p->spare[p->spare_taken++] : &own;
+    p->kept_taken = 1;
     pthread_mutex_unlock(&p->lock);
     failed = band_reserve(bb, p->fc) ? 1 : 0;
     while (!failed && (b = pool_take(p)) >= 0)
-        if (!(failed = render_band(p->fc, b, bb))) band_finished(p);
+        if (!(failed = render_band(p->fc, b, bb))) band_finished(p, bb);
     pthread_mutex_lock(&p->lock);
     if (failed) p->failed = failed;
     p->spans += bb->spans;
@@ -308,16 +420,71 @@ static void *band_worker(void *arg)
     return NULL;
 }
 
-/* Fills every band on up to threads threads, the calling one among them.
- * Returns 0, 1 (out of memory), 2 (cancelled) or 3 (stopped by rows). */
+/* Fills every band of fc's edge table on up to threads threads, the
+ * calling one among them. Returns 0, 1 (out of memory), 2 (cancelled) or
+ * 3 (stopped by rows). */
 static int fill_bands(const frame_ctx *fc, int threads, band_pool *p)
 {
     if (threads > fc->table->nbands) threads = fc->table->nbands;
     if (pthread_mutex_init(&p->lock, NULL)) return 1;
     p->fc = fc;
+    p->next = 0;
+    p->kept_taken = p->spare_taken = 0;
     pool_run(threads, band_worker, p);
     pthread_mutex_destroy(&p->lock);
     return p->failed;
+}
+
+/* Fills the edge table of fc's geometry as it is, and its bands. */
+static int fill_table(frame_ctx *fc, int threads, band_pool *p)
+{
+    ras_input in = geo_raster_input(fc->geo, &fc->setup, fc->out_rows * fc->n);
+    double t0 = clk_ms();
+    int failed = ras_table_rebuild(fc->table, &in);
+    fc->ms_table += clk_ms() - t0;
+    return failed ? 1 : fill_bands(fc, threads, p);
+}
+
+/* Makes fc's parts one after another, each filled into the frame before
+ * the next is made, then fills the bands no part reached with the
+ * background; the workers after the first keep their buffers from part
+ * to part. Returns as fill_bands. */
+static int fill_parts(frame_ctx *fc, int threads, band_pool *p)
+{
+    int r = 0, b, failed = 0, nbands = frame_bands(fc);
+    if (threads > 1 && !(p->spare = mem_calloc((size_t)threads - 1, sizeof *p->spare))) return 1;
+    p->nspare = threads > 1 ? threads - 1 : 0;
+    while (!failed && (r = geo_part(fc->geo)) > 0) {
+        fc->polys += (long long)fc->geo->npolys;
+        failed = fill_table(fc, threads, p);
+    }
+    for (b = 0; b < nbands && fc->filled[b]; b++) {}
+    if (!failed && r < 0) failed = 1;
+    if (!failed && b < nbands) {
+        fc->geo->npolys = 0;
+        failed = fill_table(fc, threads, p);
+    }
+    for (b = 0; b < p->nspare; b++) band_free(&p->spare[b]);
+    mem_free(p->spare);
+    p->spare = NULL;
+    p->nspare = 0;
+    return failed;
+}
+
+/* Hands a frame made in parts to the consumer of rows, a band's rows at a
+ * time, from the image's levels, which it then frees. Returns 0, or 3
+ * (the consumer stopped the frame). */
+static int hand_parts(frame_ctx *fc, band_pool *p)
+{
+    img *out = fc->out;
+    int w = out->width, h = out->height, y0, stop = 0;
+    for (y0 = 0; y0 < h && !stop; y0 += fc->out_rows)
+        stop = hand_rows(fc, out->levels + (size_t)y0 * out->stride, out->stride, y0,
+                         y0 + fc->out_rows < h ? y0 + fc->out_rows : h, &p->ms_rows);
+    img_free(out);
+    out->width = w;
+    out->height = h;
+    return stop;
 }
 
 /* The value of pixel i of a view whose samples hold one number each (the
@@ -400,12 +567,13 @@ bool render_levels_ok(const scn_frame *f, const sl_render_options *opt)
 }
 
 /* The image's colour: the floats, or the levels, hinted to large pages
- * (the bands write it row by row: fewer faults). Returns 0, or -1 (out of
- * memory) with out empty. */
-static int frame_image(const scn_frame *f, const render_levels *levels, img *out)
+ * (the bands write it row by row: fewer faults); levels handed over by
+ * rows have none, but for a frame made in parts. Returns 0, or -1 (out
+ * of memory) with out empty. */
+static int frame_image(const scn_frame *f, const render_levels *levels, bool parts, img *out)
 {
     const render_settings *r = &f->render;
-    if (levels && levels->rows) {
+    if (levels && levels->rows && !parts) {
         /* the bands hold the levels, and hand them over */
         memset(out, 0, sizeof *out);
         out->width = r->width;
@@ -413,7 +581,9 @@ static int frame_image(const scn_frame *f, const render_levels *levels, img *out
         return 0;
     }
     if (levels) {
-        if (img_alloc_levels(out, r->width, r->height, levels->buffer, levels->stride)) return -1;
+        if (img_alloc_levels(out, r->width, r->height, levels->rows ? NULL : levels->buffer,
+                             levels->stride))
+            return -1;
         if (!out->lent) pages_advise_large(out->levels, out->stride * (size_t)out->height);
         return 0;
     }
@@ -431,6 +601,7 @@ static int render_in(const scn_frame *f, const sl_render_options *opt, render_sc
     band_pool pool;
     shade_probe probe;
     int failed = 1;
+    bool parts;
     memset(&fc, 0, sizeof fc);
     memset(&pool, 0, sizeof pool);
     fc.geo = &rs->geo;
@@ -446,23 +617,25 @@ static int render_in(const scn_frame *f, const sl_render_options *opt, render_sc
     if (levels && !render_levels_ok(f, opt))
         return err_set(err, NULL, 0, 0, NULL, "this frame cannot be made as 8-bit levels");
     if (afford_frame(f, levels, fc.setup.threads, err)) return -1;
-    if (frame_image(f, levels, out)) goto fail;
     if (opt && opt->probe) {
-        if (probe_aim(opt->probe, &f->render, samples_of(&f->render), &probe, err)) {
-            img_free(out);
-            return -1;
-        }
+        if (probe_aim(opt->probe, &f->render, samples_of(&f->render), &probe, err)) return -1;
         fc.probe = &probe;
     }
-    if (frame_setup(&fc, f, out)) goto fail;
+    frame_plan(&fc, f, out, &parts);
+    if (frame_image(f, levels, parts, out)) goto fail;
+    if (frame_setup(&fc, parts)) goto fail;
+    if (parts) failed = fill_parts(&fc, fc.setup.threads, &pool);
     /* a consumer of rows takes them in order: one band at a time */
-    if ((failed = fill_bands(&fc, levels && levels->rows ? 1 : fc.setup.threads, &pool)))
-        goto fail;
+    else failed = fill_bands(&fc, levels && levels->rows ? 1 : fc.setup.threads, &pool);
+    if (!failed && parts && levels->rows) failed = hand_parts(&fc, &pool);
+    if (failed) goto fail;
+    mem_free(fc.depth);
+    mem_free(fc.filled);
     finish_view(fc.view, out);
     if (fc.probe) probe_report(opt->probe, fc.probe, f, &fc.setup, fc.geo, out);
     if (stats) {
         stats->faces_in = fc.geo->faces_in;
-        stats->polygons_drawn = (long long)fc.geo->npolys;
+        stats->polygons_drawn = fc.polys;
         stats->spans = pool.spans;
         stats->samples = pool.pixels;
         stats->outside = fc.geo->outside;
@@ -477,6 +650,8 @@ static int render_in(const scn_frame *f, const sl_render_options *opt, render_sc
     }
     return 0;
 fail:
+    mem_free(fc.depth);
+    mem_free(fc.filled);
     img_free(out);
     if (failed == 2) return err_set(err, NULL, 0, 0, NULL, "cancelled");
     if (failed == 3) return err_set(err, NULL, 0, 0, NULL, "stopped: its rows could not be taken");
