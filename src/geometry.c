@@ -858,9 +858,9 @@ static void slice_free(geo_slice *sl)
     mem_free(sl);
 }
 
-/* The batch that starts at face f of object i of g's frame: objects
- * [i0, i1) whole, up to GEO_BATCH_VERTS vertices (at least one object)
- * and g->part_faces faces in all; or, when object i has more faces than
+/* The batch that starts at face f of object i of a frame in parts:
+ * objects [i0, i1) whole, up to GEO_BATCH_VERTS vertices (at least one
+ * object) and part_faces faces in all; or, when object i has more faces than
  * a part holds (i1 == i0), its faces [f0, f1) as a slice. What follows
  * it starts at face next_f of object next_i. */
 typedef struct geo_step {
@@ -872,10 +872,10 @@ typedef struct geo_step {
 } geo_step;
 
 /* The slice step of faces from f on of object i (mesh m). */
-static void slice_step(const geo_frame *g, const mesh *m, int i, uint32_t f, geo_step *st)
+static void slice_step(const geo_parts *p, const mesh *m, int i, uint32_t f, geo_step *st)
 {
     uint32_t room = m->nfaces - f;
-    st->f1 = f + (room < g->part_faces ? room : (uint32_t)g->part_faces);
+    st->f1 = f + (room < p->part_faces ? room : (uint32_t)p->part_faces);
     st->n.faces = st->f1 - f;
     st->n.corners = m->face_start[st->f1] - m->face_start[f];
     st->n.verts = st->n.corners < m->nverts ? st->n.corners : m->nverts;
@@ -884,21 +884,21 @@ static void slice_step(const geo_frame *g, const mesh *m, int i, uint32_t f, geo
     st->next_f = st->f1 == m->nfaces ? 0 : st->f1;
 }
 
-/* The step at face f of object i of g's frame (geo_step). */
-static void step_at(const geo_frame *g, int i, uint32_t f, geo_step *st)
+/* The step at face f of object i of p's frame (geo_step). */
+static void step_at(const geo_parts *p, int i, uint32_t f, geo_step *st)
 {
-    const scn_frame *fr = g->f;
+    const scn_frame *fr = p->f;
     memset(st, 0, sizeof *st);
     st->i0 = st->i1 = i;
     st->f0 = f;
-    if (drawn(&fr->objects[i]) && fr->objects[i].mesh->nfaces > g->part_faces) {
-        slice_step(g, fr->objects[i].mesh, i, f, st);
+    if (drawn(&fr->objects[i]) && fr->objects[i].mesh->nfaces > p->part_faces) {
+        slice_step(p, fr->objects[i].mesh, i, f, st);
         return;
     }
     for (; st->i1 < fr->nobjects; st->i1++) {
         const mesh *m = drawn(&fr->objects[st->i1]) ? fr->objects[st->i1].mesh : NULL;
         size_t nv = m ? m->nverts : 0, nf = m ? m->nfaces : 0;
-        if (st->i1 > i && (st->n.verts + nv > GEO_BATCH_VERTS || st->n.faces + nf > g->part_faces))
+        if (st->i1 > i && (st->n.verts + nv > GEO_BATCH_VERTS || st->n.faces + nf > p->part_faces))
             break;
         st->n.verts += nv;
         st->n.faces += nf;
@@ -909,22 +909,22 @@ static void step_at(const geo_frame *g, int i, uint32_t f, geo_step *st)
     st->next_f = 0;
 }
 
-/* Makes g->items the items of step st. Returns their count, or -1 (out
- * of memory). */
-static int step_items(geo_frame *g, const geo_step *st)
+/* Makes g->items the items of step st of p's frame. Returns their
+ * count, or -1 (out of memory). */
+static int step_items(geo_frame *g, const geo_parts *p, const geo_step *st)
 {
     int i, n = st->i1 > st->i0 ? st->i1 - st->i0 : 1;
     void *tmp;
     if (ARR_RESERVE(g->items, g->cap_items, (size_t)n, tmp)) return -1;
     if (st->i1 == st->i0) {
-        if (slice_make(g, &g->f->objects[st->i0], st->f0, st->f1)) return -1;
+        if (slice_make(g, &p->f->objects[st->i0], st->f0, st->f1)) return -1;
         g->items[0].o = &g->slice->o;
         g->items[0].object = (uint32_t)st->i0;
         g->items[0].face0 = st->f0;
         return 1;
     }
     for (i = st->i0; i < st->i1; i++) {
-        g->items[i - st->i0].o = &g->f->objects[i];
+        g->items[i - st->i0].o = &p->f->objects[i];
         g->items[i - st->i0].object = (uint32_t)i;
         g->items[i - st->i0].face0 = 0;
     }
@@ -973,31 +973,33 @@ static void trim_scratch(geo_frame *g)
     if (bytes > GEO_SCRATCH_KEEP) scratch_free(g);
 }
 
-void geo_begin(geo_frame *g, const scn_frame *f, const geo_setup *s, size_t part_faces)
+void geo_begin(geo_parts *p, const scn_frame *f, const geo_setup *s, size_t part_faces)
 {
-    g->nverts = g->nindex = g->npolys = g->nsurfs = 0;
+    p->f = f;
+    p->s = s;
+    p->part_faces = part_faces ? part_faces : 1;
+    p->vstride = frame_vstride(f, s);
+    p->at_object = 0;
+    p->at_face = 0;
+}
+
+void geo_reset_counts(geo_frame *g)
+{
     g->outside = g->clipped = g->culled = 0;
     g->faces_in = 0;
     g->ms_vertices = g->ms_faces = 0;
-    g->f = f;
-    g->s = s;
-    g->part_faces = part_faces ? part_faces : 1;
-    g->at_object = 0;
-    g->at_face = 0;
-    g->vstride = frame_vstride(f, s);
 }
 
-/* The end of the part that starts at g's cursor, into *i and *f, and
- * what it holds, into c. */
-static void part_extent(const geo_frame *g, int *i, uint32_t *f, geo_count *c)
+/* The end of p's next part, into *i and *f, and what it holds, into c. */
+static void part_extent(const geo_parts *p, int *i, uint32_t *f, geo_count *c)
 {
     geo_step st;
     memset(c, 0, sizeof *c);
-    *i = g->at_object;
-    *f = g->at_face;
-    while (*i < g->f->nobjects) {
-        step_at(g, *i, *f, &st);
-        if (c->faces && c->faces + st.n.faces > g->part_faces) break;
+    *i = p->at_object;
+    *f = p->at_face;
+    while (*i < p->f->nobjects) {
+        step_at(p, *i, *f, &st);
+        if (c->faces && c->faces + st.n.faces > p->part_faces) break;
         c->faces += st.n.faces;
         c->corners += st.n.corners;
         c->verts += st.n.verts;
@@ -1007,7 +1009,7 @@ static void part_extent(const geo_frame *g, int *i, uint32_t *f, geo_count *c)
     }
 }
 
-int geo_part(geo_frame *g)
+int geo_part(geo_frame *g, geo_parts *p)
 {
     obj_ctx oc;
     geo_step st;
@@ -1015,23 +1017,24 @@ int geo_part(geo_frame *g)
     int end_i, n;
     uint32_t end_f;
     g->nverts = g->nindex = g->npolys = g->nsurfs = 0;
-    part_extent(g, &end_i, &end_f, &c);
-    if (end_i == g->at_object && end_f == g->at_face) {
+    g->vstride = p->vstride;
+    part_extent(p, &end_i, &end_f, &c);
+    if (end_i == p->at_object && end_f == p->at_face) {
         trim_scratch(g);
         return 0;
     }
     g->faces_in += (long long)c.faces;
     memset(&oc, 0, sizeof oc);
-    oc.s = g->s;
+    oc.s = p->s;
     oc.g = g;
-    oc.half_w = 0.5 * g->s->width;
-    oc.half_h = 0.5 * g->s->height;
+    oc.half_w = 0.5 * p->s->width;
+    oc.half_h = 0.5 * p->s->height;
     if (reserve_part(g, &c)) goto fail;
-    while (g->at_object != end_i || g->at_face != end_f) {
-        step_at(g, g->at_object, g->at_face, &st);
-        if ((n = step_items(g, &st)) < 0 || emit_batch(g, &oc, g->items, n)) goto fail;
-        g->at_object = st.next_i;
-        g->at_face = st.next_f;
+    while (p->at_object != end_i || p->at_face != end_f) {
+        step_at(p, p->at_object, p->at_face, &st);
+        if ((n = step_items(g, p, &st)) < 0 || emit_batch(g, &oc, g->items, n)) goto fail;
+        p->at_object = st.next_i;
+        p->at_face = st.next_f;
     }
     return 1;
 fail:
@@ -1059,8 +1062,10 @@ double geo_whole_bytes(const scn_frame *f, const geo_setup *s, size_t *faces)
 
 int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s)
 {
-    geo_begin(g, f, s, SIZE_MAX);
-    if (geo_part(g) < 0) return -1;
+    geo_parts p;
+    geo_reset_counts(g);
+    geo_begin(&p, f, s, SIZE_MAX);
+    if (geo_part(g, &p) < 0) return -1;
     trim_scratch(g);
     return 0;
 }

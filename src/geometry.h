@@ -78,12 +78,6 @@ typedef struct geo_frame {
     size_t cap_items;
     struct geo_slice *slice;   /* a slice of an object cut into parts, or
                                 * NULL until one is */
-    /* the frame being made (geo_begin) and where its next part starts */
-    const scn_frame *f;
-    const geo_setup *s;
-    size_t part_faces;
-    int at_object;
-    uint32_t at_face;
     long long outside, clipped, culled; /* faces left out, by reason (sl_stats) */
     double ms_vertices, ms_faces; /* the time the two passes took (sl_stats) */
 } geo_frame;
@@ -100,19 +94,32 @@ int geo_build(geo_frame *g, const scn_frame *f, const geo_setup *s);
 int geo_rebuild(geo_frame *g, const scn_frame *f, const geo_setup *s);
 void geo_free(geo_frame *g);
 
-/* The frame made in parts, so that the geometry alive at once is one
- * part's, not the frame's: geo_begin starts frame f (which, with s, must
- * outlive the parts) in g, built before or zeroed; each geo_part then
- * replaces g's polygons and surfaces with the next part's. The parts
- * hold the frame's polygons in the order geo_rebuild makes them, each
- * from faces of at most part_faces in all: whole objects, or slices of
- * an object that has more (its faces in order, with the vertices they
- * use). The counters (faces_in, outside, clipped, culled and the times)
- * add up over the parts. geo_part returns 1 (a part made), 0 (none
- * left; the scratch is trimmed as after geo_rebuild) or -1 (out of
- * memory, or past the 32-bit limits), g then holding no polygons. */
-void geo_begin(geo_frame *g, const scn_frame *f, const geo_setup *s, size_t part_faces);
-int geo_part(geo_frame *g);
+/* A frame made in parts, so that the geometry alive at once is one
+ * part's, not the frame's: the frame, its setup (both must outlive the
+ * parts) and where the next part starts. The parts hold the frame's
+ * polygons in the order geo_rebuild makes them, each from faces of at
+ * most part_faces in all: whole objects, or slices of an object that has
+ * more (its faces in order, with the vertices they use). */
+typedef struct geo_parts {
+    const scn_frame *f;
+    const geo_setup *s;
+    size_t part_faces;
+    size_t vstride;
+    int at_object;
+    uint32_t at_face;
+} geo_parts;
+
+/* Starts p at the first part of frame f. */
+void geo_begin(geo_parts *p, const scn_frame *f, const geo_setup *s, size_t part_faces);
+/* Zeroes g's counters (faces_in, outside, clipped, culled, the times). */
+void geo_reset_counts(geo_frame *g);
+/* Replaces g's polygons and surfaces (g built before or zeroed) with
+ * p's next part, which p then passes; adds to g's counters. Returns 1 (a
+ * part made), 0 (none left; g's scratch trimmed as after geo_rebuild) or
+ * -1 (out of memory, or past the 32-bit limits), g then holding no
+ * polygons. Parts of one p may be made in several geo_frames, one after
+ * another. */
+int geo_part(geo_frame *g, geo_parts *p);
 /* About the most memory geo_rebuild takes for frame f at once, clipping
  * aside: the raster input of every face and the per-vertex scratch of
  * its largest object; its faces into *faces. */

@@ -54,6 +54,8 @@ struct render_scratch {
     geo_frame geo;
     ras_table table;
     band_buf band;  /* the calling thread's, when it fills bands */
+    geo_frame geo2; /* a frame in parts: the part made while geo's fills */
+    ras_table table2;
 };
 
 /* Per-frame data that bands only read, so bands can run on threads. */
@@ -96,7 +98,7 @@ static void band_free(band_buf *bb)
  * of memory) with bb's memory kept. */
 static int band_reserve(band_buf *bb, const frame_ctx *fc)
 {
-    size_t count = (size_t)fc->setup.width * (size_t)fc->table->in.band_rows;
+    size_t count = (size_t)fc->setup.width * (size_t)(fc->out_rows * fc->n);
     void *tmp;
     bb->spans = bb->pixels = 0;
     bb->ms = bb->ms_rows = 0;
@@ -235,12 +237,14 @@ static void resolve_band(const frame_ctx *fc, const band_buf *bb, int y0, int y1
     }
 }
 
-/* Renders band b: clears bb (the first time, in a frame made in parts;
- * afterwards marks it unwritten), fills it with every span of the band
- * and resolves it into the band's output rows. Reads only fc, and of a
+/* Renders band b of table t, whose polygons' surfaces are surfs: clears
+ * bb (the first time, in a frame made in parts; afterwards marks it
+ * unwritten), fills it with every span of the band and resolves it into
+ * the band's output rows. Reads only fc, and of a
  * frame in parts writes the band's depth and filled mark. Returns 0, 1
  * (out of memory) or 3 (the consumer of levels stopped the frame). */
-static int render_band(const frame_ctx *fc, int b, band_buf *bb)
+static int render_band(const frame_ctx *fc, const ras_table *t, const shade_surf *surfs, int b,
+                       band_buf *bb)
 {
     int y0 = b * fc->out_rows, y1 = y0 + fc->out_rows;
     size_t count;
@@ -250,11 +254,11 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     if (y1 > fc->out->height) y1 = fc->out->height;
     count = (size_t)(y1 - y0) * (size_t)fc->n * (size_t)fc->setup.width;
     bb->fresh = !fc->filled || !fc->filled[b];
-    if (!bb->fresh && ras_band_empty(fc->table, b)) return 0;
+    if (!bb->fresh && ras_band_empty(t, b)) return 0;
     if (bb->fresh) band_clear(fc, bb, depth, count);
     else band_unwritten(bb, count);
     if (fc->filled) fc->filled[b] = 1;
-    sb.surfs = fc->geo->surfs;
+    sb.surfs = surfs;
     sb.env = &fc->env;
     sb.cam = &fc->cam;
     sb.view = fc->view;
@@ -265,7 +269,7 @@ static int render_band(const frame_ctx *fc, int b, band_buf *bb)
     sb.normal = fc->out->normal ? bb->normal : NULL;
     sb.probe = fc->probe && fc->probe->y >= sb.y0 && fc->probe->y < y1 * fc->n ? fc->probe : NULL;
     sb.spans = sb.pixels = 0;
-    if (ras_band(fc->table, b, &bb->work, shade_span, &sb)) return 1;
+    if (ras_band(t, b, &bb->work, shade_span, &sb)) return 1;
     resolve_band(fc, bb, y0, y1);
     bb->spans += sb.spans;
     bb->pixels += sb.pixels;
@@ -340,7 +344,6 @@ static int frame_setup(frame_ctx *fc, bool parts)
         fc->filled = mem_calloc((size_t)frame_bands(fc), 1);
         if (!fc->depth || !fc->filled) return -1;
         pages_advise_large(fc->depth, samples * sizeof *fc->depth);
-        geo_begin(fc->geo, fc->f, &fc->setup, PART_FACES);
         return 0;
     }
     if (geo_rebuild(fc->geo, fc->f, &fc->setup)) return -1;
@@ -393,28 +396,43 @@ static void band_finished(band_pool *p, const band_buf *bb)
     pthread_mutex_unlock(&p->lock);
 }
 
-/* A band filler: the kept buffers when it is the first to ask, else a
- * spare or its own; bands from the pool until none is left. */
+/* A band filler's buffers: the kept ones when it is the first to ask,
+ * else a spare or own. Takes p's lock. */
+static band_buf *take_buffers(band_pool *p, band_buf *own)
+{
+    band_buf *bb;
+    pthread_mutex_lock(&p->lock);
+    if (p->kept && !p->kept_taken) bb = p->kept;
+    else bb = p->spare_taken < p->nspare ? &p->spare[p->spare_taken++] : own;
+    p->kept_taken = 1;
+    pthread_mutex_unlock(&p->lock);
+    return bb;
+}
+
+/* Adds a worker's totals to p's; p's lock held. */
+static void add_totals(band_pool *p, const band_buf *bb)
+{
+    p->spans += bb->spans;
+    p->pixels += bb->pixels;
+    p->ms += bb->ms;
+    p->ms_rows += bb->ms_rows;
+}
+
+/* A band filler: bands from the pool until none is left. */
 static void *band_worker(void *arg)
 {
     band_pool *p = arg;
     band_buf own, *bb;
     int b, failed;
     memset(&own, 0, sizeof own);
-    pthread_mutex_lock(&p->lock);
-    if (p->kept && !p->kept_taken) bb = p->kept;
-    else bb = p->spare_taken < p->nspare ? &p->spare[p->spare_taken++] : &own;
-    p->kept_taken = 1;
-    pthread_mutex_unlock(&p->lock);
+    bb = take_buffers(p, &own);
     failed = band_reserve(bb, p->fc) ? 1 : 0;
     while (!failed && (b = pool_take(p)) >= 0)
-        if (!(failed = render_band(p->fc, b, bb))) band_finished(p, bb);
+        if (!(failed = render_band(p->fc, p->fc->table, p->fc->geo->surfs, b, bb)))
+            band_finished(p, bb);
     pthread_mutex_lock(&p->lock);
     if (failed) p->failed = failed;
-    p->spans += bb->spans;
-    p->pixels += bb->pixels;
-    p->ms += bb->ms;
-    p->ms_rows += bb->ms_rows;
+    add_totals(p, bb);
     pthread_mutex_unlock(&p->lock);
     band_free(&own);
     return NULL;
@@ -445,25 +463,156 @@ static int fill_table(frame_ctx *fc, int threads, band_pool *p)
     return failed ? 1 : fill_bands(fc, threads, p);
 }
 
-/* Makes fc's parts one after another, each filled into the frame before
- * the next is made, then fills the bands no part reached with the
- * background; the workers after the first keep their buffers from part
- * to part. Returns as fill_bands. */
-static int fill_parts(frame_ctx *fc, int threads, band_pool *p)
+/* What the other slot of a frame in parts holds (parts_run.state). */
+enum { SLOT_EMPTY, SLOT_MAKING, SLOT_MADE, SLOT_NO_PART };
+
+/* A frame in parts filled on threads: one thread at a time makes the
+ * next part into the slot the bands do not read, on its own (the
+ * geometry's passes on one thread), while the others fill the current
+ * part's bands; the slots swap when every band of the current part is
+ * filled and the next part is made, so each band sees the parts in
+ * order. Guarded by the pool's lock but for the slots' contents, which
+ * the state hands from the maker to the fillers and back. */
+typedef struct parts_run {
+    band_pool *pool;
+    frame_ctx *fc;
+    geo_setup setup;        /* fc's, on one thread */
+    geo_parts parts;        /* touched by the maker alone */
+    geo_frame *geo[2];
+    ras_table *table[2];
+    pthread_cond_t wake;    /* a task ended */
+    int cur;                /* the slot being filled, -1 before the first */
+    int next_band, busy;    /* the current part's next band; bands being filled */
+    int state;              /* of the other slot: SLOT_* */
+} parts_run;
+
+/* Makes the next part into slot k with its edge table: 1, 0 (no part
+ * left) or -1 (out of memory). */
+static int make_part(parts_run *r, int k)
 {
-    int r = 0, b, failed = 0, nbands = frame_bands(fc);
-    if (threads > 1 && !(p->spare = mem_calloc((size_t)threads - 1, sizeof *p->spare))) return 1;
+    frame_ctx *fc = r->fc;
+    ras_input in;
+    double t0;
+    int made = geo_part(r->geo[k], &r->parts);
+    if (made <= 0) return made;
+    in = geo_raster_input(r->geo[k], &fc->setup, fc->out_rows * fc->n);
+    t0 = clk_ms();
+    if (ras_table_rebuild(r->table[k], &in)) return -1;
+    fc->ms_table += clk_ms() - t0;
+    fc->polys += (long long)r->geo[k]->npolys;
+    return 1;
+}
+
+/* One task of a parts worker, the pool's lock held (and let go while
+ * the task runs): a band of the current part, the next part, the swap,
+ * or a wait. Returns 0 when the worker is done. */
+static int parts_task(parts_run *r, band_buf *bb)
+{
+    band_pool *p = r->pool;
+    int idle = r->cur < 0 || r->busy == 0, k = r->cur < 0 ? 0 : 1 - r->cur, b, failed;
+    if (!p->failed && p->cancel && sl_cancel_reason(p->cancel)) p->failed = 2;
+    if (p->failed) return 0;
+    if (r->cur >= 0 && r->next_band < frame_bands(r->fc)) {
+        b = r->next_band++;
+        r->busy++;
+        k = r->cur;
+        pthread_mutex_unlock(&p->lock);
+        failed = render_band(r->fc, r->table[k], r->geo[k]->surfs, b, bb);
+        if (!failed) band_finished(p, bb);
+        pthread_mutex_lock(&p->lock);
+        r->busy--;
+        if (failed) p->failed = failed;
+    } else if (r->state == SLOT_EMPTY) {
+        r->state = SLOT_MAKING;
+        pthread_mutex_unlock(&p->lock);
+        failed = make_part(r, k);
+        pthread_mutex_lock(&p->lock);
+        if (failed < 0) p->failed = 1;
+        r->state = failed > 0 ? SLOT_MADE : SLOT_NO_PART;
+    } else if (idle && r->state == SLOT_MADE) {
+        r->cur = k;
+        r->next_band = 0;
+        r->state = SLOT_EMPTY;
+    } else if (idle && r->state == SLOT_NO_PART) {
+        return 0;
+    } else {
+        pthread_cond_wait(&r->wake, &p->lock);
+        return 1;
+    }
+    pthread_cond_broadcast(&r->wake);
+    return 1;
+}
+
+/* A parts worker: tasks until none is left. */
+static void *parts_worker(void *arg)
+{
+    parts_run *r = arg;
+    band_pool *p = r->pool;
+    band_buf own, *bb;
+    int failed;
+    memset(&own, 0, sizeof own);
+    bb = take_buffers(p, &own);
+    failed = band_reserve(bb, r->fc);
+    pthread_mutex_lock(&p->lock);
+    if (failed) p->failed = 1;
+    while (parts_task(r, bb)) {}
+    add_totals(p, bb);
+    pthread_cond_broadcast(&r->wake);
+    pthread_mutex_unlock(&p->lock);
+    band_free(&own);
+    return NULL;
+}
+
+/* Adds the counters of the geometry from to g's. */
+static void add_counts(geo_frame *g, const geo_frame *from)
+{
+    g->faces_in += from->faces_in;
+    g->outside += from->outside;
+    g->clipped += from->clipped;
+    g->culled += from->culled;
+    g->ms_vertices += from->ms_vertices;
+    g->ms_faces += from->ms_faces;
+}
+
+/* Makes and fills fc's parts in rs's two slots on up to threads threads,
+ * then fills the bands no part reached with the background; the workers
+ * after the first keep their buffers throughout. Returns as fill_bands. */
+static int fill_parts(frame_ctx *fc, render_scratch *rs, int threads, band_pool *p)
+{
+    parts_run r;
+    int b, failed = 1, nbands = frame_bands(fc);
+    memset(&r, 0, sizeof r);
+    r.pool = p;
+    r.fc = fc;
+    r.setup = fc->setup;
+    r.setup.threads = 1;
+    r.geo[0] = &rs->geo;
+    r.geo[1] = &rs->geo2;
+    r.table[0] = &rs->table;
+    r.table[1] = &rs->table2;
+    r.cur = -1;
+    geo_begin(&r.parts, fc->f, &r.setup, PART_FACES);
+    geo_reset_counts(r.geo[0]);
+    geo_reset_counts(r.geo[1]);
     p->nspare = threads > 1 ? threads - 1 : 0;
-    while (!failed && (r = geo_part(fc->geo)) > 0) {
-        fc->polys += (long long)fc->geo->npolys;
-        failed = fill_table(fc, threads, p);
+    if (p->nspare && !(p->spare = mem_calloc((size_t)p->nspare, sizeof *p->spare))) goto done;
+    if (pthread_mutex_init(&p->lock, NULL)) goto done;
+    if (pthread_cond_init(&r.wake, NULL)) {
+        pthread_mutex_destroy(&p->lock);
+        goto done;
     }
+    p->fc = fc;
+    pool_run(threads, parts_worker, &r);
+    pthread_cond_destroy(&r.wake);
+    pthread_mutex_destroy(&p->lock);
+    add_counts(r.geo[0], r.geo[1]);
     for (b = 0; b < nbands && fc->filled[b]; b++) {}
-    if (!failed && r < 0) failed = 1;
+    failed = p->failed;
     if (!failed && b < nbands) {
-        fc->geo->npolys = 0;
+        r.geo[0]->npolys = 0;
         failed = fill_table(fc, threads, p);
     }
+done:
     for (b = 0; b < p->nspare; b++) band_free(&p->spare[b]);
     mem_free(p->spare);
     p->spare = NULL;
@@ -555,6 +704,8 @@ void render_scratch_free(render_scratch *rs)
     if (!rs) return;
     geo_free(&rs->geo);
     ras_table_free(&rs->table);
+    geo_free(&rs->geo2);
+    ras_table_free(&rs->table2);
     band_free(&rs->band);
     mem_free(rs);
 }
@@ -624,7 +775,7 @@ static int render_in(const scn_frame *f, const sl_render_options *opt, render_sc
     frame_plan(&fc, f, out, &parts);
     if (frame_image(f, levels, parts, out)) goto fail;
     if (frame_setup(&fc, parts)) goto fail;
-    if (parts) failed = fill_parts(&fc, fc.setup.threads, &pool);
+    if (parts) failed = fill_parts(&fc, rs, fc.setup.threads, &pool);
     /* a consumer of rows takes them in order: one band at a time */
     else failed = fill_bands(&fc, levels && levels->rows ? 1 : fc.setup.threads, &pool);
     if (!failed && parts && levels->rows) failed = hand_parts(&fc, &pool);
