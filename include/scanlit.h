@@ -184,6 +184,10 @@ typedef struct sl_stats {
     long long outside;        /* behind the camera or beside its view */
     long long clipped;        /* nearer than near or beyond far */
     long long culled;         /* facing the way render.cull removes */
+    long long parts;          /* the parts the frame's geometry was made in:
+                               * 1, or more when its polygons at once would
+                               * take much more memory than a frame-wide
+                               * depth buffer (scanlit(1), --stats) */
     /* Where the frame's time went, in milliseconds of wall clock: on the
      * thread that set the frame up, except fill, summed over the threads
      * that filled its bands (so with threads it can exceed ms). */

@@ -9,6 +9,7 @@
 #include <string.h>
 #include "mem.h"
 #include "mesh.h"
+#include "parts.h"
 #include "render.h"
 #include "shade.h"
 #include "testsuite.h"
@@ -719,9 +720,11 @@ START_TEST(levels_are_the_floats_converted)
 }
 END_TEST
 
-/* What a consumer of rows was given: the rows in order, and when to stop. */
+/* What a consumer of rows of an image of width x height was given: the
+ * rows in order, and when to stop. */
 typedef struct taken {
-    unsigned char rows[70][50 * 4];
+    unsigned char rows[90][120 * 4];
+    int width, height;
     int next, calls, stop_at;
 } taken;
 
@@ -731,10 +734,10 @@ static int take_rows(void *ctx, const img_format *fmt, int width, int height, in
     taken *t = ctx;
     int k;
     ck_assert(fmt->srgb);
-    ck_assert_int_eq(width, 50);
-    ck_assert_int_eq(height, 70);
+    ck_assert_int_eq(width, t->width);
+    ck_assert_int_eq(height, t->height);
     ck_assert_int_eq(y0, t->next);
-    for (k = 0; k < n; k++) memcpy(t->rows[y0 + k], levels + (size_t)k * stride, sizeof t->rows[0]);
+    for (k = 0; k < n; k++) memcpy(t->rows[y0 + k], levels + (size_t)k * stride, 4 * (size_t)width);
     t->next += n;
     return ++t->calls == t->stop_at;
 }
@@ -758,6 +761,8 @@ START_TEST(levels_go_to_a_consumer_band_by_band_in_order)
     lv.rows = take_rows;
     lv.rows_ctx = &t;
     memset(&t, 0, sizeof t);
+    t.width = 50;
+    t.height = 70;
     ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), 0);
     ck_assert_ptr_null(im.levels);
     ck_assert_ptr_null(im.rgba);
@@ -766,12 +771,177 @@ START_TEST(levels_go_to_a_consumer_band_by_band_in_order)
     for (y = 0; y < 70; y++)
         ck_assert(memcmp(t.rows[y], whole.levels + (size_t)y * whole.stride, 200) == 0);
     memset(&t, 0, sizeof t);
+    t.width = 50;
+    t.height = 70;
     t.stop_at = 2;
     ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), -1);
     ck_assert_int_eq(t.calls, 2);
     ck_assert_msg(strstr(e.message, "stopped"), "%s", e.message);
     img_free(&whole);
     img_free(&im);
+    fx_free(&x);
+}
+END_TEST
+
+/* A 120 x 90 frame of more faces than a part holds, whose polygons at
+ * once would take far more memory than its depth: a two-sided Gouraud
+ * sphere of 20,000 faces cut by the near plane (sliced in two), a
+ * flat-shaded one without normals and a Phong one, lit. */
+static void fx_parts_scene(fixture *x)
+{
+    mesh *a, *b, *c;
+    fx_init(x);
+    x->f.render.width = 120;
+    x->f.render.height = 90;
+    x->f.render.cull = CULL_NONE;
+    fx_shiny_under_white(x);
+    x->mat[1].two_sided = true;
+    a = &x->mesh[x->nmesh++];
+    ck_assert_int_eq(mesh_sphere(a, 1, 200, 100), 0);
+    b = &x->mesh[x->nmesh++];
+    ck_assert_int_eq(mesh_sphere(b, 1, 64, 40), 0);
+    mem_free(b->nrm);
+    b->nrm = NULL;
+    c = &x->mesh[x->nmesh++];
+    ck_assert_int_eq(mesh_sphere(c, 0.5f, 24, 12), 0);
+    fx_object(x, a, 1, SHADE_GOURAUD);
+    x->obj[0].model = m4_translate(v3(-0.5f, 0, -1.0f));
+    fx_object(x, b, 1, SHADE_GOURAUD);
+    x->obj[1].model = m4_translate(v3(1.5f, 0, -4));
+    fx_object(x, c, 1, SHADE_PHONG);
+    x->obj[2].model = m4_translate(v3(0.3f, -0.6f, -2.5f));
+    for (int i = 0; i < 3; i++) x->obj[i].normal = m4_normal_matrix(&x->obj[i].model);
+    ck_assert_uint_gt(a->nfaces, PARTS_FACES);
+    ck_assert_uint_lt(a->nfaces, 2 * PARTS_FACES);
+}
+
+/* Checks that levels (stride bytes a row) are those of x's float image,
+ * and that the counts of st are x's (but for the samples shaded: which
+ * fragments pass the depth test on the way to the same pixels depends on
+ * the order the bands take the polygons in, part by part). */
+static void assert_levels_of_floats(const fixture *x, const img_format *fmt,
+                                    const unsigned char *levels, size_t stride, const sl_stats *st)
+{
+    unsigned char want[120 * 4];
+    int y, w = x->im.width;
+    for (y = 0; y < x->im.height; y++) {
+        img_levels_row(px(x, 0, y), w, fmt, want);
+        ck_assert_msg(memcmp(levels + (size_t)y * stride, want, 4 * (size_t)w) == 0, "row %d", y);
+    }
+    ck_assert_int_eq(st->faces_in, x->st.faces_in);
+    ck_assert_int_eq(st->polygons_drawn, x->st.polygons_drawn);
+    ck_assert_int_eq(st->clipped, x->st.clipped);
+    ck_assert_int_eq(st->culled, x->st.culled);
+    ck_assert_int_eq(st->outside, x->st.outside);
+}
+
+START_TEST(frame_in_parts_gives_the_levels_of_the_floats)
+{
+    /* As levels the frame is made in parts, on 1 and on 3 threads, into
+     * its own buffer and handed to a consumer of rows: the same bytes as
+     * the float image (made whole) converted, and the same counts. */
+    static taken t;
+    render_levels lv;
+    fixture x;
+    sl_stats st;
+    sl_error e;
+    img im;
+    int threads;
+    fx_parts_scene(&x);
+    fx_render(&x);
+    ck_assert_int_eq(x.st.parts, 1);
+    ck_assert_int_gt(count_covered(&x), 4000);
+    ck_assert_int_gt(x.st.clipped, 0);
+    memset(&lv, 0, sizeof lv);
+    lv.fmt.srgb = true;
+    lv.fmt.png_bits = 8;
+    for (threads = 1; threads <= 3; threads += 2) {
+        sl_render_options opt = {.threads = threads};
+        lv.rows = NULL;
+        ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, &st, &e), 0);
+        ck_assert_int_eq(st.parts, 2);
+        assert_levels_of_floats(&x, &lv.fmt, im.levels, im.stride, &st);
+        img_free(&im);
+        lv.rows = take_rows;
+        lv.rows_ctx = &t;
+        memset(&t, 0, sizeof t);
+        t.width = 120;
+        t.height = 90;
+        ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, &st, &e), 0);
+        ck_assert_ptr_null(im.levels);
+        ck_assert_int_eq(t.next, 90);
+        assert_levels_of_floats(&x, &lv.fmt, &t.rows[0][0], sizeof t.rows[0], &st);
+    }
+    fx_free(&x);
+}
+END_TEST
+
+START_TEST(parts_take_polygons_at_one_depth_in_their_order)
+{
+    /* Two equal squares, red then green, at one depth, with a sphere of
+     * 16,383 faces between them far behind: the first part holds the red
+     * square and the sphere, the second the green one. Made whole the
+     * square drawn first keeps the samples (the depth test is less); in
+     * parts too, the bands taking the parts in order. */
+    sl_render_options opt = {.threads = 3};
+    render_levels lv;
+    fixture x;
+    sl_stats st;
+    sl_error e;
+    img im;
+    mesh *ball;
+    fx_init(&x);
+    x.f.render.width = x.f.render.height = 64;
+    x.mat[2].emission = v3(1, 0, 0);
+    x.mat[3].emission = v3(0, 1, 0);
+    fx_object(&x, fx_square(&x, 0, 0, 0.5f, -2), 2, SHADE_FLAT);
+    ball = &x.mesh[x.nmesh++];
+    ck_assert_int_eq(mesh_sphere(ball, 1, 127, 129), 0);
+    ck_assert_uint_eq(ball->nfaces + 1, PARTS_FACES);
+    fx_object(&x, ball, 0, SHADE_GOURAUD);
+    x.obj[1].model = m4_translate(v3(0, 0, -20));
+    x.obj[1].normal = m4_normal_matrix(&x.obj[1].model);
+    fx_object(&x, fx_square(&x, 0, 0, 0.5f, -2), 3, SHADE_FLAT);
+    fx_render(&x);
+    assert_rgb(px(&x, 32, 32), v3(1, 0, 0));
+    memset(&lv, 0, sizeof lv);
+    lv.fmt.png_bits = 8;
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, &st, &e), 0);
+    ck_assert_int_eq(st.parts, 2);
+    assert_levels_of_floats(&x, &lv.fmt, im.levels, im.stride, &st);
+    img_free(&im);
+    fx_free(&x);
+}
+END_TEST
+
+START_TEST(frame_in_parts_stops_when_cancelled_or_its_rows_are_refused)
+{
+    static taken t;
+    sl_cancel stop = {0};
+    sl_render_options opt = {.threads = 2, .cancel = &stop};
+    render_levels lv;
+    fixture x;
+    sl_error e;
+    img im;
+    fx_parts_scene(&x);
+    memset(&lv, 0, sizeof lv);
+    lv.fmt.png_bits = 8;
+    lv.fmt.srgb = true;
+    sl_cancel_request(&stop, 1);
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), -1);
+    ck_assert_str_eq(e.message, "cancelled");
+    ck_assert_ptr_null(im.levels);
+    opt.cancel = NULL;
+    lv.rows = take_rows;
+    lv.rows_ctx = &t;
+    memset(&t, 0, sizeof t);
+    t.width = 120;
+    t.height = 90;
+    t.stop_at = 2;
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), -1);
+    ck_assert_int_eq(t.calls, 2);
+    ck_assert_msg(strstr(e.message, "stopped"), "%s", e.message);
+    ck_assert_ptr_null(im.levels);
     fx_free(&x);
 }
 END_TEST
@@ -923,6 +1093,12 @@ int main(void)
     ts_add(s, "levels_are_the_floats_converted", levels_are_the_floats_converted, 0);
     ts_add(s, "levels_go_to_a_consumer_band_by_band_in_order",
            levels_go_to_a_consumer_band_by_band_in_order, 0);
+    ts_add(s, "frame_in_parts_gives_the_levels_of_the_floats",
+           frame_in_parts_gives_the_levels_of_the_floats, 0);
+    ts_add(s, "parts_take_polygons_at_one_depth_in_their_order",
+           parts_take_polygons_at_one_depth_in_their_order, 0);
+    ts_add(s, "frame_in_parts_stops_when_cancelled_or_its_rows_are_refused",
+           frame_in_parts_stops_when_cancelled_or_its_rows_are_refused, 0);
     ts_add(s, "levels_are_refused_where_the_floats_are_needed",
            levels_are_refused_where_the_floats_are_needed, 0);
     ts_add(s, "cancel", cancel_flag_stops_the_frame, 0);

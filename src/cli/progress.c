@@ -92,16 +92,16 @@ void prog_band(prog *g, size_t index, int done, int total)
 }
 
 /* The --stats figures of st, the phases' milliseconds last, into s (n
- * bytes: eleven numbers of at most a few dozen characters each fit in
+ * bytes: twelve numbers of at most a few dozen characters each fit in
  * STATS_TEXT_MAX). */
 #define STATS_TEXT_MAX 640
 static void stats_text(char *s, size_t n, const sl_stats *st)
 {
     snprintf(s, n, "faces %lld, polygons drawn %lld, spans %lld, samples shaded %lld, "
-                    "%.1f ms (evaluate %.1f, vertices %.1f, faces %.1f, table %.1f, "
-                    "fill %.1f, write %.1f)", st->faces_in, st->polygons_drawn, st->spans,
-                    st->samples, st->ms, st->ms_evaluate, st->ms_vertices, st->ms_faces,
-                    st->ms_table, st->ms_fill, st->ms_write);
+                    "parts %lld, %.1f ms (evaluate %.1f, vertices %.1f, faces %.1f, "
+                    "table %.1f, fill %.1f, write %.1f)", st->faces_in, st->polygons_drawn,
+                    st->spans, st->samples, st->parts, st->ms, st->ms_evaluate, st->ms_vertices,
+                    st->ms_faces, st->ms_table, st->ms_fill, st->ms_write);
 }
 
 /* The --stats line of a rendered frame, malloc'd (NULL: out of memory). */
@@ -137,6 +137,7 @@ static void add_stats(prog *g, size_t index, const char *output, const sl_stats 
         g->sum.polygons_drawn += st->polygons_drawn;
         g->sum.spans += st->spans;
         g->sum.samples += st->samples;
+        g->sum.parts += st->parts;
         g->sum.ms += st->ms;
         g->sum.ms_evaluate += st->ms_evaluate;
         g->sum.ms_vertices += st->ms_vertices;
