@@ -70,7 +70,7 @@ static int cmp_double(const void *a, const void *b)
 static size_t mesh_bytes(const mesh *m)
 {
     size_t v = sizeof(vec3) + (m->nrm ? sizeof(vec3) : 0) + (m->uv ? sizeof(vec2) : 0);
-    return m->nverts * v + (m->nfaces + 1 + (size_t)m->face_start[m->nfaces]) * sizeof(uint32_t);
+    return m->nverts * v + (m->nfaces + 1 + (size_t)mesh_first(m, m->nfaces)) * sizeof(uint32_t);
 }
 
 static long max_rss_kb(void)

@@ -477,12 +477,13 @@ static void classify_range(obj_ctx *oc, uint32_t lo, uint32_t hi)
 {
     /* locals, which the stores of the codes (bytes, which may alias
      * anything) cannot change */
-    const uint32_t *start = oc->o->mesh->face_start, *index = oc->o->mesh->index;
+    const mesh *m = oc->o->mesh;
+    const uint32_t *index = m->index;
     const uint64_t *hot = oc->hot;
     uint8_t *fcode = oc->fcode;
-    uint32_t f, a = start[lo], b;
+    uint32_t f, a = mesh_first(m, lo), b;
     for (f = lo; f < hi; f++, a = b) {
-        b = start[f + 1];
+        b = mesh_first(m, f + 1);
         fcode[f] = (uint8_t)classify_face(oc, hot, index + a, b - a);
     }
 }
@@ -504,7 +505,8 @@ static uint32_t next_face(const uint8_t *fcode, uint32_t f, uint32_t n)
  * are drawn in, for light_range. */
 static void mark_needed(obj_ctx *oc)
 {
-    const uint32_t *start = oc->o->mesh->face_start, *index = oc->o->mesh->index;
+    const mesh *m = oc->o->mesh;
+    const uint32_t *index = m->index;
     const uint8_t *fcode = oc->fcode;
     uint64_t *hot = oc->hot;
     uint32_t f, i, n = oc->o->mesh->nfaces;
@@ -512,8 +514,8 @@ static void mark_needed(obj_ctx *oc)
         unsigned code = fcode[f];
         if (code & FACE_DRAW) {
             uint64_t bit = (uint64_t)1 << (XF_KEY_NEED + variant(oc, (code & FACE_FLIP) != 0));
-            uint32_t end = start[f + 1];
-            for (i = start[f]; i < end; i++) hot[index[i]] |= bit;
+            uint32_t end = mesh_first(m, f + 1);
+            for (i = mesh_first(m, f); i < end; i++) hot[index[i]] |= bit;
         }
     }
 }
@@ -592,8 +594,8 @@ static int emit_face(geo_frame *g, obj_ctx *oc, uint32_t f)
         else g->culled++;
         return 0;
     }
-    idx = m->index + m->face_start[f];
-    n = m->face_start[f + 1] - m->face_start[f];
+    idx = m->index + mesh_first(m, f);
+    n = mesh_first(m, f + 1) - mesh_first(m, f);
     nrm = cen = v3(0, 0, 0);
     oc->origin.face = oc->face0 + f;
     flip = (code & FACE_FLIP) != 0;
@@ -803,7 +805,7 @@ static void corner_span(const uint32_t *idx, uint32_t nc, uint32_t *lo, uint32_t
 static int slice_make(geo_frame *g, const scn_object *o, uint32_t f0, uint32_t f1)
 {
     const mesh *m = o->mesh;
-    uint32_t c0 = m->face_start[f0], nc = m->face_start[f1] - c0, nv = 0, c, k, lo, hi;
+    uint32_t c0 = mesh_first(m, f0), nc = mesh_first(m, f1) - c0, nv = 0, c, k, lo, hi;
     size_t most = nc < m->nverts ? nc : m->nverts;
     geo_slice *sl = g->slice;
     void *tmp;
@@ -814,7 +816,7 @@ static int slice_make(geo_frame *g, const scn_object *o, uint32_t f0, uint32_t f
         ARR_RESERVE(sl->pos, sl->cap_pos, most, tmp) ||
         (m->nrm && ARR_RESERVE(sl->nrm, sl->cap_nrm, most, tmp)) ||
         (m->uv && ARR_RESERVE(sl->uv, sl->cap_uv, most, tmp)) ||
-        ARR_RESERVE(sl->start, sl->cap_start, (size_t)(f1 - f0) + 1, tmp) ||
+        (m->face_start && ARR_RESERVE(sl->start, sl->cap_start, (size_t)(f1 - f0) + 1, tmp)) ||
         ARR_RESERVE(sl->index, sl->cap_index, nc, tmp))
         return -1;
     memset(sl->map, 0, (size_t)(hi - lo) * sizeof *sl->map);
@@ -826,7 +828,7 @@ static int slice_make(geo_frame *g, const scn_object *o, uint32_t f0, uint32_t f
         }
         sl->index[c] = sl->map[vi - lo] - 1;
     }
-    for (k = 0; k <= f1 - f0; k++) sl->start[k] = m->face_start[f0 + k] - c0;
+    for (k = 0; m->face_start && k <= f1 - f0; k++) sl->start[k] = m->face_start[f0 + k] - c0;
     for (k = 0; k < nv; k++) {
         uint32_t vi = sl->from[k];
         sl->pos[k] = m->pos[vi];
@@ -838,7 +840,7 @@ static int slice_make(geo_frame *g, const scn_object *o, uint32_t f0, uint32_t f
     sl->m.nrm = m->nrm ? sl->nrm : NULL;
     sl->m.uv = m->uv ? sl->uv : NULL;
     sl->m.nfaces = f1 - f0;
-    sl->m.face_start = sl->start;
+    sl->m.face_start = m->face_start ? sl->start : NULL;
     sl->m.index = sl->index;
     sl->o = *o;
     sl->o.mesh = &sl->m;
@@ -877,7 +879,7 @@ static void slice_step(const geo_parts *p, const mesh *m, int i, uint32_t f, geo
     uint32_t room = m->nfaces - f;
     st->f1 = f + (room < p->part_faces ? room : (uint32_t)p->part_faces);
     st->n.faces = st->f1 - f;
-    st->n.corners = m->face_start[st->f1] - m->face_start[f];
+    st->n.corners = mesh_first(m, st->f1) - mesh_first(m, f);
     st->n.verts = st->n.corners < m->nverts ? st->n.corners : m->nverts;
     st->n.objects = 1;
     st->next_i = st->f1 == m->nfaces ? i + 1 : i;
@@ -902,7 +904,7 @@ static void step_at(const geo_parts *p, int i, uint32_t f, geo_step *st)
             break;
         st->n.verts += nv;
         st->n.faces += nf;
-        st->n.corners += m ? m->face_start[m->nfaces] : 0;
+        st->n.corners += m ? mesh_first(m, m->nfaces) : 0;
         st->n.objects++;
     }
     st->next_i = st->i1;
@@ -1053,7 +1055,7 @@ double geo_whole_bytes(const scn_frame *f, const geo_setup *s, size_t *faces)
         const mesh *m = f->objects[i].mesh;
         if (!drawn(&f->objects[i])) continue;
         *faces += m->nfaces;
-        bytes += m->nverts * stride + m->face_start[m->nfaces] * (double)sizeof(uint32_t) +
+        bytes += m->nverts * stride + mesh_first(m, m->nfaces) * (double)sizeof(uint32_t) +
                  m->nfaces * per_face;
         if (m->nverts * per_vert > scratch) scratch = m->nverts * per_vert;
     }

@@ -24,6 +24,16 @@ void mesh_free(mesh *m)
     memset(m, 0, sizeof *m);
 }
 
+void mesh_pack(mesh *m)
+{
+    uint32_t f;
+    if (!m->face_start) return;
+    for (f = 0; f <= m->nfaces; f++)
+        if (m->face_start[f] != 3 * f) return;
+    mem_free(m->face_start);
+    m->face_start = NULL;
+}
+
 /* malloc for n elements; an empty array still gets a block so that NULL
  * always means out of memory. */
 static void *alloc_n(size_t n, size_t size)
@@ -74,10 +84,10 @@ static int finite3(vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a
 int mesh_validate(const mesh *m, const char *file, sl_error *err)
 {
     uint32_t f, v, c;
-    if (m->face_start[0] != 0)
+    if (mesh_first(m, 0) != 0)
         return err_set(err, file, 0, 0, NULL, "face 0 does not start at corner 0");
     for (f = 0; f < m->nfaces; f++) {
-        uint32_t s = m->face_start[f], e = m->face_start[f + 1];
+        uint32_t s = mesh_first(m, f), e = mesh_first(m, f + 1);
         if (e < s || e - s < 3)
             return err_set(err, file, 0, 0, NULL, "face %u: %ld corners (a face needs at least 3)",
                            f, (long)e - (long)s);
@@ -153,8 +163,8 @@ vec3 mesh_newell(const vec3 *pos, const uint32_t *idx, uint32_t n)
 
 vec3 mesh_face_normal(const mesh *m, uint32_t f)
 {
-    return mesh_newell(m->pos, m->index + m->face_start[f],
-                       m->face_start[f + 1] - m->face_start[f]);
+    return mesh_newell(m->pos, m->index + mesh_first(m, f),
+                       mesh_first(m, f + 1) - mesh_first(m, f));
 }
 
 /* Scratch for the crease computation. fn and flen are per face (Newell
@@ -253,7 +263,7 @@ static void sum_normals(const mesh *m, const uint32_t *index, const vec3 *fn, ve
     uint32_t f, c, v;
     memset(nrm, 0, (size_t)nverts * sizeof *nrm);
     for (f = 0; f < m->nfaces; f++)
-        for (c = m->face_start[f]; c < m->face_start[f + 1]; c++)
+        for (c = mesh_first(m, f); c < mesh_first(m, f + 1); c++)
             nrm[index[c]] = v3_add(nrm[index[c]], fn[f]);
     for (v = 0; v < nverts; v++) nrm[v] = v3_norm(nrm[v]);
 }
@@ -263,7 +273,7 @@ static void sum_normals(const mesh *m, const uint32_t *index, const vec3 *fn, ve
  * Returns 0, or -1 (out of memory) with w to be freed by the caller. */
 static int crease_setup(const mesh *m, crease_work *w, int threads)
 {
-    uint32_t nc = m->face_start[m->nfaces], f, c, v, maxdeg = 0;
+    uint32_t nc = mesh_first(m, m->nfaces), f, c, v, maxdeg = 0;
     w->fn = alloc_n(m->nfaces, sizeof *w->fn);
     w->flen = alloc_n(m->nfaces, sizeof *w->flen);
     w->start = mem_calloc((size_t)m->nverts + 1, sizeof *w->start);
@@ -276,7 +286,7 @@ static int crease_setup(const mesh *m, crease_work *w, int threads)
         !w->newindex || face_normals(m, w->fn, w->flen, threads) < 0)
         return -1;
     for (f = 0; f < m->nfaces; f++)
-        for (c = m->face_start[f]; c < m->face_start[f + 1]; c++) w->face[c] = f;
+        for (c = mesh_first(m, f); c < mesh_first(m, f + 1); c++) w->face[c] = f;
     for (c = 0; c < nc; c++) w->start[m->index[c] + 1]++;
     for (v = 0; v < m->nverts; v++) {
         if (w->start[v + 1] > maxdeg) maxdeg = w->start[v + 1];
@@ -329,8 +339,8 @@ static void group_vertex(const mesh *m, crease_work *w, uint32_t v, uint32_t *ex
     uint32_t k = w->start[v + 1] - w->start[v], i, r0 = 0, ngroups = 0;
     for (i = 0; i < k; i++) w->parent[i] = i, w->label[i] = NONE;
     for (i = 0; i < k; i++) {
-        uint32_t c = row[i], f = w->face[c], s = m->face_start[f];
-        uint32_t n = m->face_start[f + 1] - s, at = c - s;
+        uint32_t c = row[i], f = w->face[c], s = mesh_first(m, f);
+        uint32_t n = mesh_first(m, f + 1) - s, at = c - s;
         join_edge(w, row, v, i, m->index[s + (at + n - 1) % n]);
         join_edge(w, row, v, i, m->index[s + (at + 1) % n]);
     }
@@ -352,7 +362,7 @@ static void group_vertex(const mesh *m, crease_work *w, uint32_t v, uint32_t *ex
  * the old count. */
 static int grow_vertices(mesh *m, const crease_work *w, uint32_t n)
 {
-    uint32_t c, nc = m->face_start[m->nfaces];
+    uint32_t c, nc = mesh_first(m, m->nfaces);
     vec3 *pos = mem_realloc(m->pos, (size_t)n * sizeof *pos);
     vec2 *uv;
     if (!pos) return -1;

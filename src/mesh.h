@@ -8,20 +8,31 @@
 #include "scanlit.h"
 #include "vec.h"
 
-/* Face f has the corners index[face_start[f] .. face_start[f+1]-1]; one
- * index per corner, shared by position, normal and uv. nrm and uv are NULL
- * when the mesh has none. A mesh owns all its arrays. */
+/* Face f has the corners index[mesh_first(m, f) .. mesh_first(m, f+1)-1];
+ * one index per corner, shared by position, normal and uv. nrm and uv are
+ * NULL when the mesh has none, face_start when it holds triangles alone
+ * (mesh_pack). A mesh owns all its arrays. */
 typedef struct mesh {
     uint32_t nverts;
     vec3 *pos;
     vec3 *nrm;
     vec2 *uv;
     uint32_t nfaces;
-    uint32_t *face_start; /* nfaces + 1 entries */
+    uint32_t *face_start; /* nfaces + 1 entries, or NULL: face f is 3f.. */
     uint32_t *index;
 } mesh;
 
+/* The first corner of face f (f = nfaces: the number of corners). */
+static inline uint32_t mesh_first(const mesh *m, uint32_t f)
+{
+    return m->face_start ? m->face_start[f] : 3 * f;
+}
+
 void mesh_free(mesh *m);
+
+/* Frees face_start when every face is a triangle, a quarter of such a
+ * mesh's face memory (a million-face mesh file: 4 MB). */
+void mesh_pack(mesh *m);
 
 /* Checks before a mesh file's arrays are made that the memory budget has
  * room for nverts vertices and nfaces faces of ncorners corners, with

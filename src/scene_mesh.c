@@ -374,6 +374,7 @@ static void *load_mesh_file(ast_entry *e)
         scn_free_asset(AST_MESH, m);
         return NULL;
     }
+    mesh_pack(m);
     return m;
 }
 
@@ -425,6 +426,7 @@ static int own_mesh(scn_ctx *c, const cJSON *spec, mesh_params *p, scn_spec *sp)
     mesh *m = mem_calloc(1, sizeof *m), **a;
     int r = !m || (p->kind == MK_PRIM ? build_primitive(p, m) : build_inline(c, spec, p, m));
     if (!r && !m->nrm) r = mesh_compute_normals(m, p->smooth, model->assets.threads);
+    if (!r) mesh_pack(m);
     a = r ? NULL : arr_grow(model->meshes, &model->capmeshes, model->nmeshes + 1, sizeof *a);
     if (!a) {
         if (m && !r) mesh_free(m);

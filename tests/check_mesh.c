@@ -87,8 +87,8 @@ static void load_fails(const char *path, int line, const char *msg)
     if (!strstr(err.message, msg)) ck_abort_msg("%s: message '%s' lacks '%s'", path, err.message, msg);
 }
 
-static uint32_t corners(const mesh *m, uint32_t f) { return m->face_start[f + 1] - m->face_start[f]; }
-static uint32_t corner(const mesh *m, uint32_t f, uint32_t k) { return m->index[m->face_start[f] + k]; }
+static uint32_t corners(const mesh *m, uint32_t f) { return mesh_first(m, f + 1) - mesh_first(m, f); }
+static uint32_t corner(const mesh *m, uint32_t f, uint32_t k) { return m->index[mesh_first(m, f) + k]; }
 
 /* ---- mesh.c ---- */
 
@@ -104,6 +104,30 @@ START_TEST(alloc_sets_counts)
     ck_assert_ptr_null(m.uv);
     mesh_free(&m);
     ck_assert_ptr_null(m.pos);
+}
+END_TEST
+
+START_TEST(pack_drops_face_start_of_triangles_alone)
+{
+    /* Two triangles lose face_start, their corners where they were; a
+     * triangle and a quadrilateral keep it. */
+    static const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    static const uint32_t tri[2] = {3, 3}, mixed[2] = {3, 4};
+    static const uint32_t idx[7] = {0, 1, 2, 0, 2, 3, 1};
+    mesh m;
+    build(&m, 4, p, 2, tri, idx);
+    mesh_pack(&m);
+    ck_assert_ptr_null(m.face_start);
+    ck_assert_uint_eq(corners(&m, 0), 3);
+    ck_assert_uint_eq(corners(&m, 1), 3);
+    ck_assert_uint_eq(corner(&m, 1, 2), 3);
+    ck_assert_uint_eq(mesh_first(&m, m.nfaces), 6);
+    mesh_free(&m);
+    build(&m, 4, p, 2, mixed, idx);
+    mesh_pack(&m);
+    ck_assert_ptr_nonnull(m.face_start);
+    ck_assert_uint_eq(corners(&m, 1), 4);
+    mesh_free(&m);
 }
 END_TEST
 
@@ -1079,6 +1103,7 @@ int main(void)
     add(s, "normals_join_faces_through_neighbours", normals_join_faces_through_neighbours);
     add(s, "normals_ignore_degenerate_faces", normals_ignore_degenerate_faces);
     add(s, "normals_split_keeps_uvs_and_existing_normals", normals_split_keeps_uvs_and_existing_normals);
+    add(s, "pack_drops_face_start_of_triangles_alone", pack_drops_face_start_of_triangles_alone);
     add(s, "sphere_counts_and_orientation", sphere_counts_and_orientation);
     add(s, "icosphere_counts_and_orientation", icosphere_counts_and_orientation);
     add(s, "cube_has_flat_quads", cube_has_flat_quads);
