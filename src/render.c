@@ -20,14 +20,16 @@
 
 /* A frame of one sample a pixel made as 8-bit levels is made in parts
  * when its polygons at once would take more than PART_GAIN times the
- * memory of the frame-wide depth buffer that parts need, and it has more
- * than a part's faces. */
+ * memory of the frame-wide depth buffer that parts need and more than
+ * PART_MIN bytes, and it has more than a part's faces. */
 enum { PART_GAIN = 4 };
+#define PART_MIN (32.0 * 1024 * 1024)
 
 struct render_scratch {
     geo_frame geo[PARTS_SLOTS];  /* the frame's; the slots of its parts */
     ras_table table[PARTS_SLOTS];
     band_buf band;  /* the calling thread's, when it fills bands */
+    double parts_min; /* render_scratch_parts_min */
 };
 
 /* Samples per pixel along each axis. */
@@ -36,20 +38,23 @@ static int samples_of(const render_settings *r)
     return r->samples < 1 ? 1 : r->samples > LIM_SAMPLES_MAX ? LIM_SAMPLES_MAX : r->samples;
 }
 
-/* Whether fc's frame is made in parts (PART_GAIN). */
-static bool in_parts(const frame_ctx *fc)
+/* Whether fc's frame is made in parts (PART_GAIN), at least min bytes
+ * of polygons at once. */
+static bool in_parts(const frame_ctx *fc, double min)
 {
     size_t faces;
     double whole = geo_whole_bytes(fc->f, &fc->setup, &faces);
     return fc->levels && fc->n == 1 && fc->view == SL_VIEW_LIT && faces > PARTS_FACES &&
+           whole > min &&
            whole > PART_GAIN * sizeof(float) * (double)fc->setup.width * fc->setup.height;
 }
 
 /* Camera, lights and geometry setup of frame f for the image out, and
- * whether it is made in parts (*parts). The probe, when there is one,
+ * whether it is made in parts (*parts: in_parts, at least min bytes of
+ * polygons at once). The probe, when there is one,
  * needs every polygon's origin and Gouraud's normal, which only adds
  * attributes: no pixel changes. */
-static void frame_plan(frame_ctx *fc, const scn_frame *f, img *out, bool *parts)
+static void frame_plan(frame_ctx *fc, const scn_frame *f, img *out, double min, bool *parts)
 {
     const render_settings *r = &f->render;
     fc->f = f;
@@ -70,7 +75,7 @@ static void frame_plan(frame_ctx *fc, const scn_frame *f, img *out, bool *parts)
     fc->setup.perspective_correct = r->perspective_correct;
     fc->setup.want_normal = (r->aovs & AOV_NORMAL) != 0 || fc->view == SL_VIEW_NORMAL || fc->probe;
     fc->setup.want_origin = fc->probe != NULL;
-    *parts = in_parts(fc);
+    *parts = in_parts(fc, min);
 }
 
 /* The geometry and edge table of fc's frame for an image already
@@ -160,7 +165,14 @@ static int afford_frame(const scn_frame *f, const render_levels *levels, int thr
 
 render_scratch *render_scratch_new(void)
 {
-    return mem_calloc(1, sizeof(render_scratch));
+    render_scratch *rs = mem_calloc(1, sizeof(render_scratch));
+    if (rs) rs->parts_min = PART_MIN;
+    return rs;
+}
+
+void render_scratch_parts_min(render_scratch *rs, double bytes)
+{
+    rs->parts_min = bytes;
 }
 
 void render_scratch_free(render_scratch *rs)
@@ -250,7 +262,7 @@ static int render_in(const scn_frame *f, const sl_render_options *opt, render_sc
         if (probe_aim(opt->probe, &f->render, samples_of(&f->render), &probe, err)) return -1;
         fc.probe = &probe;
     }
-    frame_plan(&fc, f, out, &parts);
+    frame_plan(&fc, f, out, rs->parts_min, &parts);
     if (frame_image(f, levels, parts, out)) goto fail;
     if (frame_setup(&fc, parts)) goto fail;
     if ((failed = fill_frame(&fc, rs, parts, &pool))) goto fail;

@@ -27,6 +27,11 @@ typedef struct render_scratch render_scratch;
 /* A new, empty scratch; NULL when out of memory. */
 render_scratch *render_scratch_new(void);
 void render_scratch_free(render_scratch *rs);
+/* Frames rendered in rs are made in parts (parts.h) only when their
+ * polygons at once would take more than bytes (render.c's PART_MIN
+ * unless set): a small frame's geometry costs little, and parts cost
+ * time. Tests set it low to make small frames in parts. */
+void render_scratch_parts_min(render_scratch *rs, double bytes);
 
 /* Colour made as 8-bit levels rather than floats: in fmt's encoding
  * (img_levels_row), into buffer (stride bytes a row; the caller's) or,

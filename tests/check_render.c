@@ -815,6 +815,15 @@ static void fx_parts_scene(fixture *x)
     ck_assert_uint_lt(a->nfaces, 2 * PARTS_FACES);
 }
 
+/* A scratch in which any frame that can be is made in parts. */
+static render_scratch *parts_scratch(void)
+{
+    render_scratch *rs = render_scratch_new();
+    ck_assert_ptr_nonnull(rs);
+    render_scratch_parts_min(rs, 0);
+    return rs;
+}
+
 /* Checks that levels (stride bytes a row) are those of x's float image,
  * and that the counts of st are x's (but for the samples shaded: which
  * fragments pass the depth test on the way to the same pixels depends on
@@ -841,6 +850,7 @@ START_TEST(frame_in_parts_gives_the_levels_of_the_floats)
      * its own buffer and handed to a consumer of rows: the same bytes as
      * the float image (made whole) converted, and the same counts. */
     static taken t;
+    render_scratch *rs = parts_scratch();
     render_levels lv;
     fixture x;
     sl_stats st;
@@ -855,10 +865,13 @@ START_TEST(frame_in_parts_gives_the_levels_of_the_floats)
     memset(&lv, 0, sizeof lv);
     lv.fmt.srgb = true;
     lv.fmt.png_bits = 8;
+    ck_assert_int_eq(render_frame_in(&x.f, NULL, NULL, &lv, &im, &st, &e), 0);
+    ck_assert_int_eq(st.parts, 1); /* small: made whole unless asked */
+    img_free(&im);
     for (threads = 1; threads <= 3; threads += 2) {
         sl_render_options opt = {.threads = threads};
         lv.rows = NULL;
-        ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, &st, &e), 0);
+        ck_assert_int_eq(render_frame_in(&x.f, &opt, rs, &lv, &im, &st, &e), 0);
         ck_assert_int_eq(st.parts, 2);
         assert_levels_of_floats(&x, &lv.fmt, im.levels, im.stride, &st);
         img_free(&im);
@@ -867,11 +880,12 @@ START_TEST(frame_in_parts_gives_the_levels_of_the_floats)
         memset(&t, 0, sizeof t);
         t.width = 120;
         t.height = 90;
-        ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, &st, &e), 0);
+        ck_assert_int_eq(render_frame_in(&x.f, &opt, rs, &lv, &im, &st, &e), 0);
         ck_assert_ptr_null(im.levels);
         ck_assert_int_eq(t.next, 90);
         assert_levels_of_floats(&x, &lv.fmt, &t.rows[0][0], sizeof t.rows[0], &st);
     }
+    render_scratch_free(rs);
     fx_free(&x);
 }
 END_TEST
@@ -884,6 +898,7 @@ START_TEST(parts_take_polygons_at_one_depth_in_their_order)
      * square drawn first keeps the samples (the depth test is less); in
      * parts too, the bands taking the parts in order. */
     sl_render_options opt = {.threads = 3};
+    render_scratch *rs = parts_scratch();
     render_levels lv;
     fixture x;
     sl_stats st;
@@ -906,10 +921,11 @@ START_TEST(parts_take_polygons_at_one_depth_in_their_order)
     assert_rgb(px(&x, 32, 32), v3(1, 0, 0));
     memset(&lv, 0, sizeof lv);
     lv.fmt.png_bits = 8;
-    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, &st, &e), 0);
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, rs, &lv, &im, &st, &e), 0);
     ck_assert_int_eq(st.parts, 2);
     assert_levels_of_floats(&x, &lv.fmt, im.levels, im.stride, &st);
     img_free(&im);
+    render_scratch_free(rs);
     fx_free(&x);
 }
 END_TEST
@@ -919,6 +935,7 @@ START_TEST(frame_in_parts_stops_when_cancelled_or_its_rows_are_refused)
     static taken t;
     sl_cancel stop = {0};
     sl_render_options opt = {.threads = 2, .cancel = &stop};
+    render_scratch *rs = parts_scratch();
     render_levels lv;
     fixture x;
     sl_error e;
@@ -928,7 +945,7 @@ START_TEST(frame_in_parts_stops_when_cancelled_or_its_rows_are_refused)
     lv.fmt.png_bits = 8;
     lv.fmt.srgb = true;
     sl_cancel_request(&stop, 1);
-    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), -1);
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, rs, &lv, &im, NULL, &e), -1);
     ck_assert_str_eq(e.message, "cancelled");
     ck_assert_ptr_null(im.levels);
     opt.cancel = NULL;
@@ -938,10 +955,11 @@ START_TEST(frame_in_parts_stops_when_cancelled_or_its_rows_are_refused)
     t.width = 120;
     t.height = 90;
     t.stop_at = 2;
-    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), -1);
+    ck_assert_int_eq(render_frame_in(&x.f, &opt, rs, &lv, &im, NULL, &e), -1);
     ck_assert_int_eq(t.calls, 2);
     ck_assert_msg(strstr(e.message, "stopped"), "%s", e.message);
     ck_assert_ptr_null(im.levels);
+    render_scratch_free(rs);
     fx_free(&x);
 }
 END_TEST
