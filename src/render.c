@@ -18,10 +18,14 @@
 #include "raster.h"
 #include "render.h"
 
-/* A frame of one sample a pixel made as 8-bit levels is made in parts
- * when its polygons at once would take more than PART_GAIN times the
- * memory of the frame-wide depth buffer that parts need and more than
- * PART_MIN bytes, and it has more than a part's faces. */
+/* A frame of one sample a pixel made as 8-bit levels, of more than a
+ * part's faces, is made in parts when its polygons at once would take
+ * more memory than the frame-wide depth buffer that parts need and it
+ * has threads: the parts after the first are made while the bands fill,
+ * not before (and less memory is alive). On one thread that gains
+ * nothing and costs a pass over the bands a part reaches, so there parts
+ * are only for memory: polygons at once of more than PART_GAIN times the
+ * depth buffer and more than PART_MIN bytes. */
 enum { PART_GAIN = 4 };
 #define PART_MIN (32.0 * 1024 * 1024)
 
@@ -38,15 +42,16 @@ static int samples_of(const render_settings *r)
     return r->samples < 1 ? 1 : r->samples > LIM_SAMPLES_MAX ? LIM_SAMPLES_MAX : r->samples;
 }
 
-/* Whether fc's frame is made in parts (PART_GAIN), at least min bytes
- * of polygons at once. */
+/* Whether fc's frame is made in parts (PART_GAIN); on one thread only
+ * with more than min bytes of polygons at once. */
 static bool in_parts(const frame_ctx *fc, double min)
 {
     size_t faces;
     double whole = geo_whole_bytes(fc->f, &fc->setup, &faces);
-    return fc->levels && fc->n == 1 && fc->view == SL_VIEW_LIT && faces > PARTS_FACES &&
-           whole > min &&
-           whole > PART_GAIN * sizeof(float) * (double)fc->setup.width * fc->setup.height;
+    double depth = sizeof(float) * (double)fc->setup.width * fc->setup.height;
+    if (!fc->levels || fc->n != 1 || fc->view != SL_VIEW_LIT || faces <= PARTS_FACES) return false;
+    if (fc->setup.threads > 1 && whole > depth) return true;
+    return whole > min && whole > PART_GAIN * depth;
 }
 
 /* Camera, lights and geometry setup of frame f for the image out, and
