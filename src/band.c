@@ -26,6 +26,7 @@ void band_free(band_buf *bb)
     mem_free(bb->normal);
     mem_free(bb->row);
     mem_free(bb->lv);
+    mem_free(bb->owner);
     ras_work_free(&bb->work);
     memset(bb, 0, sizeof *bb);
 }
@@ -37,6 +38,7 @@ int band_reserve(band_buf *bb, const frame_ctx *fc)
     bb->spans = bb->pixels = 0;
     bb->ms = bb->ms_rows = 0;
     if (ARR_RESERVE(bb->rgba, bb->cap_rgba, 4 * count, tmp) ||
+        ARR_RESERVE(bb->owner, bb->cap_owner, count, tmp) ||
         ARR_RESERVE(bb->depth, bb->cap_depth, count, tmp) ||
         (fc->levels && ARR_RESERVE(bb->row, bb->cap_row, 4 * (size_t)fc->out->width, tmp)) ||
         (fc->levels && fc->levels->rows &&
@@ -46,7 +48,7 @@ int band_reserve(band_buf *bb, const frame_ctx *fc)
 }
 
 /* Clears the first count samples to the background (nothing, for a
- * view) and their depth to infinity. */
+ * view), their depth to infinity, held from no polygon. */
 static void band_clear(const frame_ctx *fc, band_buf *bb, float *depth, size_t count)
 {
     static const float none[4] = {0, 0, 0, 0};
@@ -59,6 +61,7 @@ static void band_clear(const frame_ctx *fc, band_buf *bb, float *depth, size_t c
         p[2] = b;
         p[3] = a;
         depth[i] = INFINITY;
+        bb->owner[i] = 0;
     }
     if (fc->out->normal)
         for (i = 0; i < count; i++) bb->normal[i] = v3(0, 0, 0);
@@ -113,12 +116,15 @@ static unsigned char *levels_row(const frame_ctx *fc, const band_buf *bb, int y,
     return fc->out->levels + (size_t)y * fc->out->stride;
 }
 
-/* Marks the first count samples of bb unwritten, for a part's fill of a
- * band filled before. */
+/* Marks the first count samples of bb unwritten and held from no
+ * polygon of this fill, for a part's fill of a band filled before. */
 static void band_unwritten(band_buf *bb, size_t count)
 {
     size_t i;
-    for (i = 0; i < count; i++) bb->rgba[4 * i + 3] = UNWRITTEN;
+    for (i = 0; i < count; i++) {
+        bb->rgba[4 * i + 3] = UNWRITTEN;
+        bb->owner[i] = 0;
+    }
 }
 
 /* The levels of the samples of band row oy (one a pixel) that the part
@@ -194,6 +200,7 @@ int band_render(const frame_ctx *fc, const ras_table *t, const shade_surf *surfs
     sb.y0 = y0 * fc->n;
     sb.rgba = bb->rgba;
     sb.depth = depth;
+    sb.owner = bb->owner;
     sb.normal = fc->out->normal ? bb->normal : NULL;
     sb.probe = fc->probe && fc->probe->y >= sb.y0 && fc->probe->y < y1 * fc->n ? fc->probe : NULL;
     sb.spans = sb.pixels = 0;

@@ -24,8 +24,9 @@ typedef struct band_buf {
     float *rgba, *depth;
     vec3 *normal;           /* NULL: the normal AOV is not made */
     float *row;             /* an output row, for levels */
+    uint32_t *owner;        /* the band's shade_band.owner */
     unsigned char *lv;      /* the band's levels, when rows takes them */
-    size_t cap_rgba, cap_depth, cap_normal, cap_row, cap_lv;
+    size_t cap_rgba, cap_depth, cap_normal, cap_row, cap_lv, cap_owner;
     ras_work work;
     int fresh;              /* the last band filled was its first fill */
     long long spans, pixels;

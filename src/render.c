@@ -152,7 +152,8 @@ static void finish_view(sl_view view, img *out)
 /* What frame f's buffers take before its first polygon: the image's
  * planes (a float each; as 8-bit levels, four bytes a pixel, none when
  * they go to the caller's buffer or are handed over row by row) and, for
- * each of threads, a band of sample rows. Returns 0, or -1 with err
+ * each of threads, a band of sample rows (the planes, the depth and the
+ * polygon each sample holds). Returns 0, or -1 with err
  * filled when the memory budget has no room for them. */
 static int afford_frame(const scn_frame *f, const render_levels *levels, int threads,
                         sl_error *err)
@@ -163,7 +164,7 @@ static int afford_frame(const scn_frame *f, const render_levels *levels, int thr
     double image = (double)r->width * r->height *
                    (levels ? (levels->buffer || levels->rows ? 0.0 : 4.0 / sizeof(float))
                            : planes);
-    double band = (double)r->width * n * (BAND_SAMPLES + n) * (planes + 1);
+    double band = (double)r->width * n * (BAND_SAMPLES + n) * (planes + 2);
     return mem_afford((image + threads * band) * sizeof(float), err, NULL,
                       "the frame buffer of %dx%d at %gx%g samples", r->width, r->height, n, n);
 }

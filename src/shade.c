@@ -145,14 +145,16 @@ static inline void put(shade_band *b, const ras_span *s, int x, size_t i, const 
     b->pixels++;
 }
 
-/* The depth test: passes (and records z) when z is nearer than what
- * sample i (band_index) holds. */
-static int depth_pass(shade_band *b, size_t i, double z)
+/* The depth test of a fragment of polygon poly (shade_span): passes,
+ * and records z and the polygon, when z is nearer than what sample i
+ * (band_index) holds, or as near and poly comes first. */
+static int depth_pass(shade_band *b, size_t i, double z, uint32_t poly)
 {
     float *d = b->depth + i;
     float zf = (float)z;
-    if (!(zf < *d)) return 0;
+    if (!(zf < *d) && !(zf == *d && poly + 1 < b->owner[i])) return 0;
     *d = zf;
+    b->owner[i] = poly + 1;
     return 1;
 }
 
@@ -204,7 +206,7 @@ static void shade_flat(shade_band *b, const shade_surf *sf, const ras_span *s)
     cur_init(&c, s);
     for (x = s->x0; x < s->x1; x++, i++, cur_step(&c)) {
         frag f;
-        if (!depth_pass(b, i, c.q[ATTR_DEPTH])) continue;
+        if (!depth_pass(b, i, c.q[ATTR_DEPTH], s->poly)) continue;
         frag_at(&f, s, x);
         f.normal = &sf->normal;
         f.pos = &sf->centroid;
@@ -228,7 +230,7 @@ static void shade_gouraud(shade_band *b, const shade_surf *sf, const ras_span *s
         frag f;
         vec3 n;
         double r;
-        if (!depth_pass(b, i, c.q[ATTR_DEPTH])) continue;
+        if (!depth_pass(b, i, c.q[ATTR_DEPTH], s->poly)) continue;
         frag_at(&f, s, x);
         r = cur_recip(&c);
         if (l->normal < s->na && l->normal != ATTR_NONE) {
@@ -288,7 +290,7 @@ static void shade_phong(shade_band *b, const shade_surf *sf, const ras_span *s)
         frag *f = &q.f[q.n];
         double r;
         vec3 n;
-        if (!depth_pass(b, i, c.q[ATTR_DEPTH])) continue;
+        if (!depth_pass(b, i, c.q[ATTR_DEPTH], s->poly)) continue;
         frag_at(f, s, x);
         r = cur_recip(&c);
         n = v3_norm(cur_vec(&c, l->normal, r));

@@ -61,6 +61,8 @@ typedef struct shade_band {
     int width, y0;
     float *rgba;
     float *depth;
+    uint32_t *owner;      /* per sample: 1 + the polygon (ras_span.poly)
+                           * whose fragment it holds from this fill, or 0 */
     vec3 *normal;
     shade_probe *probe;   /* NULL, or the probe whose sample is in the band */
     long long spans, pixels;
@@ -77,9 +79,13 @@ attr_layout shade_layout(shade_mode m, bool want_normal, bool textured);
 vec3 shade_lod_colour(float lod);
 
 /* A ras_span_fn: shades span s into the shade_band ctx with its surface
- * s->tag. Each pixel passing the depth test (less) gets its colour, alpha
- * 1, its depth key and, when asked, its unit normal; the probe's
- * sample, when written, is kept in b->probe. */
+ * s->tag. Each pixel passing the depth test gets its colour, alpha 1, its
+ * depth key and, when asked, its unit normal; the probe's sample, when
+ * written, is kept in b->probe. The test passes a fragment nearer than
+ * the sample's, or at exactly its depth from a polygon before the one
+ * the sample holds from this fill (b->owner): a sample ends with the
+ * nearest fragment and, of several at one depth, the first polygon's,
+ * whatever order the spans come in. */
 void shade_span(void *ctx, const ras_span *s);
 
 #endif

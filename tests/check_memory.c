@@ -264,7 +264,7 @@ START_TEST(max_memory_option_fails_the_frame_naming_the_buffer)
     snprintf(cmd, sizeof cmd, "--max-memory 10M -s 1920x1080 --samples 4 -o %s/big.png "
              "scenes/shading.json", ts_dir("memory", tmp, sizeof tmp));
     ck_assert_int_eq(scanlit(cmd), 1);
-    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 18 MiB, "
+    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 21 MiB, "
                               "more than the memory limit of 10 MiB allows"),
                   "%s", err);
 }
@@ -273,16 +273,16 @@ END_TEST
 START_TEST(max_memory_streamed_frame_is_charged_no_frame_buffer)
 {
     /* On one thread the PNG's rows go to the file as the bands make them:
-     * the frame needs its band (5.3 MiB here) and no image, which the 4
+     * the frame needs its band (6.3 MiB here) and no image, which the 4
      * bytes a pixel of 1920x1080 (7.9 MiB) would not fit beside. */
     char cmd[1024], tmp[512];
-    snprintf(cmd, sizeof cmd, "-j 1 --max-memory 6M -s 1920x1080 --samples 4 -o %s/streamed.png "
+    snprintf(cmd, sizeof cmd, "-j 1 --max-memory 7M -s 1920x1080 --samples 4 -o %s/streamed.png "
              "scenes/shading.json", ts_dir("memory", tmp, sizeof tmp));
     ck_assert_msg(scanlit(cmd) == 0, "%s", err);
-    snprintf(cmd, sizeof cmd, "-j 1 --max-memory 5M -s 1920x1080 --samples 4 -o %s/streamed.png "
+    snprintf(cmd, sizeof cmd, "-j 1 --max-memory 6M -s 1920x1080 --samples 4 -o %s/streamed.png "
              "scenes/shading.json", ts_dir("memory", tmp, sizeof tmp));
     ck_assert_int_eq(scanlit(cmd), 1);
-    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 5.3 MiB"), "%s",
+    ck_assert_msg(strstr(err, "the frame buffer of 1920x1080 at 4x4 samples needs 6.3 MiB"), "%s",
                   err);
 }
 END_TEST

@@ -439,6 +439,35 @@ START_TEST(perspective_correct_differs_on_slanted_quad)
 }
 END_TEST
 
+START_TEST(depth_ties_go_to_the_first_polygon)
+{
+    /* Two squares at one depth: red, then green reaching higher, so that
+     * the green one's spans come first on the rows they share. Where both
+     * cover a sample the red one, first in the scene, is seen, on one
+     * band and on several, and in either order of the objects the first
+     * one wins. */
+    int order, threads;
+    for (order = 0; order < 2; order++)
+        for (threads = 1; threads <= 3; threads += 2) {
+            sl_render_options opt = {.threads = threads};
+            fixture x;
+            sl_error e;
+            const float *c;
+            fx_init(&x);
+            x.f.render.height = 80;
+            x.mat[1 + order].emission = v3(1, 0, 0);
+            x.mat[2 - order].emission = v3(0, 1, 0);
+            fx_object(&x, fx_square(&x, 0, -0.2f, 0.6f, -2), 1, SHADE_FLAT);
+            fx_object(&x, fx_square(&x, 0, 0.2f, 0.6f, -2), 2, SHADE_FLAT);
+            ck_assert_int_eq(render_frame(&x.f, &opt, &x.im, NULL, &e), 0);
+            c = px(&x, 16, 40); /* in both */
+            ck_assert_float_eq(c[0], order ? 0.0f : 1.0f);
+            ck_assert_float_eq(c[1], order ? 1.0f : 0.0f);
+            fx_free(&x);
+        }
+}
+END_TEST
+
 START_TEST(depth_test_keeps_nearer_quad)
 {
     /* A red square at z = -2 and a green one at z = -3 overlapping at the
@@ -1103,6 +1132,7 @@ int main(void)
     ts_add(s, "flat_centroid", flat_uses_centroid_and_face_normal, 0);
     ts_add(s, "perspective", perspective_correct_differs_on_slanted_quad, 0);
     ts_add(s, "depth_test", depth_test_keeps_nearer_quad, 0);
+    ts_add(s, "depth_ties", depth_ties_go_to_the_first_polygon, 0);
     ts_add(s, "samples", supersampling_box_filters_edge_pixel, 0);
     ts_add(s, "depth_aov", depth_aov_is_view_axis_distance, 0);
     ts_add(s, "degenerate", degenerate_geometry_renders_safely, 0);
