@@ -9,10 +9,6 @@
 #include "mem.h"
 #include "pool.h"
 
-/* The alpha of a band's sample that no polygon of the part being filled
- * has written: a shaded sample's is 1. */
-#define UNWRITTEN (-1.0f)
-
 int band_count(const frame_ctx *fc)
 {
     int rows = fc->out_rows * fc->n;
@@ -27,23 +23,48 @@ void band_free(band_buf *bb)
     mem_free(bb->row);
     mem_free(bb->lv);
     mem_free(bb->owner);
+    mem_free(bb->lo);
+    mem_free(bb->hi);
+    mem_free(bb->bg);
     ras_work_free(&bb->work);
     memset(bb, 0, sizeof *bb);
 }
 
+/* The background of fc's samples: the scene's, or nothing for a view. */
+static const float *background(const frame_ctx *fc)
+{
+    static const float none[4] = {0, 0, 0, 0};
+    return fc->view == SL_VIEW_LIT ? fc->f->render.background : none;
+}
+
+/* Whether fc's bands are resolved only where spans reached (levels of
+ * one sample a pixel): band_buf.clean, lo and hi. */
+static bool by_reach(const frame_ctx *fc)
+{
+    return fc->levels && fc->n == 1;
+}
+
 int band_reserve(band_buf *bb, const frame_ctx *fc)
 {
-    size_t count = (size_t)fc->setup.width * (size_t)(fc->out_rows * fc->n);
+    size_t rows = (size_t)(fc->out_rows * fc->n), count = (size_t)fc->setup.width * rows;
+    size_t w = (size_t)fc->out->width, x;
     void *tmp;
     bb->spans = bb->pixels = 0;
     bb->ms = bb->ms_rows = 0;
+    bb->clean = false;
     if (ARR_RESERVE(bb->rgba, bb->cap_rgba, 4 * count, tmp) ||
         ARR_RESERVE(bb->owner, bb->cap_owner, count, tmp) ||
         ARR_RESERVE(bb->depth, bb->cap_depth, count, tmp) ||
-        (fc->levels && ARR_RESERVE(bb->row, bb->cap_row, 4 * (size_t)fc->out->width, tmp)) ||
+        ARR_RESERVE(bb->lo, bb->cap_lo, rows, tmp) || ARR_RESERVE(bb->hi, bb->cap_hi, rows, tmp) ||
+        (fc->levels && (ARR_RESERVE(bb->row, bb->cap_row, 4 * w, tmp) ||
+                        ARR_RESERVE(bb->bg, bb->cap_bg, 4 * w, tmp))) ||
         (fc->levels && fc->levels->rows &&
-         ARR_RESERVE(bb->lv, bb->cap_lv, 4 * (size_t)fc->out->width * (size_t)fc->out_rows, tmp)))
+         ARR_RESERVE(bb->lv, bb->cap_lv, 4 * w * (size_t)fc->out_rows, tmp)))
         return -1;
+    if (fc->levels) {
+        img_levels_row(background(fc), 1, &fc->levels->fmt, bb->bg);
+        for (x = 1; x < w; x++) memcpy(bb->bg + 4 * x, bb->bg, 4);
+    }
     return fc->out->normal ? ARR_RESERVE(bb->normal, bb->cap_normal, count, tmp) : 0;
 }
 
@@ -51,8 +72,7 @@ int band_reserve(band_buf *bb, const frame_ctx *fc)
  * view), their depth to infinity, held from no polygon. */
 static void band_clear(const frame_ctx *fc, band_buf *bb, float *depth, size_t count)
 {
-    static const float none[4] = {0, 0, 0, 0};
-    const float *bg = fc->view == SL_VIEW_LIT ? fc->f->render.background : none;
+    const float *bg = background(fc);
     float r = bg[0], g = bg[1], b = bg[2], a = bg[3], *p = bb->rgba;
     size_t i;
     for (i = 0; i < count; i++, p += 4) {
@@ -90,15 +110,14 @@ static void resolve_pixel(const frame_ctx *fc, const band_buf *bb, int x, int y,
         fc->out->normal[o] = best < 0 ? v3(0, 0, 0) : bb->normal[best];
 }
 
-/* Output row dst from band row oy when a pixel is one sample and the
- * image has no AOVs: the box filter of one sample, 0 + v (which is v, but
- * for -0 made +0, as the sum of resolve_pixel makes it), without the
+/* n output pixels dst from n samples src when a pixel is one sample and
+ * the image has no AOVs: the box filter of one sample, 0 + v (which is v,
+ * but for -0 made +0, as the sum of resolve_pixel makes it), without the
  * loops. */
-static void resolve_row_1(const frame_ctx *fc, const band_buf *bb, int oy, float *dst)
+static void resolve_run(const float *src, size_t n, float *dst)
 {
-    size_t x, w = (size_t)fc->out->width;
-    const float *src = bb->rgba + 4 * (size_t)oy * w;
-    for (x = 0; x < w; x++, src += 4, dst += 4) {
+    size_t x;
+    for (x = 0; x < n; x++, src += 4, dst += 4) {
         dst[0] = 0.0f + src[0];
         dst[1] = 0.0f + src[1];
         dst[2] = 0.0f + src[2];
@@ -116,30 +135,53 @@ static unsigned char *levels_row(const frame_ctx *fc, const band_buf *bb, int y,
     return fc->out->levels + (size_t)y * fc->out->stride;
 }
 
-/* Marks the first count samples of bb unwritten and held from no
- * polygon of this fill, for a part's fill of a band filled before. */
-static void band_unwritten(band_buf *bb, size_t count)
+/* The levels of samples [x0, x1) of band row oy (one a pixel) into
+ * those columns of dst, their output row's. */
+static void levels_run(const frame_ctx *fc, const band_buf *bb, int oy, size_t x0, size_t x1,
+                       unsigned char *dst)
 {
-    size_t i;
-    for (i = 0; i < count; i++) {
-        bb->rgba[4 * i + 3] = UNWRITTEN;
+    const float *src = bb->rgba + 4 * ((size_t)oy * (size_t)fc->out->width + x0);
+    resolve_run(src, x1 - x0, bb->row + 4 * x0);
+    img_levels_row(bb->row + 4 * x0, (int)(x1 - x0), &fc->levels->fmt, dst + 4 * x0);
+}
+
+/* Makes samples [x0, x1) of band row oy clean again (band_buf.clean): the
+ * band's own depth too unless the frame's is written. */
+static void clean_run(const frame_ctx *fc, band_buf *bb, int oy, size_t x0, size_t x1)
+{
+    const float *bg = background(fc);
+    size_t i = (size_t)oy * (size_t)fc->out->width + x0, end = i + (x1 - x0);
+    for (; i < end; i++) {
+        memcpy(bb->rgba + 4 * i, bg, 4 * sizeof *bg);
         bb->owner[i] = 0;
+        if (!fc->depth) bb->depth[i] = INFINITY;
     }
 }
 
-/* The levels of the samples of band row oy (one a pixel) that the part
- * wrote, into output row y; the others keep theirs. */
-static void levels_written(const frame_ctx *fc, const band_buf *bb, int oy, int y)
+/* Band row oy (levels of one sample a pixel) into output row y of the
+ * band that starts at y0, leaving the row clean: the first fill of its
+ * band, the levels of the columns the spans reached and the background's
+ * around them; a later one (a frame made in parts), the levels of the
+ * samples the part wrote, which hold a polygon. */
+static void levels_by_reach(const frame_ctx *fc, band_buf *bb, int oy, int y, int y0)
 {
-    size_t w = (size_t)fc->out->width, x = 0, x0;
-    const float *src = bb->rgba + 4 * (size_t)oy * w;
-    unsigned char *dst = fc->out->levels + (size_t)y * fc->out->stride;
-    while (x < w) {
-        for (; x < w && src[4 * x + 3] == UNWRITTEN; x++) {}
-        for (x0 = x; x < w && src[4 * x + 3] != UNWRITTEN; x++) {}
-        if (x > x0)
-            img_levels_row(src + 4 * x0, (int)(x - x0), &fc->levels->fmt, dst + 4 * x0);
+    size_t w = (size_t)fc->out->width, x, x0;
+    size_t lo = (size_t)bb->lo[oy], hi = (size_t)bb->hi[oy];
+    const uint32_t *own = bb->owner + (size_t)oy * w;
+    unsigned char *dst = levels_row(fc, bb, y, y0);
+    if (bb->lo[oy] >= bb->hi[oy]) lo = hi = 0;
+    if (bb->fresh) {
+        memcpy(dst, bb->bg, 4 * lo);
+        memcpy(dst + 4 * hi, bb->bg, 4 * (w - hi));
+        if (hi > lo) levels_run(fc, bb, oy, lo, hi, dst);
+    } else {
+        for (x = lo; x < hi;) {
+            for (; x < hi && !own[x]; x++) {}
+            for (x0 = x; x < hi && own[x]; x++) {}
+            if (x > x0) levels_run(fc, bb, oy, x0, x, dst);
+        }
     }
+    clean_run(fc, bb, oy, lo, hi);
 }
 
 /* Hands the levels of rows y0 .. y1 (stride bytes a row) to the
@@ -156,24 +198,40 @@ static int hand_rows(const frame_ctx *fc, const unsigned char *levels, size_t st
     return stop ? 3 : 0;
 }
 
-/* Resolves band rows y0 .. y1 of bb into the output rows: all of them
- * the first time the band is filled, afterwards (a frame made in parts)
- * the levels of the samples the part wrote. */
-static void resolve_band(const frame_ctx *fc, const band_buf *bb, int y0, int y1)
+/* Resolves band rows y0 .. y1 of bb into the output rows. */
+static void resolve_band(const frame_ctx *fc, band_buf *bb, int y0, int y1)
 {
     int x, y;
     for (y = y0; y < y1; y++) {
         float *dst = fc->levels ? bb->row : fc->out->rgba + 4 * (size_t)y * (size_t)fc->out->width;
-        if (!bb->fresh) {
-            levels_written(fc, bb, y - y0, y);
+        if (by_reach(fc)) {
+            levels_by_reach(fc, bb, y - y0, y, y0);
             continue;
         }
         if (fc->n == 1 && !fc->out->depth && !fc->out->normal)
-            resolve_row_1(fc, bb, y - y0, dst);
+            resolve_run(bb->rgba + 4 * (size_t)(y - y0) * (size_t)fc->out->width,
+                        (size_t)fc->out->width, dst);
         else
             for (x = 0; x < fc->out->width; x++) resolve_pixel(fc, bb, x, y, y - y0, dst);
         if (fc->levels)
             img_levels_row(dst, fc->out->width, &fc->levels->fmt, levels_row(fc, bb, y, y0));
+    }
+}
+
+/* Readies bb for a band of count samples (depth: where their depth is)
+ * resolved by reach: clean (cleared once, then kept so by the resolve),
+ * no column reached, and a frame's depth, at the band's first fill,
+ * infinite. */
+static void start_by_reach(const frame_ctx *fc, band_buf *bb, float *depth, size_t count)
+{
+    size_t i, rows = (size_t)(fc->out_rows * fc->n);
+    if (!bb->clean) band_clear(fc, bb, bb->depth, rows * (size_t)fc->setup.width);
+    bb->clean = true;
+    if (fc->depth && bb->fresh)
+        for (i = 0; i < count; i++) depth[i] = INFINITY;
+    for (i = 0; i < rows; i++) {
+        bb->lo[i] = fc->setup.width;
+        bb->hi[i] = 0;
     }
 }
 
@@ -189,8 +247,8 @@ int band_render(const frame_ctx *fc, const ras_table *t, const shade_surf *surfs
     count = (size_t)(y1 - y0) * (size_t)fc->n * (size_t)fc->setup.width;
     bb->fresh = !fc->filled || !fc->filled[b];
     if (!bb->fresh && ras_band_empty(t, b)) return 0;
-    if (bb->fresh) band_clear(fc, bb, depth, count);
-    else band_unwritten(bb, count);
+    if (by_reach(fc)) start_by_reach(fc, bb, depth, count);
+    else band_clear(fc, bb, depth, count);
     if (fc->filled) fc->filled[b] = 1;
     sb.surfs = surfs;
     sb.env = &fc->env;
@@ -201,6 +259,8 @@ int band_render(const frame_ctx *fc, const ras_table *t, const shade_surf *surfs
     sb.rgba = bb->rgba;
     sb.depth = depth;
     sb.owner = bb->owner;
+    sb.lo = by_reach(fc) ? bb->lo : NULL;
+    sb.hi = bb->hi;
     sb.normal = fc->out->normal ? bb->normal : NULL;
     sb.probe = fc->probe && fc->probe->y >= sb.y0 && fc->probe->y < y1 * fc->n ? fc->probe : NULL;
     sb.spans = sb.pixels = 0;

@@ -25,8 +25,13 @@ typedef struct band_buf {
     vec3 *normal;           /* NULL: the normal AOV is not made */
     float *row;             /* an output row, for levels */
     uint32_t *owner;        /* the band's shade_band.owner */
+    int *lo, *hi;           /* per band row: shade_band.lo and hi */
+    unsigned char *bg;      /* an output row of the background's levels */
+    bool clean;             /* rgba, owner and depth hold the background, 0
+                             * and infinity (levels of one sample a pixel,
+                             * between bands) */
     unsigned char *lv;      /* the band's levels, when rows takes them */
-    size_t cap_rgba, cap_depth, cap_normal, cap_row, cap_lv, cap_owner;
+    size_t cap_rgba, cap_depth, cap_normal, cap_row, cap_lv, cap_owner, cap_lo, cap_hi, cap_bg;
     ras_work work;
     int fresh;              /* the last band filled was its first fill */
     long long spans, pixels;

@@ -309,6 +309,11 @@ void shade_span(void *ctx, const ras_span *s)
     shade_band *b = ctx;
     const shade_surf *sf = &b->surfs[s->tag];
     b->spans++;
+    if (b->lo) {
+        int r = s->y - b->y0;
+        if (s->x0 < b->lo[r]) b->lo[r] = s->x0;
+        if (s->x1 > b->hi[r]) b->hi[r] = s->x1;
+    }
     if (sf->mode == SHADE_FLAT) shade_flat(b, sf, s);
     else if (sf->mode == SHADE_GOURAUD) shade_gouraud(b, sf, s);
     else shade_phong(b, sf, s);

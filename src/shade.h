@@ -63,6 +63,8 @@ typedef struct shade_band {
     float *depth;
     uint32_t *owner;      /* per sample: 1 + the polygon (ras_span.poly)
                            * whose fragment it holds from this fill, or 0 */
+    int *lo, *hi;         /* NULL, or per band row: the columns [lo, hi)
+                           * the spans reached (lo >= hi: none) */
     vec3 *normal;
     shade_probe *probe;   /* NULL, or the probe whose sample is in the band */
     long long spans, pixels;
