@@ -873,6 +873,79 @@ static void assert_levels_of_floats(const fixture *x, const img_format *fmt,
     ck_assert_int_eq(st->outside, x->st.outside);
 }
 
+START_TEST(levels_of_one_sample_are_the_floats_converted_frame_after_frame)
+{
+    /* At one sample a pixel the bands are resolved only where spans
+     * reached and kept clean between bands: frames in one scratch, on 1
+     * and 3 threads, with other backgrounds, a sphere moving above two
+     * that leave a gap between them and a view, give the bytes
+     * img_levels_row makes of their float images. */
+    render_scratch *rs = render_scratch_new();
+    render_levels lv;
+    fixture x;
+    sl_stats st;
+    sl_error e;
+    img im;
+    int k;
+    fx_levels_scene(&x);
+    x.f.render.samples = 1;
+    for (k = 0; k < 2; k++) { /* two small ones lower down, a gap between */
+        mesh *m = &x.mesh[x.nmesh++];
+        ck_assert_int_eq(mesh_sphere(m, 0.45f, 16, 8), 0);
+        fx_object(&x, m, 1, SHADE_GOURAUD);
+        x.obj[1 + k].model = m4_translate(v3(k ? 0.8f : -0.8f, -1.1f, -3));
+        x.obj[1 + k].normal = m4_normal_matrix(&x.obj[1 + k].model);
+    }
+    memset(&lv, 0, sizeof lv);
+    lv.fmt.srgb = true;
+    lv.fmt.png_bits = 8;
+    for (k = 0; k < 4; k++) {
+        sl_render_options opt = {.threads = k % 2 ? 3 : 1, .view = k == 3 ? SL_VIEW_NORMAL : SL_VIEW_LIT};
+        x.f.render.background[0] = 0.2f * (float)k;
+        x.f.render.background[3] = 1.0f;
+        x.obj[0].model = m4_translate(v3(0.3f * (float)k - 0.5f, 0, -3));
+        ck_assert_int_eq(render_frame(&x.f, &opt, &x.im, &x.st, &e), 0);
+        ck_assert_int_eq(render_frame_in(&x.f, &opt, rs, &lv, &im, &st, &e), 0);
+        assert_levels_of_floats(&x, &lv.fmt, im.levels, im.stride, &st);
+        img_free(&im);
+        img_free(&x.im);
+    }
+    render_scratch_free(rs);
+    fx_free(&x);
+}
+END_TEST
+
+START_TEST(levels_keep_nothing_of_the_band_before)
+{
+    /* On one thread the bands of a 64 x 64 frame take one buffer in
+     * turn: a square fills the first band's middle, two the second's
+     * sides, whose span reach spans that middle. The gap shows the
+     * background, as in the float image, not the square above. */
+    render_levels lv;
+    fixture x;
+    sl_stats st;
+    sl_error e;
+    img im;
+    fx_init(&x);
+    x.f.render.width = x.f.render.height = 64;
+    x.f.render.background[2] = 0.5f;
+    x.mat[1].emission = v3(1, 0, 0);
+    fx_object(&x, fx_square(&x, 0, 1, 0.8f, -2), 1, SHADE_FLAT);
+    fx_object(&x, fx_square(&x, -1.4f, -1, 0.4f, -2), 0, SHADE_FLAT);
+    fx_object(&x, fx_square(&x, 1.4f, -1, 0.4f, -2), 0, SHADE_FLAT);
+    fx_render(&x);
+    assert_rgb(px(&x, 32, 16), v3(1, 0, 0));
+    assert_rgb(px(&x, 32, 48), v3(0, 0, 0.5f));
+    assert_rgb(px(&x, 4, 48), v3(1, 1, 1));
+    memset(&lv, 0, sizeof lv);
+    lv.fmt.png_bits = 8;
+    ck_assert_int_eq(render_frame_in(&x.f, NULL, NULL, &lv, &im, &st, &e), 0);
+    assert_levels_of_floats(&x, &lv.fmt, im.levels, im.stride, &st);
+    img_free(&im);
+    fx_free(&x);
+}
+END_TEST
+
 START_TEST(frame_in_parts_gives_the_levels_of_the_floats)
 {
     /* As levels the frame is made in parts, on 1 and on 3 threads, into
@@ -896,6 +969,7 @@ START_TEST(frame_in_parts_gives_the_levels_of_the_floats)
     lv.fmt.png_bits = 8;
     ck_assert_int_eq(render_frame_in(&x.f, NULL, NULL, &lv, &im, &st, &e), 0);
     ck_assert_int_eq(st.parts, 1); /* small: made whole unless asked */
+    assert_levels_of_floats(&x, &lv.fmt, im.levels, im.stride, &st);
     img_free(&im);
     for (threads = 1; threads <= 3; threads += 2) {
         sl_render_options opt = {.threads = threads};
@@ -1141,6 +1215,9 @@ int main(void)
     ts_add(s, "levels_are_the_floats_converted", levels_are_the_floats_converted, 0);
     ts_add(s, "levels_go_to_a_consumer_band_by_band_in_order",
            levels_go_to_a_consumer_band_by_band_in_order, 0);
+    ts_add(s, "levels_of_one_sample_are_the_floats_converted_frame_after_frame",
+           levels_of_one_sample_are_the_floats_converted_frame_after_frame, 0);
+    ts_add(s, "levels_keep_nothing_of_the_band_before", levels_keep_nothing_of_the_band_before, 0);
     ts_add(s, "frame_in_parts_gives_the_levels_of_the_floats",
            frame_in_parts_gives_the_levels_of_the_floats, 0);
     ts_add(s, "parts_take_polygons_at_one_depth_in_their_order",
