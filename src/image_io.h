@@ -6,6 +6,7 @@
 #define SL_IMAGE_IO_H
 
 #include <stddef.h>
+#include <stdint.h>
 #include "image.h"
 
 /* PNG: 8 or 16 bits, RGB or RGBA, sRGB or linear, as fmt says, from
@@ -26,6 +27,14 @@ int img_png_rows(img_png_stream *s, const unsigned char *levels, size_t stride, 
                  char *msg, size_t size);
 int img_png_end(img_png_stream *s, char *msg, size_t size);
 void img_png_free(img_png_stream *s);
+
+/* The Adler-32 of n bytes at buf after adler, as zlib's adler32 makes
+ * it, by path p: IMG_ADLER_BEST (SSE2 where built), PORTABLE (zlib's) or
+ * SSE2, the same sums on each; img_adler_has says whether p is built. */
+typedef enum { IMG_ADLER_BEST, IMG_ADLER_PORTABLE, IMG_ADLER_SSE2 } img_adler_path;
+int img_adler_has(img_adler_path p);
+unsigned long img_adler32(img_adler_path p, unsigned long adler, const unsigned char *buf,
+                          size_t n);
 
 /* OpenEXR: scanlines, ZIP, R G B A as half or float, plus Z and N.X N.Y
  * N.Z (float) for the AOV planes im has. The whole file is made in

@@ -220,7 +220,7 @@ static int slot_row(png_slot *s, size_t n, int flush)
     unsigned char *swap = s->cur;
     s->filt[0] = PNG_FILTER_UP;
     png_up(s->filt + 1, s->cur, s->above, n);
-    s->d.adler = adler32(s->d.adler, s->filt, (uInt)(n + 1));
+    s->d.adler = img_adler32(IMG_ADLER_BEST, s->d.adler, s->filt, n + 1);
     s->d.raw += n + 1;
     s->cur = s->above;
     s->above = swap;

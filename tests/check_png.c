@@ -9,7 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 #include "image.h"
+#include "image_io.h"
 #include "testpng.h"
 #include "testsuite.h"
 
@@ -400,6 +402,39 @@ START_TEST(a_stream_that_does_not_finish_leaves_nothing)
 }
 END_TEST
 
+START_TEST(adler32_is_zlibs_on_every_path)
+{
+    /* Lengths around the 16-byte blocks and the 5552 bytes after which
+     * the sums are reduced, from an odd address, of bytes of 255 (the
+     * largest sums) and of a generator, after several starting sums:
+     * each built path gives what zlib's adler32 gives. */
+    static unsigned char bytes[100003];
+    static const size_t lengths[] = {0, 1, 15, 16, 17, 31, 5551, 5552, 5553, 11104, 11121, 100000};
+    static const unsigned long starts[] = {1, 0, 0xfff0fff0ul, 65520ul << 16 | 65520ul};
+    unsigned seed = 7;
+    size_t i, l, k;
+    int fill, path;
+    for (fill = 0; fill < 2; fill++) {
+        for (i = 0; i < sizeof bytes; i++) {
+            seed = seed * 1103515245u + 12345u;
+            bytes[i] = fill ? (unsigned char)(seed >> 16) : 255;
+        }
+        for (l = 0; l < sizeof lengths / sizeof *lengths; l++)
+            for (k = 0; k < sizeof starts / sizeof *starts; k++) {
+                unsigned long want = adler32(starts[k], bytes + 3, (uInt)lengths[l]);
+                for (path = IMG_ADLER_BEST; path <= IMG_ADLER_SSE2; path++)
+                    if (img_adler_has((img_adler_path)path))
+                        ck_assert_uint_eq(img_adler32((img_adler_path)path, starts[k], bytes + 3,
+                                                      lengths[l]),
+                                          want);
+            }
+    }
+#if defined(__SSE2__)
+    ck_assert(img_adler_has(IMG_ADLER_SSE2));
+#endif
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("png");
@@ -408,6 +443,7 @@ int main(void)
     ts_add(s, "rows_longer_than_a_piece_are_a_piece_each",
            rows_longer_than_a_piece_are_a_piece_each, 0);
     ts_add(s, "one_pixel_reads_back_exactly", one_pixel_reads_back_exactly, 0);
+    ts_add(s, "adler32_is_zlibs_on_every_path", adler32_is_zlibs_on_every_path, 0);
     ts_add(s, "the_bytes_do_not_depend_on_the_threads", the_bytes_do_not_depend_on_the_threads, 0);
     ts_add(s, "levels_write_the_file_their_floats_write",
            levels_write_the_file_their_floats_write, 0);
