@@ -46,7 +46,7 @@ static bool by_reach(const frame_ctx *fc)
 
 int band_reserve(band_buf *bb, const frame_ctx *fc)
 {
-    size_t rows = (size_t)(fc->out_rows * fc->n), count = (size_t)fc->setup.width * rows;
+    size_t rows = (size_t)fc->out_rows * (size_t)fc->n, count = (size_t)fc->setup.width * rows;
     size_t w = (size_t)fc->out->width, x;
     void *tmp;
     bb->spans = bb->pixels = 0;
@@ -224,7 +224,7 @@ static void resolve_band(const frame_ctx *fc, band_buf *bb, int y0, int y1)
  * infinite. */
 static void start_by_reach(const frame_ctx *fc, band_buf *bb, float *depth, size_t count)
 {
-    size_t i, rows = (size_t)(fc->out_rows * fc->n);
+    size_t i, rows = (size_t)fc->out_rows * (size_t)fc->n;
     if (!bb->clean) band_clear(fc, bb, bb->depth, rows * (size_t)fc->setup.width);
     bb->clean = true;
     if (fc->depth && bb->fresh)
