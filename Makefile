@@ -174,7 +174,8 @@ bench: deps
 # Allocation failures: the library built with SL_MEM_FAULTS and the
 # sanitizers into build-fail/, and tests/allocfail.c failing each of its
 # allocations in turn over every scene of scenes/ and the mesh files,
-# include and OpenEXR texture of tests/scenes/faults.json (see that file).
+# include and OpenEXR texture of tests/scenes/faults.json (see that file),
+# and over a frame made in parts (tests/scenes/parts.json).
 # ALLOCFAIL_STEP=K runs every Kth allocation past the first 50 of each.
 ALLOCFAIL_BUILD = build-fail
 ALLOCFAIL_STEP ?= 1
@@ -191,6 +192,7 @@ allocfail: deps
 	    $(ALLOCFAIL_BUILD)/allocfail
 	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) $(SCENES)
 	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) -e film tests/scenes/faults.json
+	BUILD=$(ALLOCFAIL_BUILD) $(ALLOCFAIL_BUILD)/allocfail -k $(ALLOCFAIL_STEP) -p tests/scenes/parts.json
 
 # ---- The library as others link it, and installing ----
 

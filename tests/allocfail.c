@@ -16,8 +16,10 @@
  * one run alone, -v names each run
  * before it starts and the step that failed, -e MATERIAL renders
  * scenes/textured.json small into an OpenEXR file and makes it that
- * material's texture in every scene. Exits 1 when any run
- * went wrong. */
+ * material's texture in every scene, -p renders at one sample a pixel on
+ * two threads and runs the PNG outputs alone, each frame then on both, so
+ * that a frame of more faces than a part holds is made in parts
+ * (render.c). Exits 1 when any run went wrong. */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include <stdint.h>
 #include <stdio.h>
@@ -43,6 +45,8 @@ typedef struct outcome {
 
 static int verbose;
 static char dir[512];
+static int threads = 1;  /* -p: 2 */
+static int outputs = 2;  /* per job: PNG and OpenEXR; -p: PNG */
 
 static void hash_bytes(uint64_t *h, const void *data, size_t n)
 {
@@ -107,7 +111,7 @@ static int run_job(const sl_scene *s, size_t j, outcome *o)
     char path[600];
     int f, rc = 0;
     memset(&ropt, 0, sizeof ropt);
-    ropt.threads = 1;
+    ropt.threads = threads;
     sl_scene_job(s, j, &info);
     if (!(im = sl_render(s, j, info.first, &ropt, NULL, &err))) return record(o, "sl_render", &err);
     for (f = 0; f < 2 && rc == 0; f++) {
@@ -128,8 +132,9 @@ static int run_job(const sl_scene *s, size_t j, outcome *o)
 static int run_batch(const sl_scene *s, outcome *o)
 {
     size_t n = sl_scene_job_count(s), i;
-    sl_task *tasks = calloc(2 * n, sizeof *tasks);
-    char (*paths)[600] = calloc(2 * n, sizeof *paths);
+    size_t k = (size_t)outputs;
+    sl_task *tasks = calloc(k * n, sizeof *tasks);
+    char (*paths)[600] = calloc(k * n, sizeof *paths);
     sl_run_options opt;
     run_state st;
     sl_job_info info;
@@ -138,23 +143,23 @@ static int run_batch(const sl_scene *s, outcome *o)
         fprintf(stderr, "allocfail: out of memory\n");
         exit(2);
     }
-    for (i = 0; i < 2 * n; i++) {
-        sl_scene_job(s, i / 2, &info);
-        snprintf(paths[i], sizeof paths[i], "%s/run-%zu.%s", dir, i, i % 2 ? "exr" : "png");
+    for (i = 0; i < k * n; i++) {
+        sl_scene_job(s, i / k, &info);
+        snprintf(paths[i], sizeof paths[i], "%s/run-%zu.%s", dir, i, i % k ? "exr" : "png");
         tasks[i].scene = s;
-        tasks[i].job = i / 2;
+        tasks[i].job = i / k;
         tasks[i].frame = info.first;
         tasks[i].output = paths[i];
     }
     memset(&opt, 0, sizeof opt);
-    opt.threads = 1;
+    opt.threads = threads;
     opt.done = on_done;
     opt.ctx = &st;
     st.o = o;
     st.failures = 0;
-    if (sl_run(tasks, 2 * n, &opt) != 0) rc = -1;
-    for (i = 0; i < 2 * n && rc == 0; i++) rc = hash_file(&o->hash, paths[i], o, "sl_run");
-    for (i = 0; i < 2 * n; i++) remove(paths[i]);
+    if (sl_run(tasks, k * n, &opt) != 0) rc = -1;
+    for (i = 0; i < k * n && rc == 0; i++) rc = hash_file(&o->hash, paths[i], o, "sl_run");
+    for (i = 0; i < k * n; i++) remove(paths[i]);
     free(tasks);
     free(paths);
     return rc;
@@ -284,10 +289,14 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "-n") && i + 1 < argc) only = atol(argv[++i]);
         else if (!strcmp(argv[i], "-v")) verbose = 1;
         else if (!strcmp(argv[i], "-e") && i + 1 < argc) exr = argv[++i];
-        else break;
+        else if (!strcmp(argv[i], "-p")) {
+            threads = 2;
+            outputs = 1;
+            sets[2] = "render.samples=1";
+        } else break;
     }
     if (i == argc || k < 1 || only < 0) {
-        fprintf(stderr, "usage: allocfail [-k K] [-n N] [-v] [-e MATERIAL] SCENE...\n");
+        fprintf(stderr, "usage: allocfail [-k K] [-n N] [-v] [-e MATERIAL] [-p] SCENE...\n");
         return 2;
     }
     if (exr) exr_texture("scenes/textured.json", exr);
