@@ -771,6 +771,30 @@ static int take_rows(void *ctx, const img_format *fmt, int width, int height, in
     return ++t->calls == t->stop_at;
 }
 
+/* Empties t for a consumer of width x height rows that says stop at its
+ * stop_at-th call (0: never). */
+static void take_from(taken *t, int width, int height, int stop_at)
+{
+    memset(t, 0, sizeof *t);
+    t->width = width;
+    t->height = height;
+    t->stop_at = stop_at;
+}
+
+/* Renders x in rs (may be NULL) into lv's consumer of t, which says stop
+ * at its second call: the frame fails saying so, with no image. */
+static void assert_stopped_by_rows(fixture *x, const sl_render_options *opt,
+                                   render_scratch *rs, const render_levels *lv, taken *t)
+{
+    sl_error e;
+    img im;
+    take_from(t, x->f.render.width, x->f.render.height, 2);
+    ck_assert_int_eq(render_frame_in(&x->f, opt, rs, lv, &im, NULL, &e), -1);
+    ck_assert_int_eq(t->calls, 2);
+    ck_assert_msg(strstr(e.message, "stopped"), "%s", e.message);
+    ck_assert_ptr_null(im.levels);
+}
+
 START_TEST(levels_go_to_a_consumer_band_by_band_in_order)
 {
     /* On two threads asked for, the bands go one after the other; the
@@ -789,9 +813,7 @@ START_TEST(levels_go_to_a_consumer_band_by_band_in_order)
     ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &whole, NULL, &e), 0);
     lv.rows = take_rows;
     lv.rows_ctx = &t;
-    memset(&t, 0, sizeof t);
-    t.width = 50;
-    t.height = 70;
+    take_from(&t, 50, 70, 0);
     ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), 0);
     ck_assert_ptr_null(im.levels);
     ck_assert_ptr_null(im.rgba);
@@ -799,13 +821,7 @@ START_TEST(levels_go_to_a_consumer_band_by_band_in_order)
     ck_assert_int_gt(t.calls, 1);
     for (y = 0; y < 70; y++)
         ck_assert(memcmp(t.rows[y], whole.levels + (size_t)y * whole.stride, 200) == 0);
-    memset(&t, 0, sizeof t);
-    t.width = 50;
-    t.height = 70;
-    t.stop_at = 2;
-    ck_assert_int_eq(render_frame_in(&x.f, &opt, NULL, &lv, &im, NULL, &e), -1);
-    ck_assert_int_eq(t.calls, 2);
-    ck_assert_msg(strstr(e.message, "stopped"), "%s", e.message);
+    assert_stopped_by_rows(&x, &opt, NULL, &lv, &t);
     img_free(&whole);
     img_free(&im);
     fx_free(&x);
@@ -980,9 +996,7 @@ START_TEST(frame_in_parts_gives_the_levels_of_the_floats)
         img_free(&im);
         lv.rows = take_rows;
         lv.rows_ctx = &t;
-        memset(&t, 0, sizeof t);
-        t.width = 120;
-        t.height = 90;
+        take_from(&t, 120, 90, 0);
         ck_assert_int_eq(render_frame_in(&x.f, &opt, rs, &lv, &im, &st, &e), 0);
         ck_assert_ptr_null(im.levels);
         ck_assert_int_eq(t.next, 90);
@@ -1054,14 +1068,7 @@ START_TEST(frame_in_parts_stops_when_cancelled_or_its_rows_are_refused)
     opt.cancel = NULL;
     lv.rows = take_rows;
     lv.rows_ctx = &t;
-    memset(&t, 0, sizeof t);
-    t.width = 120;
-    t.height = 90;
-    t.stop_at = 2;
-    ck_assert_int_eq(render_frame_in(&x.f, &opt, rs, &lv, &im, NULL, &e), -1);
-    ck_assert_int_eq(t.calls, 2);
-    ck_assert_msg(strstr(e.message, "stopped"), "%s", e.message);
-    ck_assert_ptr_null(im.levels);
+    assert_stopped_by_rows(&x, &opt, rs, &lv, &t);
     render_scratch_free(rs);
     fx_free(&x);
 }
