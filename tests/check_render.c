@@ -1012,8 +1012,9 @@ START_TEST(parts_take_polygons_at_one_depth_in_their_order)
     /* Two equal squares, red then green, at one depth, with a sphere of
      * 16,383 faces between them far behind: the first part holds the red
      * square and the sphere, the second the green one. Made whole the
-     * square drawn first keeps the samples (the depth test is less); in
-     * parts too, the bands taking the parts in order. */
+     * square first in the scene keeps the samples (depth ties go to the
+     * first polygon); in parts too, the parts reaching each band in
+     * order. */
     sl_render_options opt = {.threads = 3};
     render_scratch *rs = parts_scratch();
     render_levels lv;
