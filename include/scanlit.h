@@ -184,10 +184,6 @@ typedef struct sl_stats {
     long long outside;        /* behind the camera or beside its view */
     long long clipped;        /* nearer than near or beyond far */
     long long culled;         /* facing the way render.cull removes */
-    long long parts;          /* the parts the frame's geometry was made in:
-                               * 1, or more when its polygons at once would
-                               * take much more memory than a frame-wide
-                               * depth buffer (scanlit(1), --stats) */
     /* Where the frame's time went, in milliseconds of wall clock: on the
      * thread that set the frame up, except fill, summed over the threads
      * that filled its bands (so with threads it can exceed ms). */
@@ -198,6 +194,9 @@ typedef struct sl_stats {
     double ms_table;          /* the edge table built */
     double ms_fill;           /* bands cleared, filled and shaded, resolved */
     double ms_write;          /* the image encoded and written (sl_run) */
+    long long parts;          /* the parts the frame's geometry was made in:
+                               * 1, or more for a large frame made a part at
+                               * a time (scanlit(1), --stats) */
 } sl_stats;
 
 typedef struct sl_image sl_image;
