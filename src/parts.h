@@ -11,7 +11,7 @@
 #include "band.h"
 
 enum {
-    PARTS_FACES = 16384, /* faces a part holds at most */
+    PARTS_FACES = 8192,  /* faces a part holds at most */
     PARTS_SLOTS = 2      /* parts made and not yet wholly filled */
 };
 

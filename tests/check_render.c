@@ -830,7 +830,7 @@ END_TEST
 
 /* A 120 x 90 frame of more faces than a part holds, whose polygons at
  * once would take far more memory than its depth: a two-sided Gouraud
- * sphere of 20,000 faces cut by the near plane (sliced in two), a
+ * sphere of 20,000 faces cut by the near plane (sliced in three), a
  * flat-shaded one without normals and a Phong one, lit. */
 static void fx_parts_scene(fixture *x)
 {
@@ -856,8 +856,8 @@ static void fx_parts_scene(fixture *x)
     fx_object(x, c, 1, SHADE_PHONG);
     x->obj[2].model = m4_translate(v3(0.3f, -0.6f, -2.5f));
     for (int i = 0; i < 3; i++) x->obj[i].normal = m4_normal_matrix(&x->obj[i].model);
-    ck_assert_uint_gt(a->nfaces, PARTS_FACES);
-    ck_assert_uint_lt(a->nfaces, 2 * PARTS_FACES);
+    ck_assert_uint_gt(a->nfaces, 2 * PARTS_FACES);
+    ck_assert_uint_lt(a->nfaces, 3 * PARTS_FACES);
 }
 
 /* A scratch in which any frame that can be is made in parts. */
@@ -991,7 +991,7 @@ START_TEST(frame_in_parts_gives_the_levels_of_the_floats)
         sl_render_options opt = {.threads = threads};
         lv.rows = NULL;
         ck_assert_int_eq(render_frame_in(&x.f, &opt, rs, &lv, &im, &st, &e), 0);
-        ck_assert_int_eq(st.parts, 2);
+        ck_assert_int_eq(st.parts, 3);
         assert_levels_of_floats(&x, &lv.fmt, im.levels, im.stride, &st);
         img_free(&im);
         lv.rows = take_rows;
@@ -1010,8 +1010,8 @@ END_TEST
 START_TEST(parts_take_polygons_at_one_depth_in_their_order)
 {
     /* Two equal squares, red then green, at one depth, with a sphere of
-     * 16,383 faces between them far behind: the first part holds the red
-     * square and the sphere, the second the green one. Made whole the
+     * 8,190 faces and a small square between them far behind: the first
+     * part holds the red square and those, the second the green one. Made whole the
      * square first in the scene keeps the samples (depth ties go to the
      * first polygon); in parts too, the parts reaching each band in
      * order. */
@@ -1029,11 +1029,12 @@ START_TEST(parts_take_polygons_at_one_depth_in_their_order)
     x.mat[3].emission = v3(0, 1, 0);
     fx_object(&x, fx_square(&x, 0, 0, 0.5f, -2), 2, SHADE_FLAT);
     ball = &x.mesh[x.nmesh++];
-    ck_assert_int_eq(mesh_sphere(ball, 1, 127, 129), 0);
-    ck_assert_uint_eq(ball->nfaces + 1, PARTS_FACES);
+    ck_assert_int_eq(mesh_sphere(ball, 1, 91, 90), 0);
+    ck_assert_uint_eq(ball->nfaces + 2, PARTS_FACES);
     fx_object(&x, ball, 0, SHADE_GOURAUD);
     x.obj[1].model = m4_translate(v3(0, 0, -20));
     x.obj[1].normal = m4_normal_matrix(&x.obj[1].model);
+    fx_object(&x, fx_square(&x, 3, 3, 0.5f, -30), 0, SHADE_FLAT);
     fx_object(&x, fx_square(&x, 0, 0, 0.5f, -2), 3, SHADE_FLAT);
     fx_render(&x);
     assert_rgb(px(&x, 32, 32), v3(1, 0, 0));
