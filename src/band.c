@@ -345,13 +345,18 @@ int band_fill(const frame_ctx *fc, int threads, band_pool *p)
     return p->failed;
 }
 
+int band_table(frame_ctx *fc, const geo_frame *g, ras_table *t)
+{
+    ras_input in = geo_raster_input(g, &fc->setup, fc->out_rows * fc->n);
+    double t0 = clk_ms();
+    int failed = ras_table_rebuild(t, &in);
+    fc->ms_table += clk_ms() - t0;
+    return failed;
+}
+
 int band_fill_table(frame_ctx *fc, int threads, band_pool *p)
 {
-    ras_input in = geo_raster_input(fc->geo, &fc->setup, fc->out_rows * fc->n);
-    double t0 = clk_ms();
-    int failed = ras_table_rebuild(fc->table, &in);
-    fc->ms_table += clk_ms() - t0;
-    return failed ? 1 : band_fill(fc, threads, p);
+    return band_table(fc, fc->geo, fc->table) ? 1 : band_fill(fc, threads, p);
 }
 
 int band_hand_image(frame_ctx *fc, band_pool *p)

@@ -114,6 +114,9 @@ void band_finished(band_pool *p, const band_buf *bb);
  * calling one among them. Returns 0, 1 (out of memory), 2 (cancelled) or
  * 3 (stopped by rows). */
 int band_fill(const frame_ctx *fc, int threads, band_pool *p);
+/* Builds t, the edge table of geometry g in fc's bands; the time it
+ * takes is added to fc->ms_table. Returns 0, or -1 (out of memory). */
+int band_table(frame_ctx *fc, const geo_frame *g, ras_table *t);
 /* Builds the edge table of fc's geometry as it is, and fills its bands:
  * as band_fill. */
 int band_fill_table(frame_ctx *fc, int threads, band_pool *p);

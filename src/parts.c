@@ -9,7 +9,6 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include "clock.h"
 #include "mem.h"
 #include "parts.h"
 #include "pool.h"
@@ -45,14 +44,9 @@ typedef struct parts_run {
 static int make_part(parts_run *r, part_slot *k)
 {
     frame_ctx *fc = r->fc;
-    ras_input in;
-    double t0;
     int made = geo_part(k->geo, &r->parts);
     if (made <= 0) return made;
-    in = geo_raster_input(k->geo, &fc->setup, fc->out_rows * fc->n);
-    t0 = clk_ms();
-    if (ras_table_rebuild(k->table, &in)) return -1;
-    fc->ms_table += clk_ms() - t0;
+    if (band_table(fc, k->geo, k->table)) return -1;
     fc->polys += (long long)k->geo->npolys;
     fc->parts++;
     return 1;
@@ -200,6 +194,21 @@ static int run_parts(parts_run *r, int threads)
     return p->failed;
 }
 
+/* Fills the bands no part reached with the background, by filling an
+ * empty edge table in g and t (the already filled bands it passes over),
+ * and leaves fc's geometry and table pointing there. Returns as
+ * band_fill. */
+static int fill_unreached(frame_ctx *fc, geo_frame *g, ras_table *t, int threads, band_pool *p)
+{
+    int b, n = band_count(fc);
+    fc->geo = g;
+    fc->table = t;
+    for (b = 0; b < n && fc->filled[b]; b++) {}
+    if (b == n) return 0;
+    g->npolys = 0;
+    return band_fill_table(fc, threads, p);
+}
+
 int parts_fill(frame_ctx *fc, geo_frame geo[PARTS_SLOTS], ras_table table[PARTS_SLOTS],
                int threads, band_pool *p)
 {
@@ -218,16 +227,12 @@ int parts_fill(frame_ctx *fc, geo_frame geo[PARTS_SLOTS], ras_table table[PARTS_
     }
     geo_begin(&r.parts, fc->f, &r.setup, PARTS_FACES);
     p->nspare = threads > 1 ? threads - 1 : 0;
+    p->spare = p->nspare ? mem_calloc((size_t)p->nspare, sizeof *p->spare) : NULL;
     r.upto = mem_calloc((size_t)r.nbands, sizeof *r.upto);
     r.busy = mem_calloc((size_t)r.nbands, 1);
-    if ((!p->nspare || (p->spare = mem_calloc((size_t)p->nspare, sizeof *p->spare))) && r.upto &&
-        r.busy && !(failed = run_parts(&r, threads))) {
+    if ((p->spare || !p->nspare) && r.upto && r.busy && !(failed = run_parts(&r, threads))) {
         for (k = 1; k < PARTS_SLOTS; k++) add_counts(&geo[0], &geo[k]);
-        fc->geo = &geo[0];
-        fc->table = &table[0];
-        for (k = 0; k < r.nbands && fc->filled[k]; k++) {}
-        geo[0].npolys = 0;
-        if (k < r.nbands) failed = band_fill_table(fc, threads, p);
+        failed = fill_unreached(fc, &geo[0], &table[0], threads, p);
     }
     for (k = 0; k < p->nspare && p->spare; k++) band_free(&p->spare[k]);
     mem_free(p->spare);

@@ -1,7 +1,6 @@
 /* One frame: set up the camera, lights and geometry, then fill the image
- * band by band (band.h): the frame's polygons at once, or, for a frame
- * whose polygons would take much more memory than a frame-wide depth
- * buffer, in parts (parts.h). */
+ * band by band (band.h): the frame's polygons at once, or, for a large
+ * frame (in_parts), a part at a time (parts.h). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,9 +55,9 @@ static bool in_parts(const frame_ctx *fc, double min)
 
 /* Camera, lights and geometry setup of frame f for the image out, and
  * whether it is made in parts (*parts: in_parts, at least min bytes of
- * polygons at once). The probe, when there is one,
- * needs every polygon's origin and Gouraud's normal, which only adds
- * attributes: no pixel changes. */
+ * polygons at once). The probe, when there is one, needs every
+ * polygon's origin and Gouraud's normal, which only adds attributes: no
+ * pixel changes. */
 static void frame_plan(frame_ctx *fc, const scn_frame *f, img *out, double min, bool *parts)
 {
     const render_settings *r = &f->render;
@@ -90,9 +89,6 @@ static void frame_plan(frame_ctx *fc, const scn_frame *f, img *out, double min, 
 static int frame_setup(frame_ctx *fc, bool parts)
 {
     size_t samples = (size_t)fc->setup.width * (size_t)fc->setup.height;
-    ras_input in;
-    double t0;
-    int failed;
     if (parts) {
         fc->depth = mem_malloc(samples * sizeof *fc->depth);
         fc->filled = mem_calloc((size_t)band_count(fc), 1);
@@ -103,11 +99,7 @@ static int frame_setup(frame_ctx *fc, bool parts)
     if (geo_rebuild(fc->geo, fc->f, &fc->setup)) return -1;
     fc->polys = (long long)fc->geo->npolys;
     fc->parts = 1;
-    in = geo_raster_input(fc->geo, &fc->setup, fc->out_rows * fc->n);
-    t0 = clk_ms();
-    failed = ras_table_rebuild(fc->table, &in);
-    fc->ms_table = clk_ms() - t0;
-    return failed;
+    return band_table(fc, fc->geo, fc->table);
 }
 
 /* The value of pixel i of a view whose samples hold one number each (the
